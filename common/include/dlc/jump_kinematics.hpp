@@ -1,0 +1,71 @@
+#pragma once
+// Whole-robot kinematic state of a jump at a time t: CoM, per-leg contact, foot, force, joint
+// angles, velocities and feed-forward torques. Shared by the constraint checks and the exporter.
+#include <Eigen/Core>
+#include <array>
+
+#include "dlc/jump_profile.hpp"
+#include "dlc/kinematics.hpp"
+
+namespace dlc {
+
+// Joint-space swing of a leg in the air: a quintic from its lift-off state (q, qd, zero
+// acceleration) to the landing pose (zero velocity and acceleration), reached before touchdown and
+// held afterwards. Velocity-continuous at lift-off, so the plan has no joint-velocity step.
+struct LegSwing {
+  double t_liftoff = 0, duration = 0;
+  Eigen::Vector3d q0 = Eigen::Vector3d::Zero(), qd0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d q1 = Eigen::Vector3d::Zero();
+  void at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const;
+};
+
+struct LegState {
+  bool contact = false;
+  bool ik_ok = true;
+  double ik_excess = 0;
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();   // world
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // ground on foot, world
+  Eigen::Vector3d q = Eigen::Vector3d::Zero(), qd = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tau = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hip = Eigen::Vector3d::Zero(), knee = Eigen::Vector3d::Zero();  // world
+};
+
+struct RobotState {
+  double t = 0;
+  int phase = 0;
+  CoMState com;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  std::array<LegState, kLegs> legs;
+};
+
+// The landing pose at the target: the landing legs' feet on the landing ground under their hips.
+struct LandingPose {
+  std::array<Eigen::Vector3d, kLegs> q;
+  std::array<bool, kLegs> lands{};
+  bool reachable = true;
+  double excess = 0;  // graded unreachability
+};
+LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
+                                 const JumpSetup& setup);
+
+class JumpKinematics {
+ public:
+  // legs_mask selects which legs to compute (the fitness uses one leg per mirrored pair).
+  JumpKinematics(const RobotModel& model, const JumpSetup& setup, const JumpProfile& profile,
+                 const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1});
+  // phase forces the stance phase (0 or 1) at a boundary instant; -1 picks it from t.
+  RobotState at(double t, int phase = -1) const;
+  const std::array<LegSwing, kLegs>& swings() const { return swing_; }
+  Eigen::Vector3d stance_foot(int leg) const;  // world position of a leg's stance foot
+
+ private:
+  void stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
+                  const Eigen::Vector3d& force, LegState* out) const;
+  const RobotModel& model_;
+  const JumpSetup& setup_;
+  const JumpProfile& profile_;
+  std::array<bool, kLegs> mask_;
+  std::array<LegSwing, kLegs> swing_;
+};
+
+}  // namespace dlc

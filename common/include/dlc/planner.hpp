@@ -1,0 +1,64 @@
+#pragma once
+// DLC: sets up the jump problem for a motion and target, draws the initial population (LHS inside
+// the C-space/T-space box, or plain random for ablations) and runs DE on a thread pool.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlc/jump_problem.hpp"
+#include "dlc/optim/differential_evolution.hpp"
+#include "dlc/optim/thread_pool.hpp"
+
+namespace dlc {
+
+struct PlannerParameters {
+  optim::DeParameters de;  // DE knobs; stop_fitness defaults to "first feasible plan"
+  // Population size NP. Larger explores more per generation (more robust on hard targets) but
+  // each generation costs NP evaluations; 24 is enough with LHS inside the C-space.
+  std::size_t population = 24;
+  // Initial population by Latin hypercube sampling (true) or uniformly at random (ablation).
+  bool latin_hypercube = true;
+  JumpProblemOptions problem;
+  std::uint64_t seed = 1;
+};
+
+struct PlanStats {
+  double solve_ms = 0;
+  std::size_t generations = 0;
+  std::size_t evaluations = 0;
+  std::uint64_t seed = 0;
+  std::size_t threads = 1;
+  bool warm_start = false;
+  std::string stop_reason;
+};
+
+struct Plan {
+  std::string motion;
+  Target target;
+  bool feasible = false;
+  double fitness = 0;
+  int violated_group = 0;  // 0 when feasible
+  Evaluation evaluation;   // on the fine (2 ms) grid
+  JumpProfile profile;
+  JumpSetup setup;
+  LandingPose landing;
+  JumpWaypoints d_res;
+  PlanStats stats;
+  std::vector<double> history;  // best fitness per generation (when recorded)
+};
+
+// Everything a planner needs that is loaded once: robot, catalogue, C-space.
+struct PlannerContext {
+  RobotModel model;
+  MotionCatalogue catalogue;
+  CSpaceSet cspace;
+  // Loads robot, catalogue and C-space tables from a library_data directory.
+  static PlannerContext load(const std::string& data_dir);
+};
+
+Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const Target& target,
+               const PlannerParameters& params, optim::ThreadPool* pool);
+
+}  // namespace dlc

@@ -1,0 +1,181 @@
+#include "dlc/jump_kinematics.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace dlc {
+namespace {
+
+Eigen::Matrix3d pitch_rotation(double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Eigen::Matrix3d R;
+  R << c, 0, s, 0, 1, 0, -s, 0, c;
+  return R;
+}
+
+// Swing timing: reach the landing pose after 60 % of the time left in the air, at most 0.15 s, so
+// the legs are settled well before touchdown.
+constexpr double kSwingShare = 0.6;
+constexpr double kSwingMax = 0.15;
+
+}  // namespace
+
+void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
+  const double T = duration;
+  const double s = std::clamp(t - t_liftoff, 0.0, T);
+  if (T <= 0 || s >= T) {
+    *q = q1;
+    qd->setZero();
+    return;
+  }
+  // Quintic with q(0)=q0, q'(0)=qd0, q''(0)=0, q(T)=q1, q'(T)=0, q''(T)=0.
+  const Eigen::Vector3d d = q1 - q0 - qd0 * T;
+  const Eigen::Vector3d e = -qd0;  // velocity change
+  // Coefficients for c3 s³ + c4 s⁴ + c5 s⁵ solving position/velocity/acceleration at T.
+  const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
+  const Eigen::Vector3d c3 = (10 * d - 4 * e * T) / T3;
+  const Eigen::Vector3d c4 = (-15 * d + 7 * e * T) / T4;
+  const Eigen::Vector3d c5 = (6 * d - 3 * e * T) / T5;
+  *q = q0 + qd0 * s + c3 * s * s * s + c4 * s * s * s * s + c5 * s * s * s * s * s;
+  *qd = qd0 + 3 * c3 * s * s + 4 * c4 * s * s * s + 5 * c5 * s * s * s * s;
+}
+
+LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
+                                 const JumpSetup& setup) {
+  LandingPose out;
+  const Target& t = setup.target;
+  const Eigen::Matrix3d R = pitch_rotation(t.pitch);
+  const Eigen::Vector3d com(t.x, 0.0, t.z);
+  const Eigen::Vector3d stand_foot_x =
+      foot_position(model, FR, model.stand_joints);  // foot offset under the hip when standing
+  for (int leg = 0; leg < kLegs; ++leg) {
+    out.lands[leg] = motion.landing == Landing::four_feet || !is_front(leg);
+    if (!out.lands[leg]) {
+      out.q[leg] = model.stand_joints;  // folded, in the air
+      continue;
+    }
+    const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
+    const Eigen::Vector3d foot(hip_world.x() + stand_foot_x.x(), side_sign(leg) * setup.foot_y,
+                               setup.ground_land);
+    const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
+    IkResult ik = inverse_kinematics(model, leg, rel);
+    if (!ik.reachable) {
+      out.reachable = false;
+      out.excess += ik.excess;
+      out.q[leg] = model.stand_joints;
+      continue;
+    }
+    for (int j = 0; j < 3; ++j) {
+      const double over = std::max(model.joint_min[j] - ik.q[j], ik.q[j] - model.joint_max[j]);
+      if (over > 0) {
+        out.reachable = false;
+        out.excess += over;
+      }
+    }
+    out.q[leg] = ik.q;
+  }
+  return out;
+}
+
+JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
+                               const JumpProfile& profile, const LandingPose& landing,
+                               std::array<bool, kLegs> mask)
+    : model_(model), setup_(setup), profile_(profile), mask_(mask) {
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!mask_[leg]) continue;
+    const bool pushes_in_phase2 =
+        is_front(leg) ? profile_.phase2.front_contact : profile_.phase2.rear_contact;
+    const double t_lo = pushes_in_phase2 ? profile_.t2 : profile_.t1;
+    // Lift-off state: evaluate the stance leg at the end of its last contact phase.
+    const StancePhase& ph = pushes_in_phase2 ? profile_.phase2 : profile_.phase1;
+    const double tau = ph.T;
+    CoMState com;
+    com.pos = {ph.x(tau), ph.z(tau), ph.theta(tau)};
+    com.vx = ph.x.derivative()(tau);
+    com.vz = ph.z.derivative()(tau);
+    com.omega = ph.theta.derivative()(tau);
+    LegState ls;
+    stance_leg(com, pitch_rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
+    LegSwing& sw = swing_[leg];
+    sw.t_liftoff = t_lo;
+    sw.duration = std::min(kSwingShare * (profile_.t3 - t_lo), kSwingMax);
+    sw.q0 = ls.q;
+    sw.qd0 = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
+    sw.q1 = landing.q[leg];
+  }
+}
+
+Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
+  return {is_front(leg) ? setup_.foot_x_front : setup_.foot_x_rear, side_sign(leg) * setup_.foot_y,
+          setup_.ground_start};
+}
+
+void JumpKinematics::stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
+                                const Eigen::Vector3d& force, LegState* out) const {
+  const Eigen::Vector3d c(com.pos.x, 0.0, com.pos.z);
+  const Eigen::Vector3d v(com.vx, 0.0, com.vz);
+  const Eigen::Vector3d omega_world(0.0, com.omega, 0.0);
+  out->contact = true;
+  out->foot = stance_foot(leg);
+  out->force = force;
+  const Eigen::Vector3d r_body = R.transpose() * (out->foot - c);
+  const Eigen::Vector3d p = r_body - model_.hip_location(leg);
+  const IkResult ik = inverse_kinematics(model_, leg, p);
+  out->ik_ok = ik.reachable;
+  out->ik_excess = ik.excess;
+  if (!ik.reachable) return;
+  out->q = ik.q;
+  const Eigen::Matrix3d J = foot_jacobian(model_, leg, ik.q);
+  // Foot fixed in the world: ṗ_body = −ω_b × Rᵀ(p_f − c) − Rᵀ ċ, with ω_b = Rᵀ ω.
+  const Eigen::Vector3d omega_b = R.transpose() * omega_world;
+  const Eigen::Vector3d pdot = -omega_b.cross(r_body) - R.transpose() * v;
+  out->qd = J.partialPivLu().solve(pdot);
+  out->tau = J.transpose() * (-(R.transpose() * force));
+  const LegPoints pts = leg_points(model_, leg, ik.q);
+  out->hip = c + R * (model_.hip_location(leg) + pts.hip);
+  out->knee = c + R * (model_.hip_location(leg) + pts.knee);
+}
+
+RobotState JumpKinematics::at(double t, int phase) const {
+  RobotState s;
+  s.t = t;
+  s.phase = phase >= 0 ? phase : profile_.phase_at(t);
+  if (s.phase == 0 || s.phase == 1) {
+    const StancePhase& p = s.phase == 0 ? profile_.phase1 : profile_.phase2;
+    const double tau = t - p.t0;
+    s.com.pos = {p.x(tau), p.z(tau), p.theta(tau)};
+    s.com.vx = p.x.derivative()(tau);
+    s.com.vz = p.z.derivative()(tau);
+    s.com.omega = p.theta.derivative()(tau);
+  } else {
+    s.com = profile_.state(t);
+  }
+  s.R = pitch_rotation(s.com.pos.theta);
+  const StancePhase* ph =
+      s.phase == 0 ? &profile_.phase1 : (s.phase == 1 ? &profile_.phase2 : nullptr);
+  const double tau = ph ? t - ph->t0 : 0.0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!mask_[leg]) continue;
+    LegState& ls = s.legs[leg];
+    const bool contact = ph && (is_front(leg) ? ph->front_contact : ph->rear_contact);
+    if (contact) {
+      // Each foot of a pair carries half of the pair's force (assumption 2).
+      const Polynomial& fx = is_front(leg) ? ph->fx_front : ph->fx_rear;
+      const Polynomial& fz = is_front(leg) ? ph->fz_front : ph->fz_rear;
+      stance_leg(s.com, s.R, leg, Eigen::Vector3d(0.5 * fx(tau), 0.0, 0.5 * fz(tau)), &ls);
+      continue;
+    }
+    ls.contact = false;
+    swing_[leg].at(t, &ls.q, &ls.qd);
+    const LegPoints pts = leg_points(model_, leg, ls.q);
+    const Eigen::Vector3d c(s.com.pos.x, 0.0, s.com.pos.z);
+    const Eigen::Vector3d base = c + s.R * model_.hip_location(leg);
+    ls.hip = base + s.R * pts.hip;
+    ls.knee = base + s.R * pts.knee;
+    ls.foot = base + s.R * pts.foot;
+  }
+  return s;
+}
+
+}  // namespace dlc

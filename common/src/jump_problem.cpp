@@ -1,0 +1,83 @@
+#include "dlc/jump_problem.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace dlc {
+
+JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, const JumpSetup& setup,
+                         const CSpaceSet* cspace, JumpProblemOptions options)
+    : model_(model), motion_(motion), setup_(setup), cspace_(cspace), options_(options) {
+  if (options_.use_cspace && !cspace_)
+    throw std::invalid_argument("use_cspace needs C-space tables");
+  landing_ = compute_landing_pose(model_, motion_, setup_);
+  const double origin[3] = {setup_.start.x, setup_.ground_start, 0.0};
+  const CSpaceBox full =
+      cspace_ ? cspace_->get(ContactMode::four_feet).box() : default_cspace_box();
+  for (int wp = 0; wp < 3; ++wp) {
+    const std::array<Interval, 3> box =
+        options_.use_cspace ? cspace_->get(motion_.waypoint_modes[wp]).feasible_bounds()
+                            : full.axis;
+    for (int a = 0; a < 3; ++a) {
+      bounds_.lower.push_back(box[a].min + origin[a]);
+      bounds_.upper.push_back(box[a].max + origin[a]);
+    }
+  }
+  for (int i = 0; i < (motion_.uses_apex() ? 2 : 3); ++i) {
+    bounds_.lower.push_back(motion_.t_space[i].min);
+    bounds_.upper.push_back(motion_.t_space[i].max);
+  }
+}
+
+JumpWaypoints JumpProblem::decode(const optim::Vector& x) const {
+  std::array<double, 12> d{};
+  for (std::size_t i = 0; i < x.size() && i < 12; ++i) d[i] = x[i];
+  if (motion_.uses_apex()) d[11] = 0.0;  // fixed by the apex in the transformation
+  return JumpWaypoints::from_array(d);
+}
+
+optim::Vector JumpProblem::encode(const JumpWaypoints& w) const {
+  const auto a = w.to_array();
+  return optim::Vector(a.begin(), a.begin() + static_cast<long>(dimension()));
+}
+
+void JumpProblem::repair(optim::Vector& x) const {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = std::clamp(x[i], bounds_.lower[i], bounds_.upper[i]);
+  if (!options_.use_cspace) return;
+  for (int wp = 0; wp < 3; ++wp) {
+    double rx = x[3 * wp] - setup_.start.x, rz = x[3 * wp + 1] - setup_.ground_start;
+    double th = x[3 * wp + 2];
+    cspace_->get(motion_.waypoint_modes[wp]).project(&rx, &rz, &th);
+    x[3 * wp] = rx + setup_.start.x;
+    x[3 * wp + 1] = rz + setup_.ground_start;
+    x[3 * wp + 2] = th;
+  }
+}
+
+Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions& options,
+                                 JumpProfile* profile_out) const {
+  JumpProfile local;
+  JumpProfile& profile = profile_out ? *profile_out : local;
+  const std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
+  if (!failure.empty()) {
+    Evaluation ev;
+    ev.transformed = false;
+    ev.failure = failure;
+    return ev;
+  }
+  return evaluate_jump(model_, setup_, landing_, profile, options);
+}
+
+double JumpProblem::fitness(const optim::Vector& x) const {
+  EvaluationOptions screen;
+  screen.dt = options_.screen_dt;
+  screen.margin.fraction = options_.screen_margin;
+  const Evaluation coarse = evaluate(x, screen);
+  if (!coarse.feasible()) return coarse.fitness(motion_.energy_ref);
+  EvaluationOptions fine;
+  fine.dt = options_.final_dt;
+  return evaluate(x, fine).fitness(motion_.energy_ref);
+}
+
+}  // namespace dlc

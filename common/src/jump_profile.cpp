@@ -1,0 +1,280 @@
+#include "dlc/jump_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dlc/kinematics.hpp"
+
+// Derivation (sagittal plane, single rigid body, pitch θ positive nose-down, lever arm r = foot −
+// CoM):
+//   m ẍ = Fx,  m z̈ = Fz − m g,  Iyy θ̈ = Σ (r_z f_x − r_x f_z).
+//
+// Phase 1, four feet, τ ∈ [0, T1], start at rest. Fx (shared equally by all feet, assumption 3),
+// Fz = Fz_front + Fz_rear, each linear: F = a0 + a1 τ.
+//   x(τ) = x0 + (a0 τ²/2 + a1 τ³/6)/m: x(T1/2) and x(T1) give a 2×2 system in (a0, a1) whose
+//   determinant (T1/2)² T1² (T1 − T1/2) / 12 never vanishes. Same for z with Fz − m g.
+//   With x(τ), z(τ) known, Iyy θ̈ = (ḡ − z) Fx − (x_r − x) Fz − (x_f − x_r) Fz_front, linear in the
+//   two coefficients of Fz_front: θ(T1/2), θ(T1) give the same 2×2 system again.
+//
+// Flight, duration T3: ballistic, so the take-off velocity is fixed by s(t2) and the target s(t3):
+//   v(t2) = ((x3 − x2)/T3, (z3 − z2 + g T3²/2)/T3, (θ3 − θ2)/T3).
+//
+// Phase 2, one pair at (x_c, g_c), τ ∈ [0, T2]: Fx, Fz quadratic. Position and velocity at T2 give
+//   2 equations for 3 coefficients: F = P + λ N with P the b2 = 0 particular solution and
+//   N(τ) = τ² − T2 τ + T2²/6, whose double integral M and its derivative vanish at T2
+//   (M(0)=Ṁ(0)=0). Then x = x_P + λ M/m, z = z_P + μ M/m and Iyy θ̈ = (g_c − z)Fx − (x_c − x)Fz = A
+//   + λ[(g_c − z_P) N + M Pz/m] + μ[−(x_c − x_P) N − M Px/m]
+//   + λμ[−M N/m + M N/m]: the bilinear term cancels because x and z share the same M, so θ(T2) and
+//   θ̇(T2) give a 2×2 *linear* system in (λ, μ). It is singular only for degenerate geometry; then
+//   the transformation does not exist and the candidate is infeasible.
+//
+// Phase 2, four feet (vertical jump): there are 9 coefficients and 6 conditions. Rule: Fx and Fz
+// take
+//   the minimum-L2-norm profile (λ = −⟨P, N⟩/⟨N, N⟩), the pairs share Fx equally, and the
+//   front/rear split Fz_front = Fz/2 + δ, Fz_rear = Fz/2 − δ with δ linear is fixed by θ(T2),
+//   θ̇(T2): a 2×2 system like phase 1's. Both pairs push to the end, so the robot uses all four
+//   legs' force.
+
+namespace dlc {
+namespace {
+
+constexpr double kSingular = 1e-12;
+
+struct Solve2 {
+  bool ok = false;
+  double a = 0, b = 0;
+};
+// [m00 m01; m10 m11] (a, b) = (r0, r1)
+Solve2 solve2(double m00, double m01, double m10, double m11, double r0, double r1) {
+  const double det = m00 * m11 - m01 * m10;
+  const double scale = std::abs(m00 * m11) + std::abs(m01 * m10);
+  if (!(std::abs(det) > kSingular * std::max(scale, 1e-300))) return {};
+  return {true, (r0 * m11 - m01 * r1) / det, (m00 * r1 - r0 * m10) / det};
+}
+
+// Position polynomial p0 + v0 τ + (∫∫ F)/m for a force polynomial F and an offset acceleration.
+Polynomial integrate_motion(const Polynomial& accel, double p0, double v0) {
+  return accel.integral(v0).integral(p0);
+}
+
+// Phase-1-type fit: find a linear force c0 + c1 τ so that p(τ) = base(τ) + k ∫∫(c0 + c1 τ) hits
+// p(T/2) = pa and p(T) = pb. Returns the force polynomial (without k).
+bool fit_linear(const Polynomial& base, double k, double T, double pa, double pb,
+                Polynomial* force) {
+  const double ta = 0.5 * T, tb = T;
+  Solve2 s = solve2(k * ta * ta / 2, k * ta * ta * ta / 6, k * tb * tb / 2, k * tb * tb * tb / 6,
+                    pa - base(ta), pb - base(tb));
+  if (!s.ok) return false;
+  *force = Polynomial{s.a, s.b};
+  return true;
+}
+
+// Quadratic force on a phase of duration T with end position and velocity conditions: particular
+// solution with zero τ² coefficient. p(τ) = p0 + v0 τ + (∫∫F)/m + offset τ²/2.
+bool fit_quadratic_particular(double m, double T, double p0, double v0, double offset_acc,
+                              double pT, double vT, Polynomial* force) {
+  // p(T) = p0 + v0 T + offset T²/2 + (b0 T²/2 + b1 T³/6)/m ; v(T) = v0 + offset T + (b0 T + b1
+  // T²/2)/m
+  Solve2 s =
+      solve2(T * T / 2, T * T * T / 6, T, T * T / 2,
+             m * (pT - p0 - v0 * T - offset_acc * T * T / 2), m * (vT - v0 - offset_acc * T));
+  if (!s.ok) return false;
+  *force = Polynomial{s.a, s.b};
+  return true;
+}
+
+double inner_product(const Polynomial& a, const Polynomial& b, double T) {
+  const Polynomial p = (a * b).integral();
+  return p(T);
+}
+
+}  // namespace
+
+std::array<double, 12> JumpWaypoints::to_array() const {
+  return {mid.x, mid.z, mid.theta, s1.x, s1.z, s1.theta, s2.x, s2.z, s2.theta, T1, T2, T3};
+}
+
+JumpWaypoints JumpWaypoints::from_array(const std::array<double, 12>& d) {
+  JumpWaypoints w;
+  w.mid = {d[0], d[1], d[2]};
+  w.s1 = {d[3], d[4], d[5]};
+  w.s2 = {d[6], d[7], d[8]};
+  w.T1 = d[9];
+  w.T2 = d[10];
+  w.T3 = d[11];
+  return w;
+}
+
+JumpSetup standard_setup(const RobotModel& model, const Target& target) {
+  JumpSetup s;
+  // Stand pose feet relative to the CoM: hip location + leg FK of the stand joints.
+  const Eigen::Vector3d front =
+      model.hip_location(FR) + foot_position(model, FR, model.stand_joints);
+  const Eigen::Vector3d rear =
+      model.hip_location(HR) + foot_position(model, HR, model.stand_joints);
+  s.start = {0.0, -front.z(), 0.0};
+  s.foot_x_front = front.x();
+  s.foot_x_rear = rear.x();
+  s.foot_y = std::abs(front.y());
+  s.ground_start = 0.0;
+  s.ground_land = 0.0;
+  s.target = target;
+  return s;
+}
+
+double flight_time_for_apex(double z2, double z3, double apex, double g) {
+  if (!(apex > z2) || !(apex >= z3)) return -1;
+  const double up = std::sqrt(2 * (apex - z2) / g);
+  const double down = std::sqrt(2 * (apex - z3) / g);
+  return up + down;
+}
+
+CoMState JumpProfile::state(double t) const {
+  t = std::clamp(t, 0.0, t3);
+  CoMState s;
+  auto from_phase = [&](const StancePhase& p, double tau) {
+    s.pos = {p.x(tau), p.z(tau), p.theta(tau)};
+    s.vx = p.x.derivative()(tau);
+    s.vz = p.z.derivative()(tau);
+    s.omega = p.theta.derivative()(tau);
+  };
+  if (t < t1) {
+    from_phase(phase1, t);
+  } else if (t < t2) {
+    from_phase(phase2, t - t1);
+  } else {
+    const double tau = t - t2;
+    s.pos = {takeoff.pos.x + takeoff.vx * tau,
+             takeoff.pos.z + takeoff.vz * tau - 0.5 * gravity * tau * tau,
+             takeoff.pos.theta + takeoff.omega * tau};
+    s.vx = takeoff.vx;
+    s.vz = takeoff.vz - gravity * tau;
+    s.omega = takeoff.omega;
+  }
+  return s;
+}
+
+std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
+                               const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out) {
+  const double m = model.mass, g = model.gravity, I = model.inertia.y();
+  const double T1 = w.T1, T2 = w.T2;
+  double T3 = w.T3;
+  if (!(T1 > 0 && T2 > 0)) return "non-positive phase duration";
+  const Target& target = setup.target;
+  if (motion.uses_apex()) {
+    T3 = flight_time_for_apex(w.s2.z, target.z, target.apex.value_or(0.0), g);
+    if (T3 <= 0) return "apex below the take-off height";
+  }
+  if (!(T3 > 0)) return "non-positive flight duration";
+
+  JumpProfile& p = *out;
+  p.gravity = g;
+  p.waypoints = w;
+  p.waypoints.T3 = T3;
+  p.t1 = T1;
+  p.t2 = T1 + T2;
+  p.t3 = T1 + T2 + T3;
+
+  const double xf = setup.foot_x_front, xr = setup.foot_x_rear, g0 = setup.ground_start;
+  // ---- Phase 1: four feet, start at rest.
+  StancePhase& a = p.phase1;
+  a.t0 = 0;
+  a.T = T1;
+  a.front_contact = a.rear_contact = true;
+  const PlanarState& s0 = setup.start;
+  Polynomial fx, fz, fz_front;
+  if (!fit_linear(Polynomial::constant(s0.x), 1.0 / m, T1, w.mid.x, w.s1.x, &fx))
+    return "phase-1 x system singular";
+  // z(τ) = z0 − g τ²/2 + (∫∫Fz)/m
+  const Polynomial z_free{s0.z, 0.0, -0.5 * g};
+  if (!fit_linear(z_free, 1.0 / m, T1, w.mid.z, w.s1.z, &fz)) return "phase-1 z system singular";
+  a.x = integrate_motion(fx * (1.0 / m), s0.x, 0.0);
+  a.z = integrate_motion(fz * (1.0 / m) - Polynomial::constant(g), s0.z, 0.0);
+  {
+    // Iyy θ̈ = (g0 − z) Fx − (xr − x) Fz − (xf − xr) Fz_front
+    const Polynomial known =
+        ((Polynomial::constant(g0) - a.z) * fx - (Polynomial::constant(xr) - a.x) * fz) * (1.0 / I);
+    const Polynomial theta_base = integrate_motion(known, s0.theta, 0.0);
+    if (!fit_linear(theta_base, -(xf - xr) / I, T1, w.mid.theta, w.s1.theta, &fz_front))
+      return "phase-1 pitch system singular";
+    a.theta = theta_base - integrate_motion(fz_front * ((xf - xr) / I), 0.0, 0.0);
+  }
+  a.fx_front = fx * 0.5;
+  a.fx_rear = fx * 0.5;
+  a.fz_front = fz_front;
+  a.fz_rear = fz - fz_front;
+
+  const double x1 = a.x(T1), z1 = a.z(T1), th1 = a.theta(T1);
+  const double vx1 = a.x.derivative()(T1), vz1 = a.z.derivative()(T1);
+  const double w1 = a.theta.derivative()(T1);
+
+  // ---- Flight: take-off velocity from the ballistic arc to the target.
+  CoMState& to = p.takeoff;
+  to.pos = w.s2;
+  to.vx = (target.x - w.s2.x) / T3;
+  to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
+  to.omega = (target.pitch - w.s2.theta) / T3;
+
+  // ---- Phase 2.
+  StancePhase& b = p.phase2;
+  b.t0 = T1;
+  b.T = T2;
+  Polynomial px, pz;
+  if (!fit_quadratic_particular(m, T2, x1, vx1, 0.0, w.s2.x, to.vx, &px) ||
+      !fit_quadratic_particular(m, T2, z1, vz1, -g, w.s2.z, to.vz, &pz))
+    return "phase-2 translation system singular";
+  const Polynomial N{T2 * T2 / 6, -T2, 1.0};
+  const Polynomial M = N.integral().integral();
+  const Polynomial xP = integrate_motion(px * (1.0 / m), x1, vx1);
+  const Polynomial zP = integrate_motion(pz * (1.0 / m) - Polynomial::constant(g), z1, vz1);
+
+  if (motion.schedule == Schedule::four_then_rear) {
+    b.front_contact = false;
+    b.rear_contact = true;
+    const double xc = xr, gc = g0;
+    const Polynomial A =
+        ((Polynomial::constant(gc) - zP) * px - (Polynomial::constant(xc) - xP) * pz) * (1.0 / I);
+    const Polynomial B = ((Polynomial::constant(gc) - zP) * N + M * pz * (1.0 / m)) * (1.0 / I);
+    const Polynomial C = ((xP - Polynomial::constant(xc)) * N - M * px * (1.0 / m)) * (1.0 / I);
+    const Polynomial thA = integrate_motion(A, th1, w1), thB = integrate_motion(B, 0, 0),
+                     thC = integrate_motion(C, 0, 0);
+    const Polynomial dA = thA.derivative(), dB = thB.derivative(), dC = thC.derivative();
+    Solve2 s = solve2(thB(T2), thC(T2), dB(T2), dC(T2), w.s2.theta - thA(T2), to.omega - dA(T2));
+    if (!s.ok) return "phase-2 pitch system singular";
+    const double lambda = s.a, mu = s.b;
+    b.fx_rear = px + N * lambda;
+    b.fz_rear = pz + N * mu;
+    b.fx_front = Polynomial::constant(0.0);
+    b.fz_front = Polynomial::constant(0.0);
+    b.x = xP + M * (lambda / m);
+    b.z = zP + M * (mu / m);
+    b.theta = thA + thB * lambda + thC * mu;
+  } else {
+    b.front_contact = b.rear_contact = true;
+    const double nn = inner_product(N, N, T2);
+    const double lambda = -inner_product(px, N, T2) / nn;
+    const double mu = -inner_product(pz, N, T2) / nn;
+    const Polynomial fx2 = px + N * lambda, fz2 = pz + N * mu;
+    b.x = xP + M * (lambda / m);
+    b.z = zP + M * (mu / m);
+    // Iyy θ̈ = (g0 − z)Fx − ((xf + xr)/2 − x) Fz − (xf − xr) δ
+    const Polynomial known = ((Polynomial::constant(g0) - b.z) * fx2 -
+                              (Polynomial::constant(0.5 * (xf + xr)) - b.x) * fz2) *
+                             (1.0 / I);
+    const Polynomial thK = integrate_motion(known, th1, w1);
+    const double k = -(xf - xr) / I;
+    // θ(T2) = thK(T2) + k (d0 T²/2 + d1 T³/6), θ̇(T2) = thK'(T2) + k (d0 T + d1 T²/2)
+    Solve2 s = solve2(k * T2 * T2 / 2, k * T2 * T2 * T2 / 6, k * T2, k * T2 * T2 / 2,
+                      w.s2.theta - thK(T2), to.omega - thK.derivative()(T2));
+    if (!s.ok) return "phase-2 pitch split singular";
+    const Polynomial delta{s.a, s.b};
+    b.theta = thK + integrate_motion(delta * k, 0, 0);
+    b.fx_front = fx2 * 0.5;
+    b.fx_rear = fx2 * 0.5;
+    b.fz_front = fz2 * 0.5 + delta;
+    b.fz_rear = fz2 * 0.5 - delta;
+  }
+  return {};
+}
+
+}  // namespace dlc

@@ -1,0 +1,172 @@
+#include "dlc/motion.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "dlc/robot_model.hpp"
+
+namespace dlc {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("motion catalogue " + path + ": " + what);
+}
+
+Interval interval(const YAML::Node& n, const std::string& path, const std::string& key) {
+  if (!n || !n.IsSequence() || n.size() != 2) fail(path, "'" + key + "' must be [min, max]");
+  Interval i{n[0].as<double>(), n[1].as<double>()};
+  if (!std::isfinite(i.min) || !std::isfinite(i.max) || i.min > i.max)
+    fail(path, "'" + key + "' must be finite with min <= max");
+  return i;
+}
+
+double number(const YAML::Node& n, const std::string& path, const std::string& key) {
+  if (!n) fail(path, "missing key '" + key + "'");
+  double v = n.as<double>();
+  if (!std::isfinite(v)) fail(path, "'" + key + "' is not finite");
+  return v;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+const char* to_string(ContactMode mode) {
+  switch (mode) {
+    case ContactMode::four_feet:
+      return "four_feet";
+    case ContactMode::rear_pair:
+      return "rear_pair";
+    case ContactMode::front_pair:
+      return "front_pair";
+  }
+  return "?";
+}
+
+ContactMode contact_mode_from_string(const std::string& s) {
+  if (s == "four_feet") return ContactMode::four_feet;
+  if (s == "rear_pair") return ContactMode::rear_pair;
+  if (s == "front_pair") return ContactMode::front_pair;
+  throw std::runtime_error("unknown contact mode '" + s + "'");
+}
+
+std::string MotionSpec::validate(const Target& t) const {
+  auto check = [](const char* field, double v, const Interval& r) -> std::string {
+    if (!std::isfinite(v)) return std::string(field) + " is not a finite number";
+    if (!r.contains(v, 1e-6))
+      return std::string(field) + " = " + fmt(v) + " is outside the range [" + fmt(r.min) + ", " +
+             fmt(r.max) + "]";
+    return {};
+  };
+  for (auto [field, v] :
+       {std::pair<const char*, double>{"y", t.y}, {"roll", t.roll}, {"yaw", t.yaw}})
+    if (std::string e = check(field, v, Interval{0, 0}); !e.empty())
+      return e + " (sagittal motion: y, roll and yaw must be 0)";
+  if (auto e = check("x", t.x, range_x); !e.empty()) return e;
+  if (auto e = check("z", t.z, range_z); !e.empty()) return e;
+  if (auto e = check("pitch", t.pitch, range_pitch); !e.empty()) return e;
+  if (uses_apex()) {
+    if (!t.apex) return "apex is required for " + name;
+    if (auto e = check("apex", *t.apex, *range_apex); !e.empty()) return e;
+  } else if (t.apex) {
+    return "apex is not a parameter of " + name;
+  }
+  return {};
+}
+
+MotionCatalogue MotionCatalogue::load(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    fail(path, "cannot open file");
+  } catch (const YAML::Exception& e) {
+    fail(path, std::string("invalid YAML: ") + e.what());
+  }
+  if (!root["motions"] || !root["motions"].IsMap()) fail(path, "missing map 'motions'");
+  MotionCatalogue cat;
+  for (const auto& kv : root["motions"]) {
+    MotionSpec m;
+    m.name = kv.first.as<std::string>();
+    const YAML::Node n = kv.second;
+    const std::string where = "motions." + m.name + ".";
+    try {
+      m.description = n["description"] ? n["description"].as<std::string>() : "";
+      const std::string schedule = n["schedule"] ? n["schedule"].as<std::string>() : "";
+      if (schedule == "four_then_rear")
+        m.schedule = Schedule::four_then_rear;
+      else if (schedule == "four_then_four")
+        m.schedule = Schedule::four_then_four;
+      else
+        fail(path, "'" + where + "schedule' must be four_then_rear or four_then_four");
+      const std::string landing = n["landing"] ? n["landing"].as<std::string>() : "";
+      if (landing == "four_feet")
+        m.landing = Landing::four_feet;
+      else if (landing == "rear_pair")
+        m.landing = Landing::rear_pair;
+      else
+        fail(path, "'" + where + "landing' must be four_feet or rear_pair");
+      const YAML::Node modes = n["waypoint_modes"];
+      if (!modes || !modes.IsSequence() || modes.size() != 3)
+        fail(path, "'" + where + "waypoint_modes' must list 3 contact modes");
+      for (int i = 0; i < 3; ++i)
+        m.waypoint_modes[i] = contact_mode_from_string(modes[i].as<std::string>());
+      const YAML::Node ts = n["t_space"];
+      if (!ts) fail(path, "missing key '" + where + "t_space'");
+      const char* tnames[3] = {"T1", "T2", "T3"};
+      for (int i = 0; i < 3; ++i) {
+        m.t_space[i] = interval(ts[tnames[i]], path, where + "t_space." + tnames[i]);
+        if (m.t_space[i].min <= 0) fail(path, "'" + where + "t_space' durations must be > 0");
+      }
+      const YAML::Node range = n["range"];
+      if (!range) fail(path, "missing key '" + where + "range'");
+      m.range_x = interval(range["x"], path, where + "range.x");
+      m.range_z = interval(range["z"], path, where + "range.z");
+      m.range_pitch = interval(range["pitch"], path, where + "range.pitch");
+      if (range["apex"]) m.range_apex = interval(range["apex"], path, where + "range.apex");
+      const YAML::Node def = n["default"];
+      if (!def) fail(path, "missing key '" + where + "default'");
+      m.default_target.x = number(def["x"], path, where + "default.x");
+      m.default_target.z = number(def["z"], path, where + "default.z");
+      m.default_target.pitch = number(def["pitch"], path, where + "default.pitch");
+      if (m.uses_apex()) m.default_target.apex = number(def["apex"], path, where + "default.apex");
+      m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
+    } catch (const YAML::Exception& e) {
+      fail(path, "'" + where + "': " + e.what());
+    }
+    if (std::string e = m.validate(m.default_target); !e.empty())
+      fail(path, "'" + where + "default': " + e);
+    cat.motions_[m.name] = m;
+  }
+  if (cat.motions_.empty()) fail(path, "no motions defined");
+  return cat;
+}
+
+std::string MotionCatalogue::default_path() {
+  return default_data_dir() + "/motions.yaml";
+}
+
+const MotionSpec& MotionCatalogue::get(const std::string& name) const {
+  auto it = motions_.find(name);
+  if (it == motions_.end()) {
+    std::string known;
+    for (const auto& kv : motions_) known += (known.empty() ? "" : ", ") + kv.first;
+    throw std::runtime_error("unknown motion '" + name + "' (known: " + known + ")");
+  }
+  return it->second;
+}
+
+std::vector<std::string> MotionCatalogue::names() const {
+  std::vector<std::string> out;
+  for (const auto& kv : motions_) out.push_back(kv.first);
+  return out;
+}
+
+}  // namespace dlc

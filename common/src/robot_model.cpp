@@ -1,0 +1,167 @@
+#include "dlc/robot_model.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace dlc {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("robot model " + path + ": " + what);
+}
+
+YAML::Node child(const YAML::Node& node, const std::string& key, const std::string& path,
+                 const std::string& where) {
+  if (!node.IsMap() || !node[key]) fail(path, "missing key '" + where + key + "'");
+  return node[key];
+}
+
+double number(const YAML::Node& node, const std::string& key, const std::string& path,
+              const std::string& where) {
+  YAML::Node v = child(node, key, path, where);
+  double out = 0;
+  try {
+    out = v.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(path, "key '" + where + key + "' is not a number");
+  }
+  if (!std::isfinite(out)) fail(path, "key '" + where + key + "' is not finite");
+  return out;
+}
+
+Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key, const std::string& path,
+                     const std::string& where) {
+  YAML::Node v = child(node, key, path, where);
+  if (!v.IsSequence() || v.size() != 3) fail(path, "key '" + where + key + "' must be a list of 3");
+  Eigen::Vector3d out;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      out[i] = v[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, "key '" + where + key + "' has a non-numeric element");
+    }
+    if (!std::isfinite(out[i])) fail(path, "key '" + where + key + "' has a non-finite element");
+  }
+  return out;
+}
+
+void require_positive(double v, const std::string& path, const std::string& key) {
+  if (!(v > 0)) fail(path, "key '" + key + "' must be > 0");
+}
+
+}  // namespace
+
+Eigen::Vector3d RobotModel::hip_location(int leg) const {
+  return {is_front(leg) ? hip_offset.x() : -hip_offset.x(), side_sign(leg) * hip_offset.y(),
+          hip_offset.z()};
+}
+
+std::string RobotModel::hash() const {
+  std::ostringstream s;
+  s.precision(9);
+  auto put = [&](double v) { s << v << ';'; };
+  auto put3 = [&](const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) put(v[i]);
+  };
+  s << name << ';';
+  put(mass);
+  put3(inertia);
+  put(gravity);
+  put(mu);
+  put(min_joint_height);
+  put3(hip_offset);
+  put(l1);
+  put(l2);
+  put(l3);
+  put(l4);
+  put3(body_box);
+  put(mass_body);
+  put(mass_abad);
+  put(mass_hip);
+  put(mass_knee);
+  put3(torque_limit);
+  put(joint_speed_limit);
+  put3(joint_min);
+  put3(joint_max);
+  put3(stand_joints);
+  put(control_rate_hz);
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s.str()) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+RobotModel load_robot_model(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    fail(path, "cannot open file");
+  } catch (const YAML::Exception& e) {
+    fail(path, std::string("invalid YAML: ") + e.what());
+  }
+  RobotModel m;
+  YAML::Node name = child(root, "name", path, "");
+  m.name = name.as<std::string>();
+  YAML::Node planning = child(root, "planning", path, "");
+  m.mass = number(planning, "mass", path, "planning.");
+  m.inertia = vec3(planning, "inertia", path, "planning.");
+  m.gravity = number(planning, "gravity", path, "planning.");
+  m.mu = number(planning, "friction_mu", path, "planning.");
+  m.min_joint_height = number(planning, "min_joint_height", path, "planning.");
+  YAML::Node geo = child(root, "geometry", path, "");
+  m.hip_offset = vec3(geo, "hip_offset", path, "geometry.");
+  m.l1 = number(geo, "abad_link", path, "geometry.");
+  m.l4 = number(geo, "knee_offset_y", path, "geometry.");
+  m.l2 = number(geo, "thigh", path, "geometry.");
+  m.l3 = number(geo, "shank", path, "geometry.");
+  m.body_box = vec3(geo, "body_box", path, "geometry.");
+  YAML::Node masses = child(root, "masses", path, "");
+  m.mass_body = number(masses, "body", path, "masses.");
+  m.mass_abad = number(masses, "abad", path, "masses.");
+  m.mass_hip = number(masses, "hip", path, "masses.");
+  m.mass_knee = number(masses, "knee", path, "masses.");
+  YAML::Node limits = child(root, "limits", path, "");
+  m.torque_limit = vec3(limits, "torque", path, "limits.");
+  m.joint_speed_limit = number(limits, "joint_speed", path, "limits.");
+  m.joint_min = vec3(limits, "joint_min", path, "limits.");
+  m.joint_max = vec3(limits, "joint_max", path, "limits.");
+  YAML::Node stance = child(root, "stance", path, "");
+  m.stand_joints = vec3(stance, "stand_joints", path, "stance.");
+  YAML::Node control = child(root, "control", path, "");
+  m.control_rate_hz = number(control, "rate_hz", path, "control.");
+
+  require_positive(m.mass, path, "planning.mass");
+  for (int i = 0; i < 3; ++i) require_positive(m.inertia[i], path, "planning.inertia");
+  require_positive(m.gravity, path, "planning.gravity");
+  require_positive(m.mu, path, "planning.friction_mu");
+  require_positive(m.l2, path, "geometry.thigh");
+  require_positive(m.l3, path, "geometry.shank");
+  for (int i = 0; i < 3; ++i) {
+    require_positive(m.torque_limit[i], path, "limits.torque");
+    if (!(m.joint_min[i] < m.joint_max[i])) fail(path, "limits.joint_min must be < joint_max");
+  }
+  require_positive(m.joint_speed_limit, path, "limits.joint_speed");
+  require_positive(m.control_rate_hz, path, "control.rate_hz");
+  return m;
+}
+
+std::string default_data_dir() {
+  if (const char* env = std::getenv("DLC_DATA_DIR"); env && *env) return env;
+  return DLC_DEFAULT_DATA_DIR;
+}
+
+std::string default_robot_path() {
+  return default_data_dir() + "/robots/mini_cheetah.yaml";
+}
+
+}  // namespace dlc

@@ -1,0 +1,48 @@
+# Motion catalogue: one entry per motion. A target is the CoM state at touchdown, world frame,
+# the start CoM at x = 0 above flat ground z = 0 in the stand pose. Units: m, rad, s.
+#
+# schedule:   four_then_rear   four feet [0,t1] → rear pair [t1,t2] → flight [t2,t3]
+#             four_then_four   four feet [0,t1] → four feet [t1,t2] (min-norm force, linear
+#                              front/rear split fixed by the pitch conditions) → flight
+# landing:    four_feet | rear_pair   which feet must reach the ground at the target
+# waypoint_modes: C-space contact mode of s(t1/2), s(t1), s(t2)
+# t_space:    bounds of the phase durations T1, T2, T3 (T3 ignored when the apex fixes it)
+# range/default: target fields; a range with min == max pins the field
+# energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
+motions:
+  front_jump:
+    description: forward jump, rear legs push last
+    schedule: four_then_rear
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, rear_pair]
+    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.50]}
+    range: {x: [0.2, 0.8], z: [0.2, 0.35], pitch: [0.0, 0.0]}
+    default: {x: 0.6, z: 0.28, pitch: 0.0}
+    energy_ref: 50
+  vertical_jump:
+    description: four-leg vertical jump to an apex height, landing in place
+    schedule: four_then_four
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, four_feet]
+    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.75]}
+    range: {x: [0.0, 0.0], z: [0.2, 0.35], pitch: [0.0, 0.0], apex: [0.4, 0.8]}
+    default: {x: 0.0, z: 0.28, pitch: 0.0, apex: 0.6}
+    energy_ref: 50
+  backflip:
+    description: back-flip, rear legs push last, full turn nose-up (pitch 0 → -2π)
+    schedule: four_then_rear
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, rear_pair]
+    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.20, 0.60]}
+    range: {x: [-0.3, 0.1], z: [0.2, 0.3], pitch: [-6.283185307179586, -6.283185307179586]}
+    default: {x: -0.1, z: 0.26, pitch: -6.283185307179586}
+    energy_ref: 80
+  two_leg_jump:
+    description: rear up and jump onto the hind legs, landing pitch -π/2
+    schedule: four_then_rear
+    landing: rear_pair
+    waypoint_modes: [four_feet, four_feet, rear_pair]
+    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.50]}
+    range: {x: [-0.2, 0.2], z: [0.4, 0.55], pitch: [-1.5707963267948966, -1.5707963267948966]}
+    default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
+    energy_ref: 60

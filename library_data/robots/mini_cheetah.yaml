@@ -1,0 +1,32 @@
+# MIT Mini Cheetah, as planned by DLC. SI units throughout (m, kg, kg·m², N·m, rad, rad/s, s).
+# Leg order follows Cheetah-Software: 0 FR, 1 FL, 2 HR, 3 HL; joint order abad, hip, knee.
+# Every value here is part of the robot-model hash stamped into C-space tables and plans.
+name: mini_cheetah
+planning:
+  mass: 9.0                      # kg, single-rigid-body planning mass (paper; MIT convex MPC)
+  inertia: [0.07, 0.26, 0.242]   # kg·m², body-frame diagonal Ixx, Iyy, Izz (paper)
+  gravity: 9.81                  # m/s²
+  friction_mu: 0.6               # planning friction coefficient
+  min_joint_height: 0.02         # m, hip and knee must stay this far above the ground
+geometry:
+  hip_offset: [0.19, 0.049, 0.0] # m, abad joint from CoM; signs (±x front/hind, ±y left/right)
+                                 # (Cheetah-Software MiniCheetah.h: _bodyLength/2, _bodyWidth/2)
+  abad_link: 0.062               # m, l1: abad → hip offset along y (MiniCheetah.h _abadLinkLength)
+  knee_offset_y: 0.004           # m, l4: extra y offset of the knee (MiniCheetah.h _kneeLinkY_offset)
+  thigh: 0.209                   # m, l2: hip → knee (MiniCheetah.h _hipLinkLength)
+  shank: 0.195                   # m, l3: knee → foot (MiniCheetah.h _kneeLinkLength)
+  body_box: [0.38, 0.19, 0.10]   # m, length/width/height of the body box used for clearance
+masses:                          # kg, for the multibody simulator (Cheetah-Software MiniCheetah.h)
+  body: 3.3
+  abad: 0.54
+  hip: 0.634
+  knee: 0.064
+limits:
+  torque: [17.0, 17.0, 26.0]     # N·m abad, hip, knee (Cheetah-Software rt_spi hardware clamp)
+  joint_speed: 27.0              # rad/s, every joint (CUHK Mini Cheetah fork)
+  joint_min: [-1.0, -2.8, 0.3]   # rad, planning ranges abad, hip, knee (this project's choice:
+  joint_max: [1.0, 1.7, 2.7]     #      the model itself has no stops)
+stance:
+  stand_joints: [0.0, -0.8, 1.6] # rad, nominal standing pose; the foot is ≈0.28 m under the hip
+control:
+  rate_hz: 500                   # robot control loop (dt = 2 ms), the plan's sample rate

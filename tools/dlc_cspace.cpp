@@ -1,0 +1,45 @@
+// dlc_cspace: generates the C-space tables (one per contact mode) for a robot model.
+//   dlc_cspace [--robot FILE] [--out DIR]
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "dlc/cspace.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Generate the configuration-space tables of every contact mode"};
+  std::string robot_path = dlc::default_robot_path();
+  std::string out_dir;
+  app.add_option("--robot", robot_path, "robot model YAML");
+  app.add_option("--out", out_dir, "output directory (default: library_data/cspace/<robot>)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    const dlc::RobotModel model = dlc::load_robot_model(robot_path);
+    if (out_dir.empty()) out_dir = dlc::CSpaceSet::default_dir(model);
+    std::filesystem::create_directories(out_dir);
+    const dlc::CSpaceBox box = dlc::default_cspace_box();
+    for (auto mode :
+         {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const dlc::CSpaceGrid grid = dlc::CSpaceGrid::generate(model, mode, box);
+      const std::string path = out_dir + "/" + dlc::to_string(mode) + ".yaml";
+      grid.save(path);
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("%-10s %6zu / %zu cells feasible (%.1f %%)  %.0f ms  -> %s\n",
+                  dlc::to_string(mode), grid.feasible_count(), grid.cell_count(),
+                  100.0 * grid.feasible_count() / grid.cell_count(), ms, path.c_str());
+    }
+    std::printf("robot-model hash %s\n", model.hash().c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_cspace: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,119 @@
+// dlc_plan: plans one jump offline and writes the plan file.
+// Exit codes: 0 feasible plan, 3 only a best-effort infeasible plan (still written),
+// 2 invalid input, 1 internal error (e.g. missing data files).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <thread>
+
+#include "dlc/plan_file.hpp"
+#include "dlc/planner.hpp"
+
+namespace {
+std::string fmt_opt(const std::optional<double>& v) {
+  return v ? std::to_string(*v) : std::string("-");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Plan a quadruped jump with DLC (DE + LHS + C-space)"};
+  std::string motion;
+  std::optional<double> x, y, z, roll, pitch, yaw, apex;
+  std::uint64_t seed = 1;
+  std::size_t threads = 0;
+  std::string out, data_dir = dlc::default_data_dir();
+  dlc::PlannerParameters params;
+  app.add_option("--motion", motion, "front_jump, vertical_jump, backflip, two_leg_jump")
+      ->required();
+  app.add_option("--x", x, "landing CoM x (m)");
+  app.add_option("--y", y, "landing CoM y (m)");
+  app.add_option("--z", z, "landing CoM height (m)");
+  app.add_option("--roll", roll, "landing roll (rad)");
+  app.add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)");
+  app.add_option("--yaw", yaw, "landing yaw (rad)");
+  app.add_option("--apex", apex, "apex CoM height (m), vertical_jump");
+  app.add_option("--seed", seed, "random seed (a fixed seed gives the same plan)");
+  app.add_option("--threads", threads, "fitness threads (default: all cores)");
+  app.add_option("--population", params.population, "DE population size NP");
+  app.add_option("--max-generations", params.de.max_generations, "DE generation budget");
+  app.add_option("--out", out, "write the plan file (dlc.plan/1 JSON)");
+  app.add_option("--data-dir", data_dir, "library_data directory");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  dlc::PlannerContext ctx;
+  try {
+    ctx = dlc::PlannerContext::load(data_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_plan: " << e.what() << "\n";
+    return 1;
+  }
+  if (!ctx.catalogue.contains(motion)) {
+    try {
+      ctx.catalogue.get(motion);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_plan: " << e.what() << "\n";
+    }
+    return 2;
+  }
+  const dlc::MotionSpec& spec = ctx.catalogue.get(motion);
+  dlc::Target target = spec.default_target;
+  if (x) target.x = *x;
+  if (y) target.y = *y;
+  if (z) target.z = *z;
+  if (roll) target.roll = *roll;
+  if (pitch) target.pitch = *pitch;
+  if (yaw) target.yaw = *yaw;
+  if (apex) target.apex = *apex;
+  if (const std::string err = spec.validate(target); !err.empty()) {
+    std::cerr << "dlc_plan: invalid target for " << motion << ": " << err << "\n";
+    return 2;
+  }
+  if (params.population < 4) {
+    std::cerr << "dlc_plan: --population must be at least 4\n";
+    return 2;
+  }
+  params.seed = seed;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  dlc::optim::ThreadPool pool(threads);
+  const dlc::Plan plan = dlc::plan_jump(ctx, motion, target, params, &pool);
+
+  std::printf("motion          %s\n", motion.c_str());
+  std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", target.x, target.z,
+              target.pitch, fmt_opt(target.apex).c_str());
+  std::printf("feasible        %s\n", plan.feasible ? "yes" : "NO");
+  std::printf("fitness         %.6g\n", plan.fitness);
+  std::printf("violated group  %s\n",
+              plan.feasible
+                  ? "none"
+                  : dlc::to_string(static_cast<dlc::ConstraintGroup>(plan.violated_group)));
+  if (!plan.evaluation.transformed)
+    std::printf("                (transformation failed: %s)\n", plan.evaluation.failure.c_str());
+  std::printf("generations     %zu (%s)\n", plan.stats.generations, plan.stats.stop_reason.c_str());
+  std::printf("evaluations     %zu\n", plan.stats.evaluations);
+  std::printf("solve time      %.1f ms on %zu threads, seed %llu\n", plan.stats.solve_ms,
+              plan.stats.threads, static_cast<unsigned long long>(seed));
+  const auto& d = plan.d_res;
+  std::printf("phases          T1=%.3f T2=%.3f T3=%.3f s, touchdown at %.3f s\n", d.T1, d.T2, d.T3,
+              d.T1 + d.T2 + d.T3);
+  std::printf("take-off        x=%.3f z=%.3f pitch=%.3f  v=(%.2f, %.2f) m/s  omega=%.2f rad/s\n",
+              d.s2.x, d.s2.z, d.s2.theta, plan.profile.takeoff.vx, plan.profile.takeoff.vz,
+              plan.profile.takeoff.omega);
+  std::printf("energy          %.1f J\n", plan.evaluation.energy);
+  if (!out.empty()) {
+    try {
+      const double dt = 1.0 / ctx.model.control_rate_hz;
+      dlc::write_json_file(out, dlc::plan_to_json(ctx.model, plan, dt));
+      std::printf("plan file       %s\n", out.c_str());
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_plan: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return plan.feasible ? 0 : 3;
+}
