@@ -7,6 +7,8 @@
 # landing:    four_feet | rear_pair   which feet must reach the ground at the target
 # waypoint_modes: C-space contact mode of s(t1/2), s(t1), s(t2)
 # t_space:    bounds of the phase durations T1, T2, T3 (T3 ignored when the apex fixes it)
+# search_window: the motion's part of the C-space for s(t1/2), s(t1), s(t2): x, z relative to the
+#             stand-pose CoM x and the ground, pitch (optional; default the whole C-space)
 # range/default: target fields; a range with min == max pins the field
 # energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
 motions:
@@ -15,7 +17,11 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.50]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    search_window:
+      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
+      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.4]}
+      - {x: [-0.10, 0.20], z: [0.28, 0.50], pitch: [-1.2, 0.2]}
     range: {x: [0.2, 0.8], z: [0.2, 0.35], pitch: [0.0, 0.0]}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
@@ -24,7 +30,11 @@ motions:
     schedule: four_then_four
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, four_feet]
-    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.75]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.10, 0.75]}
+    search_window:
+      - {x: [-0.08, 0.08], z: [0.18, 0.32], pitch: [-0.4, 0.4]}
+      - {x: [-0.08, 0.12], z: [0.10, 0.32], pitch: [-0.5, 0.3]}
+      - {x: [-0.08, 0.12], z: [0.22, 0.36], pitch: [-0.2, 0.2]}
     range: {x: [0.0, 0.0], z: [0.2, 0.35], pitch: [0.0, 0.0], apex: [0.4, 0.8]}
     default: {x: 0.0, z: 0.28, pitch: 0.0, apex: 0.6}
     energy_ref: 50
@@ -33,7 +43,11 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.20, 0.60]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.65]}
+    search_window:
+      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
+      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.4]}
+      - {x: [-0.35, -0.05], z: [0.35, 0.58], pitch: [-1.8, -0.8]}
     range: {x: [-0.3, 0.1], z: [0.2, 0.3], pitch: [-6.283185307179586, -6.283185307179586]}
     default: {x: -0.1, z: 0.26, pitch: -6.283185307179586}
     energy_ref: 80
@@ -42,7 +56,11 @@ motions:
     schedule: four_then_rear
     landing: rear_pair
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.50], T2: [0.05, 0.40], T3: [0.10, 0.50]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.50]}
+    search_window:
+      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
+      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.3]}
+      - {x: [-0.25, -0.02], z: [0.35, 0.52], pitch: [-1.2, -0.3]}
     range: {x: [-0.2, 0.2], z: [0.4, 0.55], pitch: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60

@@ -38,6 +38,12 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "fitness threads (default: all cores)");
   app.add_option("--population", params.population, "DE population size NP");
   app.add_option("--max-generations", params.de.max_generations, "DE generation budget");
+  std::string strategy = "current_to_best1bin";
+  app.add_option("--strategy", strategy, "DE strategy: rand1bin, best1bin, current_to_best1bin");
+  app.add_option("--F", params.de.F, "DE differential weight (initial value with jDE)");
+  app.add_option("--CR", params.de.CR, "DE crossover rate (initial value with jDE)");
+  bool no_jde = false;
+  app.add_flag("--no-jde", no_jde, "fixed F and CR instead of self-adaptive jDE");
   app.add_option("--out", out, "write the plan file (dlc.plan/1 JSON)");
   app.add_option("--data-dir", data_dir, "library_data directory");
   try {
@@ -79,6 +85,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   params.seed = seed;
+  params.de.self_adaptive = !no_jde;
+  using Strategy = dlc::optim::DeParameters::Strategy;
+  if (strategy == "rand1bin")
+    params.de.strategy = Strategy::rand1bin;
+  else if (strategy == "best1bin")
+    params.de.strategy = Strategy::best1bin;
+  else if (strategy == "current_to_best1bin")
+    params.de.strategy = Strategy::current_to_best1bin;
+  else {
+    std::cerr << "dlc_plan: unknown --strategy '" << strategy << "'\n";
+    return 2;
+  }
+  if (!(params.de.F > 0 && params.de.F <= 2) || !(params.de.CR >= 0 && params.de.CR <= 1)) {
+    std::cerr << "dlc_plan: --F must be in (0, 2] and --CR in [0, 1]\n";
+    return 2;
+  }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   dlc::optim::ThreadPool pool(threads);
   const dlc::Plan plan = dlc::plan_jump(ctx, motion, target, params, &pool);
@@ -92,6 +114,10 @@ int main(int argc, char** argv) {
               plan.feasible
                   ? "none"
                   : dlc::to_string(static_cast<dlc::ConstraintGroup>(plan.violated_group)));
+  std::printf("violations     ");
+  for (int g = 1; g <= dlc::kConstraintGroups; ++g)
+    std::printf(" %d:%.3g", g, plan.evaluation.violation[g - 1]);
+  std::printf("\n");
   if (!plan.evaluation.transformed)
     std::printf("                (transformation failed: %s)\n", plan.evaluation.failure.c_str());
   std::printf("generations     %zu (%s)\n", plan.stats.generations, plan.stats.stop_reason.c_str());

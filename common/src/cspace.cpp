@@ -75,7 +75,7 @@ Eigen::Matrix3d pitch_rotation(double theta) {
 
 CSpaceBox default_cspace_box() {
   CSpaceBox b;
-  b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.5}, Interval{-2.0, 1.0}};
+  b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-2.0, 1.0}};
   return b;
 }
 

@@ -14,31 +14,40 @@ Eigen::Matrix3d pitch_rotation(double theta) {
   return R;
 }
 
-// Swing timing: reach the landing pose after 60 % of the time left in the air, at most 0.15 s, so
-// the legs are settled well before touchdown.
-constexpr double kSwingShare = 0.6;
-constexpr double kSwingMax = 0.15;
+// Swing timing as shares of the time in the air: 40 % to tuck, 40 % to extend to the landing pose,
+// the last 20 % held at the landing pose so the legs are settled at touchdown.
+constexpr double kTuckShare = 0.4;
+constexpr double kExtendShare = 0.4;
 
-}  // namespace
-
-void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
-  const double T = duration;
-  const double s = std::clamp(t - t_liftoff, 0.0, T);
+// Quintic from (q0, v0, 0) to (q1, 0, 0) over T, evaluated at s ∈ [0, T].
+void quintic(const Eigen::Vector3d& q0, const Eigen::Vector3d& v0, const Eigen::Vector3d& q1,
+             double T, double s, Eigen::Vector3d* q, Eigen::Vector3d* qd) {
   if (T <= 0 || s >= T) {
     *q = q1;
     qd->setZero();
     return;
   }
-  // Quintic with q(0)=q0, q'(0)=qd0, q''(0)=0, q(T)=q1, q'(T)=0, q''(T)=0.
-  const Eigen::Vector3d d = q1 - q0 - qd0 * T;
-  const Eigen::Vector3d e = -qd0;  // velocity change
-  // Coefficients for c3 s³ + c4 s⁴ + c5 s⁵ solving position/velocity/acceleration at T.
+  // q = q0 + v0 s + c3 s³ + c4 s⁴ + c5 s⁵; c3..c5 from position, velocity, acceleration at T.
+  const Eigen::Vector3d d = q1 - q0 - v0 * T;
+  const Eigen::Vector3d e = -v0;
   const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
   const Eigen::Vector3d c3 = (10 * d - 4 * e * T) / T3;
   const Eigen::Vector3d c4 = (-15 * d + 7 * e * T) / T4;
   const Eigen::Vector3d c5 = (6 * d - 3 * e * T) / T5;
-  *q = q0 + qd0 * s + c3 * s * s * s + c4 * s * s * s * s + c5 * s * s * s * s * s;
-  *qd = qd0 + 3 * c3 * s * s + 4 * c4 * s * s * s + 5 * c5 * s * s * s * s;
+  const double s2 = s * s, s3 = s2 * s;
+  *q = q0 + v0 * s + c3 * s3 + c4 * s3 * s + c5 * s3 * s2;
+  *qd = v0 + 3 * c3 * s2 + 4 * c4 * s3 + 5 * c5 * s2 * s2;
+}
+
+}  // namespace
+
+void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
+  const double s = std::max(0.0, t - t_liftoff);
+  if (s < tuck_duration) {
+    quintic(q_liftoff, qd_liftoff, q_tuck, tuck_duration, s, q, qd);
+  } else {
+    quintic(q_tuck, Eigen::Vector3d::Zero(), q_land, extend_duration, s - tuck_duration, q, qd);
+  }
 }
 
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
@@ -99,10 +108,12 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     stance_leg(com, pitch_rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
     LegSwing& sw = swing_[leg];
     sw.t_liftoff = t_lo;
-    sw.duration = std::min(kSwingShare * (profile_.t3 - t_lo), kSwingMax);
-    sw.q0 = ls.q;
-    sw.qd0 = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
-    sw.q1 = landing.q[leg];
+    sw.tuck_duration = kTuckShare * (profile_.t3 - t_lo);
+    sw.extend_duration = kExtendShare * (profile_.t3 - t_lo);
+    sw.q_liftoff = ls.q;
+    sw.qd_liftoff = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
+    sw.q_tuck = model_.tuck_joints;
+    sw.q_land = landing.q[leg];
   }
 }
 

@@ -19,8 +19,17 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
         options_.use_cspace ? cspace_->get(motion_.waypoint_modes[wp]).feasible_bounds()
                             : full.axis;
     for (int a = 0; a < 3; ++a) {
-      bounds_.lower.push_back(box[a].min + origin[a]);
-      bounds_.upper.push_back(box[a].max + origin[a]);
+      Interval r = box[a];
+      if (options_.use_cspace && motion_.search_window[wp]) {
+        r.min = std::max(r.min, (*motion_.search_window[wp])[a].min);
+        r.max = std::min(r.max, (*motion_.search_window[wp])[a].max);
+        if (r.min > r.max)
+          throw std::invalid_argument(motion_.name + ": search window outside the C-space");
+      }
+      r.min += origin[a];
+      r.max += origin[a];
+      bounds_.lower.push_back(r.min);
+      bounds_.upper.push_back(r.max);
     }
   }
   for (int i = 0; i < (motion_.uses_apex() ? 2 : 3); ++i) {

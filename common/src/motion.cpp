@@ -125,6 +125,16 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         m.t_space[i] = interval(ts[tnames[i]], path, where + "t_space." + tnames[i]);
         if (m.t_space[i].min <= 0) fail(path, "'" + where + "t_space' durations must be > 0");
       }
+      if (const YAML::Node sw = n["search_window"]) {
+        if (!sw.IsSequence() || sw.size() != 3)
+          fail(path, "'" + where + "search_window' must list 3 waypoint windows");
+        for (int i = 0; i < 3; ++i) {
+          const std::string key = where + "search_window[" + std::to_string(i) + "].";
+          m.search_window[i] = std::array<Interval, 3>{
+              interval(sw[i]["x"], path, key + "x"), interval(sw[i]["z"], path, key + "z"),
+              interval(sw[i]["pitch"], path, key + "pitch")};
+        }
+      }
       const YAML::Node range = n["range"];
       if (!range) fail(path, "missing key '" + where + "range'");
       m.range_x = interval(range["x"], path, where + "range.x");

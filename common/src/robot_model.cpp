@@ -89,6 +89,7 @@ std::string RobotModel::hash() const {
   put3(joint_min);
   put3(joint_max);
   put3(stand_joints);
+  put3(tuck_joints);
   put(control_rate_hz);
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : s.str()) {
@@ -137,6 +138,7 @@ RobotModel load_robot_model(const std::string& path) {
   m.joint_max = vec3(limits, "joint_max", path, "limits.");
   YAML::Node stance = child(root, "stance", path, "");
   m.stand_joints = vec3(stance, "stand_joints", path, "stance.");
+  m.tuck_joints = vec3(stance, "tuck_joints", path, "stance.");
   YAML::Node control = child(root, "control", path, "");
   m.control_rate_hz = number(control, "rate_hz", path, "control.");
 

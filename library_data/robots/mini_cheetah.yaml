@@ -28,5 +28,6 @@ limits:
   joint_max: [1.0, 1.7, 2.7]     #      the model itself has no stops)
 stance:
   stand_joints: [0.0, -0.8, 1.6] # rad, nominal standing pose; the foot is ≈0.28 m under the hip
+  tuck_joints: [0.0, -1.2, 2.4]  # rad, legs folded in flight: the foot ≈0.15 m under the hip
 control:
   rate_hz: 500                   # robot control loop (dt = 2 ms), the plan's sample rate

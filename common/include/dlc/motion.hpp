@@ -34,6 +34,10 @@ struct MotionSpec {
   Landing landing = Landing::four_feet;
   std::array<ContactMode, 3> waypoint_modes{};
   std::array<Interval, 3> t_space{};
+  // Search window (x, z, pitch relative to the stand-pose CoM x and the ground) of each waypoint,
+  // intersected with the C-space: the motion's own part of Ω_C (a back-flip takes off nose-up and
+  // high, a front jump crouches first). Absent = the whole C-space.
+  std::array<std::optional<std::array<Interval, 3>>, 3> search_window{};
   Interval range_x, range_z, range_pitch;
   std::optional<Interval> range_apex;  // present ⇔ the motion is specified by its apex height
   Target default_target;

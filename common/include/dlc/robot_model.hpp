@@ -35,6 +35,7 @@ struct RobotModel {
   Eigen::Vector3d joint_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d joint_max = Eigen::Vector3d::Zero();
   Eigen::Vector3d stand_joints = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tuck_joints = Eigen::Vector3d::Zero();  // folded leg in flight
   double control_rate_hz = 500;
 
   // Position of leg's abad joint relative to the CoM, body frame.
