@@ -3,7 +3,7 @@
 # Used by ./dlc and by the Dockerfiles, so a machine and an image get the same set.
 set -euo pipefail
 packages=(
-  build-essential cmake
+  build-essential cmake ca-certificates
   libeigen3-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
 )
 missing=()
