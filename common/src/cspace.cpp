@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -164,11 +163,12 @@ void CSpaceGrid::project(double* x, double* z, double* theta) const {
 }
 
 void CSpaceGrid::finish() {
-  // Multi-source breadth-first search over the 26-neighbourhood: each cell learns a nearest
-  // feasible cell in grid steps. O(cells), done once at load.
+  // Multi-source breadth-first search over the 6-neighbourhood: each cell learns a nearest
+  // feasible cell in grid steps (L1 metric). O(cells), done once at load.
   const int n0 = box_.cells[0], n1 = box_.cells[1], n2 = box_.cells[2];
   nearest_.assign(bits_.size(), -1);
-  std::deque<std::int32_t> queue;
+  std::vector<std::int32_t> queue;
+  queue.reserve(bits_.size());
   feasible_bounds_ = {Interval{1e9, -1e9}, Interval{1e9, -1e9}, Interval{1e9, -1e9}};
   for (std::size_t c = 0; c < bits_.size(); ++c) {
     if (!bits_[c]) continue;
@@ -181,20 +181,20 @@ void CSpaceGrid::finish() {
     }
   }
   if (queue.empty()) feasible_bounds_ = box_.axis;
-  while (!queue.empty()) {
-    const std::int32_t c = queue.front();
-    queue.pop_front();
-    const int i2 = c % n2, i1 = (c / n2) % n1, i0 = c / (n2 * n1);
-    for (int d0 = -1; d0 <= 1; ++d0)
-      for (int d1 = -1; d1 <= 1; ++d1)
-        for (int d2 = -1; d2 <= 1; ++d2) {
-          const int j0 = i0 + d0, j1 = i1 + d1, j2 = i2 + d2;
-          if (j0 < 0 || j1 < 0 || j2 < 0 || j0 >= n0 || j1 >= n1 || j2 >= n2) continue;
-          const std::int32_t nb = (j0 * n1 + j1) * n2 + j2;
-          if (nearest_[nb] >= 0) continue;
-          nearest_[nb] = nearest_[c];
-          queue.push_back(nb);
-        }
+  const std::int32_t stride[3] = {n1 * n2, n2, 1};
+  const int extent[3] = {n0, n1, n2};
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::int32_t c = queue[head];
+    const int idx[3] = {c / stride[0], (c / n2) % n1, c % n2};
+    for (int a = 0; a < 3; ++a)
+      for (int step : {-1, 1}) {
+        const int j = idx[a] + step;
+        if (j < 0 || j >= extent[a]) continue;
+        const std::int32_t nb = c + step * stride[a];
+        if (nearest_[nb] >= 0) continue;
+        nearest_[nb] = nearest_[c];
+        queue.push_back(nb);
+      }
   }
 }
 
