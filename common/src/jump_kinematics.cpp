@@ -101,9 +101,9 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     const double tau = ph.T;
     CoMState com;
     com.pos = {ph.x(tau), ph.z(tau), ph.theta(tau)};
-    com.vx = ph.x.derivative()(tau);
-    com.vz = ph.z.derivative()(tau);
-    com.omega = ph.theta.derivative()(tau);
+    com.vx = ph.vx(tau);
+    com.vz = ph.vz(tau);
+    com.omega = ph.omega(tau);
     LegState ls;
     stance_leg(com, pitch_rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
     LegSwing& sw = swing_[leg];
@@ -137,13 +137,15 @@ void JumpKinematics::stance_leg(const CoMState& com, const Eigen::Matrix3d& R, i
   out->ik_excess = ik.excess;
   if (!ik.reachable) return;
   out->q = ik.q;
-  const Eigen::Matrix3d J = foot_jacobian(model_, leg, ik.q);
+  Eigen::Matrix3d J;
+  const LegPoints pts = leg_points_and_jacobian(model_, leg, ik.q, &J);
   // Foot fixed in the world: ṗ_body = −ω_b × Rᵀ(p_f − c) − Rᵀ ċ, with ω_b = Rᵀ ω.
   const Eigen::Vector3d omega_b = R.transpose() * omega_world;
   const Eigen::Vector3d pdot = -omega_b.cross(r_body) - R.transpose() * v;
-  out->qd = J.partialPivLu().solve(pdot);
+  // IK succeeded inside the workspace, so J is regular unless the knee is fully stretched; the
+  // closed-form 3×3 inverse is then still finite and the speed limit flags the singularity.
+  out->qd = J.inverse() * pdot;
   out->tau = J.transpose() * (-(R.transpose() * force));
-  const LegPoints pts = leg_points(model_, leg, ik.q);
   out->hip = c + R * (model_.hip_location(leg) + pts.hip);
   out->knee = c + R * (model_.hip_location(leg) + pts.knee);
 }
@@ -156,9 +158,9 @@ RobotState JumpKinematics::at(double t, int phase) const {
     const StancePhase& p = s.phase == 0 ? profile_.phase1 : profile_.phase2;
     const double tau = t - p.t0;
     s.com.pos = {p.x(tau), p.z(tau), p.theta(tau)};
-    s.com.vx = p.x.derivative()(tau);
-    s.com.vz = p.z.derivative()(tau);
-    s.com.omega = p.theta.derivative()(tau);
+    s.com.vx = p.vx(tau);
+    s.com.vz = p.vz(tau);
+    s.com.omega = p.omega(tau);
   } else {
     s.com = profile_.state(t);
   }

@@ -134,9 +134,9 @@ CoMState JumpProfile::state(double t) const {
   CoMState s;
   auto from_phase = [&](const StancePhase& p, double tau) {
     s.pos = {p.x(tau), p.z(tau), p.theta(tau)};
-    s.vx = p.x.derivative()(tau);
-    s.vz = p.z.derivative()(tau);
-    s.omega = p.theta.derivative()(tau);
+    s.vx = p.vx(tau);
+    s.vz = p.vz(tau);
+    s.omega = p.omega(tau);
   };
   if (t < t1) {
     from_phase(phase1, t);
@@ -199,14 +199,16 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
       return "phase-1 pitch system singular";
     a.theta = theta_base - integrate_motion(fz_front * ((xf - xr) / I), 0.0, 0.0);
   }
+  a.vx = a.x.derivative();
+  a.vz = a.z.derivative();
+  a.omega = a.theta.derivative();
   a.fx_front = fx * 0.5;
   a.fx_rear = fx * 0.5;
   a.fz_front = fz_front;
   a.fz_rear = fz - fz_front;
 
   const double x1 = a.x(T1), z1 = a.z(T1), th1 = a.theta(T1);
-  const double vx1 = a.x.derivative()(T1), vz1 = a.z.derivative()(T1);
-  const double w1 = a.theta.derivative()(T1);
+  const double vx1 = a.vx(T1), vz1 = a.vz(T1), w1 = a.omega(T1);
 
   // ---- Flight: take-off velocity from the ballistic arc to the target.
   CoMState& to = p.takeoff;
@@ -274,6 +276,9 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
     b.fz_front = fz2 * 0.5 + delta;
     b.fz_rear = fz2 * 0.5 - delta;
   }
+  b.vx = b.x.derivative();
+  b.vz = b.z.derivative();
+  b.omega = b.theta.derivative();
   return {};
 }
 

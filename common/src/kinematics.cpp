@@ -50,6 +50,26 @@ Eigen::Matrix3d foot_jacobian(const RobotModel& m, int leg, const Eigen::Vector3
   return J;
 }
 
+LegPoints leg_points_and_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q,
+                                  Eigen::Matrix3d* J) {
+  const double side_hip = m.l1 * side_sign(leg);
+  const double side_offset = (m.l1 + m.l4) * side_sign(leg);
+  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
+  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
+  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
+  const double h = m.l3 * c12 + m.l2 * c1;
+  const double px = m.l3 * s12 + m.l2 * s1;
+  LegPoints out;
+  out.hip = {0.0, side_hip * c0, side_hip * s0};
+  const double hk = m.l2 * c1;
+  out.knee = {m.l2 * s1, side_offset * c0 + hk * s0, side_offset * s0 - hk * c0};
+  out.foot = {px, side_offset * c0 + h * s0, side_offset * s0 - h * c0};
+  *J << 0.0, h, m.l3 * c12,                                    //
+      -side_offset * s0 + h * c0, -s0 * px, -s0 * m.l3 * s12,  //
+      side_offset * c0 + h * s0, c0 * px, c0 * m.l3 * s12;
+  return out;
+}
+
 IkResult inverse_kinematics(const RobotModel& m, int leg, const Eigen::Vector3d& p) {
   IkResult r;
   const double L = (m.l1 + m.l4) * side_sign(leg);

@@ -41,7 +41,8 @@ struct StancePhase {
   double t0 = 0, T = 0;
   bool front_contact = false, rear_contact = false;
   Polynomial fx_front, fz_front, fx_rear, fz_rear;
-  Polynomial x, z, theta;  // CoM trajectory
+  Polynomial x, z, theta;    // CoM trajectory
+  Polynomial vx, vz, omega;  // their derivatives, kept because the evaluator needs them per sample
 };
 
 struct CoMState {

@@ -17,6 +17,9 @@ Eigen::Vector3d foot_position(const RobotModel& model, int leg, const Eigen::Vec
 LegPoints leg_points(const RobotModel& model, int leg, const Eigen::Vector3d& q);
 // J = d foot_position / d q.
 Eigen::Matrix3d foot_jacobian(const RobotModel& model, int leg, const Eigen::Vector3d& q);
+// Points and Jacobian together, sharing one set of sines and cosines (the evaluator's hot path).
+LegPoints leg_points_and_jacobian(const RobotModel& model, int leg, const Eigen::Vector3d& q,
+                                  Eigen::Matrix3d* J);
 
 struct IkResult {
   bool reachable = false;
