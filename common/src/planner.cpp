@@ -35,14 +35,42 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
                             params.problem.use_cspace ? &ctx.cspace : nullptr, params.problem);
 
   optim::Rng rng(params.seed);
+  auto draw = [&](std::size_t n) {
+    return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
+                                  : optim::uniform_random(problem.bounds(), n, rng);
+  };
   optim::Population population;
-  population.members = params.latin_hypercube
-                           ? optim::latin_hypercube(problem.bounds(), params.population, rng)
-                           : optim::uniform_random(problem.bounds(), params.population, rng);
-  for (auto& x : population.members) problem.repair(x);
+  population.members = draw(params.population);
 
-  const optim::DifferentialEvolution de(params.de);
-  const optim::DeResult result = de.evolve(problem, std::move(population), rng, pool);
+  // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
+  const std::size_t budget = params.de.max_generations;
+  const std::size_t epoch = params.restart_generations > 0 ? params.restart_generations : budget;
+  optim::DeResult result;
+  std::size_t generations = 0, evaluations = 0;
+  std::vector<double> history;
+  while (true) {
+    optim::DeParameters de_params = params.de;
+    de_params.max_generations = std::min(epoch, budget - generations);
+    const optim::DifferentialEvolution de(de_params);
+    optim::DeResult run = de.evolve(problem, std::move(population), rng, pool);
+    generations += run.generations;
+    evaluations += run.evaluations;
+    history.insert(history.end(), run.history.begin() + (history.empty() ? 0 : 1),
+                   run.history.end());
+    if (result.best.empty() || run.best_fitness <= result.best_fitness) {
+      result.best = run.best;
+      result.best_fitness = run.best_fitness;
+    }
+    result.stop_reason = run.stop_reason;
+    if (run.stop_reason != optim::DeResult::StopReason::max_generations || generations >= budget)
+      break;
+    population = optim::Population{};
+    population.members = draw(params.population - 1);
+    population.members.push_back(result.best);  // evolve repairs and evaluates the new members
+  }
+  result.generations = generations;
+  result.evaluations = evaluations;
+  result.history = std::move(history);
 
   Plan plan;
   plan.motion = motion_name;

@@ -16,10 +16,17 @@ namespace dlc {
 struct PlannerParameters {
   optim::DeParameters de;  // DE knobs; stop_fitness defaults to "first feasible plan"
   // Population size NP. Larger explores more per generation (more robust on hard targets) but
-  // each generation costs NP evaluations; 24 is enough with LHS inside the C-space.
-  std::size_t population = 24;
+  // each generation costs NP evaluations. Measured on 20 random targets per motion: NP 16 failed
+  // 11/60 back-flip/two-leg/front jumps, NP 32 failed 2/60, NP 40 1/60 at ~1.3x the time of 32.
+  std::size_t population = 32;
   // Initial population by Latin hypercube sampling (true) or uniformly at random (ablation).
   bool latin_hypercube = true;
+  // Restart: when no feasible plan is found within this many generations, keep the best member
+  // and redraw the rest (fresh LHS), until de.max_generations is spent in total. A population
+  // that has collapsed onto an infeasible pocket rarely leaves it; a restart costs one
+  // population's evaluations. 0 = never restart (the default: at the default budget, restarts
+  // every 40 or 80 generations measured no better success than none).
+  std::size_t restart_generations = 0;
   JumpProblemOptions problem;
   std::uint64_t seed = 1;
 };
