@@ -1,0 +1,96 @@
+// The shipped data files: they load, they are current, and damage to them is reported clearly.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "dlc/cspace.hpp"
+#include "dlc/motion.hpp"
+#include "dlc/robot_model.hpp"
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string temp_file(const std::string& name, const std::string& content) {
+  const auto dir = std::filesystem::temp_directory_path() / "dlc_library_data_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << content;
+  return path;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("shipped C-space tables equal freshly generated ones", "[library_data][cspace]") {
+  const dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
+  const dlc::CSpaceSet shipped = dlc::CSpaceSet::load(dlc::CSpaceSet::default_dir(model), model);
+  for (auto mode :
+       {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
+    const dlc::CSpaceGrid fresh = dlc::CSpaceGrid::generate(model, mode, dlc::default_cspace_box());
+    const dlc::CSpaceGrid& old = shipped.get(mode);
+    INFO("mode " << dlc::to_string(mode) << ": regenerate with build/bin/dlc_cspace");
+    REQUIRE(old.cell_count() == fresh.cell_count());
+    std::size_t differing = 0;
+    for (std::size_t c = 0; c < fresh.cell_count(); ++c)
+      differing += old.feasible(c) != fresh.feasible(c);
+    CHECK(differing == 0);
+    CHECK(old.feasible_count() > 1000);  // a C-space that is almost empty would be a broken model
+  }
+}
+
+TEST_CASE("shipped motion catalogue loads and every default target is valid", "[library_data]") {
+  const dlc::MotionCatalogue cat = dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path());
+  for (const char* name : {"front_jump", "vertical_jump", "backflip", "two_leg_jump"}) {
+    REQUIRE(cat.contains(name));
+    const dlc::MotionSpec& m = cat.get(name);
+    CHECK(m.validate(m.default_target).empty());
+  }
+  CHECK(cat.get("vertical_jump").uses_apex());
+  CHECK_THROWS_WITH(cat.get("moonwalk"), Catch::Contains("unknown motion 'moonwalk'"));
+}
+
+TEST_CASE("robot model file: a missing key or a bad value is named in the error",
+          "[library_data]") {
+  const std::string original = read_file(dlc::default_robot_path());
+  REQUIRE(!original.empty());
+  const dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
+  CHECK(model.mass == Approx(9.0));
+  CHECK(model.torque_limit.z() == Approx(26.0));
+
+  std::string missing = original;
+  missing.replace(missing.find("  thigh:"), 2, "  #");  // comment out geometry.thigh
+  const std::string p1 = temp_file("missing_thigh.yaml", missing);
+  CHECK_THAT(error_of([&] { dlc::load_robot_model(p1); }),
+             Catch::Contains("geometry.thigh") && Catch::Contains(p1));
+
+  std::string bad = original;
+  bad.replace(bad.find("mass: 9.0"), 9, "mass: -1.0");
+  const std::string p2 = temp_file("negative_mass.yaml", bad);
+  CHECK_THAT(error_of([&] { dlc::load_robot_model(p2); }), Catch::Contains("planning.mass"));
+
+  const std::string p3 = temp_file("truncated.yaml", original.substr(0, original.size() / 3));
+  CHECK_THAT(error_of([&] { dlc::load_robot_model(p3); }), Catch::Contains(p3));
+}
+
+TEST_CASE("the robot-model hash changes with any parameter", "[library_data]") {
+  dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
+  const std::string h = model.hash();
+  CHECK(h.size() == 16);
+  model.l2 += 1e-6;
+  CHECK(model.hash() != h);
+}
