@@ -1,0 +1,128 @@
+// The DLC planner end to end: infeasible targets are reported as such with the violated group,
+// runs are reproducible from the seed whatever the thread count, and feasible plans are within the
+// limits when re-checked independently.
+#include "dlc/planner.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "dlc/constraints.hpp"
+#include "dlc/jump_evaluation.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+dlc::Plan plan(const std::string& motion, const dlc::Target& target, std::uint64_t seed,
+               dlc::optim::ThreadPool* pool, std::size_t max_generations = 300,
+               bool run_full_budget = false) {
+  dlc::PlannerParameters params;
+  params.seed = seed;
+  params.de.max_generations = max_generations;
+  if (run_full_budget) params.de.stop_fitness = -std::numeric_limits<double>::infinity();
+  return dlc::plan_jump(dlc_test::context(), motion, target, params, pool);
+}
+
+void check_lands_on_target(const dlc::Plan& p) {
+  REQUIRE(p.evaluation.transformed);
+  const dlc::CoMState s = p.profile.state(p.profile.t3);
+  CHECK(s.pos.x == Approx(p.target.x).margin(1e-6));
+  CHECK(s.pos.z == Approx(p.target.z).margin(1e-6));
+  CHECK(s.pos.theta == Approx(p.target.pitch).margin(1e-6));
+}
+
+}  // namespace
+
+TEST_CASE("An impossible target is reported infeasible with the violated group", "[planner]") {
+  const dlc::MotionSpec& spec = dlc_test::context().catalogue.get("front_jump");
+  dlc::Target target = spec.default_target;
+  target.x = 3.0;  // far beyond the catalogue range; validate() is bypassed on purpose
+  REQUIRE_FALSE(spec.validate(target).empty());
+  const dlc::Plan p = plan("front_jump", target, 1, &dlc_test::pool(), 60);
+  INFO("violated group " << p.violated_group << ", fitness " << p.fitness);
+  CHECK_FALSE(p.feasible);
+  CHECK_FALSE(p.evaluation.feasible());
+  CHECK(p.violated_group >= 1);
+  CHECK(p.violated_group <= dlc::kConstraintGroups);
+  CHECK(p.violated_group == p.evaluation.violated_group());
+  CHECK(std::string(dlc::to_string(static_cast<dlc::ConstraintGroup>(p.violated_group))) != "?");
+  CHECK(p.evaluation.violation[p.violated_group - 1] > p.evaluation.tolerance);
+  CHECK(p.fitness >= 10.0);
+  CHECK(p.stats.stop_reason == "max_generations");
+  // The best effort still lands where it was asked to (the transformation is exact).
+  check_lands_on_target(p);
+}
+
+TEST_CASE("A fixed seed gives the same plan, with 1 or 2 threads", "[planner]") {
+  const dlc::Target target = dlc_test::context().catalogue.get("front_jump").default_target;
+  dlc::optim::ThreadPool one(1);
+  const dlc::Plan a = plan("front_jump", target, 7, &dlc_test::pool());
+  const dlc::Plan b = plan("front_jump", target, 7, &dlc_test::pool());
+  const dlc::Plan c = plan("front_jump", target, 7, &one);
+  const dlc::Plan d = plan("front_jump", target, 7, nullptr);
+  CHECK(a.stats.threads == 2);
+  CHECK(c.stats.threads == 1);
+  const auto da = a.d_res.to_array();
+  CHECK(da == b.d_res.to_array());
+  CHECK(da == c.d_res.to_array());
+  CHECK(da == d.d_res.to_array());
+  CHECK(a.fitness == c.fitness);
+  CHECK(a.stats.generations == c.stats.generations);
+  CHECK(a.stats.evaluations == c.stats.evaluations);
+  // Also when the evolution runs its whole budget (every generation's parallel evaluation).
+  const dlc::Plan f = plan("front_jump", target, 9, &dlc_test::pool(), 20, true);
+  const dlc::Plan g = plan("front_jump", target, 9, &one, 20, true);
+  CHECK(f.stats.generations == 20);
+  CHECK(f.d_res.to_array() == g.d_res.to_array());
+  CHECK(f.fitness == g.fitness);
+  // Another seed explores differently.
+  const dlc::Plan e = plan("front_jump", target, 8, &dlc_test::pool());
+  CHECK(da != e.d_res.to_array());
+}
+
+TEST_CASE("A feasible default front jump is within every limit", "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const dlc::Plan& p = dlc_test::default_plan("front_jump");
+  const dlc::MotionSpec& spec = ctx.catalogue.get("front_jump");
+  INFO("violated group " << p.violated_group << ", fitness " << p.fitness);
+  REQUIRE(p.feasible);
+  CHECK(p.evaluation.feasible());
+  CHECK(p.violated_group == 0);
+  CHECK(p.fitness < dlc::kFeasibleFitnessBound);
+  CHECK(p.fitness >= 0);
+  CHECK(p.evaluation.energy > 0);
+  check_lands_on_target(p);
+  // Durations within the T-space of the motion.
+  CHECK(spec.t_space[0].contains(p.d_res.T1));
+  CHECK(spec.t_space[1].contains(p.d_res.T2));
+  CHECK(spec.t_space[2].contains(p.d_res.T3));
+  CHECK(p.landing.reachable);
+  // Re-check with every leg (no mirroring) on the 2 ms grid and on a 4× finer grid.
+  for (double dt : {0.002, 0.0005}) {
+    dlc::EvaluationOptions opt;
+    opt.dt = dt;
+    opt.mirror_pairs = false;
+    const dlc::Evaluation ev = dlc::evaluate_jump(ctx.model, p.setup, p.landing, p.profile, opt);
+    INFO("dt = " << dt << ": violations " << ev.violation[0] << ", " << ev.violation[1] << ", "
+                 << ev.violation[2] << ", " << ev.violation[3] << ", " << ev.violation[4]);
+    CHECK(ev.transformed);
+    CHECK(ev.feasible());
+    // Energy is a physical quantity: the grid refinement changes it only slightly.
+    CHECK(ev.energy == Approx(p.evaluation.energy).epsilon(0.02));
+  }
+}
+
+TEST_CASE("The default vertical jump is feasible and flies through the requested apex",
+          "[planner]") {
+  const dlc::Plan& p = dlc_test::default_plan("vertical_jump");
+  INFO("violated group " << p.violated_group);
+  REQUIRE(p.feasible);
+  check_lands_on_target(p);
+  double top = -1;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = p.profile.t2 + (p.profile.t3 - p.profile.t2) * k / 2000.0;
+    top = std::max(top, p.profile.state(t).pos.z);
+  }
+  CHECK(top == Approx(*p.target.apex).margin(1e-5));
+}
