@@ -261,16 +261,13 @@ TEST_CASE("project() moves infeasible poses into the nearest feasible cell", "[c
     }
     INFO(landed_outside << " of " << tried << " projected poses lie on a face that cell_of() "
                         << "assigns to an infeasible cell");
-    CHECK(landed_outside < tried);  // most land strictly inside; see the [!mayfail] case below
+    CHECK(landed_outside == 0);
   }
 }
 
-// Known defect (reported): project() clamps onto the closed bounds of the nearest feasible cell, so
-// a pose coming from a cell with a higher index lands exactly on the cell's upper face, and
-// cell_of() (floor) assigns that face to the infeasible neighbour it came from. The repaired
-// waypoint is then on the boundary rather than inside the feasible cell, and a C-space lookup of
-// the repaired pose says "infeasible".
-TEST_CASE("project() result is a feasible cell according to cell_of()", "[cspace][!mayfail]") {
+// Regression: project() once clamped onto the closed bounds of the nearest feasible cell, so a pose
+// landed on a face that cell_of() (floor) assigns to the infeasible neighbour it came from.
+TEST_CASE("project() result is a feasible cell according to cell_of()", "[cspace]") {
   const dlc::RobotModel& m = dlc_test::context().model;
   for (ContactMode mode : kModes) {
     INFO(dlc::to_string(mode));

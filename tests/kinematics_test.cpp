@@ -125,14 +125,23 @@ TEST_CASE("FK and IK are inverse over the joint ranges of all four legs", "[kine
       CHECK((dlc::foot_position(m, leg, ik.q) - p).norm() < 1e-9);
       // ... on the knee-positive branch ...
       CHECK(ik.q[2] > 0);
-      // ... and with the same joint angles wherever the foot is below the hip axis (the only
-      // ambiguity left is the other abad branch for a foot above the hip axis).
-      if (leg_extension(m, q) > 1e-3) {
+      // ... on the abad branch with the smaller |q0| (two branches reach every foot; this one keeps
+      // the abad joint continuous when the foot crosses the hip axis in a strongly pitched
+      // stance) ...
+      CHECK(std::abs(ik.q[0]) <= std::abs(q[0]) + 1e-9);
+      // ... and when that is the branch FK started from, the other joints agree as well. In the
+      // sagittal plane (q0 = 0) it always is, with the foot below or above the hip axis.
+      Vector3d q_sagittal = q;
+      q_sagittal[0] = 0.0;
+      const dlc::IkResult ik0 =
+          dlc::inverse_kinematics(m, leg, dlc::foot_position(m, leg, q_sagittal));
+      CHECK((ik0.q - q_sagittal).cwiseAbs().maxCoeff() < 1e-9);
+      if (std::abs(ik.q[0] - q[0]) < 1e-6) {
         CHECK((ik.q - q).cwiseAbs().maxCoeff() < 1e-9);
-        ++same_q;
+        same_q += leg_extension(m, q) < 0;
       }
     }
-    CHECK(same_q > 1000);
+    CHECK(same_q > 20);  // the foot-above-axis case was exercised
   }
 }
 

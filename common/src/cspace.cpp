@@ -159,7 +159,11 @@ void CSpaceGrid::project(double* x, double* z, double* theta) const {
   if (target < 0) return;  // empty C-space: nothing to project onto
   const auto b = cell_bounds(static_cast<std::size_t>(target));
   double* v[3] = {x, z, theta};
-  for (int a = 0; a < 3; ++a) *v[a] = std::clamp(*v[a], b[a].min, b[a].max);
+  // Clamp into the cell's interior: cell_of() floors, so a point on a face belongs to a neighbour.
+  for (int a = 0; a < 3; ++a) {
+    const double inset = 1e-6 * (b[a].max - b[a].min);
+    *v[a] = std::clamp(*v[a], b[a].min + inset, b[a].max - inset);
+  }
 }
 
 void CSpaceGrid::finish() {

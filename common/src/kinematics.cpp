@@ -86,10 +86,15 @@ IkResult inverse_kinematics(const RobotModel& m, int leg, const Eigen::Vector3d&
     r.excess = excess;
     return r;
   }
-  const double h = std::sqrt(h2);
+  // Abad: (y, z) = L(cos q0, sin q0) + h(sin q0, -cos q0). Both signs of h solve it; h < 0 is the
+  // foot above the hip axis (a strongly pitched body). Take the branch with the smaller |q0| so
+  // the abad joint stays continuous instead of flipping by ~π when the foot crosses the axis.
   const double q2 = std::acos(cos_knee);
-  // Abad: (y, z) = L(cos q0, sin q0) + h(sin q0, -cos q0).
-  const double q0 = wrap_angle(std::atan2(p.z(), p.y()) + std::atan2(h, L));
+  const double q0_below = wrap_angle(std::atan2(p.z(), p.y()) + std::atan2(std::sqrt(h2), L));
+  const double q0_above = wrap_angle(std::atan2(p.z(), p.y()) + std::atan2(-std::sqrt(h2), L));
+  const bool above = std::abs(q0_above) < std::abs(q0_below);
+  const double h = above ? -std::sqrt(h2) : std::sqrt(h2);
+  const double q0 = above ? q0_above : q0_below;
   // Hip: x = A sin q1 + B cos q1, h = A cos q1 - B sin q1 with A = l2 + l3 cos q2, B = l3 sin q2.
   const double A = m.l2 + m.l3 * std::cos(q2), B = m.l3 * std::sin(q2);
   const double q1 = wrap_angle(std::atan2(p.x(), h) - std::atan2(B, A));
