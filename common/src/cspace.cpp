@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dlc/file_io.hpp"
 #include "dlc/kinematics.hpp"
 
 namespace dlc {
@@ -49,25 +50,11 @@ bool base64_decode(const std::string& in, std::vector<unsigned char>* out) {
 }
 
 std::string fnv1a(const std::vector<unsigned char>& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1a64_hex(bytes.data(), bytes.size());
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("C-space table " + path + ": " + what);
-}
-
-Eigen::Matrix3d pitch_rotation(double theta) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  Eigen::Matrix3d R;
-  R << c, 0, s, 0, 1, 0, -s, 0, c;
-  return R;
 }
 
 }  // namespace
@@ -220,27 +207,12 @@ void CSpaceGrid::save(const std::string& path) const {
   s << "feasible_cells: " << feasible_count() << "\n";
   s << "checksum_fnv1a64: \"" << fnv1a(bytes) << "\"\n";
   s << "bits_base64: " << base64_encode(bytes) << "\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << s.str();
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_file_atomically(path, s.str());
 }
 
 CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected_hash) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    fail(path, "cannot open file (generate it with dlc_cspace)");
-  } catch (const YAML::Exception& e) {
-    fail(path, std::string("invalid YAML: ") + e.what());
-  }
+  const YAML::Node root =
+      load_yaml_file(path, "C-space table", " (generate it with build/bin/dlc_cspace)");
   CSpaceGrid g;
   try {
     if (!root["format"] || root["format"].as<std::string>() != kFormat)

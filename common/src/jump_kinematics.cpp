@@ -7,13 +7,6 @@
 namespace dlc {
 namespace {
 
-Eigen::Matrix3d pitch_rotation(double theta) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  Eigen::Matrix3d R;
-  R << c, 0, s, 0, 1, 0, -s, 0, c;
-  return R;
-}
-
 // Swing timing as shares of the time in the air: 40 % to tuck, 40 % to extend to the landing pose,
 // the last 20 % held at the landing pose so the legs are settled at touchdown.
 constexpr double kTuckShare = 0.4;

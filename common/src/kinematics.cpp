@@ -103,6 +103,13 @@ IkResult inverse_kinematics(const RobotModel& m, int leg, const Eigen::Vector3d&
   return r;
 }
 
+Eigen::Matrix3d pitch_rotation(double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Eigen::Matrix3d R;
+  R << c, 0, s, 0, 1, 0, -s, 0, c;
+  return R;
+}
+
 Eigen::Matrix3d rotation_rpy(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dlc/file_io.hpp"
 #include "dlc/robot_model.hpp"
 
 namespace dlc {
@@ -82,14 +83,7 @@ std::string MotionSpec::validate(const Target& t) const {
 }
 
 MotionCatalogue MotionCatalogue::load(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    fail(path, "cannot open file");
-  } catch (const YAML::Exception& e) {
-    fail(path, std::string("invalid YAML: ") + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path, "motion catalogue");
   if (!root["motions"] || !root["motions"].IsMap()) fail(path, "missing map 'motions'");
   MotionCatalogue cat;
   for (const auto& kv : root["motions"]) {

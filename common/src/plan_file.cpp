@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "dlc/file_io.hpp"
+
 namespace dlc {
 namespace {
 
@@ -104,16 +106,7 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
 }
 
 void write_json_file(const std::string& path, const nlohmann::ordered_json& doc) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << doc.dump(1) << "\n";
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_file_atomically(path, doc.dump(1) + "\n");
 }
 
 }  // namespace dlc

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dlc/file_io.hpp"
+
 namespace dlc {
 namespace {
 
@@ -91,25 +93,12 @@ std::string RobotModel::hash() const {
   put3(stand_joints);
   put3(tuck_joints);
   put(control_rate_hz);
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s.str()) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  const std::string text = s.str();
+  return fnv1a64_hex(text.data(), text.size());
 }
 
 RobotModel load_robot_model(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    fail(path, "cannot open file");
-  } catch (const YAML::Exception& e) {
-    fail(path, std::string("invalid YAML: ") + e.what());
-  }
+  const YAML::Node root = load_yaml_file(path, "robot model");
   RobotModel m;
   YAML::Node name = child(root, "name", path, "");
   m.name = name.as<std::string>();

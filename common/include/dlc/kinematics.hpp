@@ -31,6 +31,8 @@ struct IkResult {
 // Analytic IK, knee-positive branch (the Mini Cheetah's knees bend backwards, q2 > 0).
 IkResult inverse_kinematics(const RobotModel& model, int leg, const Eigen::Vector3d& foot);
 
+// Rotation about the world y axis by the pitch θ (positive nose-down): the sagittal body frame.
+Eigen::Matrix3d pitch_rotation(double theta);
 // Rotation matrix from roll-pitch-yaw (Z-Y-X order: R = Rz(yaw) Ry(pitch) Rx(roll)).
 Eigen::Matrix3d rotation_rpy(double roll, double pitch, double yaw);
 
