@@ -15,38 +15,17 @@ double wrap_angle(double a) {
 }  // namespace
 
 Eigen::Vector3d foot_position(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
-  const double side_offset = (m.l1 + m.l4) * side_sign(leg);
-  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
-  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
-  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
-  const double h = m.l3 * c12 + m.l2 * c1;  // leg extension below the hip axis
-  return {m.l3 * s12 + m.l2 * s1, side_offset * c0 + h * s0, side_offset * s0 - h * c0};
+  return leg_points(m, leg, q).foot;
 }
 
 LegPoints leg_points(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
-  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
-  const double side_hip = m.l1 * side_sign(leg);
-  const double side_knee = (m.l1 + m.l4) * side_sign(leg);
-  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
-  LegPoints out;
-  out.hip = {0.0, side_hip * c0, side_hip * s0};
-  const double hk = m.l2 * c1;
-  out.knee = {m.l2 * s1, side_knee * c0 + hk * s0, side_knee * s0 - hk * c0};
-  out.foot = foot_position(m, leg, q);
-  return out;
+  Eigen::Matrix3d J;  // a few multiplications; the sines and cosines dominate
+  return leg_points_and_jacobian(m, leg, q, &J);
 }
 
 Eigen::Matrix3d foot_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
-  const double side_offset = (m.l1 + m.l4) * side_sign(leg);
-  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
-  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
-  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
-  const double h = m.l3 * c12 + m.l2 * c1;
-  const double px = m.l3 * s12 + m.l2 * s1;
   Eigen::Matrix3d J;
-  J << 0.0, h, m.l3 * c12,                                     //
-      -side_offset * s0 + h * c0, -s0 * px, -s0 * m.l3 * s12,  //
-      side_offset * c0 + h * s0, c0 * px, c0 * m.l3 * s12;
+  leg_points_and_jacobian(m, leg, q, &J);
   return J;
 }
 
