@@ -1,0 +1,147 @@
+// Each constraint group on its own: a state that satisfies the physical limit gives 0, one that
+// breaks it gives a positive violation growing with the excess. Then the priority of the fitness.
+#include <catch2/catch.hpp>
+
+#include "dlc/jump_evaluation.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using Eigen::Vector3d;
+
+struct Fixture {
+  const dlc::RobotModel& model = dlc_test::context().model;
+  dlc::JumpSetup setup = dlc::standard_setup(model, dlc::Target{});
+  dlc::ConstraintContext ctx{&model, &setup, {}};
+};
+
+// A stance leg in the stand pose, its joints at rest, pushing with the given force.
+dlc::LegState standing_leg(const dlc::RobotModel& m, const Vector3d& force) {
+  dlc::LegState leg;
+  leg.contact = true;
+  leg.q = m.stand_joints;
+  leg.force = force;
+  leg.hip = {0.19, -0.11, 0.28};
+  leg.knee = {0.2, -0.11, 0.14};
+  leg.foot = {0.18, -0.115, 0.0};
+  return leg;
+}
+
+}  // namespace
+
+TEST_CASE("group 1: a stance leg whose foot is out of reach is a kinematic violation",
+          "[constraints]") {
+  dlc::LegState leg;
+  leg.contact = true;
+  CHECK(dlc::kinematic_reach_violation(leg) == 0.0);
+  leg.ik_ok = false;
+  leg.ik_excess = 0.3;
+  const double v = dlc::kinematic_reach_violation(leg);
+  CHECK(v > 0);
+  leg.ik_excess = 0.6;
+  CHECK(dlc::kinematic_reach_violation(leg) > v);
+  leg.contact = false;  // a leg in the air has no foot to reach
+  CHECK(dlc::kinematic_reach_violation(leg) == 0.0);
+}
+
+TEST_CASE("group 2: joint ranges and hip/knee height during stance", "[constraints]") {
+  Fixture f;
+  dlc::LegState leg = standing_leg(f.model, {0, 0, 20});
+  CHECK(dlc::configuration_violation(f.ctx, leg) == 0.0);
+  leg.q[2] = f.model.joint_max[2] + 0.1;  // knee over-bent
+  const double over = dlc::configuration_violation(f.ctx, leg);
+  CHECK(over == Approx(0.1));
+  leg.q = f.model.stand_joints;
+  leg.knee.z() = 0.01;  // knee 1 cm above the ground, limit 2 cm
+  CHECK(dlc::configuration_violation(f.ctx, leg) > 0);
+  leg.knee.z() = 0.03;
+  CHECK(dlc::configuration_violation(f.ctx, leg) == 0.0);
+}
+
+TEST_CASE("group 3: unilateral contact and the friction cone", "[constraints]") {
+  Fixture f;
+  const double mu = f.model.mu;
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {0, 0, 30})) == 0.0);
+  // Inside and on the cone.
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {0.99 * mu * 30, 0, 30})) == 0.0);
+  // Outside the cone, in x and in y.
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {1.1 * mu * 30, 0, 30})) > 0);
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {0, 1.1 * mu * 30, 30})) > 0);
+  // The ground cannot pull.
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {0, 0, -5})) > 0);
+  // A screening margin tightens the cone.
+  f.ctx.margin.fraction = 0.05;
+  CHECK(dlc::contact_force_violation(f.ctx, standing_leg(f.model, {0.99 * mu * 30, 0, 30})) > 0);
+}
+
+TEST_CASE("group 4: joint torque and speed limits", "[constraints]") {
+  Fixture f;
+  dlc::LegState leg = standing_leg(f.model, {0, 0, 30});
+  leg.tau = {1.0, -16.9, 25.9};
+  leg.qd = {0.0, 26.9, -26.9};
+  CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
+  leg.tau[2] = -26.5;  // knee over 26 N·m
+  const double torque_over = dlc::actuator_violation(f.ctx, leg);
+  CHECK(torque_over == Approx(0.5 / 26.0));
+  leg.tau[2] = 0;
+  leg.qd[1] = 28;  // hip over 27 rad/s
+  CHECK(dlc::actuator_violation(f.ctx, leg) == Approx(1.0 / 27.0));
+}
+
+TEST_CASE("group 5: swing legs and the body must clear the ground", "[constraints]") {
+  Fixture f;
+  dlc::LegState leg;
+  leg.contact = false;
+  leg.q = f.model.tuck_joints;
+  leg.foot = {0, 0, 0.05};
+  leg.knee = {0, 0, 0.15};
+  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) == 0.0);
+  leg.foot.z() = -0.01;  // foot through the floor
+  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) > 0);
+  CHECK(dlc::swing_leg_violation(f.ctx, leg, -0.05) == 0.0);  // lower ground: clear again
+  leg.foot.z() = 0.05;
+  leg.qd = {0, 0, 30};  // too fast in the air as well
+  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) > 0);
+
+  dlc::RobotState s;
+  s.com.pos = {0, 0.30, 0};
+  s.R = dlc::pitch_rotation(0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) == 0.0);
+  s.com.pos.z = 0.18;
+  s.R = dlc::pitch_rotation(-1.5);  // upright body: its rear end ≈0.193 m below the CoM
+  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) > 0);
+  s.com.pos.z = 0.2;
+  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) == 0.0);
+  s.com.pos.z = 0.18;
+  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) > 0);
+}
+
+TEST_CASE("fitness: a higher group always outweighs every lower one; feasible is below 1",
+          "[constraints]") {
+  dlc::Evaluation feasible;
+  feasible.transformed = true;
+  feasible.energy = 1e6;  // absurd energy still only counts below every violation
+  CHECK(feasible.feasible());
+  CHECK(feasible.fitness(50) < dlc::kFeasibleFitnessBound);
+
+  for (int g = 1; g <= dlc::kConstraintGroups; ++g) {
+    dlc::Evaluation higher;  // the smallest detectable violation of group g
+    higher.transformed = true;
+    higher.violation[g - 1] = 2 * higher.tolerance;
+    dlc::Evaluation lower;  // huge violations of every group below g, and huge energy
+    lower.transformed = true;
+    lower.energy = 1e9;
+    for (int k = g + 1; k <= dlc::kConstraintGroups; ++k) lower.violation[k - 1] = 1e12;
+    INFO("group " << g);
+    CHECK(higher.violated_group() == g);
+    CHECK(higher.fitness(50) > lower.fitness(50));
+    CHECK(higher.fitness(50) > feasible.fitness(50));
+  }
+  dlc::Evaluation failed;  // no transformation at all is the worst of group 1
+  failed.transformed = false;
+  CHECK(failed.violated_group() == 1);
+  dlc::Evaluation reach;
+  reach.transformed = true;
+  reach.violation[0] = 1e12;
+  CHECK(failed.fitness(50) >= reach.fitness(50));
+}
