@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-jde", no_jde, "fixed F and CR instead of self-adaptive jDE");
   app.add_option("--out", out, "write the plan file (dlc.plan/1 JSON)");
   app.add_option("--data-dir", data_dir, "library_data directory");
+  std::optional<double> dt;
+  app.add_option("--dt", dt, "plan file sample period (s); default the robot's control period");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +80,10 @@ int main(int argc, char** argv) {
   if (apex) target.apex = *apex;
   if (const std::string err = spec.validate(target); !err.empty()) {
     std::cerr << "dlc_plan: invalid target for " << motion << ": " << err << "\n";
+    return 2;
+  }
+  if (dt && !(*dt >= 1e-4 && *dt <= 0.02)) {
+    std::cerr << "dlc_plan: --dt must be within [0.0001, 0.02] s\n";
     return 2;
   }
   if (params.population < 4) {
@@ -133,8 +139,8 @@ int main(int argc, char** argv) {
   std::printf("energy          %.1f J\n", plan.evaluation.energy);
   if (!out.empty()) {
     try {
-      const double dt = 1.0 / ctx.model.control_rate_hz;
-      dlc::write_json_file(out, dlc::plan_to_json(ctx.model, plan, dt));
+      const double period = dt.value_or(1.0 / ctx.model.control_rate_hz);
+      dlc::write_json_file(out, dlc::plan_to_json(ctx.model, plan, period));
       std::printf("plan file       %s\n", out.c_str());
     } catch (const std::exception& e) {
       std::cerr << "dlc_plan: " << e.what() << "\n";
