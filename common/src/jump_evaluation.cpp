@@ -37,25 +37,23 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
   const JumpKinematics kin(model, setup, profile, landing, mask);
   ConstraintContext ctx{&model, &setup, options.margin};
   auto& v = ev.violation;
-  auto add = [](double& acc, double x) { acc += x; };
 
   auto visit = [&](const RobotState& s, double weight, bool in_flight) {
-    const double ground = setup.ground_start;  // flat ground until terrain arrives
     for (int leg = 0; leg < kLegs; ++leg) {
       if (!mask[leg]) continue;
       const LegState& ls = s.legs[leg];
       if (ls.contact) {
-        add(v[0], kinematic_reach_violation(ls) * weight);
-        add(v[1], configuration_violation(ctx, ls) * weight);
-        add(v[2], contact_force_violation(ctx, ls) * weight);
-        add(v[3], actuator_violation(ctx, ls) * weight);
+        v[0] += kinematic_reach_violation(ls) * weight;
+        v[1] += configuration_violation(ctx, ls) * weight;
+        v[2] += contact_force_violation(ctx, ls) * weight;
+        v[3] += actuator_violation(ctx, ls) * weight;
         ev.energy += leg_weight * leg_power(ls) * weight;
       } else if (!in_flight || s.t < profile.t3 - 0.01) {
         // Near touchdown the legs reach for the ground; their landing is checked separately.
-        add(v[4], swing_leg_violation(ctx, ls, ground) * weight);
+        v[4] += swing_leg_violation(ctx, ls, setup.ground_start) * weight;
       }
     }
-    add(v[4], body_clearance_violation(ctx, s, setup.ground_start) * weight);
+    v[4] += body_clearance_violation(ctx, s, setup.ground_start) * weight;
   };
 
   // Stance phases: trapezoid weights on each phase's own grid, boundaries included on both sides.

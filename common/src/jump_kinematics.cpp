@@ -68,12 +68,16 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
       out.q[leg] = model.stand_joints;
       continue;
     }
-    for (int j = 0; j < 3; ++j) {
-      const double over = std::max(model.joint_min[j] - ik.q[j], ik.q[j] - model.joint_max[j]);
-      if (over > 0) {
-        out.reachable = false;
-        out.excess += over;
-      }
+    double over = 0;
+    for (int j = 0; j < 3; ++j)
+      over += std::max(0.0, std::max(model.joint_min[j] - ik.q[j], ik.q[j] - model.joint_max[j]));
+    // The knee must land above the ground too (in metres, scaled like a joint-range excess).
+    const LegPoints pts = leg_points(model, leg, ik.q);
+    const double knee_z = (com + R * (model.hip_location(leg) + pts.knee)).z();
+    over += std::max(0.0, setup.ground_land + model.min_joint_height - knee_z) / 0.05;
+    if (over > 0) {
+      out.reachable = false;
+      out.excess += over;
     }
     out.q[leg] = ik.q;
   }
