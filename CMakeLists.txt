@@ -21,6 +21,7 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra)
 
 add_subdirectory(common)
+add_subdirectory(robot_client)
 add_subdirectory(tools)
 
 include(CTest)

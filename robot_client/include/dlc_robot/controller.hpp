@@ -1,0 +1,91 @@
+#pragma once
+// The robot-side jump controller: plays a joint trajectory by time since start at the control rate
+// (joint PD + feed-forward torque), switches to a soft landing controller at touchdown, clamps
+// torques at the motor limits, and falls back to a safe damping mode when the plan is missing,
+// invalid or late. Reads only what a real robot measures (joint encoders, IMU). No Eigen, no
+// planner, no simulator: the same code runs on the robot computer and in the simulator.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dlc_robot/trajectory.hpp"
+
+namespace dlc::robot {
+
+struct SensorData {
+  double time = 0;               // s, the robot's monotonic clock
+  Joints q{}, qd{};              // joint encoders (rad, rad/s), leg order FR FL HR HL
+  std::array<double, 3> rpy{};   // IMU orientation, roll pitch yaw (rad)
+  std::array<double, 3> gyro{};  // IMU angular velocity, body frame (rad/s)
+};
+
+enum class ControllerMode {
+  idle,          // not started: holds the current posture softly (PD to the measured start q)
+  tracking,      // playing the plan: PD to (q, qd) of the plan + feed-forward τ
+  landing,       // after touchdown: low gains, low-pass filtered targets and torques
+  safe_damping,  // fault: pure joint damping, no position targets, until reset()
+};
+const char* to_string(ControllerMode mode);
+
+struct ControllerParameters {
+  // Tracking gains while the plan plays (per joint abad, hip, knee). Stiffer tracks the plan
+  // better but makes the robot stiff at impacts; the feed-forward torque does most of the work.
+  std::array<double, 3> kp_track{40.0, 40.0, 40.0};  // N·m/rad
+  std::array<double, 3> kd_track{1.0, 1.0, 1.0};     // N·m·s/rad
+  // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
+  // stand pose through a first-order filter.
+  std::array<double, 3> kp_land{25.0, 25.0, 25.0};
+  std::array<double, 3> kd_land{0.8, 0.8, 0.8};
+  double landing_q_cutoff_hz = 4.0;     // low-pass on the landing joint targets
+  double landing_tau_cutoff_hz = 10.0;  // low-pass on the commanded torque after touchdown
+                                        // (a cutoff <= 0 disables that filter)
+  // Where the landing controller settles (stand pose), within the plan's joint range (checked at
+  // start()). All zero = unset: the landing targets stay at the plan's last (touchdown) pose.
+  Joints landing_pose{};
+  double damping_kd = 1.5;  // N·m·s/rad in safe_damping
+  // Faults: a control period longer than this (a stalled loop) or a tracking error above this.
+  double max_period = 0.02;         // s
+  double max_tracking_error = 1.2;  // rad, any joint, while tracking
+  // N·m per joint; commands are clamped here (motor limits). All zero = use the plan's limits
+  // (the playing plan's, otherwise the newest published one's; none known: the command is 0).
+  Joints torque_limit{};
+};
+
+struct JointCommand {
+  Joints tau{};  // N·m, already clamped to torque_limit
+  ControllerMode mode = ControllerMode::idle;
+  bool saturated = false;  // some joint hit its torque limit this period
+};
+
+class JumpController {
+ public:
+  explicit JumpController(ControllerParameters params);
+
+  // Double buffer: the network or file side publishes a plan at any time; the control loop picks
+  // up the newest one atomically when the jump is started. Thread-safe against update().
+  void publish(std::shared_ptr<const JointTrajectory> plan);
+  // Arms the jump: the newest published plan is played from `now`. Fails (safe_damping, with a
+  // reason) when there is no plan, it is invalid, or its start pose is far from the measured one.
+  // Allowed from idle and landing; refused (false, mode unchanged) while tracking or in
+  // safe_damping. `now` counts as an update for the period check.
+  bool start(const SensorData& now);
+  // One control period. Never throws; any fault switches to safe_damping.
+  JointCommand update(const SensorData& sensors);
+  void reset();  // back to idle (clears a fault); idle re-measures the posture to hold
+  // Except publish(), call everything from the control thread.
+
+  ControllerMode mode() const { return mode_; }
+  const std::string& fault() const { return fault_; }
+  double touchdown_time() const;  // plan time of touchdown, or -1 without a plan
+
+ private:
+  // implementation-defined members
+  struct State;
+  ControllerParameters params_;
+  ControllerMode mode_ = ControllerMode::idle;
+  std::string fault_;
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace dlc::robot

@@ -1,0 +1,46 @@
+#pragma once
+// The joint trajectory the robot plays: what it keeps of a dlc.plan/1 plan (or, later, of the plan
+// chunks received over UDP). Indexed by time, not by tick.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dlc::robot {
+
+constexpr int kLegs = 4;
+constexpr int kJoints = 12;
+using Joints = std::array<double, kJoints>;
+
+struct TrajectorySample {
+  double t = 0;
+  Joints q{}, qd{}, tau{};
+  std::array<std::uint8_t, kLegs> contact{};
+};
+
+struct JointTrajectory {
+  std::string motion;
+  double dt = 0.002;
+  std::vector<TrajectorySample>
+      samples;            // t from 0 to touchdown, uniformly dt apart (last may be closer)
+  Joints torque_limit{};  // from the plan's robot block, per joint
+  double velocity_limit = 0;
+  Joints joint_min{}, joint_max{};
+  bool feasible = false;
+
+  double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
+  // Linear interpolation of q, qd, tau at plan time t ∈ [0, duration]; contact of the sample
+  // at or before t.
+  TrajectorySample at(double t) const;
+  // Empty when the trajectory can be played; otherwise why not (no samples, non-finite values,
+  // non-monotonic time or off the dt grid, a torque, speed or joint value outside the plan's own
+  // limits, limits not set ...).
+  // Out-of-range data is refused, never clamped.
+  std::string validate() const;
+};
+
+// Reads a dlc.plan/1 file. Returns an empty string on success, otherwise a message naming the
+// file and the problem (wrong schema, missing key, wrong array length, ...).
+std::string load_plan_file(const std::string& path, JointTrajectory* out);
+
+}  // namespace dlc::robot
