@@ -49,7 +49,7 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 }
 
 std::string fnv1a64_hex(const void* data, std::size_t size) {
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = 14695981039346656037ULL;
   const auto* p = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < size; ++i) {
     h ^= p[i];

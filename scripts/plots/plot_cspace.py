@@ -27,19 +27,15 @@ MODES = ("four_feet", "rear_pair", "front_pair")
 DEFAULT_DIR = plotutil.REPO_ROOT / "library_data" / "cspace" / "mini_cheetah"
 AXIS_LABELS = ("x (m)", "z (m)", "pitch (rad)")
 
-# 64-bit FNV-1a.  The standard offset basis is 14695981039346656037; common/src/file_io.cpp
-# (which writes the tables) uses 1469598103934665603 (the same digits without the final 7), so
-# the checksums in the shipped tables are computed with that basis.  Both are accepted, so this
-# script keeps working if the C++ constant is corrected and the tables are regenerated.
-FNV_OFFSET_STANDARD = 14695981039346656037
-FNV_OFFSET_DLC = 1469598103934665603  # what fnv1a64_hex() in common/src/file_io.cpp uses
+# 64-bit FNV-1a, as common/src/file_io.cpp writes it.
+FNV_OFFSET = 14695981039346656037
 FNV_PRIME = 1099511628211
 MASK64 = 0xFFFFFFFFFFFFFFFF
 
 
-def fnv1a64_hex(data, offset=FNV_OFFSET_DLC):
-    """64-bit FNV-1a of `data` as 16 lower-case hex digits (default: the basis of file_io.cpp)."""
-    h = offset
+def fnv1a64_hex(data):
+    """64-bit FNV-1a of `data` as 16 lower-case hex digits."""
+    h = FNV_OFFSET
     for b in data:
         h = ((h ^ b) * FNV_PRIME) & MASK64
     return "{:016x}".format(h)
@@ -94,7 +90,7 @@ def load_table(path):
     if not isinstance(checksum, str):
         fail(path, "'checksum_fnv1a64' missing")
     actual = fnv1a64_hex(raw)
-    if checksum.lower() not in (actual, fnv1a64_hex(raw, FNV_OFFSET_STANDARD)):
+    if checksum.lower() != actual:
         fail(path, "checksum mismatch: file says {}, bits give {} (file corrupted or edited)".format(
             checksum, actual))
 
