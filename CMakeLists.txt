@@ -22,6 +22,7 @@ add_compile_options(-Wall -Wextra)
 
 add_subdirectory(common)
 add_subdirectory(robot_client)
+add_subdirectory(simulator)
 add_subdirectory(tools)
 
 include(CTest)

@@ -1,0 +1,18 @@
+<!-- Flat floor scene: the floor plane lies one foot radius (0.019 m) below z = 0, so a foot sphere
+     centred on the planner's foot point touches it at the planner's ground height z = 0. -->
+<mujoco model="mini_cheetah_floor">
+  <include file="mini_cheetah.xml"/>
+  <option timestep="0.001" gravity="0 0 -9.81"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="2048"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.85 0.85 0.85" rgb2="0.7 0.7 0.7" width="512" height="512"/>
+    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.05"/>
+  </asset>
+  <worldbody>
+    <light pos="0 -1 3" dir="0 0.3 -1" diffuse="0.8 0.8 0.8"/>
+    <geom name="floor" type="plane" pos="0 0 -0.019" size="5 5 0.1" material="grid" contype="1" conaffinity="1" friction="0.8 0.02 0.01"/>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,18 @@
+# The MuJoCo simulator: optional, built when MuJoCo (Debian libmujoco-dev) is present.
+find_package(mujoco QUIET)
+if(NOT mujoco_FOUND)
+  message(STATUS "MuJoCo not found: dlc_sim is not built")
+  return()
+endif()
+find_package(PNG REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+
+add_library(dlc_sim_core STATIC src/mujoco_robot.cpp src/jump_run.cpp src/filmstrip.cpp)
+target_include_directories(dlc_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dlc_sim_core PUBLIC dlc_robot mujoco::mujoco nlohmann_json::nlohmann_json
+                                          PNG::PNG OpenGL::EGL OpenGL::OpenGL)
+target_compile_definitions(dlc_sim_core PUBLIC DLC_SIM_DEFAULT_DATA_DIR="${DLC_DATA_DIR}")
+
+add_executable(dlc_sim src/dlc_sim_main.cpp)
+target_link_libraries(dlc_sim PRIVATE dlc_sim_core CLI11::CLI11)
+set(DLC_HAVE_SIM ON PARENT_SCOPE)

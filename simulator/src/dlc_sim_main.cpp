@@ -1,0 +1,75 @@
+// dlc_sim: runs a plan file in the MuJoCo Mini Cheetah with the robot's own controller.
+//   dlc_sim run PLAN.json [--out DIR] [--scene FILE] [--frames N]
+// Exit codes: 0 landed, 4 did not land, 2 bad input, 1 simulator error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "dlc_sim/jump_run.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Simulate a dlc.plan/1 jump in MuJoCo with the robot controller"};
+  app.require_subcommand(1);
+  CLI::App* run = app.add_subcommand("run", "run one plan file and judge the landing");
+  std::string plan_path, out_dir;
+  dlc::sim::RunOptions options;
+  run->add_option("plan", plan_path, "plan file (dlc.plan/1 JSON)")->required();
+  run->add_option("--out", out_dir, "write result.json (and filmstrip.png) here");
+  run->add_option("--scene", options.scene,
+                  "MJCF scene (default: library_data/sim/scene_floor.xml)");
+  int frames = 6;
+  run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!std::filesystem::exists(plan_path)) {
+    std::cerr << "dlc_sim: no such plan file: " << plan_path << "\n";
+    return 2;
+  }
+  try {
+    if (!out_dir.empty()) {
+      std::filesystem::create_directories(out_dir);
+      if (frames > 0) {
+        options.filmstrip_frames = frames;
+        options.filmstrip_path = out_dir + "/filmstrip.png";
+      }
+    }
+    const dlc::sim::SimResult r = dlc::sim::run_plan_file(plan_path, options);
+    std::printf("motion           %s\n", r.motion.c_str());
+    std::printf("landed           %s (%s)\n", r.landed ? "yes" : "NO", r.verdict.c_str());
+    std::printf("touchdown        %.3f s (planned %.3f s)\n", r.touchdown_time,
+                r.planned_touchdown_time);
+    std::printf("landing error    %.3f m horizontal, %+.3f m height\n", r.landing_error,
+                r.landing_error_z);
+    std::printf("tracking         rms %.3f rad, max %.3f rad\n", r.tracking_rms, r.tracking_max);
+    double peak_hip = 0, peak_knee = 0, peak_abad = 0;
+    for (int leg = 0; leg < 4; ++leg) {
+      peak_abad = std::max(peak_abad, r.peak_tau[3 * leg]);
+      peak_hip = std::max(peak_hip, r.peak_tau[3 * leg + 1]);
+      peak_knee = std::max(peak_knee, r.peak_tau[3 * leg + 2]);
+    }
+    std::printf("peak torque      abad %.1f, hip %.1f, knee %.1f N·m%s\n", peak_abad, peak_hip,
+                peak_knee, r.torque_saturated ? " (saturated)" : "");
+    std::printf("controller       %s%s%s\n", r.final_mode.c_str(), r.fault.empty() ? "" : ": ",
+                r.fault.c_str());
+    if (!out_dir.empty()) {
+      const std::string path = out_dir + "/result.json";
+      {
+        std::ofstream f(path + ".tmp");
+        f << dlc::sim::to_json(r).dump(1) << "\n";
+        if (!f) throw std::runtime_error("cannot write " + path);
+      }
+      std::filesystem::rename(path + ".tmp", path);
+      std::printf("result           %s\n", path.c_str());
+      if (frames > 0) std::printf("filmstrip        %s\n", options.filmstrip_path.c_str());
+    }
+    return r.landed ? 0 : 4;
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_sim: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,146 @@
+#include "dlc_sim/filmstrip.hpp"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <png.h>
+
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+
+namespace dlc::sim {
+namespace {
+
+// A headless OpenGL context: Mesa's surfaceless EGL platform needs no display or window.
+class EglContext {
+ public:
+  EglContext() {
+    auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    display_ = get_platform_display ? get_platform_display(EGL_PLATFORM_SURFACELESS_MESA,
+                                                           EGL_DEFAULT_DISPLAY, nullptr)
+                                    : eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, nullptr, nullptr))
+      throw std::runtime_error("EGL: no display for offscreen rendering");
+    // EGL_SURFACE_TYPE defaults to windows, which a surfaceless display has none of.
+    const EGLint attribs[] = {EGL_SURFACE_TYPE,
+                              EGL_PBUFFER_BIT,
+                              EGL_RED_SIZE,
+                              8,
+                              EGL_GREEN_SIZE,
+                              8,
+                              EGL_BLUE_SIZE,
+                              8,
+                              EGL_DEPTH_SIZE,
+                              24,
+                              EGL_RENDERABLE_TYPE,
+                              EGL_OPENGL_BIT,
+                              EGL_NONE};
+    EGLConfig config;
+    EGLint n = 0;
+    if (!eglChooseConfig(display_, attribs, &config, 1, &n) || n < 1)
+      throw std::runtime_error("EGL: no suitable config");
+    if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: cannot bind OpenGL");
+    context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, nullptr);
+    if (context_ == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create a context");
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+      throw std::runtime_error("EGL: cannot make the context current");
+  }
+  ~EglContext() {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
+    eglTerminate(display_);
+  }
+
+ private:
+  EGLDisplay display_ = EGL_NO_DISPLAY;
+  EGLContext context_ = EGL_NO_CONTEXT;
+};
+
+void write_png(const std::string& path, const std::vector<unsigned char>& rgb, int width,
+               int height) {
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + tmp);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    throw std::runtime_error("PNG encoding failed for " + path);
+  }
+  png_init_io(png, f);
+  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<unsigned char*>(&rgb[static_cast<std::size_t>(y) * width * 3]));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
+                     const std::string& path, int w, int h) {
+  if (snapshots.empty()) throw std::runtime_error("filmstrip: no snapshots");
+  EglContext egl;
+  mjvScene scn;
+  mjvCamera cam;
+  mjvOption opt;
+  mjrContext con;
+  mjv_defaultScene(&scn);
+  mjv_defaultCamera(&cam);
+  mjv_defaultOption(&opt);
+  mjr_defaultContext(&con);
+  mjv_makeScene(m, &scn, 2000);
+  mjr_makeContext(m, &con, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con);
+  if (con.currentBuffer != mjFB_OFFSCREEN) {
+    mjr_freeContext(&con);
+    mjv_freeScene(&scn);
+    throw std::runtime_error("filmstrip: offscreen buffer not available");
+  }
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
+  // One fixed side view covering the whole jump, so the snapshots show the travel.
+  double xmin = 1e9, xmax = -1e9;
+  for (const Snapshot& s : snapshots) {
+    xmin = std::min(xmin, s.qpos[0]);
+    xmax = std::max(xmax, s.qpos[0]);
+  }
+  cam.type = mjCAMERA_FREE;
+  cam.lookat[0] = 0.5 * (xmin + xmax);
+  cam.lookat[1] = 0;
+  cam.lookat[2] = 0.3;
+  cam.distance = 1.6 + 0.6 * (xmax - xmin);
+  cam.azimuth = 90;
+  cam.elevation = -8;
+
+  const int n = static_cast<int>(snapshots.size());
+  std::vector<unsigned char> strip(static_cast<std::size_t>(w) * n * h * 3);
+  std::vector<unsigned char> frame(static_cast<std::size_t>(w) * h * 3);
+  const mjrRect viewport{0, 0, w, h};
+  for (int i = 0; i < n; ++i) {
+    std::copy(snapshots[i].qpos.begin(), snapshots[i].qpos.end(), d->qpos);
+    mj_forward(m, d.get());
+    mjv_updateScene(m, d.get(), &opt, nullptr, &cam, mjCAT_ALL, &scn);
+    mjr_render(viewport, &scn, &con);
+    char label[32];
+    std::snprintf(label, sizeof label, "t = %.2f s", snapshots[i].t);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label, nullptr, &con);
+    mjr_readPixels(frame.data(), nullptr, viewport, &con);
+    // OpenGL rows run bottom-up.
+    for (int y = 0; y < h; ++y)
+      std::memcpy(
+          &strip[(static_cast<std::size_t>(y) * n * w + static_cast<std::size_t>(i) * w) * 3],
+          &frame[static_cast<std::size_t>(h - 1 - y) * w * 3], static_cast<std::size_t>(w) * 3);
+  }
+  mjr_freeContext(&con);
+  mjv_freeScene(&scn);
+  write_png(path, strip, w * n, h);
+}
+
+}  // namespace dlc::sim

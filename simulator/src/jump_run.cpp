@@ -1,0 +1,227 @@
+#include "dlc_sim/jump_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "dlc_sim/filmstrip.hpp"
+#include "dlc_sim/mujoco_robot.hpp"
+
+namespace dlc::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct PlanInfo {
+  std::string motion;
+  std::array<double, 3> target{};
+  double target_pitch = 0;
+  double takeoff_time = 0;
+  std::array<double, 3> start_pos{}, start_rpy{};
+};
+
+PlanInfo read_plan_info(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open plan file " + path);
+  nlohmann::json j;
+  try {
+    f >> j;
+    PlanInfo p;
+    p.motion = j.at("motion").get<std::string>();
+    const auto& t = j.at("target");
+    p.target = {t.at("x").get<double>(), t.at("y").get<double>(), t.at("z").get<double>()};
+    p.target_pitch = t.at("pitch").get<double>();
+    for (const auto& ph : j.at("phases"))
+      if (ph.at("name").get<std::string>() == "flight")
+        p.takeoff_time = ph.at("start").get<double>();
+    const auto& s0 = j.at("samples").at(0);
+    for (int k = 0; k < 3; ++k) {
+      p.start_pos[k] = s0.at("com_pos").at(k).get<double>();
+      p.start_rpy[k] = s0.at("com_rpy").at(k).get<double>();
+    }
+    return p;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("plan file " + path + ": " + e.what());
+  }
+}
+
+// Body axes from the MuJoCo quaternion: the verdict uses tilt angles, which have no singularity
+// at a hind-leg stance (pitch −π/2), unlike roll-pitch-yaw.
+struct Tilt {
+  double roll = 0, pitch = 0;  // valid near level
+  double nose_up_angle = 0;    // angle between the body x axis and world up
+};
+Tilt tilt_of(const mjData* d) {
+  double R[9];
+  mju_quat2Mat(R, d->qpos + 3);  // row-major, columns are the body axes in the world
+  Tilt t;
+  t.pitch = std::atan2(-R[6], std::hypot(R[7], R[8]));
+  t.roll = std::atan2(R[7], R[8]);
+  t.nose_up_angle = std::acos(std::clamp(R[6], -1.0, 1.0));
+  return t;
+}
+
+double wrap(double a) {
+  return std::remainder(a, 2 * kPi);
+}
+
+}  // namespace
+
+std::string default_scene_path() {
+  const char* env = std::getenv("DLC_DATA_DIR");
+  return std::string(env && *env ? env : DLC_SIM_DEFAULT_DATA_DIR) + "/sim/scene_floor.xml";
+}
+
+SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
+  const PlanInfo info = read_plan_info(plan_path);
+  auto plan = std::make_shared<robot::JointTrajectory>();
+  if (const std::string err = robot::load_plan_file(plan_path, plan.get()); !err.empty())
+    throw std::runtime_error(err);
+
+  MujocoRobot sim(opt.scene.empty() ? default_scene_path() : opt.scene);
+  sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
+
+  robot::ControllerParameters params;
+  const bool hind_leg_landing = std::abs(wrap(info.target_pitch) + kPi / 2) < 0.1;
+  // Landing settles into the stand pose, or holds the plan's last pose on the hind legs.
+  const std::array<double, 3> stand{0.0, -0.8, 1.6};
+  for (int i = 0; i < robot::kJoints; ++i)
+    params.landing_pose[i] = hind_leg_landing ? plan->samples.back().q[i] : stand[i % 3];
+  robot::JumpController controller(params);
+  controller.publish(plan);
+
+  SimResult r;
+  r.motion = info.motion;
+  r.target = info.target;
+  r.planned_touchdown_time = plan->duration();
+  const int steps_per_control =
+      std::max(1, static_cast<int>(std::lround(1.0 / (opt.control_rate_hz * sim.timestep()))));
+  const double log_period = 1.0 / opt.trajectory_rate_hz;
+  const double hard_end = plan->duration() + opt.settle_time + 2.0;
+  double next_log = 0, next_frame = 0, sq_err = 0;
+  bool airborne = false;
+  double no_feet_since = -1;
+  long err_count = 0;
+  std::vector<Snapshot> frames;
+  const double frame_period =
+      opt.filmstrip_frames > 1 ? (plan->duration() + opt.settle_time) / (opt.filmstrip_frames - 1)
+                               : 1e9;
+
+  if (!controller.start(sim.sense())) {
+    r.verdict = "controller refused the plan: " + controller.fault();
+    r.fault = controller.fault();
+    r.final_mode = robot::to_string(controller.mode());
+    return r;
+  }
+  robot::JointCommand cmd;
+  for (long step = 0;; ++step) {
+    const double t = sim.time();
+    if (step % steps_per_control == 0) {
+      const robot::SensorData s = sim.sense();
+      cmd = controller.update(s);
+      sim.apply(cmd.tau);
+      r.torque_saturated |= cmd.saturated;
+      for (int i = 0; i < robot::kJoints; ++i)
+        r.peak_tau[i] = std::max(r.peak_tau[i], std::abs(cmd.tau[i]));
+      if (cmd.mode == robot::ControllerMode::tracking) {
+        const robot::TrajectorySample ref = plan->at(t);
+        for (int i = 0; i < robot::kJoints; ++i) {
+          const double e = ref.q[i] - s.q[i];
+          sq_err += e * e;
+          r.tracking_max = std::max(r.tracking_max, std::abs(e));
+        }
+        err_count += robot::kJoints;
+      }
+    }
+    const bool body_contact = sim.body_touches_ground();
+    r.body_touched_ground |= body_contact;
+    // Touchdown: the first foot contact after the robot has really been airborne (no foot on the
+    // ground) once the plan's flight phase has begun — a foot that leaves late is not a landing.
+    const int feet_down = sim.feet_on_ground();
+    // Airborne = no foot on the ground for 30 ms in a row (a foot grazing at lift-off is not).
+    if (t >= info.takeoff_time && feet_down == 0) {
+      if (no_feet_since < 0) no_feet_since = t;
+      if (t - no_feet_since >= 0.03) airborne = true;
+    } else {
+      no_feet_since = -1;
+    }
+    if (r.touchdown_time < 0 && airborne && feet_down > 0) {
+      r.touchdown_time = t;
+      const BaseState b = sim.base();
+      r.landing_error = std::hypot(b.pos[0] - info.target[0], b.pos[1] - info.target[1]);
+      r.landing_error_z = b.pos[2] - info.target[2];
+    }
+    if (t + 1e-9 >= next_log) {
+      const BaseState b = sim.base();
+      r.trajectory.push_back({t, b.pos, b.rpy, body_contact, feet_down});
+      next_log += log_period;
+    }
+    if (opt.filmstrip_frames > 0 && t + 1e-9 >= next_frame) {
+      frames.push_back(
+          {t, std::vector<double>(sim.data()->qpos, sim.data()->qpos + sim.model()->nq)});
+      next_frame += frame_period;
+    }
+    const double end = r.touchdown_time >= 0 ? r.touchdown_time + opt.settle_time : hard_end;
+    if (t >= end || t >= hard_end) break;
+    sim.step();
+  }
+  r.tracking_rms = err_count ? std::sqrt(sq_err / err_count) : 0.0;
+  r.final_mode = robot::to_string(controller.mode());
+  r.fault = controller.fault();
+
+  const Tilt tilt = tilt_of(sim.data());
+  const bool level = std::abs(wrap(tilt.roll)) <= opt.upright_tolerance &&
+                     std::abs(wrap(tilt.pitch)) <= opt.upright_tolerance;
+  const bool on_hind_legs = hind_leg_landing && tilt.nose_up_angle <= opt.upright_tolerance;
+  const bool standing = sim.feet_on_ground() > 0 && sim.base().pos[2] > 0.1;
+  if (r.touchdown_time < 0) {
+    r.verdict = "no touchdown detected";
+  } else if (r.body_touched_ground) {
+    r.verdict = "the body hit the ground";
+  } else if (!(level || on_hind_legs)) {
+    r.verdict = "not upright one second after touchdown (roll " + std::to_string(tilt.roll) +
+                ", pitch " + std::to_string(tilt.pitch) + ")";
+  } else if (!standing) {
+    r.verdict = "not standing on its feet one second after touchdown";
+  } else if (controller.mode() == robot::ControllerMode::safe_damping) {
+    r.verdict = "controller fault: " + controller.fault();
+  } else {
+    r.landed = true;
+    r.verdict = on_hind_legs ? "landed, standing on the hind legs" : "landed upright";
+  }
+  if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty())
+    write_filmstrip(sim.model(), frames, opt.filmstrip_path);
+  return r;
+}
+
+nlohmann::ordered_json to_json(const SimResult& r) {
+  nlohmann::ordered_json j;
+  j["schema"] = "dlc.sim_result/1";
+  j["motion"] = r.motion;
+  j["landed"] = r.landed;
+  j["verdict"] = r.verdict;
+  j["target"] = r.target;
+  j["landing_error"] = r.landing_error;
+  j["landing_error_z"] = r.landing_error_z;
+  j["touchdown_time"] = r.touchdown_time;
+  j["planned_touchdown_time"] = r.planned_touchdown_time;
+  j["peak_tau"] = r.peak_tau;
+  j["tracking_rms"] = r.tracking_rms;
+  j["tracking_max"] = r.tracking_max;
+  j["torque_saturated"] = r.torque_saturated;
+  j["body_touched_ground"] = r.body_touched_ground;
+  j["final_mode"] = r.final_mode;
+  j["fault"] = r.fault;
+  auto traj = nlohmann::ordered_json::array();
+  for (const TrajectoryPoint& p : r.trajectory)
+    traj.push_back({{"t", p.t},
+                    {"base_pos", p.base_pos},
+                    {"base_rpy", p.base_rpy},
+                    {"body_ground_contact", p.body_ground_contact},
+                    {"feet_on_ground", p.feet_on_ground}});
+  j["trajectory"] = traj;
+  return j;
+}
+
+}  // namespace dlc::sim

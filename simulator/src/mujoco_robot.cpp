@@ -1,0 +1,136 @@
+#include "dlc_sim/mujoco_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dlc::sim {
+namespace {
+
+const char* kLegNames[4] = {"FR", "FL", "HR", "HL"};
+const char* kJointNames[3] = {"abad", "hip", "knee"};
+
+int require_id(const mjModel* m, int type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw std::runtime_error("simulator model has no '" + name + "'");
+  return id;
+}
+
+std::array<double, 3> quat_to_rpy(const double* q) {  // MuJoCo quaternion (w, x, y, z)
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double roll = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  const double s = std::clamp(2 * (w * y - z * x), -1.0, 1.0);
+  const double pitch = std::asin(s);
+  const double yaw = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  return {roll, pitch, yaw};
+}
+
+}  // namespace
+
+MujocoRobot::MujocoRobot(const std::string& scene_xml) {
+  char error[1000] = "";
+  m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
+  if (!m_) throw std::runtime_error("cannot load simulator scene " + scene_xml + ": " + error);
+  d_ = mj_makeData(m_);
+  floor_geom_ = require_id(m_, mjOBJ_GEOM, "floor");
+  trunk_geom_ = require_id(m_, mjOBJ_GEOM, "trunk");
+  for (int leg = 0; leg < 4; ++leg) {
+    foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(kLegNames[leg]) + "_foot");
+    for (int j = 0; j < 3; ++j) {
+      const std::string name = std::string(kLegNames[leg]) + "_" + kJointNames[j];
+      const int jid = require_id(m_, mjOBJ_JOINT, name);
+      qpos_adr_[3 * leg + j] = m_->jnt_qposadr[jid];
+      qvel_adr_[3 * leg + j] = m_->jnt_dofadr[jid];
+      const int aid = require_id(m_, mjOBJ_ACTUATOR, name);
+      if (aid != 3 * leg + j)
+        throw std::runtime_error("actuator order must be FR FL HR HL × abad hip knee");
+    }
+  }
+  quat_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_quat")];
+  gyro_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_gyro")];
+}
+
+MujocoRobot::~MujocoRobot() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+void MujocoRobot::set_state(const std::array<double, 3>& p, const std::array<double, 3>& rpy,
+                            const robot::Joints& q) {
+  mj_resetData(m_, d_);
+  d_->qpos[0] = p[0];
+  d_->qpos[1] = p[1];
+  d_->qpos[2] = p[2];
+  // quaternion from Z-Y-X roll-pitch-yaw
+  const double cr = std::cos(rpy[0] / 2), sr = std::sin(rpy[0] / 2);
+  const double cp = std::cos(rpy[1] / 2), sp = std::sin(rpy[1] / 2);
+  const double cy = std::cos(rpy[2] / 2), sy = std::sin(rpy[2] / 2);
+  d_->qpos[3] = cr * cp * cy + sr * sp * sy;
+  d_->qpos[4] = sr * cp * cy - cr * sp * sy;
+  d_->qpos[5] = cr * sp * cy + sr * cp * sy;
+  d_->qpos[6] = cr * cp * sy - sr * sp * cy;
+  for (int i = 0; i < robot::kJoints; ++i) d_->qpos[qpos_adr_[i]] = q[i];
+  mj_forward(m_, d_);
+}
+
+robot::SensorData MujocoRobot::sense() const {
+  robot::SensorData s;
+  s.time = d_->time;
+  for (int i = 0; i < robot::kJoints; ++i) {
+    s.q[i] = d_->qpos[qpos_adr_[i]];
+    s.qd[i] = d_->qvel[qvel_adr_[i]];
+  }
+  s.rpy = quat_to_rpy(d_->sensordata + quat_sensor_adr_);
+  for (int k = 0; k < 3; ++k) s.gyro[k] = d_->sensordata[gyro_sensor_adr_ + k];
+  return s;
+}
+
+void MujocoRobot::apply(const robot::Joints& torque) {
+  for (int i = 0; i < robot::kJoints; ++i) d_->ctrl[i] = torque[i];
+}
+
+void MujocoRobot::step() {
+  mj_step(m_, d_);
+}
+double MujocoRobot::time() const {
+  return d_->time;
+}
+double MujocoRobot::timestep() const {
+  return m_->opt.timestep;
+}
+
+BaseState MujocoRobot::base() const {
+  BaseState b;
+  for (int k = 0; k < 3; ++k) {
+    b.pos[k] = d_->qpos[k];
+    b.vel[k] = d_->qvel[k];
+  }
+  b.rpy = quat_to_rpy(d_->qpos + 3);
+  return b;
+}
+
+bool MujocoRobot::body_touches_ground() const {
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    if ((c.geom1 == trunk_geom_ && c.geom2 == floor_geom_) ||
+        (c.geom2 == trunk_geom_ && c.geom1 == floor_geom_))
+      return true;
+  }
+  return false;
+}
+
+int MujocoRobot::feet_on_ground() const {
+  int n = 0;
+  for (int leg = 0; leg < 4; ++leg)
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      if ((c.geom1 == foot_geom_[leg] && c.geom2 == floor_geom_) ||
+          (c.geom2 == foot_geom_[leg] && c.geom1 == floor_geom_)) {
+        ++n;
+        break;
+      }
+    }
+  return n;
+}
+
+}  // namespace dlc::sim
