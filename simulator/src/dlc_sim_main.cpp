@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "write result.json (and filmstrip.png) here");
   run->add_option("--scene", options.scene,
                   "MJCF scene (default: library_data/sim/scene_floor.xml)");
+  run->add_option("--kp-track", options.kp_track, "tracking stiffness, N·m/rad (all joints)");
+  run->add_option("--kd-track", options.kd_track, "tracking damping, N·m·s/rad");
+  run->add_option("--kp-land", options.kp_land, "landing stiffness, N·m/rad");
+  run->add_option("--kd-land", options.kd_land, "landing damping, N·m·s/rad");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
   try {

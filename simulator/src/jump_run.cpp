@@ -88,6 +88,13 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   const std::array<double, 3> stand{0.0, -0.8, 1.6};
   for (int i = 0; i < robot::kJoints; ++i)
     params.landing_pose[i] = hind_leg_landing ? plan->samples.back().q[i] : stand[i % 3];
+  auto override_gain = [](std::array<double, 3>& gains, double v) {
+    if (v >= 0) gains = {v, v, v};
+  };
+  override_gain(params.kp_track, opt.kp_track);
+  override_gain(params.kd_track, opt.kd_track);
+  override_gain(params.kp_land, opt.kp_land);
+  override_gain(params.kd_land, opt.kd_land);
   robot::JumpController controller(params);
   controller.publish(plan);
 

@@ -16,6 +16,9 @@ struct RunOptions {
   double upright_tolerance = 0.3;   // rad
   int filmstrip_frames = 0;         // > 0: render that many snapshots into filmstrip_path
   std::string filmstrip_path;
+  // Controller gains (the rest of the controller parameters keep their defaults); negative =
+  // keep the controller's default.
+  double kp_track = -1, kd_track = -1, kp_land = -1, kd_land = -1;
 };
 
 struct TrajectoryPoint {
