@@ -4,3 +4,8 @@ foreach(src ${DLC_TOOL_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dlc_common CLI11::CLI11)
 endforeach()
+# The demo also simulates when the (optional) simulator is built.
+if(TARGET dlc_sim_core)
+  target_link_libraries(dlc_demo PRIVATE dlc_sim_core)
+  target_compile_definitions(dlc_demo PRIVATE DLC_HAVE_SIM=1)
+endif()
