@@ -5,3 +5,7 @@ target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot Catch2::Catch2WithM
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(Catch)
 catch_discover_tests(dlc_tests)
+if(TARGET dlc_sim_core)
+  target_link_libraries(dlc_tests PRIVATE dlc_sim_core)
+  target_compile_definitions(dlc_tests PRIVATE DLC_HAVE_SIM=1)
+endif()
