@@ -6,7 +6,8 @@ packages=(
   build-essential cmake ca-certificates
   libeigen3-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   # simulator: MuJoCo (its CMake config wants qhull and OpenGL headers), EGL offscreen, PNG
-  libmujoco-dev libqhull-dev libgl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
+  libmujoco-dev libqhull-dev libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  libpng-dev
   # pictures: Debian's Python with matplotlib
   python3 python3-matplotlib python3-numpy python3-yaml
 )

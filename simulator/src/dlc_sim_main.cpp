@@ -69,7 +69,10 @@ int main(int argc, char** argv) {
       }
       std::filesystem::rename(path + ".tmp", path);
       std::printf("result           %s\n", path.c_str());
-      if (frames > 0) std::printf("filmstrip        %s\n", options.filmstrip_path.c_str());
+      if (frames > 0 && r.filmstrip_error.empty())
+        std::printf("filmstrip        %s\n", options.filmstrip_path.c_str());
+      if (!r.filmstrip_error.empty())
+        std::printf("filmstrip        not rendered: %s\n", r.filmstrip_error.c_str());
     }
     return r.landed ? 0 : 4;
   } catch (const std::exception& e) {

@@ -161,7 +161,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     }
     if (t + 1e-9 >= next_log) {
       const BaseState b = sim.base();
-      r.trajectory.push_back({t, b.pos, b.rpy, body_contact, feet_down});
+      r.trajectory.push_back({t, b.pos, b.rpy, sim.sense().gyro, body_contact, feet_down});
       next_log += log_period;
     }
     if (opt.filmstrip_frames > 0 && t + 1e-9 >= next_frame) {
@@ -197,8 +197,14 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     r.landed = true;
     r.verdict = on_hind_legs ? "landed, standing on the hind legs" : "landed upright";
   }
-  if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty())
-    write_filmstrip(sim.model(), frames, opt.filmstrip_path);
+  if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty()) {
+    // A picture is a bonus: a machine without a working offscreen GL still gets its verdict.
+    try {
+      write_filmstrip(sim.model(), frames, opt.filmstrip_path);
+    } catch (const std::exception& e) {
+      r.filmstrip_error = e.what();
+    }
+  }
   return r;
 }
 
@@ -220,11 +226,13 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["body_touched_ground"] = r.body_touched_ground;
   j["final_mode"] = r.final_mode;
   j["fault"] = r.fault;
+  if (!r.filmstrip_error.empty()) j["filmstrip_error"] = r.filmstrip_error;
   auto traj = nlohmann::ordered_json::array();
   for (const TrajectoryPoint& p : r.trajectory)
     traj.push_back({{"t", p.t},
                     {"base_pos", p.base_pos},
                     {"base_rpy", p.base_rpy},
+                    {"base_omega", p.base_omega},
                     {"body_ground_contact", p.body_ground_contact},
                     {"feet_on_ground", p.feet_on_ground}});
   j["trajectory"] = traj;

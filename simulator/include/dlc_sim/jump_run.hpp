@@ -24,6 +24,7 @@ struct RunOptions {
 struct TrajectoryPoint {
   double t = 0;
   std::array<double, 3> base_pos{}, base_rpy{};
+  std::array<double, 3> base_omega{};  // body-frame angular velocity (the IMU's gyro)
   bool body_ground_contact = false;
   int feet_on_ground = 0;
 };
@@ -41,6 +42,7 @@ struct SimResult {
   bool torque_saturated = false;
   bool body_touched_ground = false;
   std::string final_mode, fault;
+  std::string filmstrip_error;  // set when the picture could not be rendered
   std::vector<TrajectoryPoint> trajectory;
 };
 
