@@ -11,6 +11,7 @@
 #             stand-pose CoM x and the ground, pitch (optional; default the whole C-space)
 # range/default: target fields; a range with min == max pins the field
 # energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
+# max_touchdown_pitch_rate: rad/s, the trunk pitch rate the landing can absorb (optional)
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -43,7 +44,7 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.65]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.75]}
     search_window:
       - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
       - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.4]}

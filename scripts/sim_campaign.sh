@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Plans N seeded random targets per motion (uniform over each motion's range) and runs each plan in
 # the simulator; prints one line per jump and a landed-rate summary per motion.
-#   scripts/sim_campaign.sh [N=10] [OUT_DIR=build/sim_campaign]
+#   scripts/sim_campaign.sh [N=10] [OUT_DIR=build/sim_campaign] [extra dlc_plan flags...]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
 out="${2:-build/sim_campaign}"
+shift $(($# > 2 ? 2 : $#))
+extra=("$@")
 mkdir -p "$out"
 # motion  x-range  z-range  apex-range (empty: not an apex motion)
 ranges=(
@@ -23,7 +25,7 @@ for spec in "${ranges[@]}"; do
     [ "$x0" != "$x1" ] && args+=(--x "$(uniform $((i * 3)) "$x0" "$x1")")
     [ "$a0" != "-" ] && args+=(--apex "$(uniform $((i * 3 + 2)) "$a0" "$a1")")
     plan="$out/${motion}_$i.json"
-    build/bin/dlc_plan "${args[@]}" --out "$plan" >/dev/null || true
+    build/bin/dlc_plan "${args[@]}" ${extra[@]+"${extra[@]}"} --out "$plan" >/dev/null || true
     result="$(build/bin/dlc_sim run "$plan" --frames 0 --out "$out/${motion}_$i" || true)"
     verdict="$(grep '^landed' <<<"$result" | sed 's/^landed *//')"
     err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"

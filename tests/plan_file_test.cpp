@@ -63,6 +63,52 @@ Matrix3d my_rpy(const Vector3d& rpy) {
   return Rz * Ry * Rx;
 }
 
+// Whole-robot pitch momentum from the file's own link data, written here independently of the
+// planner: point masses for the trunk, abad, thigh and shank CoMs in the body x–z plane, plus the
+// links' own inertias. Returns {A, C} with L = A·ω + C about the whole-body CoM.
+std::pair<double, double> pitch_momentum(const json& links, const std::array<Vector3d, 4>& q,
+                                         const std::array<Vector3d, 4>& qd) {
+  struct P {
+    double m, x, z, vx, vz;
+  };
+  std::vector<P> pts;
+  const double hx = links["hip_offset"][0].get<double>(), l2 = links["thigh"].get<double>();
+  auto lk = [&](const char* name, const char* key) { return links[name][key].get<double>(); };
+  pts.push_back({lk("body", "mass"), 0, 0, 0, 0});
+  double spin_inertia = lk("body", "iyy"), relative_spin = 0;
+  for (int leg = 0; leg < 4; ++leg) {
+    const double x0 = leg < 2 ? hx : -hx;  // FR, FL front; HR, HL hind
+    const double a = q[leg][1], b = q[leg][1] + q[leg][2];
+    const double wa = qd[leg][1], wb = qd[leg][1] + qd[leg][2];
+    const double tcx = links["hip"]["com_xz"][0].get<double>(),
+                 tcz = links["hip"]["com_xz"][1].get<double>();
+    const double scx = links["knee"]["com_xz"][0].get<double>(),
+                 scz = links["knee"]["com_xz"][1].get<double>();
+    // A link-frame point (u, w) at joint angle a (axis −y): (u cos a − w sin a, u sin a + w cos a).
+    const double tx = tcx * std::cos(a) - tcz * std::sin(a),
+                 tz = tcx * std::sin(a) + tcz * std::cos(a);
+    const double kx = l2 * std::sin(a), kz = -l2 * std::cos(a);
+    const double sx = scx * std::cos(b) - scz * std::sin(b),
+                 sz = scx * std::sin(b) + scz * std::cos(b);
+    pts.push_back({lk("abad", "mass"), x0, 0, 0, 0});
+    pts.push_back({lk("hip", "mass"), x0 + tx, tz, -wa * tz, wa * tx});
+    pts.push_back(
+        {lk("knee", "mass"), x0 + kx + sx, kz + sz, -wa * kz - wb * sz, wa * kx + wb * sx});
+    spin_inertia += lk("abad", "iyy") + lk("hip", "iyy") + lk("knee", "iyy");
+    relative_spin += lk("hip", "iyy") * wa + lk("knee", "iyy") * wb;
+  }
+  double M = 0, cx = 0, cz = 0;
+  for (const P& p : pts) M += p.m, cx += p.m * p.x, cz += p.m * p.z;
+  cx /= M;
+  cz /= M;
+  double A = spin_inertia, C = -relative_spin;
+  for (const P& p : pts) {
+    A += p.m * ((p.x - cx) * (p.x - cx) + (p.z - cz) * (p.z - cz));
+    C += p.m * ((p.z - cz) * p.vx - (p.x - cx) * p.vz);
+  }
+  return {A, C};
+}
+
 // ---- Parsed file.
 struct Sample {
   double t = 0;
@@ -422,14 +468,34 @@ void verify_plan_file(const std::string& motion) {
     t = pf.end;
     waypoints[ph + 1] = b;
   }
-  // Flight: ballistic from take-off.
+  // Flight: the CoM is ballistic from take-off; the pitch follows from the conservation of the
+  // whole robot's angular momentum with the exported leg motion (the trunk counter-rotates when
+  // the legs swing): ω = (L − C)/A, L fixed at take-off, θ integrated by the trapezoid rule.
   const Body takeoff = b;
+  const json& links = d["robot"]["links"];
+  const std::size_t first_flight = k;
+  double L = 0, prev_omega = takeoff.omega, prev_t = f.phases[2].start, theta = takeoff.theta;
+  {
+    // L from the first flight sample (a fraction of a control period after take-off, where the
+    // exported pitch rate still equals the re-integrated take-off rate: checked below).
+    REQUIRE(first_flight < n);
+    const Sample& s = f.samples[first_flight];
+    const auto [A, C] = pitch_momentum(links, s.q, s.qd);
+    L = A * s.omega.y() + C;
+    CHECK(std::abs(s.omega.y() - takeoff.omega) < 0.05);
+  }
   for (; k < n; ++k) {
-    const double tau = f.samples[k].t - f.phases[2].start;
+    const Sample& s = f.samples[k];
+    const double tau = s.t - f.phases[2].start;
     Body y = takeoff;
     y.p = takeoff.p + takeoff.v * tau - Vector3d(0, 0, 0.5 * f.gravity * tau * tau);
     y.v = takeoff.v - Vector3d(0, 0, f.gravity * tau);
-    y.theta = takeoff.theta + takeoff.omega * tau;
+    const auto [A, C] = pitch_momentum(links, s.q, s.qd);
+    y.omega = (L - C) / A;
+    theta += 0.5 * (s.t - prev_t) * (prev_omega + y.omega);
+    y.theta = theta;
+    prev_omega = y.omega;
+    prev_t = s.t;
     sim[k] = y;
   }
   double err_p = 0, err_v = 0, err_th = 0, err_om = 0;
@@ -520,12 +586,15 @@ void verify_plan_file(const std::string& motion) {
                           std::abs(s.qd[l][j]) - f.vel_limit, where);
         }
       }
-      // qd is the time derivative of q (central differences inside one phase, uniform spacing).
+      // qd is the time derivative of q: over two sample periods inside one phase, the change of
+      // q equals the integral of qd (Simpson's rule, exact to O(h⁵) even for fast swings).
       if (i > 0 && i + 1 < n - 1 && phase_of(f.samples[i - 1].t) == phase_of(s.t) &&
           phase_of(f.samples[i + 1].t) == phase_of(s.t)) {
-        const Vector3d fd = (f.samples[i + 1].q[l] - f.samples[i - 1].q[l]) / (2 * f.dt);
-        const double e = (fd - s.qd[l]).cwiseAbs().maxCoeff();
-        qd_consistent.add(e < 0.05 + 0.02 * s.qd[l].cwiseAbs().maxCoeff(), e, where);
+        const Vector3d dq = f.samples[i + 1].q[l] - f.samples[i - 1].q[l];
+        const Vector3d integral =
+            f.dt / 3 * (f.samples[i - 1].qd[l] + 4 * s.qd[l] + f.samples[i + 1].qd[l]);
+        const double e = (dq - integral).cwiseAbs().maxCoeff();
+        qd_consistent.add(e < 2e-4 + 1e-3 * dq.cwiseAbs().maxCoeff(), e, where);
       }
     }
   }

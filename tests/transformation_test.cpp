@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dlc/flight_momentum.hpp"
 #include "dlc/jump_kinematics.hpp"
 #include "dlc/jump_profile.hpp"
 #include "test_support.hpp"
@@ -228,7 +229,7 @@ TEST_CASE("The vertical jump pushes with both pairs in phase 2", "[dynamics]") {
   CHECK(rear > 0.25 * (front + rear));
 }
 
-TEST_CASE("Flight is ballistic: constant vx and pitch rate, vz falls by g t", "[dynamics]") {
+TEST_CASE("Flight: ballistic translation, conserved whole-body angular momentum", "[dynamics]") {
   const dlc::Plan& plan = dlc_test::default_plan("front_jump");
   REQUIRE(plan.evaluation.transformed);
   const JumpProfile& p = plan.profile;
@@ -240,23 +241,35 @@ TEST_CASE("Flight is ballistic: constant vx and pitch rate, vz falls by g t", "[
   const double vx2 = b.x.derivative()(b.T), vz2 = b.z.derivative()(b.T);
   const double w2 = b.theta.derivative()(b.T);
   const double h = 1e-4;
+  const dlc::RobotModel& model = dlc_test::context().model;
+  const dlc::JumpKinematics kin(model, plan.setup, p, plan.landing);
+  auto momentum = [&](double t, double omega) {
+    std::array<Eigen::Vector3d, dlc::kLegs> q, qd;
+    for (int leg = 0; leg < dlc::kLegs; ++leg) kin.swings()[leg].at(t, &q[leg], &qd[leg]);
+    const dlc::SagittalMomentum sm = dlc::sagittal_momentum(model, q, qd);
+    return sm.inertia * omega + sm.coupling;
+  };
+  // The trunk leaves the ground with the push phase's pitch rate and lands at the target pitch.
+  CHECK(p.state(p.t2 + 1e-9).omega == Approx(w2).margin(2e-4));  // the iteration tolerance
+  CHECK(p.state(p.t3).pos.theta == Approx(plan.target.pitch).margin(1e-9));
+  CHECK(std::abs(p.state(0.5 * (p.t2 + p.t3)).omega - w2) > 1e-3);  // the legs do move it
   for (int k = 1; k < 50; ++k) {
     const double t = p.t2 + (p.t3 - p.t2) * k / 50.0, tau = t - p.t2;
     const dlc::CoMState s = p.state(t);
     INFO("t = " << t);
     CHECK(s.vx == Approx(vx2).margin(1e-9));
     CHECK(s.vz == Approx(vz2 - g * tau).margin(1e-9));
-    // Zero torque in flight: the angular momentum Iyy ω is conserved.
-    CHECK(s.omega == Approx(w2).margin(1e-9));
     CHECK(s.pos.x == Approx(x2 + vx2 * tau).margin(1e-9));
     CHECK(s.pos.z == Approx(z2 + vz2 * tau - 0.5 * g * tau * tau).margin(1e-9));
-    CHECK(s.pos.theta == Approx(th2 + w2 * tau).margin(1e-9));
-    // The reported velocities are the derivatives of the reported positions; z̈ = −g, ẍ = θ̈ = 0.
+    // Zero torque in flight: the whole robot's angular momentum A ω + C (trunk and swinging legs)
+    // stays what it was at take-off, so the trunk's own rate changes while the legs swing.
+    CHECK(momentum(t, s.omega) == Approx(momentum(p.t2, w2)).epsilon(2e-3));
+    // The reported velocities are the derivatives of the reported positions; z̈ = −g, ẍ = 0.
     if (t + h < p.t3) {
       const dlc::CoMState a = p.state(t - h), c = p.state(t + h);
       CHECK((c.pos.x - a.pos.x) / (2 * h) == Approx(s.vx).margin(1e-7));
       CHECK((c.pos.z - a.pos.z) / (2 * h) == Approx(s.vz).margin(1e-7));
-      CHECK((c.pos.theta - a.pos.theta) / (2 * h) == Approx(s.omega).margin(1e-7));
+      CHECK((c.pos.theta - a.pos.theta) / (2 * h) == Approx(s.omega).margin(1e-4));
       CHECK((c.pos.z - 2 * s.pos.z + a.pos.z) / (h * h) == Approx(-g).margin(1e-3));
       CHECK((c.pos.x - 2 * s.pos.x + a.pos.x) / (h * h) == Approx(0.0).margin(1e-3));
     }

@@ -27,7 +27,7 @@ double Evaluation::fitness(double energy_ref) const {
 
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
                          const LandingPose& landing, const JumpProfile& profile,
-                         const EvaluationOptions& options) {
+                         const EvaluationOptions& options, double max_touchdown_pitch_rate) {
   Evaluation ev;
   ev.transformed = true;
   const std::array<bool, kLegs> mask = options.mirror_pairs
@@ -77,6 +77,10 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
     visit(kin.at(profile.t2 + tau, 2), options.dt, true);
   }
   if (!landing.reachable) v[4] += 1.0 + landing.excess;
+  // A landing that still pitches fast tips over on the feet that hit first.
+  const double touchdown_rate = std::abs(profile.state(profile.t3).omega);
+  if (touchdown_rate > max_touchdown_pitch_rate)
+    v[4] += (touchdown_rate - max_touchdown_pitch_rate) / max_touchdown_pitch_rate;
   return ev;
 }
 

@@ -1,6 +1,7 @@
 #include "dlc/jump_problem.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace dlc {
@@ -68,14 +69,24 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
                                  JumpProfile* profile_out) const {
   JumpProfile local;
   JumpProfile& profile = profile_out ? *profile_out : local;
-  const std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
+  std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
+  if (failure.empty() && options_.flight_leg_momentum) {
+    // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
+    const double T3 = profile.t3 - profile.t2;
+    const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200);
+    // Screening (coarse grid) converges the take-off rate loosely; the fine check tightly.
+    const double tolerance = options.dt > 0.005 ? 1e-2 : 1e-4;
+    failure = apply_flight_momentum(model_, motion_, setup_, landing_, &profile, steps, tolerance);
+  }
   if (!failure.empty()) {
     Evaluation ev;
     ev.transformed = false;
     ev.failure = failure;
+    ev.violation[0] = 1.0;  // group 1: no transformation
     return ev;
   }
-  return evaluate_jump(model_, setup_, landing_, profile, options);
+  return evaluate_jump(model_, setup_, landing_, profile, options,
+                       motion_.max_touchdown_pitch_rate);
 }
 
 double JumpProblem::fitness(const optim::Vector& x) const {

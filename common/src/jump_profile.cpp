@@ -150,12 +150,23 @@ CoMState JumpProfile::state(double t) const {
     s.vx = takeoff.vx;
     s.vz = takeoff.vz - gravity * tau;
     s.omega = takeoff.omega;
+    if (!flight_theta.empty()) {
+      // Piecewise-linear ω between the table's points, θ its exact integral.
+      const std::size_t last = flight_theta.size() - 1;
+      const std::size_t k = std::min(static_cast<std::size_t>(tau / flight_step), last - 1);
+      const double u = tau - k * flight_step;
+      const double w0 = flight_omega[k], w1 = flight_omega[k + 1];
+      const double slope = (w1 - w0) / flight_step;
+      s.omega = w0 + slope * u;
+      s.pos.theta = flight_theta[k] + w0 * u + 0.5 * slope * u * u;
+    }
   }
   return s;
 }
 
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
-                               const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out) {
+                               const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out,
+                               double takeoff_omega) {
   const double m = model.mass, g = model.gravity, I = model.inertia.y();
   const double T1 = w.T1, T2 = w.T2;
   double T3 = w.T3;
@@ -170,6 +181,9 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   JumpProfile& p = *out;
   p.gravity = g;
   p.waypoints = w;
+  p.flight_step = 0;
+  p.flight_theta.clear();
+  p.flight_omega.clear();
   p.waypoints.T3 = T3;
   p.t1 = T1;
   p.t2 = T1 + T2;
@@ -215,7 +229,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   to.pos = w.s2;
   to.vx = (target.x - w.s2.x) / T3;
   to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
-  to.omega = (target.pitch - w.s2.theta) / T3;
+  to.omega = std::isnan(takeoff_omega) ? (target.pitch - w.s2.theta) / T3 : takeoff_omega;
 
   // ---- Phase 2.
   StancePhase& b = p.phase2;

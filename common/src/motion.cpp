@@ -142,6 +142,9 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       m.default_target.pitch = number(def["pitch"], path, where + "default.pitch");
       if (m.uses_apex()) m.default_target.apex = number(def["apex"], path, where + "default.apex");
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
+      if (n["max_touchdown_pitch_rate"])
+        m.max_touchdown_pitch_rate =
+            number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");
     } catch (const YAML::Exception& e) {
       fail(path, "'" + where + "': " + e.what());
     }

@@ -93,7 +93,22 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
                 {"velocity_limit", model.joint_speed_limit},
                 {"joint_min", vec(model.joint_min)},
                 {"joint_max", vec(model.joint_max)},
-                {"gravity", model.gravity}};
+                {"gravity", model.gravity},
+                // The multibody details behind the flight model: in flight the whole robot's
+                // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
+                {"links",
+                 {{"hip_offset", vec(model.hip_offset)},
+                  {"thigh", model.l2},
+                  {"body", {{"mass", model.mass_body}, {"iyy", model.body_iyy}}},
+                  {"abad", {{"mass", model.mass_abad}, {"iyy", model.abad_iyy}}},
+                  {"hip",
+                   {{"mass", model.mass_hip},
+                    {"iyy", model.hip_iyy},
+                    {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
+                  {"knee",
+                   {{"mass", model.mass_knee},
+                    {"iyy", model.knee_iyy},
+                    {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
   j["dt"] = dt;
   j["samples"] = json::array();
   if (plan.evaluation.transformed) {

@@ -86,6 +86,14 @@ std::string RobotModel::hash() const {
   put(mass_abad);
   put(mass_hip);
   put(mass_knee);
+  put(body_iyy);
+  put(abad_iyy);
+  put(hip_iyy);
+  put(knee_iyy);
+  put(hip_com.x());
+  put(hip_com.y());
+  put(knee_com.x());
+  put(knee_com.y());
   put3(torque_limit);
   put(joint_speed_limit);
   put3(joint_min);
@@ -120,6 +128,19 @@ RobotModel load_robot_model(const std::string& path) {
   m.mass_abad = number(masses, "abad", path, "masses.");
   m.mass_hip = number(masses, "hip", path, "masses.");
   m.mass_knee = number(masses, "knee", path, "masses.");
+  YAML::Node links = child(root, "links", path, "");
+  m.body_iyy = number(links, "body_iyy", path, "links.");
+  m.abad_iyy = number(links, "abad_iyy", path, "links.");
+  m.hip_iyy = number(links, "hip_iyy", path, "links.");
+  m.knee_iyy = number(links, "knee_iyy", path, "links.");
+  for (auto [key, out] : {std::pair<const char*, Eigen::Vector2d*>{"hip_com", &m.hip_com},
+                          {"knee_com", &m.knee_com}}) {
+    YAML::Node v = child(links, key, path, "links.");
+    if (!v.IsSequence() || v.size() != 2)
+      fail(path, std::string("key 'links.") + key + "' must be a list of 2");
+    *out = {v[0].as<double>(), v[1].as<double>()};
+    if (!out->allFinite()) fail(path, std::string("key 'links.") + key + "' is not finite");
+  }
   YAML::Node limits = child(root, "limits", path, "");
   m.torque_limit = vec3(limits, "torque", path, "limits.");
   m.joint_speed_limit = number(limits, "joint_speed", path, "limits.");

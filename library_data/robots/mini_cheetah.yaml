@@ -21,6 +21,13 @@ masses:                          # kg, for the multibody simulator (Cheetah-Soft
   abad: 0.54
   hip: 0.634
   knee: 0.064
+links:                           # multibody details used by the planner's flight model
+  body_iyy: 0.036203             # kg·m², trunk pitch inertia (MiniCheetah.h bodyRotationalInertia)
+  hip_com: [0.0, -0.02]          # m, thigh CoM (x, z) in the thigh frame, from the hip joint
+  hip_iyy: 0.002103              # kg·m², thigh inertia about its CoM
+  knee_com: [0.0, -0.061]        # m, shank CoM (x, z) in the shank frame, from the knee joint
+  knee_iyy: 0.000248             # kg·m², shank inertia about its CoM
+  abad_iyy: 0.00056              # kg·m², abad link (moves with the trunk in the sagittal plane)
 limits:
   torque: [17.0, 17.0, 26.0]     # N·m abad, hip, knee (Cheetah-Software rt_spi hardware clamp)
   joint_speed: 27.0              # rad/s, every joint (CUHK Mini Cheetah fork)

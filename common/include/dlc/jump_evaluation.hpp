@@ -33,8 +33,9 @@ struct Evaluation {
 // Feasible plans have fitness < 1; fitness ≥ 10 means some group is violated.
 constexpr double kFeasibleFitnessBound = 1.0;
 
+// max_touchdown_pitch_rate: the motion's landing limit on the trunk pitch rate (group 5).
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
                          const LandingPose& landing, const JumpProfile& profile,
-                         const EvaluationOptions& options);
+                         const EvaluationOptions& options, double max_touchdown_pitch_rate = 1e9);
 
 }  // namespace dlc

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "dlc/cspace.hpp"
+#include "dlc/flight_momentum.hpp"
 #include "dlc/jump_evaluation.hpp"
 #include "dlc/optim/problem.hpp"
 
@@ -19,6 +20,10 @@ struct JumpProblemOptions {
   double screen_dt = 0.01;
   double screen_margin = 0.03;
   double final_dt = 0.002;
+  // Flight with the legs' momentum (flight_momentum.hpp): the take-off pitch rate accounts for
+  // the trunk's counter-rotation while the legs swing. Off = rigid-body flight, which lands
+  // flips short of their turn on the multibody robot. Costs ~1.5x per evaluation.
+  bool flight_leg_momentum = true;
 };
 
 class JumpProblem final : public optim::Problem {

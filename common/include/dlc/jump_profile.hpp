@@ -3,7 +3,9 @@
 // D = [s(t1/2), s(t1), s(t2), T1, T2, T3] → piecewise-polynomial ground reaction forces and the
 // CoM trajectory they produce under the planar (sagittal) single-rigid-body dynamics.
 #include <array>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "dlc/motion.hpp"
 #include "dlc/polynomial.hpp"
@@ -56,6 +58,10 @@ struct JumpProfile {
   double t1 = 0, t2 = 0, t3 = 0;
   double gravity = 9.81;
   JumpWaypoints waypoints;
+  // Flight pitch with the legs' momentum (flight_momentum.hpp): θ and ω every flight_step from
+  // t2. Empty = rigid-body flight (constant pitch rate).
+  double flight_step = 0;
+  std::vector<double> flight_theta, flight_omega;
 
   CoMState state(double t) const;  // t ∈ [0, t3], clamped
   // 0: four-foot phase, 1: push phase, 2: flight
@@ -64,9 +70,11 @@ struct JumpProfile {
 
 // Returns an empty string on success, otherwise why the transformation does not exist
 // (a singular pitch system, an apex below the take-off height, ...).
+// takeoff_omega: the pitch rate phase 2 must end with; NaN = the rigid-body value (θ3 − θ2)/T3.
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
                                const JumpSetup& setup, const JumpWaypoints& waypoints,
-                               JumpProfile* out);
+                               JumpProfile* out,
+                               double takeoff_omega = std::numeric_limits<double>::quiet_NaN());
 
 // For apex motions the flight time follows from the apex height: the ballistic flight from z2
 // through the apex H down to the landing height z3. Returns a negative value when H ≤ z2.

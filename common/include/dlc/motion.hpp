@@ -42,6 +42,9 @@ struct MotionSpec {
   std::optional<Interval> range_apex;  // present ⇔ the motion is specified by its apex height
   Target default_target;
   double energy_ref = 50;
+  // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
+  // that still pitches forward hits with the front feet first and tips over (group 5).
+  double max_touchdown_pitch_rate = 1e9;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // Empty when the target is valid; otherwise a message naming the field and the range.

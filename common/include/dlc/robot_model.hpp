@@ -30,6 +30,10 @@ struct RobotModel {
   double l1 = 0, l2 = 0, l3 = 0, l4 = 0;                 // abad link, thigh, shank, knee y offset
   Eigen::Vector3d body_box = Eigen::Vector3d::Zero();
   double mass_body = 0, mass_abad = 0, mass_hip = 0, mass_knee = 0;
+  // Sagittal multibody details for the flight model: link CoMs (x, z) in their link frames and
+  // pitch inertias about the link CoMs.
+  double body_iyy = 0, abad_iyy = 0, hip_iyy = 0, knee_iyy = 0;
+  Eigen::Vector2d hip_com = Eigen::Vector2d::Zero(), knee_com = Eigen::Vector2d::Zero();
   Eigen::Vector3d torque_limit = Eigen::Vector3d::Zero();
   double joint_speed_limit = 0;
   Eigen::Vector3d joint_min = Eigen::Vector3d::Zero();

@@ -36,7 +36,7 @@ struct ControllerParameters {
   // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};
-  std::array<double, 3> kd_land{0.8, 0.8, 0.8};
+  std::array<double, 3> kd_land{3.0, 3.0, 3.0};
   double landing_q_cutoff_hz = 4.0;     // low-pass on the landing joint targets
   double landing_tau_cutoff_hz = 10.0;  // low-pass on the commanded torque after touchdown
                                         // (a cutoff <= 0 disables that filter)
