@@ -84,10 +84,11 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
 
   robot::ControllerParameters params;
   const bool hind_leg_landing = std::abs(wrap(info.target_pitch) + kPi / 2) < 0.1;
-  // Landing settles into the stand pose, or holds the plan's last pose on the hind legs.
+  // Landing settles into the stand pose on all four feet; a two-leg jump first lands on the hind
+  // legs and then comes down onto the front feet.
   const std::array<double, 3> stand{0.0, -0.8, 1.6};
   for (int i = 0; i < robot::kJoints; ++i)
-    params.landing_pose[i] = hind_leg_landing ? plan->samples.back().q[i] : stand[i % 3];
+    params.landing_pose[i] = stand[i % 3];
   auto override_gain = [](std::array<double, 3>& gains, double v) {
     if (v >= 0) gains = {v, v, v};
   };
