@@ -40,7 +40,7 @@ SimColumns simulate(const std::string& plan_path, const std::string& dir, bool e
   if (!enabled) return c;
   std::filesystem::create_directories(dir);
   dlc::sim::RunOptions options;
-  options.filmstrip_frames = 6;
+  options.filmstrip_frames = 8;
   options.filmstrip_path = dir + "/filmstrip.png";
   const dlc::sim::SimResult r = dlc::sim::run_plan_file(plan_path, options);
   {
