@@ -44,7 +44,7 @@ void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
 }
 
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
-                                 const JumpSetup& setup) {
+                                 const JumpSetup& setup, double touchdown_vx) {
   LandingPose out;
   const Target& t = setup.target;
   const Eigen::Matrix3d R = pitch_rotation(t.pitch);
@@ -58,7 +58,7 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
       continue;
     }
     const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
-    const Eigen::Vector3d foot(hip_world.x() + stand_foot_x.x(), side_sign(leg) * setup.foot_y,
+    const Eigen::Vector3d foot(hip_world.x() + stand_foot_x.x() + model.landing_foot_lead * touchdown_vx, side_sign(leg) * setup.foot_y,
                                setup.ground_land);
     const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
     IkResult ik = inverse_kinematics(model, leg, rel);

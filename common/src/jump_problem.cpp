@@ -11,7 +11,6 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
     : model_(model), motion_(motion), setup_(setup), cspace_(cspace), options_(options) {
   if (options_.use_cspace && !cspace_)
     throw std::invalid_argument("use_cspace needs C-space tables");
-  landing_ = compute_landing_pose(model_, motion_, setup_);
   const double origin[3] = {setup_.start.x, setup_.ground_start, 0.0};
   const CSpaceBox full =
       cspace_ ? cspace_->get(ContactMode::four_feet).box() : default_cspace_box();
@@ -37,6 +36,11 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
     bounds_.lower.push_back(motion_.t_space[i].min);
     bounds_.upper.push_back(motion_.t_space[i].max);
   }
+}
+
+LandingPose JumpProblem::landing_for(const JumpProfile& profile) const {
+  // The flight's horizontal speed is set by s(t2), the target and T3; the ω iteration keeps it.
+  return compute_landing_pose(model_, motion_, setup_, profile.takeoff.vx);
 }
 
 JumpWaypoints JumpProblem::decode(const optim::Vector& x) const {
@@ -70,13 +74,14 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
   JumpProfile local;
   JumpProfile& profile = profile_out ? *profile_out : local;
   std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
+  const LandingPose landing = failure.empty() ? landing_for(profile) : LandingPose{};
   if (failure.empty() && options_.flight_leg_momentum) {
     // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
     const double T3 = profile.t3 - profile.t2;
     const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200);
     // Screening (coarse grid) converges the take-off rate loosely; the fine check tightly.
     const double tolerance = options.dt > 0.005 ? 1e-2 : 1e-4;
-    failure = apply_flight_momentum(model_, motion_, setup_, landing_, &profile, steps, tolerance);
+    failure = apply_flight_momentum(model_, motion_, setup_, landing, &profile, steps, tolerance);
   }
   if (!failure.empty()) {
     Evaluation ev;
@@ -85,7 +90,7 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
     ev.violation[0] = 1.0;  // group 1: no transformation
     return ev;
   }
-  return evaluate_jump(model_, setup_, landing_, profile, options,
+  return evaluate_jump(model_, setup_, landing, profile, options,
                        motion_.max_touchdown_pitch_rate);
 }
 

@@ -76,10 +76,11 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
   plan.motion = motion_name;
   plan.target = target;
   plan.setup = setup;
-  plan.landing = problem.landing();
+
   EvaluationOptions fine;
   fine.dt = params.problem.final_dt;
   plan.evaluation = problem.evaluate(result.best, fine, &plan.profile);
+  plan.landing = problem.landing_for(plan.profile);
   plan.violated_group = plan.evaluation.violated_group();
   plan.feasible = plan.violated_group == 0;
   plan.fitness = plan.evaluation.fitness(motion.energy_ref);

@@ -100,6 +100,7 @@ std::string RobotModel::hash() const {
   put3(joint_max);
   put3(stand_joints);
   put3(tuck_joints);
+  put(landing_foot_lead);
   put(control_rate_hz);
   const std::string text = s.str();
   return fnv1a64_hex(text.data(), text.size());
@@ -149,6 +150,7 @@ RobotModel load_robot_model(const std::string& path) {
   YAML::Node stance = child(root, "stance", path, "");
   m.stand_joints = vec3(stance, "stand_joints", path, "stance.");
   m.tuck_joints = vec3(stance, "tuck_joints", path, "stance.");
+  m.landing_foot_lead = number(stance, "landing_foot_lead", path, "stance.");
   YAML::Node control = child(root, "control", path, "");
   m.control_rate_hz = number(control, "rate_hz", path, "control.");
 

@@ -36,5 +36,7 @@ limits:
 stance:
   stand_joints: [0.0, -0.8, 1.6] # rad, nominal standing pose; the foot is ≈0.28 m under the hip
   tuck_joints: [0.0, -1.2, 2.4]  # rad, legs folded in flight: the foot ≈0.15 m under the hip
+  landing_foot_lead: 0.06        # s, landing feet touch down vx·lead ahead of their hips, so a
+                                 # robot arriving with forward speed does not tip over its feet
 control:
   rate_hz: 500                   # robot control loop (dt = 2 ms), the plan's sample rate

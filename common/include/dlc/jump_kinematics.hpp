@@ -46,8 +46,10 @@ struct LandingPose {
   bool reachable = true;
   double excess = 0;  // graded unreachability
 };
+// touchdown_vx: the horizontal CoM speed at touchdown; the landing feet lead their hips by
+// model.landing_foot_lead · vx (a Raibert-style foot placement).
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
-                                 const JumpSetup& setup);
+                                 const JumpSetup& setup, double touchdown_vx = 0.0);
 
 class JumpKinematics {
  public:

@@ -43,7 +43,8 @@ class JumpProblem final : public optim::Problem {
                       JumpProfile* profile = nullptr) const;
 
   const JumpSetup& setup() const { return setup_; }
-  const LandingPose& landing() const { return landing_; }
+  // The landing pose of a profile: the feet lead the hips according to the touchdown speed.
+  LandingPose landing_for(const JumpProfile& profile) const;
   const MotionSpec& motion() const { return motion_; }
   const JumpProblemOptions& options() const { return options_; }
 
@@ -53,7 +54,6 @@ class JumpProblem final : public optim::Problem {
   JumpSetup setup_;
   const CSpaceSet* cspace_;
   JumpProblemOptions options_;
-  LandingPose landing_;
   optim::Bounds bounds_;
 };
 

@@ -40,6 +40,7 @@ struct RobotModel {
   Eigen::Vector3d joint_max = Eigen::Vector3d::Zero();
   Eigen::Vector3d stand_joints = Eigen::Vector3d::Zero();
   Eigen::Vector3d tuck_joints = Eigen::Vector3d::Zero();  // folded leg in flight
+  double landing_foot_lead = 0;  // s: landing feet placed vx·lead ahead of the hips
   double control_rate_hz = 500;
 
   // Position of leg's abad joint relative to the CoM, body frame.
