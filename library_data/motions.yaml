@@ -52,6 +52,7 @@ motions:
     range: {x: [-0.3, 0.1], z: [0.2, 0.3], pitch: [-6.283185307179586, -6.283185307179586]}
     default: {x: -0.1, z: 0.26, pitch: -6.283185307179586}
     energy_ref: 80
+    max_touchdown_pitch_rate: 10.0  # faster flips tumble on landing (simulator)
   two_leg_jump:
     description: rear up and jump onto the hind legs, landing pitch -π/2
     schedule: four_then_rear
