@@ -8,4 +8,4 @@ RUN ./scripts/install_deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN ./dlc build && cp build/bin/dlc_* /usr/local/bin/
 ENV DLC_DATA_DIR=/src/library_data
-CMD ["dlc_demo", "--out", "/tmp/out"]
+CMD ["dlc_demo", "--out", "/tmp/out"]  # plans and simulates the demo set
