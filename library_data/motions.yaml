@@ -2,6 +2,7 @@
 # the start CoM at x = 0 above flat ground z = 0 in the stand pose. Units: m, rad, s.
 #
 # schedule:   four_then_rear   four feet [0,t1] → rear pair [t1,t2] → flight [t2,t3]
+#             four_then_front  four feet [0,t1] → front pair [t1,t2] → flight (rear jump)
 #             four_then_four   four feet [0,t1] → four feet [t1,t2] (min-norm force, linear
 #                              front/rear split fixed by the pitch conditions) → flight
 # landing:    four_feet | rear_pair   which feet must reach the ground at the target
@@ -25,6 +26,19 @@ motions:
       - {x: [-0.10, 0.20], z: [0.28, 0.50], pitch: [-1.2, 0.2]}
     range: {x: [0.2, 0.8], z: [0.2, 0.35], pitch: [0.0, 0.0]}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
+    energy_ref: 50
+  rear_jump:
+    description: backward jump, front legs push last (the front jump mirrored)
+    schedule: four_then_front
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, front_pair]
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    search_window:
+      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.4, 0.5]}
+      - {x: [-0.05, 0.25], z: [0.15, 0.35], pitch: [-0.4, 0.6]}
+      - {x: [-0.20, 0.10], z: [0.28, 0.50], pitch: [-0.2, 1.2]}
+    range: {x: [-0.5, -0.1], z: [0.2, 0.35], pitch: [0.0, 0.0]}
+    default: {x: -0.3, z: 0.28, pitch: 0.0}
     energy_ref: 50
   vertical_jump:
     description: four-leg vertical jump to an apex height, landing in place

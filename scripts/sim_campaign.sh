@@ -12,6 +12,7 @@ mkdir -p "$out"
 # motion  x-range  z-range  apex-range (empty: not an apex motion)
 ranges=(
   "front_jump 0.2 0.8 0.2 0.35 - -"
+  "rear_jump -0.5 -0.1 0.2 0.35 - -"
   "vertical_jump 0 0 0.2 0.35 0.4 0.8"
   "backflip -0.3 0.1 0.2 0.3 - -"
   "two_leg_jump -0.2 0.2 0.4 0.55 - -"

@@ -55,7 +55,8 @@ TEST_CASE("shipped C-space tables equal freshly generated ones", "[library_data]
 
 TEST_CASE("shipped motion catalogue loads and every default target is valid", "[library_data]") {
   const dlc::MotionCatalogue cat = dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path());
-  for (const char* name : {"front_jump", "vertical_jump", "backflip", "two_leg_jump"}) {
+  for (const char* name :
+       {"front_jump", "rear_jump", "vertical_jump", "backflip", "two_leg_jump"}) {
     REQUIRE(cat.contains(name));
     const dlc::MotionSpec& m = cat.get(name);
     CHECK(m.validate(m.default_target).empty());

@@ -391,9 +391,13 @@ void verify_plan_file(const std::string& motion) {
   CHECK(f.phases[2].start == Approx(f.phases[1].end).margin(1e-12));
   CHECK(f.phases[2].end == Approx(T1 + T2 + T3).margin(1e-9));
   CHECK(f.phases[0].contact == (std::array<int, 4>{1, 1, 1, 1}));
-  CHECK(f.phases[1].contact[2] == 1);  // the rear pair pushes last in every motion
-  CHECK(f.phases[1].contact[3] == 1);
+  // The rear pair pushes last, except in the rear jump, where the front pair does.
+  const int last_pair = motion == "rear_jump" ? 0 : 2;
+  CHECK(f.phases[1].contact[last_pair] == 1);
+  CHECK(f.phases[1].contact[last_pair + 1] == 1);
+  if (motion == "rear_jump") CHECK(f.phases[1].contact == (std::array<int, 4>{1, 1, 0, 0}));
   CHECK(f.phases[1].contact[0] == f.phases[1].contact[1]);  // pairs move together
+  CHECK(f.phases[1].contact[2] == f.phases[1].contact[3]);
   CHECK(f.phases[2].contact == (std::array<int, 4>{0, 0, 0, 0}));
   if (motion == "vertical_jump") CHECK(f.phases[1].contact == (std::array<int, 4>{1, 1, 1, 1}));
   const double t3 = f.phases[2].end;
@@ -657,4 +661,8 @@ TEST_CASE("Exported backflip plan re-integrates (limits checked if feasible)", "
 
 TEST_CASE("Exported two_leg_jump plan re-integrates (limits checked if feasible)", "[planfile]") {
   verify_plan_file("two_leg_jump");
+}
+
+TEST_CASE("Exported rear_jump plan re-integrates and respects every limit", "[planfile]") {
+  verify_plan_file("rear_jump");
 }

@@ -138,11 +138,12 @@ void check_reproduces_waypoints(const std::string& motion_name, const JumpWaypoi
   CHECK(p.t2 == Approx(T1 + T2).margin(1e-12));
   CHECK(p.t3 == Approx(T1 + T2 + T3).margin(1e-9));
 
-  // Contact schedule: four feet, then the rear pair (or all four for the vertical jump).
+  // Contact schedule: four feet, then the rear pair, the front pair (rear jump) or all four
+  // (vertical jump).
   CHECK(p.phase1.front_contact);
   CHECK(p.phase1.rear_contact);
-  CHECK(p.phase2.rear_contact);
-  CHECK(p.phase2.front_contact == (motion.schedule == dlc::Schedule::four_then_four));
+  CHECK(p.phase2.rear_contact == (motion.schedule != dlc::Schedule::four_then_front));
+  CHECK(p.phase2.front_contact == (motion.schedule != dlc::Schedule::four_then_rear));
 
   const double tol = 1e-6;
   auto check_pose = [&](const State& y, const dlc::PlanarState& s, const char* what) {

@@ -18,7 +18,8 @@
 
 namespace {
 
-const char* kDemoMotions[] = {"front_jump", "vertical_jump", "backflip", "two_leg_jump"};
+const char* kDemoMotions[] = {"front_jump", "rear_jump", "vertical_jump", "backflip",
+                              "two_leg_jump"};
 
 std::string describe_target(const dlc::Target& t) {
   char buf[96];

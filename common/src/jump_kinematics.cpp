@@ -58,8 +58,9 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
       continue;
     }
     const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
-    const Eigen::Vector3d foot(hip_world.x() + stand_foot_x.x() + model.landing_foot_lead * touchdown_vx, side_sign(leg) * setup.foot_y,
-                               setup.ground_land);
+    const Eigen::Vector3d foot(
+        hip_world.x() + stand_foot_x.x() + model.landing_foot_lead * touchdown_vx,
+        side_sign(leg) * setup.foot_y, setup.ground_land);
     const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
     IkResult ik = inverse_kinematics(model, leg, rel);
     if (!ik.reachable) {

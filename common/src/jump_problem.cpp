@@ -90,8 +90,7 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
     ev.violation[0] = 1.0;  // group 1: no transformation
     return ev;
   }
-  return evaluate_jump(model_, setup_, landing, profile, options,
-                       motion_.max_touchdown_pitch_rate);
+  return evaluate_jump(model_, setup_, landing, profile, options, motion_.max_touchdown_pitch_rate);
 }
 
 double JumpProblem::fitness(const optim::Vector& x) const {

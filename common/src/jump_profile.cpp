@@ -19,7 +19,8 @@
 // Flight, duration T3: ballistic, so the take-off velocity is fixed by s(t2) and the target s(t3):
 //   v(t2) = ((x3 − x2)/T3, (z3 − z2 + g T3²/2)/T3, (θ3 − θ2)/T3).
 //
-// Phase 2, one pair at (x_c, g_c), τ ∈ [0, T2]: Fx, Fz quadratic. Position and velocity at T2 give
+// Phase 2, one pair at (x_c, g_c) — the rear pair, or the front pair for a rear jump —
+//   τ ∈ [0, T2]: Fx, Fz quadratic. Position and velocity at T2 give
 //   2 equations for 3 coefficients: F = P + λ N with P the b2 = 0 particular solution and
 //   N(τ) = τ² − T2 τ + T2²/6, whose double integral M and its derivative vanish at T2
 //   (M(0)=Ṁ(0)=0). Then x = x_P + λ M/m, z = z_P + μ M/m and Iyy θ̈ = (g_c − z)Fx − (x_c − x)Fz = A
@@ -244,10 +245,12 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   const Polynomial xP = integrate_motion(px * (1.0 / m), x1, vx1);
   const Polynomial zP = integrate_motion(pz * (1.0 / m) - Polynomial::constant(g), z1, vz1);
 
-  if (motion.schedule == Schedule::four_then_rear) {
-    b.front_contact = false;
-    b.rear_contact = true;
-    const double xc = xr, gc = g0;
+  if (motion.schedule != Schedule::four_then_four) {
+    // One pair pushes last: the rear pair (front jump, flips) or the front pair (rear jump).
+    const bool front_pushes = motion.schedule == Schedule::four_then_front;
+    b.front_contact = front_pushes;
+    b.rear_contact = !front_pushes;
+    const double xc = front_pushes ? xf : xr, gc = g0;
     const Polynomial A =
         ((Polynomial::constant(gc) - zP) * px - (Polynomial::constant(xc) - xP) * pz) * (1.0 / I);
     const Polynomial B = ((Polynomial::constant(gc) - zP) * N + M * pz * (1.0 / m)) * (1.0 / I);
@@ -258,10 +261,10 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
     Solve2 s = solve2(thB(T2), thC(T2), dB(T2), dC(T2), w.s2.theta - thA(T2), to.omega - dA(T2));
     if (!s.ok) return "phase-2 pitch system singular";
     const double lambda = s.a, mu = s.b;
-    b.fx_rear = px + N * lambda;
-    b.fz_rear = pz + N * mu;
-    b.fx_front = Polynomial::constant(0.0);
-    b.fz_front = Polynomial::constant(0.0);
+    (front_pushes ? b.fx_front : b.fx_rear) = px + N * lambda;
+    (front_pushes ? b.fz_front : b.fz_rear) = pz + N * mu;
+    (front_pushes ? b.fx_rear : b.fx_front) = Polynomial::constant(0.0);
+    (front_pushes ? b.fz_rear : b.fz_front) = Polynomial::constant(0.0);
     b.x = xP + M * (lambda / m);
     b.z = zP + M * (mu / m);
     b.theta = thA + thB * lambda + thC * mu;

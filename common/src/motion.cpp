@@ -96,10 +96,13 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       const std::string schedule = n["schedule"] ? n["schedule"].as<std::string>() : "";
       if (schedule == "four_then_rear")
         m.schedule = Schedule::four_then_rear;
+      else if (schedule == "four_then_front")
+        m.schedule = Schedule::four_then_front;
       else if (schedule == "four_then_four")
         m.schedule = Schedule::four_then_four;
       else
-        fail(path, "'" + where + "schedule' must be four_then_rear or four_then_four");
+        fail(path,
+             "'" + where + "schedule' must be four_then_rear, four_then_front or four_then_four");
       const std::string landing = n["landing"] ? n["landing"].as<std::string>() : "";
       if (landing == "four_feet")
         m.landing = Landing::four_feet;

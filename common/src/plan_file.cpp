@@ -82,8 +82,10 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
            {"contact", {front ? 1 : 0, front ? 1 : 0, rear ? 1 : 0, rear ? 1 : 0}}});
     };
     phase("four_contact", 0.0, p.t1, true, true);
-    phase(p.phase2.front_contact ? "four_contact_push" : "rear_contact", p.t1, p.t2,
-          p.phase2.front_contact, p.phase2.rear_contact);
+    const char* push = p.phase2.front_contact && p.phase2.rear_contact
+                           ? "four_contact_push"
+                           : (p.phase2.front_contact ? "front_contact" : "rear_contact");
+    phase(push, p.t1, p.t2, p.phase2.front_contact, p.phase2.rear_contact);
     phase("flight", p.t2, p.t3, false, false);
   }
   j["robot"] = {{"mass", model.mass},

@@ -13,7 +13,7 @@ enum class ContactMode { four_feet, rear_pair, front_pair };
 const char* to_string(ContactMode mode);
 ContactMode contact_mode_from_string(const std::string& s);  // throws on unknown
 
-enum class Schedule { four_then_rear, four_then_four };
+enum class Schedule { four_then_rear, four_then_front, four_then_four };
 enum class Landing { four_feet, rear_pair };
 
 struct Interval {
