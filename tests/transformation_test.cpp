@@ -252,6 +252,7 @@ TEST_CASE("Flight: ballistic translation, conserved whole-body angular momentum"
   };
   // The trunk leaves the ground with the push phase's pitch rate and lands at the target pitch.
   CHECK(p.state(p.t2 + 1e-9).omega == Approx(w2).margin(2e-4));  // the iteration tolerance
+  CHECK(p.state(p.t2 + 1e-9).pos.theta == Approx(th2).margin(1e-6));
   CHECK(p.state(p.t3).pos.theta == Approx(plan.target.pitch).margin(1e-9));
   CHECK(std::abs(p.state(0.5 * (p.t2 + p.t3)).omega - w2) > 1e-3);  // the legs do move it
   for (int k = 1; k < 50; ++k) {

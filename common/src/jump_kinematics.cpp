@@ -96,12 +96,7 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     const double t_lo = pushes_in_phase2 ? profile_.t2 : profile_.t1;
     // Lift-off state: evaluate the stance leg at the end of its last contact phase.
     const StancePhase& ph = pushes_in_phase2 ? profile_.phase2 : profile_.phase1;
-    const double tau = ph.T;
-    CoMState com;
-    com.pos = {ph.x(tau), ph.z(tau), ph.theta(tau)};
-    com.vx = ph.vx(tau);
-    com.vz = ph.vz(tau);
-    com.omega = ph.omega(tau);
+    const CoMState com = ph.state(ph.T);
     LegState ls;
     stance_leg(com, pitch_rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
     LegSwing& sw = swing_[leg];
@@ -154,11 +149,7 @@ RobotState JumpKinematics::at(double t, int phase) const {
   s.phase = phase >= 0 ? phase : profile_.phase_at(t);
   if (s.phase == 0 || s.phase == 1) {
     const StancePhase& p = s.phase == 0 ? profile_.phase1 : profile_.phase2;
-    const double tau = t - p.t0;
-    s.com.pos = {p.x(tau), p.z(tau), p.theta(tau)};
-    s.com.vx = p.vx(tau);
-    s.com.vz = p.vz(tau);
-    s.com.omega = p.omega(tau);
+    s.com = p.state(t - p.t0);
   } else {
     s.com = profile_.state(t);
   }

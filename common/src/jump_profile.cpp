@@ -132,35 +132,26 @@ double flight_time_for_apex(double z2, double z3, double apex, double g) {
 
 CoMState JumpProfile::state(double t) const {
   t = std::clamp(t, 0.0, t3);
+  if (t < t1) return phase1.state(t);
+  if (t < t2) return phase2.state(t - t1);
+  // Flight: ballistic CoM; pitch from the rigid body or, when tabulated, from the momentum model.
+  const double tau = t - t2;
   CoMState s;
-  auto from_phase = [&](const StancePhase& p, double tau) {
-    s.pos = {p.x(tau), p.z(tau), p.theta(tau)};
-    s.vx = p.vx(tau);
-    s.vz = p.vz(tau);
-    s.omega = p.omega(tau);
-  };
-  if (t < t1) {
-    from_phase(phase1, t);
-  } else if (t < t2) {
-    from_phase(phase2, t - t1);
-  } else {
-    const double tau = t - t2;
-    s.pos = {takeoff.pos.x + takeoff.vx * tau,
-             takeoff.pos.z + takeoff.vz * tau - 0.5 * gravity * tau * tau,
-             takeoff.pos.theta + takeoff.omega * tau};
-    s.vx = takeoff.vx;
-    s.vz = takeoff.vz - gravity * tau;
-    s.omega = takeoff.omega;
-    if (!flight_theta.empty()) {
-      // Piecewise-linear ω between the table's points, θ its exact integral.
-      const std::size_t last = flight_theta.size() - 1;
-      const std::size_t k = std::min(static_cast<std::size_t>(tau / flight_step), last - 1);
-      const double u = tau - k * flight_step;
-      const double w0 = flight_omega[k], w1 = flight_omega[k + 1];
-      const double slope = (w1 - w0) / flight_step;
-      s.omega = w0 + slope * u;
-      s.pos.theta = flight_theta[k] + w0 * u + 0.5 * slope * u * u;
-    }
+  s.pos = {takeoff.pos.x + takeoff.vx * tau,
+           takeoff.pos.z + takeoff.vz * tau - 0.5 * gravity * tau * tau,
+           takeoff.pos.theta + takeoff.omega * tau};
+  s.vx = takeoff.vx;
+  s.vz = takeoff.vz - gravity * tau;
+  s.omega = takeoff.omega;
+  if (!flight_theta.empty()) {
+    // Piecewise-linear ω between the table's points, θ its exact integral.
+    const std::size_t last = flight_theta.size() - 1;
+    const std::size_t k = std::min(static_cast<std::size_t>(tau / flight_step), last - 1);
+    const double u = tau - k * flight_step;
+    const double w0 = flight_omega[k], w1 = flight_omega[k + 1];
+    const double slope = (w1 - w0) / flight_step;
+    s.omega = w0 + slope * u;
+    s.pos.theta = flight_theta[k] + w0 * u + 0.5 * slope * u * u;
   }
   return s;
 }

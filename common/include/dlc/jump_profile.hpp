@@ -39,17 +39,20 @@ struct JumpSetup {
 JumpSetup standard_setup(const RobotModel& model, const Target& target);
 
 // One stance phase, in local time τ ∈ [0, T]. Pair forces are the sum over the pair's two feet.
+struct CoMState {
+  PlanarState pos;
+  double vx = 0, vz = 0, omega = 0;  // world-frame velocities; omega = dθ/dt
+};
+
 struct StancePhase {
   double t0 = 0, T = 0;
   bool front_contact = false, rear_contact = false;
   Polynomial fx_front, fz_front, fx_rear, fz_rear;
   Polynomial x, z, theta;    // CoM trajectory
   Polynomial vx, vz, omega;  // their derivatives, kept because the evaluator needs them per sample
-};
-
-struct CoMState {
-  PlanarState pos;
-  double vx = 0, vz = 0, omega = 0;  // world-frame velocities; omega = dθ/dt
+  CoMState state(double tau) const {  // tau: local time in [0, T]
+    return {{x(tau), z(tau), theta(tau)}, vx(tau), vz(tau), omega(tau)};
+  }
 };
 
 struct JumpProfile {
