@@ -2,6 +2,7 @@
 #ifdef DLC_HAVE_SIM
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 
 #include "dlc/plan_file.hpp"
 #include "dlc_sim/jump_run.hpp"
@@ -35,8 +36,17 @@ TEST_CASE("a planned vertical jump lands upright in the simulator", "[sim]") {
   CHECK(apex == Approx(*target.apex).margin(0.1));
 }
 
-TEST_CASE("the simulator refuses a plan file that does not exist", "[sim]") {
+TEST_CASE("the simulator refuses a missing, truncated or foreign plan file as bad input", "[sim]") {
+  CHECK_THROWS_AS(dlc::sim::run_plan_file("/nonexistent/plan.json", {}), dlc::sim::BadPlanFile);
   CHECK_THROWS_WITH(dlc::sim::run_plan_file("/nonexistent/plan.json", {}),
                     Catch::Contains("/nonexistent/plan.json"));
+  const auto dir = std::filesystem::temp_directory_path() / "dlc_sim_test";
+  std::filesystem::create_directories(dir);
+  const std::string truncated = (dir / "truncated.json").string();
+  std::ofstream(truncated) << "{\"schema\": \"dlc.plan/1\", \"samples\": [";
+  CHECK_THROWS_AS(dlc::sim::run_plan_file(truncated, {}), dlc::sim::BadPlanFile);
+  const std::string foreign = (dir / "foreign.json").string();
+  std::ofstream(foreign) << "{\"schema\": \"dlc.plan/2\"}";
+  CHECK_THROWS_WITH(dlc::sim::run_plan_file(foreign, {}), Catch::Contains("dlc.plan/1"));
 }
 #endif

@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
         std::printf("filmstrip        not rendered: %s\n", r.filmstrip_error.c_str());
     }
     return r.landed ? 0 : 4;
+  } catch (const dlc::sim::BadPlanFile& e) {
+    std::cerr << "dlc_sim: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "dlc_sim: " << e.what() << "\n";
     return 1;

@@ -23,7 +23,7 @@ struct PlanInfo {
 
 PlanInfo read_plan_info(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot open plan file " + path);
+  if (!f) throw BadPlanFile("cannot open plan file " + path);
   nlohmann::json j;
   try {
     f >> j;
@@ -42,7 +42,7 @@ PlanInfo read_plan_info(const std::string& path) {
     }
     return p;
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("plan file " + path + ": " + e.what());
+    throw BadPlanFile("plan file " + path + ": " + e.what());
   }
 }
 
@@ -74,10 +74,11 @@ std::string default_scene_path() {
 }
 
 SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
-  const PlanInfo info = read_plan_info(plan_path);
+  // The robot-side loader checks schema, keys and shapes first, with the clearer messages.
   auto plan = std::make_shared<robot::JointTrajectory>();
   if (const std::string err = robot::load_plan_file(plan_path, plan.get()); !err.empty())
-    throw std::runtime_error(err);
+    throw BadPlanFile(err);
+  const PlanInfo info = read_plan_info(plan_path);
 
   MujocoRobot sim(opt.scene.empty() ? default_scene_path() : opt.scene);
   sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
@@ -87,8 +88,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   // Landing settles into the stand pose on all four feet; a two-leg jump first lands on the hind
   // legs and then comes down onto the front feet.
   const std::array<double, 3> stand{0.0, -0.8, 1.6};
-  for (int i = 0; i < robot::kJoints; ++i)
-    params.landing_pose[i] = stand[i % 3];
+  for (int i = 0; i < robot::kJoints; ++i) params.landing_pose[i] = stand[i % 3];
   auto override_gain = [](std::array<double, 3>& gains, double v) {
     if (v >= 0) gains = {v, v, v};
   };

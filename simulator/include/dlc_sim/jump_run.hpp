@@ -1,6 +1,7 @@
 #pragma once
 // Runs one plan file in the simulator with the robot's own controller and judges the landing.
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,11 @@ struct SimResult {
   std::vector<TrajectoryPoint> trajectory;
 };
 
-// Throws std::runtime_error on an unreadable plan or scene (with the file named).
+// A plan file that cannot be read or is not a valid dlc.plan/1 (bad input, not a simulator fault).
+struct BadPlanFile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Throws BadPlanFile for a bad plan, std::runtime_error for a bad scene (both name the file).
 SimResult run_plan_file(const std::string& plan_path, const RunOptions& options);
 nlohmann::ordered_json to_json(const SimResult& r);
 std::string default_scene_path();
