@@ -2,6 +2,7 @@
 // Exit codes: 0 feasible plan, 3 only a best-effort infeasible plan (still written),
 // 2 invalid input, 1 internal error (e.g. missing data files).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -48,6 +49,9 @@ int main(int argc, char** argv) {
       "flight pitch: legs (whole-robot angular momentum, default) or rigid (single body)");
   bool no_jde = false;
   app.add_flag("--no-jde", no_jde, "fixed F and CR instead of self-adaptive jDE");
+  std::optional<double> deadline_ms;
+  app.add_option("--deadline-ms", deadline_ms,
+                 "stop the search after this long and return the best plan so far (flagged)");
   app.add_option("--out", out, "write the plan file (dlc.plan/1 JSON)");
   app.add_option("--data-dir", data_dir, "library_data directory");
   std::optional<double> dt;
@@ -115,6 +119,14 @@ int main(int argc, char** argv) {
   if (!(params.de.F > 0 && params.de.F <= 2) || !(params.de.CR >= 0 && params.de.CR <= 1)) {
     std::cerr << "dlc_plan: --F must be in (0, 2] and --CR in [0, 1]\n";
     return 2;
+  }
+  if (deadline_ms) {
+    if (!(*deadline_ms > 0 && *deadline_ms < 3.6e6)) {
+      std::cerr << "dlc_plan: --deadline-ms must be a positive number of milliseconds\n";
+      return 2;
+    }
+    params.de.deadline = std::chrono::steady_clock::now() +
+                         std::chrono::microseconds(static_cast<long long>(*deadline_ms * 1000));
   }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   dlc::optim::ThreadPool pool(threads);
