@@ -32,22 +32,11 @@ double kinematic_reach_violation(const LegState& leg) {
   return leg.contact && !leg.ik_ok ? 1.0 + leg.ik_excess : 0.0;
 }
 
-namespace {
-double joint_range_violation(const RobotModel& m, const Eigen::Vector3d& q, double shrink) {
-  double v = 0;
-  for (int j = 0; j < 3; ++j) {
-    const double pad = shrink * (m.joint_max[j] - m.joint_min[j]);
-    v += over(m.joint_min[j] + pad, q[j]) + over(q[j], m.joint_max[j] - pad);
-  }
-  return v;
-}
-}  // namespace
-
 double configuration_violation(const ConstraintContext& c, const LegState& leg) {
   if (!leg.contact || !leg.ik_ok) return 0.0;
   const RobotModel& m = *c.model;
   const double floor = c.setup->ground_start + m.min_joint_height;
-  return joint_range_violation(m, leg.q, 0.5 * c.margin.fraction) +
+  return joint_range_excess(m, leg.q, 0.5 * c.margin.fraction) +
          (over(floor, leg.hip.z()) + over(floor, leg.knee.z())) / kLengthScale;
 }
 
@@ -76,7 +65,7 @@ double actuator_violation(const ConstraintContext& c, const LegState& leg) {
 double swing_leg_violation(const ConstraintContext& c, const LegState& leg, double ground_z) {
   if (leg.contact) return 0.0;
   const RobotModel& m = *c.model;
-  double v = joint_range_violation(m, leg.q, 0.5 * c.margin.fraction);
+  double v = joint_range_excess(m, leg.q, 0.5 * c.margin.fraction);
   const double keep = 1.0 - c.margin.fraction;
   for (int j = 0; j < 3; ++j)
     v += over(std::abs(leg.qd[j]), keep * m.joint_speed_limit) / m.joint_speed_limit;

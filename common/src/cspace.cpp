@@ -80,8 +80,7 @@ bool pose_in_cspace(const RobotModel& model, const JumpSetup& stance, ContactMod
     const Eigen::Vector3d p = R.transpose() * (foot - com) - model.hip_location(leg);
     const IkResult ik = inverse_kinematics(model, leg, p);
     if (!ik.reachable) return false;
-    for (int j = 0; j < 3; ++j)
-      if (ik.q[j] < model.joint_min[j] || ik.q[j] > model.joint_max[j]) return false;
+    if (joint_range_excess(model, ik.q) > 0) return false;
     const LegPoints pts = leg_points(model, leg, ik.q);
     const Eigen::Vector3d base = com + R * model.hip_location(leg);
     if ((base + R * pts.hip).z() < floor || (base + R * pts.knee).z() < floor) return false;

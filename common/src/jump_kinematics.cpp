@@ -69,9 +69,7 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
       out.q[leg] = model.stand_joints;
       continue;
     }
-    double over = 0;
-    for (int j = 0; j < 3; ++j)
-      over += std::max(0.0, std::max(model.joint_min[j] - ik.q[j], ik.q[j] - model.joint_max[j]));
+    double over = joint_range_excess(model, ik.q);
     // The knee must land above the ground too (in metres, scaled like a joint-range excess).
     const LegPoints pts = leg_points(model, leg, ik.q);
     const double knee_z = (com + R * (model.hip_location(leg) + pts.knee)).z();

@@ -82,6 +82,15 @@ IkResult inverse_kinematics(const RobotModel& m, int leg, const Eigen::Vector3d&
   return r;
 }
 
+double joint_range_excess(const RobotModel& m, const Eigen::Vector3d& q, double shrink) {
+  double v = 0;
+  for (int j = 0; j < 3; ++j) {
+    const double pad = shrink * (m.joint_max[j] - m.joint_min[j]);
+    v += std::max(0.0, m.joint_min[j] + pad - q[j]) + std::max(0.0, q[j] - (m.joint_max[j] - pad));
+  }
+  return v;
+}
+
 Eigen::Matrix3d pitch_rotation(double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
   Eigen::Matrix3d R;

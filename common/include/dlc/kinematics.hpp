@@ -31,6 +31,10 @@ struct IkResult {
 // Analytic IK, knee-positive branch (the Mini Cheetah's knees bend backwards, q2 > 0).
 IkResult inverse_kinematics(const RobotModel& model, int leg, const Eigen::Vector3d& foot);
 
+// How far q lies outside the planning joint ranges (rad, summed over joints; 0 inside). shrink
+// narrows each range by that share of its width at both ends.
+double joint_range_excess(const RobotModel& model, const Eigen::Vector3d& q, double shrink = 0.0);
+
 // Rotation about the world y axis by the pitch θ (positive nose-down): the sagittal body frame.
 Eigen::Matrix3d pitch_rotation(double theta);
 // Rotation matrix from roll-pitch-yaw (Z-Y-X order: R = Rz(yaw) Ry(pitch) Rx(roll)).
