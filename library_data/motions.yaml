@@ -1,18 +1,28 @@
-# Motion catalogue: one entry per motion. A target is the CoM state at touchdown, world frame,
-# the start CoM at x = 0 above flat ground z = 0 in the stand pose. Units: m, rad, s.
+# Motion catalogue: one entry per motion. The robot starts standing in its stand pose with the CoM
+# above the world origin, on the start ground. Units: m, rad, s.
 #
+# Each motion is a template in its jump plane (common/include/dlc/jump_plane.hpp), in plane
+# coordinates: u along the plane's direction e_u (from the start CoM), z height, θ the body's
+# rotation about the plane axis a = e_z × e_u.
+# plane:      sagittal (e_u = +x, θ = pitch, default) | coronal (e_u = +y, θ = −roll)
+# mirror:     the template may also run in the plane turned by π (e_u = −x or −y); the planner
+#             picks the one the target fits (a side jump to the right, a left side-flip)
 # schedule:   four_then_rear   four feet [0,t1] → rear pair [t1,t2] → flight [t2,t3]
 #             four_then_front  four feet [0,t1] → front pair [t1,t2] → flight (rear jump)
 #             four_then_four   four feet [0,t1] → four feet [t1,t2] (min-norm force, linear
-#                              front/rear split fixed by the pitch conditions) → flight
+#                              front/rear split fixed by the θ conditions) → flight
+#             "front" is the pair at larger u, "rear" the other (the left/right pair in the
+#             coronal plane)
 # landing:    four_feet | rear_pair   which feet must reach the ground at the target
 # waypoint_modes: C-space contact mode of s(t1/2), s(t1), s(t2)
 # t_space:    bounds of the phase durations T1, T2, T3 (T3 ignored when the apex fixes it)
-# search_window: the motion's part of the C-space for s(t1/2), s(t1), s(t2): x, z relative to the
-#             stand-pose CoM x and the ground, pitch (optional; default the whole C-space)
-# range/default: target fields; a range with min == max pins the field
+# search_window: the motion's part of the C-space for s(t1/2), s(t1), s(t2): u, z, θ relative to
+#             the stand-pose CoM and the start ground (optional; default the whole C-space)
+# range:      target in plane coordinates (z and apex above the landing ground); a range with
+#             min == max pins the field
+# default:    world-frame target (x, y, z, roll, pitch, yaw, apex; missing fields are 0)
 # energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
-# max_touchdown_pitch_rate: rad/s, the trunk pitch rate the landing can absorb (optional)
+# max_touchdown_pitch_rate: rad/s, the θ rate at touchdown the landing can absorb (optional)
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -21,10 +31,10 @@ motions:
     waypoint_modes: [four_feet, four_feet, rear_pair]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
     search_window:
-      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
-      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.4]}
-      - {x: [-0.10, 0.20], z: [0.28, 0.50], pitch: [-1.2, 0.2]}
-    range: {x: [0.2, 0.8], z: [0.2, 0.35], pitch: [0.0, 0.0]}
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
+      - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}
+      - {u: [-0.10, 0.20], z: [0.28, 0.50], theta: [-1.2, 0.2]}
+    range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
   rear_jump:
@@ -34,10 +44,10 @@ motions:
     waypoint_modes: [four_feet, four_feet, front_pair]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
     search_window:
-      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.4, 0.5]}
-      - {x: [-0.05, 0.25], z: [0.15, 0.35], pitch: [-0.4, 0.6]}
-      - {x: [-0.20, 0.10], z: [0.28, 0.50], pitch: [-0.2, 1.2]}
-    range: {x: [-0.5, -0.1], z: [0.2, 0.35], pitch: [0.0, 0.0]}
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.5]}
+      - {u: [-0.05, 0.25], z: [0.15, 0.35], theta: [-0.4, 0.6]}
+      - {u: [-0.20, 0.10], z: [0.28, 0.50], theta: [-0.2, 1.2]}
+    range: {u: [-0.5, -0.1], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {x: -0.3, z: 0.28, pitch: 0.0}
     energy_ref: 50
   vertical_jump:
@@ -47,10 +57,10 @@ motions:
     waypoint_modes: [four_feet, four_feet, four_feet]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.10, 0.75]}
     search_window:
-      - {x: [-0.08, 0.08], z: [0.18, 0.32], pitch: [-0.4, 0.4]}
-      - {x: [-0.08, 0.12], z: [0.10, 0.32], pitch: [-0.5, 0.3]}
-      - {x: [-0.08, 0.12], z: [0.22, 0.36], pitch: [-0.2, 0.2]}
-    range: {x: [0.0, 0.0], z: [0.2, 0.35], pitch: [0.0, 0.0], apex: [0.4, 0.8]}
+      - {u: [-0.08, 0.08], z: [0.18, 0.32], theta: [-0.4, 0.4]}
+      - {u: [-0.08, 0.12], z: [0.10, 0.32], theta: [-0.5, 0.3]}
+      - {u: [-0.08, 0.12], z: [0.22, 0.36], theta: [-0.2, 0.2]}
+    range: {u: [0.0, 0.0], z: [0.2, 0.35], theta: [0.0, 0.0], apex: [0.4, 0.8]}
     default: {x: 0.0, z: 0.28, pitch: 0.0, apex: 0.6}
     energy_ref: 50
   backflip:
@@ -60,10 +70,10 @@ motions:
     waypoint_modes: [four_feet, four_feet, rear_pair]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.75]}
     search_window:
-      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
-      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.4]}
-      - {x: [-0.35, -0.05], z: [0.35, 0.58], pitch: [-1.8, -0.8]}
-    range: {x: [-0.3, 0.1], z: [0.2, 0.3], pitch: [-6.283185307179586, -6.283185307179586]}
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
+      - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}
+      - {u: [-0.35, -0.05], z: [0.35, 0.58], theta: [-1.8, -0.8]}
+    range: {u: [-0.3, 0.1], z: [0.2, 0.3], theta: [-6.283185307179586, -6.283185307179586]}
     default: {x: -0.1, z: 0.26, pitch: -6.283185307179586}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0  # faster flips tumble on landing (simulator)
@@ -74,9 +84,9 @@ motions:
     waypoint_modes: [four_feet, four_feet, rear_pair]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.50]}
     search_window:
-      - {x: [-0.10, 0.10], z: [0.15, 0.32], pitch: [-0.5, 0.4]}
-      - {x: [-0.25, 0.05], z: [0.15, 0.35], pitch: [-0.6, 0.3]}
-      - {x: [-0.25, -0.02], z: [0.35, 0.52], pitch: [-1.2, -0.3]}
-    range: {x: [-0.2, 0.2], z: [0.4, 0.55], pitch: [-1.5707963267948966, -1.5707963267948966]}
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
+      - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.3]}
+      - {u: [-0.25, -0.02], z: [0.35, 0.52], theta: [-1.2, -0.3]}
+    range: {u: [-0.2, 0.2], z: [0.4, 0.55], theta: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60

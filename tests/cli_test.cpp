@@ -46,7 +46,12 @@ TEST_CASE("dlc_plan rejects invalid input with exit code 2 and a message", "[cli
       {"missing motion", "--x 0.5", {"--motion"}},
       {"apex for a motion without apex", "--motion front_jump --apex 0.6", {"apex"}},
       {"apex out of range", "--motion vertical_jump --apex 2.0", {"apex"}},
-      {"sideways target of a sagittal motion", "--motion front_jump --y 0.2", {"y ="}},
+      {"a heading the feet cannot push in", "--motion front_jump --x 0.4 --y 0.4", {"heading"}},
+      {"a target off the requested plane",
+       "--motion front_jump --y 0.2 --heading 0",
+       {"off the jump plane"}},
+      {"roll in a sagittal motion", "--motion front_jump --roll 0.3", {"roll ="}},
+      {"a desk without its edge", "--motion front_jump --ground-land 0.2", {"--edge"}},
   };
   for (const BadInput& c : cases) {
     const dlc_test::ToolRun r = dlc_test::run_tool(dir, "dlc_plan", c.args + " --out " + out);

@@ -95,25 +95,62 @@ TEST_CASE("group 5: swing legs and the body must clear the ground", "[constraint
   leg.q = f.model.tuck_joints;
   leg.foot = {0, 0, 0.05};
   leg.knee = {0, 0, 0.15};
-  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) == 0.0);
+  leg.hip = {0, 0, 0.3};
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) == 0.0);
   leg.foot.z() = -0.01;  // foot through the floor
-  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) > 0);
-  CHECK(dlc::swing_leg_violation(f.ctx, leg, -0.05) == 0.0);  // lower ground: clear again
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) > 0);
+  f.setup.terrain.ground_start = f.setup.terrain.ground_land = -0.05;
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) == 0.0);  // lower ground: clear again
+  f.setup.terrain.ground_start = f.setup.terrain.ground_land = 0.0;
   leg.foot.z() = 0.05;
   leg.qd = {0, 0, 30};  // too fast in the air as well
-  CHECK(dlc::swing_leg_violation(f.ctx, leg, 0.0) > 0);
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) > 0);
 
   dlc::RobotState s;
   s.com.pos = {0, 0.30, 0};
   s.R = dlc::pitch_rotation(0);
-  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) == 0.0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
   s.com.pos.z = 0.18;
   s.R = dlc::pitch_rotation(-1.5);  // upright body: its rear end ≈0.193 m below the CoM
-  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) > 0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s) > 0);
   s.com.pos.z = 0.2;
-  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) == 0.0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
   s.com.pos.z = 0.18;
-  CHECK(dlc::body_clearance_violation(f.ctx, s, 0.0) > 0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s) > 0);
+}
+
+TEST_CASE("group 5: the terrain's desk and obstacles count as ground", "[constraints]") {
+  Fixture f;
+  dlc::LegState leg;
+  leg.contact = false;
+  leg.q = f.model.tuck_joints;
+  leg.hip = {0.3, 0, 0.35};
+  leg.knee = {0.3, 0, 0.25};
+  leg.foot = {0.3, 0, 0.12};
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) == 0.0);
+  // A 0.2 m desk from u = 0.25 on: the foot at u = 0.3, z = 0.12 is inside it.
+  f.setup.terrain.ground_land = 0.2;
+  f.setup.terrain.edge = 0.25;
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) > 0);
+  leg.foot.x() = 0.2;  // before the edge: clear (the knee is above the desk)
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) == 0.0);
+
+  // A window bar between the knee and the foot: only the link midpoint can see it.
+  Fixture g;
+  g.setup.terrain.obstacles = {{{0.25, 0.35}, {0.17, 0.2}}};
+  leg.foot = {0.3, 0, 0.10};
+  CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
+  g.setup.terrain.obstacles = {{{0.5, 0.6}, {0.17, 0.2}}};
+  CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
+
+  // The body box (about 0.4 m long) flying level at z = 0.5 through a window bar at z 0.5–0.6.
+  dlc::RobotState s;
+  s.com.pos = {0.0, 0.5, 0};
+  s.R = dlc::pitch_rotation(0);
+  g.setup.terrain.obstacles = {{{0.1, 0.15}, {0.5, 0.6}}};
+  CHECK(dlc::body_clearance_violation(g.ctx, s) > 0);
+  s.com.pos.z = 0.3;  // under the bar: clear
+  CHECK(dlc::body_clearance_violation(g.ctx, s) == 0.0);
 }
 
 TEST_CASE("fitness: a higher group always outweighs every lower one; feasible is below 1",

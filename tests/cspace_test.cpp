@@ -24,36 +24,44 @@ using Eigen::Vector3d;
 const ContactMode kModes[] = {ContactMode::four_feet, ContactMode::rear_pair,
                               ContactMode::front_pair};
 
-std::string table_path(ContactMode mode) {
+using dlc::PlaneKind;
+const PlaneKind kPlanes[] = {PlaneKind::sagittal, PlaneKind::coronal};
+
+std::string table_path(ContactMode mode, PlaneKind plane = PlaneKind::sagittal) {
   const dlc::RobotModel& m = dlc_test::context().model;
-  return dlc::default_data_dir() + "/cspace/" + m.name + "/" + dlc::to_string(mode) + ".yaml";
+  return dlc::default_data_dir() + "/cspace/" + m.name + "/" + dlc::cspace_table_name(plane, mode);
 }
 
-bool in_contact(ContactMode mode, int leg) {
+// The pair at larger u: the front legs (sagittal plane, u = x) or the left legs (coronal, u = y).
+bool in_contact(ContactMode mode, PlaneKind plane, int leg) {
+  const bool leading = plane == PlaneKind::sagittal ? dlc::is_front(leg) : dlc::side_sign(leg) > 0;
   switch (mode) {
     case ContactMode::four_feet:
       return true;
     case ContactMode::rear_pair:
-      return !dlc::is_front(leg);
+      return !leading;
     case ContactMode::front_pair:
-      return dlc::is_front(leg);
+      return leading;
   }
   return false;
 }
 
-// Independent feasibility check of a planar CoM pose (x, z relative to the stand CoM x and the
-// ground, pitch θ) with the stance feet where the stand pose puts them.
-bool my_pose_feasible(const dlc::RobotModel& m, ContactMode mode, double x, double z,
-                      double theta) {
-  const dlc::JumpSetup stand = dlc::standard_setup(m, dlc::Target{});
-  Eigen::Matrix3d R;  // pitch about +y, positive nose-down
-  R << std::cos(theta), 0, std::sin(theta), 0, 1, 0, -std::sin(theta), 0, std::cos(theta);
-  const Vector3d com(stand.start.x + x, 0.0, stand.ground_start + z);
-  const double floor = stand.ground_start + m.min_joint_height;
+// Independent feasibility check of a planar CoM pose (u, z relative to the stand CoM and the
+// ground, θ about the plane axis) with the stance feet where the stand pose puts them.
+bool my_pose_feasible(const dlc::RobotModel& m, ContactMode mode, double x, double z, double theta,
+                      PlaneKind plane = PlaneKind::sagittal) {
+  Eigen::Matrix3d R;
+  const double c = std::cos(theta), s = std::sin(theta);
+  if (plane == PlaneKind::sagittal)  // pitch about +y, positive nose-down
+    R << c, 0, s, 0, 1, 0, -s, 0, c;
+  else  // e_u = +y, axis e_z × e_y = −x: roll by −θ
+    R << 1, 0, 0, 0, c, s, 0, -s, c;
+  const Vector3d com = plane == PlaneKind::sagittal ? Vector3d(x, 0.0, z) : Vector3d(0.0, x, z);
+  const double floor = m.min_joint_height;
   for (int leg = 0; leg < dlc::kLegs; ++leg) {
-    if (!in_contact(mode, leg)) continue;
-    const Vector3d foot(dlc::is_front(leg) ? stand.foot_x_front : stand.foot_x_rear,
-                        dlc::side_sign(leg) * stand.foot_y, stand.ground_start);
+    if (!in_contact(mode, plane, leg)) continue;
+    Vector3d foot = m.hip_location(leg) + dlc::foot_position(m, leg, m.stand_joints);
+    foot.z() = 0.0;
     const Vector3d p = R.transpose() * (foot - com) - m.hip_location(leg);
     const dlc::IkResult ik = dlc::inverse_kinematics(m, leg, p);
     if (!ik.reachable) return false;
@@ -103,71 +111,74 @@ std::string load_error(const std::string& path, const std::string& hash) {
 
 TEST_CASE("Shipped C-space tables match the robot model and the default box", "[cspace]") {
   const dlc::RobotModel& m = dlc_test::context().model;
-  const dlc::CSpaceBox box = dlc::default_cspace_box();
-  for (ContactMode mode : kModes) {
-    INFO(dlc::to_string(mode));
-    const dlc::CSpaceGrid g = dlc::CSpaceGrid::load(table_path(mode), m.hash());
-    CHECK(g.mode() == mode);
-    CHECK(g.model_hash() == m.hash());
-    CHECK(g.cell_count() == 125000u);
-    for (int a = 0; a < 3; ++a) {
-      CHECK(g.box().cells[a] == 50);
-      CHECK(g.box().axis[a].min == Approx(box.axis[a].min));
-      CHECK(g.box().axis[a].max == Approx(box.axis[a].max));
-    }
-    // Non-trivial: some cells feasible, most not.
-    CHECK(g.feasible_count() > 1000u);
-    CHECK(g.feasible_count() < g.cell_count() / 2);
-    // The stand pose itself (CoM ≈0.28 m above the ground, level) is feasible in every mode.
-    const double stand_z = dlc::standard_setup(m, dlc::Target{}).start.z;
-    CHECK(stand_z == Approx(0.2815).margin(5e-4));
-    CHECK(g.feasible(g.cell_of(0.0, stand_z, 0.0)));
-    // The feasible bounds enclose every feasible cell.
-    for (std::size_t c = 0; c < g.cell_count(); ++c) {
-      if (!g.feasible(c)) continue;
-      const auto b = g.cell_bounds(c);
+  for (PlaneKind plane : kPlanes)
+    for (ContactMode mode : kModes) {
+      INFO(dlc::to_string(plane) << " " << dlc::to_string(mode));
+      const dlc::CSpaceBox box = dlc::default_cspace_box(plane);
+      const dlc::CSpaceGrid g = dlc::CSpaceGrid::load(table_path(mode, plane), m.hash());
+      CHECK(g.mode() == mode);
+      CHECK(g.plane() == plane);
+      CHECK(g.model_hash() == m.hash());
+      CHECK(g.cell_count() == 125000u);
       for (int a = 0; a < 3; ++a) {
-        CHECK(b[a].min >= g.feasible_bounds()[a].min - 1e-12);
-        CHECK(b[a].max <= g.feasible_bounds()[a].max + 1e-12);
+        CHECK(g.box().cells[a] == 50);
+        CHECK(g.box().axis[a].min == Approx(box.axis[a].min));
+        CHECK(g.box().axis[a].max == Approx(box.axis[a].max));
+      }
+      // Non-trivial: some cells feasible, most not.
+      CHECK(g.feasible_count() > 1000u);
+      CHECK(g.feasible_count() < g.cell_count() / 2);
+      // The stand pose itself (CoM ≈0.28 m above the ground, level) is feasible in every mode.
+      const double stand_z = dlc::standard_setup(m, dlc::Target{}).start.z;
+      CHECK(stand_z == Approx(0.2815).margin(5e-4));
+      CHECK(g.feasible(g.cell_of(0.0, stand_z, 0.0)));
+      // The feasible bounds enclose every feasible cell.
+      for (std::size_t c = 0; c < g.cell_count(); ++c) {
+        if (!g.feasible(c)) continue;
+        const auto b = g.cell_bounds(c);
+        for (int a = 0; a < 3; ++a) {
+          CHECK(b[a].min >= g.feasible_bounds()[a].min - 1e-12);
+          CHECK(b[a].max <= g.feasible_bounds()[a].max + 1e-12);
+        }
       }
     }
-  }
 }
 
 TEST_CASE("Every C-space cell agrees with an independent limit check at its centre", "[cspace]") {
   const dlc::RobotModel& m = dlc_test::context().model;
-  const dlc::JumpSetup stand = dlc::standard_setup(m, dlc::Target{});
   std::mt19937_64 rng(17);
-  for (ContactMode mode : kModes) {
-    INFO(dlc::to_string(mode));
-    const dlc::CSpaceGrid g = dlc::CSpaceGrid::load(table_path(mode), m.hash());
-    std::size_t feasible_bad = 0, infeasible_bad = 0, infeasible = 0;
-    std::vector<std::size_t> infeasible_cells;
-    for (std::size_t c = 0; c < g.cell_count(); ++c) {
-      const auto ctr = my_center(g, index_of(g, c));
-      const bool mine = my_pose_feasible(m, mode, ctr[0], ctr[1], ctr[2]);
-      if (g.feasible(c)) {
-        if (!mine) ++feasible_bad;
-        // The library predicate agrees for every feasible cell.
-        if (!dlc::pose_in_cspace(m, stand, mode, ctr[0], ctr[1], ctr[2])) ++feasible_bad;
-      } else {
-        ++infeasible;
-        if (mine) ++infeasible_bad;
-        infeasible_cells.push_back(c);
+  for (PlaneKind plane : kPlanes)
+    for (ContactMode mode : kModes) {
+      INFO(dlc::to_string(plane) << " " << dlc::to_string(mode));
+      const dlc::JumpSetup stand = dlc::stand_setup(m, dlc::JumpPlane{dlc::base_heading(plane)});
+      const dlc::CSpaceGrid g = dlc::CSpaceGrid::load(table_path(mode, plane), m.hash());
+      std::size_t feasible_bad = 0, infeasible_bad = 0, infeasible = 0;
+      std::vector<std::size_t> infeasible_cells;
+      for (std::size_t c = 0; c < g.cell_count(); ++c) {
+        const auto ctr = my_center(g, index_of(g, c));
+        const bool mine = my_pose_feasible(m, mode, ctr[0], ctr[1], ctr[2], plane);
+        if (g.feasible(c)) {
+          if (!mine) ++feasible_bad;
+          // The library predicate agrees for every feasible cell.
+          if (!dlc::pose_in_cspace(m, stand, mode, ctr[0], ctr[1], ctr[2])) ++feasible_bad;
+        } else {
+          ++infeasible;
+          if (mine) ++infeasible_bad;
+          infeasible_cells.push_back(c);
+        }
       }
+      CHECK(feasible_bad == 0u);
+      CHECK(infeasible_bad == 0u);
+      // A random sample of ≥ 2000 infeasible cells also fails the library predicate.
+      std::shuffle(infeasible_cells.begin(), infeasible_cells.end(), rng);
+      REQUIRE(infeasible_cells.size() >= 2000u);
+      std::size_t passed = 0;
+      for (std::size_t i = 0; i < 2000; ++i) {
+        const auto ctr = g.cell_center(infeasible_cells[i]);
+        passed += dlc::pose_in_cspace(m, stand, mode, ctr[0], ctr[1], ctr[2]);
+      }
+      CHECK(passed == 0u);
     }
-    CHECK(feasible_bad == 0u);
-    CHECK(infeasible_bad == 0u);
-    // A random sample of ≥ 2000 infeasible cells also fails the library predicate.
-    std::shuffle(infeasible_cells.begin(), infeasible_cells.end(), rng);
-    REQUIRE(infeasible_cells.size() >= 2000u);
-    std::size_t passed = 0;
-    for (std::size_t i = 0; i < 2000; ++i) {
-      const auto ctr = g.cell_center(infeasible_cells[i]);
-      passed += dlc::pose_in_cspace(m, stand, mode, ctr[0], ctr[1], ctr[2]);
-    }
-    CHECK(passed == 0u);
-  }
 }
 
 TEST_CASE("Fewer contact legs never shrink the C-space", "[cspace]") {
@@ -382,9 +393,10 @@ TEST_CASE("Truncated or corrupted C-space tables fail with a message naming the 
   CHECK_THAT(load_error(missing, m.hash()), Contains(missing));
 
   // The whole set refuses a directory with one damaged table, naming that table.
-  for (ContactMode mode : kModes)
-    dlc_test::write_text(dir.file(std::string(dlc::to_string(mode)) + ".yaml"),
-                         dlc_test::read_text(table_path(mode)));
+  for (PlaneKind plane : kPlanes)
+    for (ContactMode mode : kModes)
+      dlc_test::write_text(dir.file(dlc::cspace_table_name(plane, mode)),
+                           dlc_test::read_text(table_path(mode, plane)));
   CHECK_NOTHROW(dlc::CSpaceSet::load(dir.path().string(), m));
   const std::string front = dir.file("front_pair.yaml");
   const std::string text = dlc_test::read_text(front);
@@ -396,7 +408,8 @@ TEST_CASE("A generated C-space table survives save and load", "[cspace]") {
   const dlc::RobotModel& m = dlc_test::context().model;
   dlc::CSpaceBox box = dlc::default_cspace_box();
   box.cells = {12, 10, 8};
-  const dlc::CSpaceGrid g = dlc::CSpaceGrid::generate(m, ContactMode::rear_pair, box);
+  const dlc::CSpaceGrid g =
+      dlc::CSpaceGrid::generate(m, PlaneKind::sagittal, ContactMode::rear_pair, box);
   dlc_test::TempDir dir("cspace_save");
   const std::string path = dir.file("rear_pair.yaml");
   g.save(path);

@@ -39,18 +39,21 @@ std::string error_of(const std::function<void()>& f) {
 TEST_CASE("shipped C-space tables equal freshly generated ones", "[library_data][cspace]") {
   const dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
   const dlc::CSpaceSet shipped = dlc::CSpaceSet::load(dlc::CSpaceSet::default_dir(model), model);
-  for (auto mode :
-       {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
-    const dlc::CSpaceGrid fresh = dlc::CSpaceGrid::generate(model, mode, dlc::default_cspace_box());
-    const dlc::CSpaceGrid& old = shipped.get(mode);
-    INFO("mode " << dlc::to_string(mode) << ": regenerate with build/bin/dlc_cspace");
-    REQUIRE(old.cell_count() == fresh.cell_count());
-    std::size_t differing = 0;
-    for (std::size_t c = 0; c < fresh.cell_count(); ++c)
-      differing += old.feasible(c) != fresh.feasible(c);
-    CHECK(differing == 0);
-    CHECK(old.feasible_count() > 1000);  // a C-space that is almost empty would be a broken model
-  }
+  for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal})
+    for (auto mode :
+         {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
+      const dlc::CSpaceGrid fresh =
+          dlc::CSpaceGrid::generate(model, plane, mode, dlc::default_cspace_box(plane));
+      const dlc::CSpaceGrid& old = shipped.get(plane, mode);
+      INFO(dlc::to_string(plane) << " mode " << dlc::to_string(mode)
+                                 << ": regenerate with build/bin/dlc_cspace");
+      REQUIRE(old.cell_count() == fresh.cell_count());
+      std::size_t differing = 0;
+      for (std::size_t c = 0; c < fresh.cell_count(); ++c)
+        differing += old.feasible(c) != fresh.feasible(c);
+      CHECK(differing == 0);
+      CHECK(old.feasible_count() > 1000);  // a C-space that is almost empty would be a broken model
+    }
 }
 
 TEST_CASE("shipped motion catalogue loads and every default target is valid", "[library_data]") {

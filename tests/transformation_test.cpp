@@ -45,15 +45,15 @@ PairForces forces_at(const StancePhase& ph, double tau) {
 State derivative(const dlc::RobotModel& m, const JumpSetup& setup, const StancePhase& ph,
                  double tau, const State& y) {
   const PairForces f = forces_at(ph, tau);
-  const double g0 = setup.ground_start;
-  const double torque = (g0 - y[1]) * f.fx_front - (setup.foot_x_front - y[0]) * f.fz_front +
-                        (g0 - y[1]) * f.fx_rear - (setup.foot_x_rear - y[0]) * f.fz_rear;
+  const double g0 = setup.terrain.ground_start;
+  const double torque = (g0 - y[1]) * f.fx_front - (setup.pair_u_front - y[0]) * f.fz_front +
+                        (g0 - y[1]) * f.fx_rear - (setup.pair_u_rear - y[0]) * f.fz_rear;
   return {y[3],
           y[4],
           y[5],
           (f.fx_front + f.fx_rear) / m.mass,
           (f.fz_front + f.fz_rear) / m.mass - m.gravity,
-          torque / m.inertia.y()};
+          torque / setup.inertia};
 }
 
 // Integrates one stance phase from local time a to b with RK4 steps of at most h.
@@ -358,8 +358,8 @@ TEST_CASE("Stance legs: feet fixed, joint velocities are the derivative of the j
       const Eigen::Vector3d fd = (c.legs[leg].q - a.legs[leg].q) / (2 * h);
       CHECK((fd - ls.qd).cwiseAbs().maxCoeff() < 1e-5 * std::max(1.0, ls.qd.norm()));
       // Foot on the ground where the stand pose put it; the world foot is the FK of q.
-      CHECK(ls.foot.z() == Approx(plan.setup.ground_start).margin(1e-12));
-      const Eigen::Vector3d com(s.com.pos.x, 0.0, s.com.pos.z);
+      CHECK(ls.foot.z() == Approx(plan.setup.terrain.ground_start).margin(1e-12));
+      const Eigen::Vector3d com = plan.setup.plane.to_world(s.com.pos.x, s.com.pos.z);
       const Eigen::Vector3d fk =
           com + s.R * (m.hip_location(leg) + dlc::foot_position(m, leg, ls.q));
       CHECK((fk - ls.foot).norm() < 1e-9);

@@ -91,14 +91,17 @@ std::uint64_t planner_seed(std::uint64_t bench_seed, const std::string& motion,
   return dlc::optim::Rng::derive_seed(motion_seed(bench_seed, motion), 1 + target);
 }
 
-// Uniform over the documented range; a range with min == max pins the field (Rng::uniform
-// returns lo). Fields without a range (y, roll, yaw) keep the motion's default.
+// Uniform over the documented range, in the motion's base plane (mirrored half of the time when
+// the motion allows it); a range with min == max pins the field (Rng::uniform returns lo).
 dlc::Target draw_target(const dlc::MotionSpec& spec, dlc::optim::Rng& rng) {
-  dlc::Target t = spec.default_target;
-  t.x = rng.uniform(spec.range_x.min, spec.range_x.max);
-  t.z = rng.uniform(spec.range_z.min, spec.range_z.max);
-  t.pitch = rng.uniform(spec.range_pitch.min, spec.range_pitch.max);
-  if (spec.range_apex) t.apex = rng.uniform(spec.range_apex->min, spec.range_apex->max);
+  const double u = rng.uniform(spec.range_u.min, spec.range_u.max);
+  const double z = rng.uniform(spec.range_z.min, spec.range_z.max);
+  const double theta = rng.uniform(spec.range_theta.min, spec.range_theta.max);
+  std::optional<double> apex;
+  if (spec.range_apex) apex = rng.uniform(spec.range_apex->min, spec.range_apex->max);
+  const bool mirrored = spec.mirror && rng.uniform(0.0, 1.0) < 0.5;
+  const dlc::JumpPlane plane{dlc::base_heading(spec.plane, mirrored)};
+  const dlc::Target t = dlc::world_target(spec, plane, mirrored, u, z, theta, apex);
   if (const std::string err = spec.validate(t); !err.empty())
     throw std::logic_error("drawn target invalid for " + spec.name + ": " + err);
   return t;

@@ -23,19 +23,22 @@ int main(int argc, char** argv) {
     const dlc::RobotModel model = dlc::load_robot_model(robot_path);
     if (out_dir.empty()) out_dir = dlc::CSpaceSet::default_dir(model);
     std::filesystem::create_directories(out_dir);
-    const dlc::CSpaceBox box = dlc::default_cspace_box();
-    for (auto mode :
-         {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const dlc::CSpaceGrid grid = dlc::CSpaceGrid::generate(model, mode, box);
-      const std::string path = out_dir + "/" + dlc::to_string(mode) + ".yaml";
-      grid.save(path);
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-10s %6zu / %zu cells feasible (%.1f %%)  %.0f ms  -> %s\n",
-                  dlc::to_string(mode), grid.feasible_count(), grid.cell_count(),
-                  100.0 * grid.feasible_count() / grid.cell_count(), ms, path.c_str());
-    }
+    for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal})
+      for (auto mode : {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair,
+                        dlc::ContactMode::front_pair}) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const dlc::CSpaceGrid grid =
+            dlc::CSpaceGrid::generate(model, plane, mode, dlc::default_cspace_box(plane));
+        const std::string path = out_dir + "/" + dlc::cspace_table_name(plane, mode);
+        grid.save(path);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        std::printf("%-8s %-10s %6zu / %zu cells feasible (%.1f %%)  %.0f ms  -> %s\n",
+                    dlc::to_string(plane), dlc::to_string(mode), grid.feasible_count(),
+                    grid.cell_count(), 100.0 * grid.feasible_count() / grid.cell_count(), ms,
+                    path.c_str());
+      }
     std::printf("robot-model hash %s\n", model.hash().c_str());
   } catch (const std::exception& e) {
     std::cerr << "dlc_cspace: " << e.what() << "\n";

@@ -26,8 +26,7 @@ int main(int argc, char** argv) {
   std::size_t threads = 0;
   std::string out, data_dir = dlc::default_data_dir();
   dlc::PlannerParameters params;
-  app.add_option("--motion", motion, "front_jump, vertical_jump, backflip, two_leg_jump")
-      ->required();
+  app.add_option("--motion", motion, "catalogue motion (library_data/motions.yaml)")->required();
   app.add_option("--x", x, "landing CoM x (m)");
   app.add_option("--y", y, "landing CoM y (m)");
   app.add_option("--z", z, "landing CoM height (m)");
@@ -35,6 +34,21 @@ int main(int argc, char** argv) {
   app.add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)");
   app.add_option("--yaw", yaw, "landing yaw (rad)");
   app.add_option("--apex", apex, "apex CoM height (m), vertical_jump");
+  std::optional<double> heading, ground_land, edge;
+  std::string obstacles_file;
+  app.add_option("--heading", heading,
+                 "yaw of the jump plane (rad); default: the motion's plane, turned through the "
+                 "target when (x, y) is off it");
+  app.add_option("--ground-land", ground_land,
+                 "landing ground height relative to the start ground (m); negative jumps down");
+  app.add_option("--edge", edge,
+                 "where the landing ground begins, along the jump plane from the start CoM (m)");
+  bool beyond_range = false;
+  app.add_flag("--beyond-range", beyond_range,
+               "plan a target outside the motion's documented range (reported infeasible when "
+               "the robot cannot do it) instead of refusing it");
+  app.add_option("--obstacles", obstacles_file,
+                 "JSON file of rectangles {u: [min, max], z: [min, max]} in the jump plane");
   app.add_option("--seed", seed, "random seed (a fixed seed gives the same plan)");
   app.add_option("--threads", threads, "fitness threads (default: all cores)");
   app.add_option("--population", params.population, "DE population size NP");
@@ -78,7 +92,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   const dlc::MotionSpec& spec = ctx.catalogue.get(motion);
+  dlc::JumpRequest request;
+  request.heading = heading;
+  request.enforce_ranges = !beyond_range;
+  request.terrain.ground_land = ground_land.value_or(0.0);
+  request.terrain.edge = edge;
+  if (!obstacles_file.empty()) {
+    try {
+      request.terrain.obstacles = dlc::load_obstacles_json(obstacles_file);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_plan: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  if (ground_land && *ground_land != 0 && !edge) {
+    std::cerr << "dlc_plan: --ground-land needs --edge (where the landing ground begins)\n";
+    return 2;
+  }
+  // The default target is on the landing ground.
   dlc::Target target = spec.default_target;
+  target.z += request.terrain.ground_land;
+  if (target.apex) *target.apex += request.terrain.ground_land;
   if (x) target.x = *x;
   if (y) target.y = *y;
   if (z) target.z = *z;
@@ -86,9 +120,14 @@ int main(int argc, char** argv) {
   if (pitch) target.pitch = *pitch;
   if (yaw) target.yaw = *yaw;
   if (apex) target.apex = *apex;
-  if (const std::string err = spec.validate(target); !err.empty()) {
-    std::cerr << "dlc_plan: invalid target for " << motion << ": " << err << "\n";
-    return 2;
+  request.target = target;
+  {
+    dlc::JumpSetup probe;
+    if (const std::string err = dlc::make_jump_setup(ctx.model, spec, request, &probe);
+        !err.empty()) {
+      std::cerr << "dlc_plan: invalid request for " << motion << ": " << err << "\n";
+      return 2;
+    }
   }
   if (dt && !(*dt >= 1e-4 && *dt <= 0.02)) {
     std::cerr << "dlc_plan: --dt must be within [0.0001, 0.02] s\n";
@@ -130,11 +169,18 @@ int main(int argc, char** argv) {
   }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   dlc::optim::ThreadPool pool(threads);
-  const dlc::Plan plan = dlc::plan_jump(ctx, motion, target, params, &pool);
+  const dlc::Plan plan = dlc::plan_jump(ctx, motion, request, params, &pool);
 
   std::printf("motion          %s\n", motion.c_str());
-  std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", target.x, target.z,
-              target.pitch, fmt_opt(target.apex).c_str());
+  std::printf("target          x=%.3f y=%.3f z=%.3f roll=%.4f pitch=%.4f apex=%s\n", target.x,
+              target.y, target.z, target.roll, target.pitch, fmt_opt(target.apex).c_str());
+  const dlc::Terrain& terrain = plan.setup.terrain;
+  std::printf("plane           %s, heading %.4f rad%s\n", dlc::to_string(plan.setup.base_plane),
+              plan.setup.plane.heading, plan.setup.mirrored ? " (mirrored)" : "");
+  if (!terrain.flat())
+    std::printf("terrain         ground %.3f -> %.3f m, edge %s, %zu obstacles\n",
+                terrain.ground_start, terrain.ground_land, fmt_opt(terrain.edge).c_str(),
+                terrain.obstacles.size());
   std::printf("feasible        %s\n", plan.feasible ? "yes" : "NO");
   std::printf("fitness         %.6g\n", plan.fitness);
   std::printf("violated group  %s\n",
@@ -154,7 +200,7 @@ int main(int argc, char** argv) {
   const auto& d = plan.d_res;
   std::printf("phases          T1=%.3f T2=%.3f T3=%.3f s, touchdown at %.3f s\n", d.T1, d.T2, d.T3,
               d.T1 + d.T2 + d.T3);
-  std::printf("take-off        x=%.3f z=%.3f pitch=%.3f  v=(%.2f, %.2f) m/s  omega=%.2f rad/s\n",
+  std::printf("take-off        u=%.3f z=%.3f theta=%.3f  v=(%.2f, %.2f) m/s  omega=%.2f rad/s\n",
               d.s2.x, d.s2.z, d.s2.theta, plan.profile.takeoff.vx, plan.profile.takeoff.vz,
               plan.profile.takeoff.omega);
   std::printf("energy          %.1f J\n", plan.evaluation.energy);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace dlc {
 namespace {
@@ -10,6 +11,9 @@ double over(double v, double limit) {
 }
 // Normalisations make the groups' terms comparable: 0.05 m, 1 rad, m·g, the limit itself.
 constexpr double kLengthScale = 0.05;
+// Clearance kept between leg points (joint centres, foot centre) and obstacles: the foot sphere
+// and link radius.
+constexpr double kLegRadius = 0.02;
 }  // namespace
 
 const char* to_string(ConstraintGroup g) {
@@ -35,7 +39,7 @@ double kinematic_reach_violation(const LegState& leg) {
 double configuration_violation(const ConstraintContext& c, const LegState& leg) {
   if (!leg.contact || !leg.ik_ok) return 0.0;
   const RobotModel& m = *c.model;
-  const double floor = c.setup->ground_start + m.min_joint_height;
+  const double floor = c.setup->terrain.ground_start + m.min_joint_height;
   return joint_range_excess(m, leg.q, 0.5 * c.margin.fraction) +
          (over(floor, leg.hip.z()) + over(floor, leg.knee.z())) / kLengthScale;
 }
@@ -62,27 +66,43 @@ double actuator_violation(const ConstraintContext& c, const LegState& leg) {
   return v;
 }
 
-double swing_leg_violation(const ConstraintContext& c, const LegState& leg, double ground_z) {
+double swing_leg_violation(const ConstraintContext& c, const LegState& leg) {
   if (leg.contact) return 0.0;
   const RobotModel& m = *c.model;
   double v = joint_range_excess(m, leg.q, 0.5 * c.margin.fraction);
   const double keep = 1.0 - c.margin.fraction;
   for (int j = 0; j < 3; ++j)
     v += over(std::abs(leg.qd[j]), keep * m.joint_speed_limit) / m.joint_speed_limit;
+  const Terrain& t = c.setup->terrain;
+  const JumpPlane& plane = c.setup->plane;
+  auto depth = [&](const Eigen::Vector3d& p) {
+    return terrain_penetration(t, plane.u_of(p), p.z(), kLegRadius);
+  };
   // Feet may touch the ground exactly at lift-off and touchdown: a 2 mm tolerance.
-  v += (over(ground_z - 0.002, leg.foot.z()) + over(ground_z, leg.knee.z())) / kLengthScale;
+  v += (over(depth(leg.foot), 0.002) + depth(leg.knee)) / kLengthScale;
+  // The links between the joints, where an obstacle edge could pass between two joint points.
+  if (!t.obstacles.empty())
+    v += (depth(0.5 * (leg.hip + leg.knee)) + depth(0.5 * (leg.knee + leg.foot))) / kLengthScale;
   return v;
 }
 
-double body_clearance_violation(const ConstraintContext& c, const RobotState& s, double ground_z) {
+double body_clearance_violation(const ConstraintContext& c, const RobotState& s) {
   const Eigen::Vector3d half = 0.5 * c.model->body_box;
-  double lowest = 1e9;
+  const Terrain& t = c.setup->terrain;
+  const JumpPlane& plane = c.setup->plane;
+  const Eigen::Vector3d com = plane.to_world(s.com.pos.x, s.com.pos.z);
+  double below = 0;
+  std::vector<Eigen::Vector2d> silhouette;
+  silhouette.reserve(8);
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d local((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
                                 (corner & 4 ? 1 : -1) * half.z());
-    lowest = std::min(lowest, (s.R * local).z());
+    const Eigen::Vector3d p = com + s.R * local;
+    const double u = plane.u_of(p);
+    below = std::max(below, over(t.ground_height(u), p.z()));
+    silhouette.emplace_back(u, p.z());
   }
-  return over(ground_z, s.com.pos.z + lowest) / kLengthScale;
+  return (below + polygon_obstacle_penetration(t, silhouette)) / kLengthScale;
 }
 
 double leg_power(const LegState& leg) {

@@ -116,7 +116,7 @@ std::string apply_flight_momentum(const RobotModel& model, const MotionSpec& mot
   for (int it = 0; it < kMaxIterations; ++it) {
     const JumpKinematics kin(model, setup, *profile, landing, {true, false, true, false});
     const FlightIntegral f = integrate(model, kin, *profile, steps, &inv_a, &c_over_a);
-    const double dtheta = setup.target.pitch - profile->waypoints.s2.theta;
+    const double dtheta = setup.target_plane.theta - profile->waypoints.s2.theta;
     const double L = (dtheta + f.coupling_term) / f.inv_inertia;
     const double omega2 = (L - f.omega_start_num) / f.inertia_start;
     if (std::abs(omega2 - profile->takeoff.omega) < tolerance) {

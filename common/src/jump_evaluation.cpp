@@ -30,10 +30,11 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
                          const EvaluationOptions& options, double max_touchdown_pitch_rate) {
   Evaluation ev;
   ev.transformed = true;
-  const std::array<bool, kLegs> mask = options.mirror_pairs
-                                           ? std::array<bool, kLegs>{true, false, true, false}
-                                           : std::array<bool, kLegs>{true, true, true, true};
-  const double leg_weight = options.mirror_pairs ? 2.0 : 1.0;
+  const std::array<bool, kLegs> symmetric = setup.mirror_mask();
+  const bool mirrored = options.mirror_pairs && symmetric != std::array<bool, kLegs>{1, 1, 1, 1};
+  const std::array<bool, kLegs> mask =
+      mirrored ? symmetric : std::array<bool, kLegs>{true, true, true, true};
+  const double leg_weight = mirrored ? 2.0 : 1.0;
   const JumpKinematics kin(model, setup, profile, landing, mask);
   ConstraintContext ctx{&model, &setup, options.margin};
   auto& v = ev.violation;
@@ -50,10 +51,10 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
         ev.energy += leg_weight * leg_power(ls) * weight;
       } else if (!in_flight || s.t < profile.t3 - 0.01) {
         // Near touchdown the legs reach for the ground; their landing is checked separately.
-        v[4] += swing_leg_violation(ctx, ls, setup.ground_start) * weight;
+        v[4] += swing_leg_violation(ctx, ls) * weight;
       }
     }
-    v[4] += body_clearance_violation(ctx, s, setup.ground_start) * weight;
+    v[4] += body_clearance_violation(ctx, s) * weight;
   };
 
   // Stance phases: trapezoid weights on each phase's own grid, boundaries included on both sides.

@@ -46,21 +46,22 @@ void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
                                  const JumpSetup& setup, double touchdown_vx) {
   LandingPose out;
-  const Target& t = setup.target;
-  const Eigen::Matrix3d R = pitch_rotation(t.pitch);
-  const Eigen::Vector3d com(t.x, 0.0, t.z);
-  const Eigen::Vector3d stand_foot_x =
-      foot_position(model, FR, model.stand_joints);  // foot offset under the hip when standing
+  const PlanarState& t = setup.target_plane;
+  const Eigen::Matrix3d R = setup.plane.rotation(t.theta);
+  const Eigen::Vector3d com = setup.plane.to_world(t.x, t.z);
+  const Eigen::Vector3d lead = model.landing_foot_lead * touchdown_vx * setup.plane.e_u();
+  const double ground = setup.terrain.ground_land;
   for (int leg = 0; leg < kLegs; ++leg) {
-    out.lands[leg] = motion.landing == Landing::four_feet || !is_front(leg);
+    out.lands[leg] = motion.landing == Landing::four_feet || !setup.leading[leg];
     if (!out.lands[leg]) {
       out.q[leg] = model.stand_joints;  // folded, in the air
       continue;
     }
+    // The foot where it stands under its hip (level body), led by the touchdown speed.
     const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
-    const Eigen::Vector3d foot(
-        hip_world.x() + stand_foot_x.x() + model.landing_foot_lead * touchdown_vx,
-        side_sign(leg) * setup.foot_y, setup.ground_land);
+    const Eigen::Vector3d under = foot_position(model, leg, model.stand_joints);
+    const Eigen::Vector3d foot(hip_world.x() + under.x() + lead.x(),
+                               hip_world.y() + under.y() + lead.y(), ground);
     const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
     IkResult ik = inverse_kinematics(model, leg, rel);
     if (!ik.reachable) {
@@ -73,7 +74,10 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
     // The knee must land above the ground too (in metres, scaled like a joint-range excess).
     const LegPoints pts = leg_points(model, leg, ik.q);
     const double knee_z = (com + R * (model.hip_location(leg) + pts.knee)).z();
-    over += std::max(0.0, setup.ground_land + model.min_joint_height - knee_z) / 0.05;
+    over += std::max(0.0, ground + model.min_joint_height - knee_z) / 0.05;
+    // Landing feet must be on the landing ground, a foot length past the edge.
+    if (setup.terrain.edge)
+      over += std::max(0.0, *setup.terrain.edge + 0.03 - setup.plane.u_of(foot)) / 0.05;
     if (over > 0) {
       out.reachable = false;
       out.excess += over;
@@ -90,13 +94,13 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     const bool pushes_in_phase2 =
-        is_front(leg) ? profile_.phase2.front_contact : profile_.phase2.rear_contact;
+        setup_.leading[leg] ? profile_.phase2.front_contact : profile_.phase2.rear_contact;
     const double t_lo = pushes_in_phase2 ? profile_.t2 : profile_.t1;
     // Lift-off state: evaluate the stance leg at the end of its last contact phase.
     const StancePhase& ph = pushes_in_phase2 ? profile_.phase2 : profile_.phase1;
     const CoMState com = ph.state(ph.T);
     LegState ls;
-    stance_leg(com, pitch_rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
+    stance_leg(com, setup_.plane.rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
     LegSwing& sw = swing_[leg];
     sw.t_liftoff = t_lo;
     sw.tuck_duration = kTuckShare * (profile_.t3 - t_lo);
@@ -109,15 +113,14 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
 }
 
 Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
-  return {is_front(leg) ? setup_.foot_x_front : setup_.foot_x_rear, side_sign(leg) * setup_.foot_y,
-          setup_.ground_start};
+  return setup_.feet[leg];
 }
 
 void JumpKinematics::stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
                                 const Eigen::Vector3d& force, LegState* out) const {
-  const Eigen::Vector3d c(com.pos.x, 0.0, com.pos.z);
-  const Eigen::Vector3d v(com.vx, 0.0, com.vz);
-  const Eigen::Vector3d omega_world(0.0, com.omega, 0.0);
+  const Eigen::Vector3d c = setup_.plane.to_world(com.pos.x, com.pos.z);
+  const Eigen::Vector3d v = com.vx * setup_.plane.e_u() + Eigen::Vector3d(0, 0, com.vz);
+  const Eigen::Vector3d omega_world = com.omega * setup_.plane.axis();
   out->contact = true;
   out->foot = stance_foot(leg);
   out->force = force;
@@ -151,25 +154,28 @@ RobotState JumpKinematics::at(double t, int phase) const {
   } else {
     s.com = profile_.state(t);
   }
-  s.R = pitch_rotation(s.com.pos.theta);
+  s.R = setup_.plane.rotation(s.com.pos.theta);
   const StancePhase* ph =
       s.phase == 0 ? &profile_.phase1 : (s.phase == 1 ? &profile_.phase2 : nullptr);
   const double tau = ph ? t - ph->t0 : 0.0;
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     LegState& ls = s.legs[leg];
-    const bool contact = ph && (is_front(leg) ? ph->front_contact : ph->rear_contact);
+    const bool front = setup_.leading[leg];
+    const bool contact = ph && (front ? ph->front_contact : ph->rear_contact);
     if (contact) {
-      // Each foot of a pair carries half of the pair's force (assumption 2).
-      const Polynomial& fx = is_front(leg) ? ph->fx_front : ph->fx_rear;
-      const Polynomial& fz = is_front(leg) ? ph->fz_front : ph->fz_rear;
-      stance_leg(s.com, s.R, leg, Eigen::Vector3d(0.5 * fx(tau), 0.0, 0.5 * fz(tau)), &ls);
+      // Each foot carries its share of the pair's force: halves in the sagittal and coronal
+      // planes (assumption 2), shares that keep the resultant in a turned plane.
+      const Polynomial& fx = front ? ph->fx_front : ph->fx_rear;
+      const Polynomial& fz = front ? ph->fz_front : ph->fz_rear;
+      const Eigen::Vector3d f = fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau));
+      stance_leg(s.com, s.R, leg, setup_.share[leg] * f, &ls);
       continue;
     }
     ls.contact = false;
     swing_[leg].at(t, &ls.q, &ls.qd);
     const LegPoints pts = leg_points(model_, leg, ls.q);
-    const Eigen::Vector3d c(s.com.pos.x, 0.0, s.com.pos.z);
+    const Eigen::Vector3d c = setup_.plane.to_world(s.com.pos.x, s.com.pos.z);
     const Eigen::Vector3d base = c + s.R * model_.hip_location(leg);
     ls.hip = base + s.R * pts.hip;
     ls.knee = base + s.R * pts.knee;

@@ -11,12 +11,15 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
     : model_(model), motion_(motion), setup_(setup), cspace_(cspace), options_(options) {
   if (options_.use_cspace && !cspace_)
     throw std::invalid_argument("use_cspace needs C-space tables");
-  const double origin[3] = {setup_.start.x, setup_.ground_start, 0.0};
+  // The motion's base-plane tables; a turned plane uses them as its search space (the exact
+  // joint-range and ground checks along the jump decide feasibility).
+  const PlaneKind plane = motion_.plane;
+  const double origin[3] = {setup_.start.x, setup_.terrain.ground_start, 0.0};
   const CSpaceBox full =
-      cspace_ ? cspace_->get(ContactMode::four_feet).box() : default_cspace_box();
+      cspace_ ? cspace_->get(plane, ContactMode::four_feet).box() : default_cspace_box(plane);
   for (int wp = 0; wp < 3; ++wp) {
     const std::array<Interval, 3> box =
-        options_.use_cspace ? cspace_->get(motion_.waypoint_modes[wp]).feasible_bounds()
+        options_.use_cspace ? cspace_->get(plane, motion_.waypoint_modes[wp]).feasible_bounds()
                             : full.axis;
     for (int a = 0; a < 3; ++a) {
       Interval r = box[a];
@@ -60,11 +63,12 @@ void JumpProblem::repair(optim::Vector& x) const {
     x[i] = std::clamp(x[i], bounds_.lower[i], bounds_.upper[i]);
   if (!options_.use_cspace) return;
   for (int wp = 0; wp < 3; ++wp) {
-    double rx = x[3 * wp] - setup_.start.x, rz = x[3 * wp + 1] - setup_.ground_start;
+    const double ground = setup_.terrain.ground_start;
+    double rx = x[3 * wp] - setup_.start.x, rz = x[3 * wp + 1] - ground;
     double th = x[3 * wp + 2];
-    cspace_->get(motion_.waypoint_modes[wp]).project(&rx, &rz, &th);
+    cspace_->get(motion_.plane, motion_.waypoint_modes[wp]).project(&rx, &rz, &th);
     x[3 * wp] = rx + setup_.start.x;
-    x[3 * wp + 1] = rz + setup_.ground_start;
+    x[3 * wp + 1] = rz + ground;
     x[3 * wp + 2] = th;
   }
 }
@@ -75,7 +79,7 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
   JumpProfile& profile = profile_out ? *profile_out : local;
   std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
   const LandingPose landing = failure.empty() ? landing_for(profile) : LandingPose{};
-  if (failure.empty() && options_.flight_leg_momentum) {
+  if (failure.empty() && options_.flight_leg_momentum && setup_.pitch_axis) {
     // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
     const double T3 = profile.t3 - profile.t2;
     const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "dlc/kinematics.hpp"
 
@@ -106,20 +107,84 @@ JumpWaypoints JumpWaypoints::from_array(const std::array<double, 12>& d) {
   return w;
 }
 
-JumpSetup standard_setup(const RobotModel& model, const Target& target) {
+JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Terrain& terrain) {
   JumpSetup s;
+  s.plane = plane;
+  s.terrain = terrain;
   // Stand pose feet relative to the CoM: hip location + leg FK of the stand joints.
-  const Eigen::Vector3d front =
-      model.hip_location(FR) + foot_position(model, FR, model.stand_joints);
-  const Eigen::Vector3d rear =
-      model.hip_location(HR) + foot_position(model, HR, model.stand_joints);
-  s.start = {0.0, -front.z(), 0.0};
-  s.foot_x_front = front.x();
-  s.foot_x_rear = rear.x();
-  s.foot_y = std::abs(front.y());
-  s.ground_start = 0.0;
-  s.ground_land = 0.0;
+  std::array<double, kLegs> u{}, n{};
+  double stand_height = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Eigen::Vector3d rel =
+        model.hip_location(leg) + foot_position(model, leg, model.stand_joints);
+    stand_height = -rel.z();
+    s.feet[leg] = Eigen::Vector3d(rel.x(), rel.y(), terrain.ground_start);
+    u[leg] = plane.u_of(s.feet[leg]);
+    n[leg] = plane.n_of(s.feet[leg]);
+  }
+  s.start = {0.0, terrain.ground_start + stand_height, 0.0};
+  // The two feet with the largest u form the front (leading) pair.
+  std::array<int, kLegs> order{0, 1, 2, 3};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return u[a] > u[b]; });
+  s.leading[order[0]] = s.leading[order[1]] = true;
+  static const char* kNames[kLegs] = {"FR", "FL", "HR", "HL"};
+  for (int pair = 0; pair < 2; ++pair) {
+    const int i = order[2 * pair], j = order[2 * pair + 1];
+    // Shares w_i + w_j = 1 with w_i n_i + w_j n_j = 0: the resultant crosses the plane.
+    if (n[i] * n[j] > 0 || std::abs(n[i] - n[j]) < 1e-9)
+      throw std::invalid_argument(std::string("a jump plane of heading ") +
+                                  std::to_string(plane.heading) + " rad passes outside the " +
+                                  kNames[i] + "/" + kNames[j] +
+                                  " feet, so that pair cannot push in the plane");
+    s.share[i] = n[j] / (n[j] - n[i]);
+    s.share[j] = 1.0 - s.share[i];
+    (pair == 0 ? s.pair_u_front : s.pair_u_rear) = s.share[i] * u[i] + s.share[j] * u[j];
+  }
+  const Eigen::Vector3d a = plane.axis();
+  s.inertia = a.cwiseProduct(a).dot(model.inertia);
+  s.pitch_axis = a.y() > 1.0 - 1e-9;
+  s.target_plane = s.start;
+  return s;
+}
+
+std::array<bool, kLegs> JumpSetup::mirror_mask() const {
+  const double c = std::cos(plane.heading), s = std::sin(plane.heading);
+  if (std::abs(s) < 1e-9) return {true, false, true, false};  // FR stands for FL, HR for HL
+  if (std::abs(c) < 1e-9) return {true, true, false, false};  // FR for HR, FL for HL
+  return {true, true, true, true};
+}
+
+std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
+                            const JumpRequest& request, JumpSetup* out) {
+  if (std::string e = request.terrain.validate(); !e.empty()) return e;
+  PlaneResolution r;
+  if (std::string e = resolve_jump_plane(motion, request.target, request.heading,
+                                         request.terrain.ground_land, &r, request.enforce_ranges);
+      !e.empty())
+    return e;
+  try {
+    *out = stand_setup(model, r.plane, request.terrain);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  out->base_plane = motion.plane;
+  out->mirrored = r.mirrored;
+  out->target = request.target;
+  out->target_plane = {r.u, r.z, r.theta};
+  const Terrain& t = request.terrain;
+  if (t.edge) {
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (out->plane.u_of(out->feet[leg]) >= *t.edge)
+        return "terrain: the start feet must be before the edge (u < " + std::to_string(*t.edge) +
+               ")";
+  }
+  return {};
+}
+
+JumpSetup standard_setup(const RobotModel& model, const Target& target) {
+  JumpSetup s = stand_setup(model, JumpPlane{0.0});
   s.target = target;
+  s.target_plane = {target.x, target.z, target.pitch};
   return s;
 }
 
@@ -159,13 +224,14 @@ CoMState JumpProfile::state(double t) const {
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
                                const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out,
                                double takeoff_omega) {
-  const double m = model.mass, g = model.gravity, I = model.inertia.y();
+  const double m = model.mass, g = model.gravity, I = setup.inertia;
   const double T1 = w.T1, T2 = w.T2;
   double T3 = w.T3;
   if (!(T1 > 0 && T2 > 0)) return "non-positive phase duration";
-  const Target& target = setup.target;
+  const Target& world_target = setup.target;
+  const PlanarState& target = setup.target_plane;
   if (motion.uses_apex()) {
-    T3 = flight_time_for_apex(w.s2.z, target.z, target.apex.value_or(0.0), g);
+    T3 = flight_time_for_apex(w.s2.z, target.z, world_target.apex.value_or(0.0), g);
     if (T3 <= 0) return "apex below the take-off height";
   }
   if (!(T3 > 0)) return "non-positive flight duration";
@@ -181,7 +247,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   p.t2 = T1 + T2;
   p.t3 = T1 + T2 + T3;
 
-  const double xf = setup.foot_x_front, xr = setup.foot_x_rear, g0 = setup.ground_start;
+  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
   // ---- Phase 1: four feet, start at rest.
   StancePhase& a = p.phase1;
   a.t0 = 0;
@@ -221,7 +287,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   to.pos = w.s2;
   to.vx = (target.x - w.s2.x) / T3;
   to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
-  to.omega = std::isnan(takeoff_omega) ? (target.pitch - w.s2.theta) / T3 : takeoff_omega;
+  to.omega = std::isnan(takeoff_omega) ? (target.theta - w.s2.theta) / T3 : takeoff_omega;
 
   // ---- Phase 2.
   StancePhase& b = p.phase2;

@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "dlc/file_io.hpp"
@@ -31,12 +30,6 @@ double number(const YAML::Node& n, const std::string& path, const std::string& k
   return v;
 }
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 const char* to_string(ContactMode mode) {
@@ -58,28 +51,8 @@ ContactMode contact_mode_from_string(const std::string& s) {
   throw std::runtime_error("unknown contact mode '" + s + "'");
 }
 
-std::string MotionSpec::validate(const Target& t) const {
-  auto check = [](const char* field, double v, const Interval& r) -> std::string {
-    if (!std::isfinite(v)) return std::string(field) + " is not a finite number";
-    if (!r.contains(v, 1e-6))
-      return std::string(field) + " = " + fmt(v) + " is outside the range [" + fmt(r.min) + ", " +
-             fmt(r.max) + "]";
-    return {};
-  };
-  for (auto [field, v] :
-       {std::pair<const char*, double>{"y", t.y}, {"roll", t.roll}, {"yaw", t.yaw}})
-    if (std::string e = check(field, v, Interval{0, 0}); !e.empty())
-      return e + " (sagittal motion: y, roll and yaw must be 0)";
-  if (auto e = check("x", t.x, range_x); !e.empty()) return e;
-  if (auto e = check("z", t.z, range_z); !e.empty()) return e;
-  if (auto e = check("pitch", t.pitch, range_pitch); !e.empty()) return e;
-  if (uses_apex()) {
-    if (!t.apex) return "apex is required for " + name;
-    if (auto e = check("apex", *t.apex, *range_apex); !e.empty()) return e;
-  } else if (t.apex) {
-    return "apex is not a parameter of " + name;
-  }
-  return {};
+const char* to_string(PlaneKind kind) {
+  return kind == PlaneKind::sagittal ? "sagittal" : "coronal";
 }
 
 MotionCatalogue MotionCatalogue::load(const std::string& path) {
@@ -93,6 +66,14 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
     const std::string where = "motions." + m.name + ".";
     try {
       m.description = n["description"] ? n["description"].as<std::string>() : "";
+      const std::string plane = n["plane"] ? n["plane"].as<std::string>() : "sagittal";
+      if (plane == "sagittal")
+        m.plane = PlaneKind::sagittal;
+      else if (plane == "coronal")
+        m.plane = PlaneKind::coronal;
+      else
+        fail(path, "'" + where + "plane' must be sagittal or coronal");
+      m.mirror = n["mirror"] ? n["mirror"].as<bool>() : false;
       const std::string schedule = n["schedule"] ? n["schedule"].as<std::string>() : "";
       if (schedule == "four_then_rear")
         m.schedule = Schedule::four_then_rear;
@@ -128,21 +109,26 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         for (int i = 0; i < 3; ++i) {
           const std::string key = where + "search_window[" + std::to_string(i) + "].";
           m.search_window[i] = std::array<Interval, 3>{
-              interval(sw[i]["x"], path, key + "x"), interval(sw[i]["z"], path, key + "z"),
-              interval(sw[i]["pitch"], path, key + "pitch")};
+              interval(sw[i]["u"], path, key + "u"), interval(sw[i]["z"], path, key + "z"),
+              interval(sw[i]["theta"], path, key + "theta")};
         }
       }
       const YAML::Node range = n["range"];
       if (!range) fail(path, "missing key '" + where + "range'");
-      m.range_x = interval(range["x"], path, where + "range.x");
+      m.range_u = interval(range["u"], path, where + "range.u");
       m.range_z = interval(range["z"], path, where + "range.z");
-      m.range_pitch = interval(range["pitch"], path, where + "range.pitch");
+      m.range_theta = interval(range["theta"], path, where + "range.theta");
       if (range["apex"]) m.range_apex = interval(range["apex"], path, where + "range.apex");
       const YAML::Node def = n["default"];
       if (!def) fail(path, "missing key '" + where + "default'");
-      m.default_target.x = number(def["x"], path, where + "default.x");
-      m.default_target.z = number(def["z"], path, where + "default.z");
-      m.default_target.pitch = number(def["pitch"], path, where + "default.pitch");
+      // World-frame default target; fields not given are 0.
+      for (auto [key, field] : {std::pair<const char*, double*>{"x", &m.default_target.x},
+                                {"y", &m.default_target.y},
+                                {"z", &m.default_target.z},
+                                {"roll", &m.default_target.roll},
+                                {"pitch", &m.default_target.pitch},
+                                {"yaw", &m.default_target.yaw}})
+        if (def[key]) *field = number(def[key], path, where + "default." + key);
       if (m.uses_apex()) m.default_target.apex = number(def["apex"], path, where + "default.apex");
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["max_touchdown_pitch_rate"])

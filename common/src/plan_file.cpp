@@ -1,5 +1,6 @@
 #include "dlc/plan_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,13 +15,23 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-nlohmann::ordered_json sample_json(const RobotState& s) {
+// Roll, pitch, yaw of the body. In the sagittal and coronal planes θ is written unwrapped (a
+// back-flip ends at pitch −2π, not 0); in a turned plane the angles come from the rotation.
+Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta) {
+  const Eigen::Vector3d a = plane.axis();
+  if (std::abs(a.y()) > 1 - 1e-9) return {0.0, a.y() * theta, 0.0};
+  if (std::abs(a.x()) > 1 - 1e-9) return {a.x() * theta, 0.0, 0.0};
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+nlohmann::ordered_json sample_json(const JumpPlane& plane, const RobotState& s) {
   nlohmann::ordered_json j;
   j["t"] = s.t;
-  j["com_pos"] = {s.com.pos.x, 0.0, s.com.pos.z};
-  j["com_rpy"] = {0.0, s.com.pos.theta, 0.0};
-  j["com_vel"] = {s.com.vx, 0.0, s.com.vz};
-  j["com_omega"] = {0.0, s.com.omega, 0.0};
+  j["com_pos"] = vec(plane.to_world(s.com.pos.x, s.com.pos.z));
+  j["com_rpy"] = vec(body_rpy(plane, s.R, s.com.pos.theta));
+  j["com_vel"] = vec(s.com.vx * plane.e_u() + Eigen::Vector3d(0, 0, s.com.vz));
+  j["com_omega"] = vec(s.com.omega * plane.axis());
   auto contact = nlohmann::ordered_json::array();
   auto feet = nlohmann::ordered_json::array(), grf = nlohmann::ordered_json::array();
   auto q = nlohmann::ordered_json::array(), qd = nlohmann::ordered_json::array(),
@@ -67,6 +78,19 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   j["stats"] = {{"solve_ms", plan.stats.solve_ms},       {"generations", plan.stats.generations},
                 {"evaluations", plan.stats.evaluations}, {"seed", plan.stats.seed},
                 {"threads", plan.stats.threads},         {"warm_start", plan.stats.warm_start}};
+  const JumpSetup& setup = plan.setup;
+  const Terrain& terrain = setup.terrain;
+  json obstacles = json::array();
+  for (const Obstacle& o : terrain.obstacles)
+    obstacles.push_back({{"u", {o.u.min, o.u.max}}, {"z", {o.z.min, o.z.max}}});
+  const Eigen::Vector3d e_u = setup.plane.e_u();
+  j["terrain"] = {{"plane", to_string(setup.base_plane)},
+                  {"direction", {e_u.x(), e_u.y()}},
+                  {"heading", setup.plane.heading},
+                  {"ground_start", terrain.ground_start},
+                  {"ground_land", terrain.ground_land},
+                  {"edge", terrain.edge ? json(*terrain.edge) : json(nullptr)},
+                  {"obstacles", obstacles}};
   const auto d = plan.d_res.to_array();
   j["d_res"] = json(std::vector<double>(d.begin(), d.end()));
   j["energy"] = plan.evaluation.energy;
@@ -75,11 +99,10 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   j["phases"] = json::array();
   if (plan.evaluation.transformed) {
     auto phase = [&](const char* name, double a, double b, bool front, bool rear) {
-      j["phases"].push_back(
-          {{"name", name},
-           {"start", a},
-           {"end", b},
-           {"contact", {front ? 1 : 0, front ? 1 : 0, rear ? 1 : 0, rear ? 1 : 0}}});
+      json contact = json::array();
+      for (int leg = 0; leg < kLegs; ++leg)
+        contact.push_back((setup.leading[leg] ? front : rear) ? 1 : 0);
+      j["phases"].push_back({{"name", name}, {"start", a}, {"end", b}, {"contact", contact}});
     };
     phase("four_contact", 0.0, p.t1, true, true);
     const char* push = p.phase2.front_contact && p.phase2.rear_contact
@@ -116,8 +139,8 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   if (plan.evaluation.transformed) {
     const JumpKinematics kin(model, plan.setup, p, plan.landing);
     const int n = static_cast<int>(std::floor(p.t3 / dt + 1e-9));
-    for (int k = 0; k <= n; ++k) j["samples"].push_back(sample_json(kin.at(k * dt)));
-    if (p.t3 - n * dt > 1e-9) j["samples"].push_back(sample_json(kin.at(p.t3)));
+    for (int k = 0; k <= n; ++k) j["samples"].push_back(sample_json(setup.plane, kin.at(k * dt)));
+    if (p.t3 - n * dt > 1e-9) j["samples"].push_back(sample_json(setup.plane, kin.at(p.t3)));
   }
   return j;
 }

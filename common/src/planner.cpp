@@ -28,9 +28,28 @@ const char* stop_reason_name(optim::DeResult::StopReason r) {
 
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const Target& target,
                const PlannerParameters& params, optim::ThreadPool* pool) {
+  JumpRequest request;
+  request.target = target;
+  request.enforce_ranges = false;  // callers of this form validate, or probe beyond the range
+  return plan_jump(ctx, motion_name, request, params, pool);
+}
+
+Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
+               const JumpRequest& request, const PlannerParameters& params,
+               optim::ThreadPool* pool) {
   const auto t_start = std::chrono::steady_clock::now();
+  if (!ctx.catalogue.contains(motion_name)) {
+    try {
+      ctx.catalogue.get(motion_name);
+    } catch (const std::exception& e) {
+      throw BadRequest(e.what());
+    }
+  }
   const MotionSpec& motion = ctx.catalogue.get(motion_name);
-  const JumpSetup setup = standard_setup(ctx.model, target);
+  const Target& target = request.target;
+  JumpSetup setup;
+  if (std::string e = make_jump_setup(ctx.model, motion, request, &setup); !e.empty())
+    throw BadRequest(motion_name + ": " + e);
   const JumpProblem problem(ctx.model, motion, setup,
                             params.problem.use_cspace ? &ctx.cspace : nullptr, params.problem);
 

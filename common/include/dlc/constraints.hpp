@@ -36,10 +36,11 @@ double kinematic_reach_violation(const LegState& leg);
 double configuration_violation(const ConstraintContext& c, const LegState& leg);
 double contact_force_violation(const ConstraintContext& c, const LegState& leg);
 double actuator_violation(const ConstraintContext& c, const LegState& leg);
-// Flight: a leg in the air must keep foot and knee above the ground and stay within its joint
-// range and speed limit; the body box must clear the ground at every sample.
-double swing_leg_violation(const ConstraintContext& c, const LegState& leg, double ground_z);
-double body_clearance_violation(const ConstraintContext& c, const RobotState& s, double ground_z);
+// Flight: a leg in the air must keep foot, knee and links clear of the terrain (the ground under
+// them, platforms, obstacles) and stay within its joint range and speed limit; the body box must
+// clear the terrain at every sample.
+double swing_leg_violation(const ConstraintContext& c, const LegState& leg);
+double body_clearance_violation(const ConstraintContext& c, const RobotState& s);
 // Mechanical power Σ|τ q̇| of a leg (W), integrated to the energy ζ.
 double leg_power(const LegState& leg);
 

@@ -1,14 +1,15 @@
 #pragma once
-// Configuration space Ω_C per contact mode (paper §III-C): planar CoM poses (x, z, θ) relative to
-// the stand-pose CoM x and the ground, on a 50³ grid; a cell is feasible when every contact leg's
-// IK at the cell centre is within the joint ranges and the hip and knee are above the ground.
-// Stored as a bitset with its box, grid size and the robot-model hash (dlc.cspace/1, YAML).
+// Configuration space Ω_C per plane and contact mode (paper §III-C): planar CoM poses (u, z, θ)
+// relative to the stand-pose CoM and the ground, on a 50³ grid; a cell is feasible when every
+// contact leg's IK at the cell centre is within the joint ranges and the hip and knee are above the
+// ground. Stored as a bitset with its box, grid size and the robot-model hash (dlc.cspace/1, YAML).
 #include <array>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "dlc/jump_plane.hpp"
 #include "dlc/jump_profile.hpp"
 #include "dlc/motion.hpp"
 
@@ -18,7 +19,7 @@ struct CSpaceBox {
   std::array<Interval, 3> axis;  // x, z, θ
   std::array<int, 3> cells{50, 50, 50};
 };
-CSpaceBox default_cspace_box();
+CSpaceBox default_cspace_box(PlaneKind plane = PlaneKind::sagittal);
 
 // The feasibility predicate of one pose (x, z, θ relative to the stance origin).
 bool pose_in_cspace(const RobotModel& model, const JumpSetup& stance, ContactMode mode, double x,
@@ -26,12 +27,14 @@ bool pose_in_cspace(const RobotModel& model, const JumpSetup& stance, ContactMod
 
 class CSpaceGrid {
  public:
-  static CSpaceGrid generate(const RobotModel& model, ContactMode mode, const CSpaceBox& box);
+  static CSpaceGrid generate(const RobotModel& model, PlaneKind plane, ContactMode mode,
+                             const CSpaceBox& box);
   // Throws naming the file on a wrong format, checksum, size or robot-model hash.
   static CSpaceGrid load(const std::string& path, const std::string& expected_model_hash);
   void save(const std::string& path) const;  // temp file + rename
 
   ContactMode mode() const { return mode_; }
+  PlaneKind plane() const { return plane_; }
   const CSpaceBox& box() const { return box_; }
   const std::string& model_hash() const { return model_hash_; }
   std::size_t cell_count() const { return bits_.size(); }
@@ -48,6 +51,7 @@ class CSpaceGrid {
  private:
   void finish();  // derives the nearest-feasible table and bounds after bits_ are set
   ContactMode mode_ = ContactMode::four_feet;
+  PlaneKind plane_ = PlaneKind::sagittal;
   CSpaceBox box_;
   std::string model_hash_;
   std::vector<bool> bits_;
@@ -55,15 +59,19 @@ class CSpaceGrid {
   std::array<Interval, 3> feasible_bounds_{};
 };
 
-// The three tables of a robot, from DIR/<mode>.yaml.
+// Table file name of a plane and mode: <mode>.yaml (sagittal), coronal_<mode>.yaml.
+std::string cspace_table_name(PlaneKind plane, ContactMode mode);
+
+// The six tables of a robot (two planes × three modes), from DIR/<table name>.
 class CSpaceSet {
  public:
   static CSpaceSet load(const std::string& dir, const RobotModel& model);
   static std::string default_dir(const RobotModel& model);
-  const CSpaceGrid& get(ContactMode mode) const;
+  const CSpaceGrid& get(PlaneKind plane, ContactMode mode) const;
+  const CSpaceGrid& get(ContactMode mode) const { return get(PlaneKind::sagittal, mode); }
 
  private:
-  std::map<ContactMode, CSpaceGrid> grids_;
+  std::map<std::pair<PlaneKind, ContactMode>, CSpaceGrid> grids_;
 };
 
 }  // namespace dlc

@@ -1,20 +1,25 @@
 #pragma once
 // The exact variable transformation of DESIGN.md §4: decision waypoints and durations
 // D = [s(t1/2), s(t1), s(t2), T1, T2, T3] → piecewise-polynomial ground reaction forces and the
-// CoM trajectory they produce under the planar (sagittal) single-rigid-body dynamics.
+// CoM trajectory they produce under the planar single-rigid-body dynamics of the jump plane.
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "dlc/jump_plane.hpp"
 #include "dlc/motion.hpp"
 #include "dlc/polynomial.hpp"
 #include "dlc/robot_model.hpp"
+#include "dlc/terrain.hpp"
 
 namespace dlc {
 
+// Plane coordinates (jump_plane.hpp). The member is called x for the plane's u: in the sagittal
+// plane of heading 0 it is the world x.
 struct PlanarState {
-  double x = 0, z = 0, theta = 0;  // CoM x, z (world) and pitch (positive nose-down)
+  double x = 0, z = 0, theta = 0;  // CoM u, z (world height) and θ about the plane axis
 };
 
 // Decision variables in physical units; the 12-vector layout is the plan file's d_res.
@@ -27,15 +32,51 @@ struct JumpWaypoints {
   static JumpWaypoints from_array(const std::array<double, 12>& d);
 };
 
-// Where the jump starts and lands: the stance feet of the start pose and the ground heights.
-struct JumpSetup {
-  PlanarState start;                         // CoM at rest at t = 0
-  double foot_x_front = 0, foot_x_rear = 0;  // world x of the front / rear stance feet
-  double foot_y = 0;                         // |y| of every foot (left +, right -)
-  double ground_start = 0, ground_land = 0;  // world z of the start and landing ground
-  Target target;                             // CoM at touchdown (world)
+// What the user asks for: the target CoM state at touchdown (world), optionally the heading of the
+// jump plane, and the terrain.
+struct JumpRequest {
+  Target target;
+  std::optional<double> heading;
+  Terrain terrain;
+  // Refuse targets outside the motion's documented range (a bad request). Off: plan them anyway
+  // and report what the robot cannot do as an infeasible plan with its violated group.
+  bool enforce_ranges = true;
 };
-// The standard setup: the robot stands in its stand pose with the CoM at x = 0 over flat ground.
+
+// Where the jump starts and lands, in the jump plane. The robot stands in its stand pose with
+// the CoM above the world origin. Each pair's two feet share the pair's force so that its
+// resultant lies in the jump plane (equal halves in the sagittal and coronal planes); that is
+// what lets a planar model stand for a turned plane, and fails when the plane passes outside a
+// pair's feet.
+struct JumpSetup {
+  PlaneKind base_plane = PlaneKind::sagittal;  // the motion's plane (its C-space tables)
+  JumpPlane plane;
+  bool mirrored = false;
+  PlanarState start;                          // CoM at rest at t = 0 (u = 0)
+  std::array<Eigen::Vector3d, kLegs> feet{};  // world stance feet
+  std::array<bool, kLegs> leading{};          // the leg is in the "front" pair (larger u)
+  std::array<double, kLegs> share{};          // its share of its pair's force
+  double pair_u_front = 0, pair_u_rear = 0;   // u of the pairs' resultants
+  double inertia = 0;                         // trunk inertia about the plane axis (kg·m²)
+  // The plane axis is the body pitch axis, where the legs' flight momentum model applies.
+  bool pitch_axis = true;
+  Terrain terrain;
+  Target target;             // CoM at touchdown (world)
+  PlanarState target_plane;  // the same in plane coordinates
+
+  // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
+  // mirror image; coronal plane: the same joint motion at the other end of the body); all four
+  // legs otherwise.
+  std::array<bool, kLegs> mirror_mask() const;
+};
+// The stand on the start ground, in a plane; throws std::invalid_argument when the plane passes
+// outside a pair's feet (a heading the planar model cannot represent).
+JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Terrain& terrain = {});
+// Resolves the plane and checks the request against the motion; empty string on success, else
+// what is wrong (field, range, heading or terrain).
+std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
+                            const JumpRequest& request, JumpSetup* out);
+// The standard setup: sagittal plane along +x, flat ground, target (x, z, pitch).
 JumpSetup standard_setup(const RobotModel& model, const Target& target);
 
 // One stance phase, in local time τ ∈ [0, T]. Pair forces are the sum over the pair's two feet.

@@ -13,7 +13,12 @@ enum class ContactMode { four_feet, rear_pair, front_pair };
 const char* to_string(ContactMode mode);
 ContactMode contact_mode_from_string(const std::string& s);  // throws on unknown
 
+// Contact schedules in plane terms: "front" is the pair at larger u (the leading pair: the body's
+// front pair in the sagittal plane, the left pair for a jump to the left), "rear" the other one.
 enum class Schedule { four_then_rear, four_then_front, four_then_four };
+// The base plane of a motion (jump_plane.hpp): sagittal e_u = +x, coronal e_u = +y.
+enum class PlaneKind { sagittal, coronal };
+const char* to_string(PlaneKind kind);
 enum class Landing { four_feet, rear_pair };
 
 struct Interval {
@@ -30,15 +35,21 @@ struct Target {
 struct MotionSpec {
   std::string name;
   std::string description;
+  PlaneKind plane = PlaneKind::sagittal;
+  // The template may also be used in the base plane turned by π (a side jump to the right is the
+  // left one mirrored; a left side-flip is the right one mirrored).
+  bool mirror = false;
   Schedule schedule = Schedule::four_then_rear;
   Landing landing = Landing::four_feet;
   std::array<ContactMode, 3> waypoint_modes{};
   std::array<Interval, 3> t_space{};
-  // Search window (x, z, pitch relative to the stand-pose CoM x and the ground) of each waypoint,
+  // Search window (u, z, θ relative to the stand-pose CoM and the ground) of each waypoint,
   // intersected with the C-space: the motion's own part of Ω_C (a back-flip takes off nose-up and
   // high, a front jump crouches first). Absent = the whole C-space.
   std::array<std::optional<std::array<Interval, 3>>, 3> search_window{};
-  Interval range_x, range_z, range_pitch;
+  // Target range in plane coordinates: u along the plane, z (and apex) above the landing
+  // ground, θ about the plane axis. A range with min == max pins the field.
+  Interval range_u, range_z, range_theta;
   std::optional<Interval> range_apex;  // present ⇔ the motion is specified by its apex height
   Target default_target;
   double energy_ref = 50;
@@ -47,7 +58,8 @@ struct MotionSpec {
   double max_touchdown_pitch_rate = 1e9;
 
   bool uses_apex() const { return range_apex.has_value(); }
-  // Empty when the target is valid; otherwise a message naming the field and the range.
+  // Empty when the target fits the motion on flat ground with an automatic plane; otherwise a
+  // message naming the field and the range (resolve_jump_plane in jump_plane.hpp).
   std::string validate(const Target& t) const;
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,17 @@ struct PlannerContext {
   static PlannerContext load(const std::string& data_dir);
 };
 
+// A request that does not fit the motion (a target out of range, a heading the feet cannot
+// push in, an inconsistent terrain): the message names the field.
+struct BadRequest : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// Plans one jump; throws BadRequest for an invalid request (an infeasible but valid one returns
+// a plan with feasible = false and the violated group).
+Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const JumpRequest& request,
+               const PlannerParameters& params, optim::ThreadPool* pool);
+// The same on flat ground, with the plane chosen from the target and no range enforcement.
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const Target& target,
                const PlannerParameters& params, optim::ThreadPool* pool);
 

@@ -1,0 +1,44 @@
+#pragma once
+// The ground and obstacles of a jump, in the jump plane (jump_plane.hpp): the ground is at
+// ground_start for u < edge and at ground_land from the edge on (a desk to jump onto, or the end
+// of a platform to jump down from); obstacles are rectangles in (u, z), as wide across the plane
+// as the robot (a window is one rectangle above and one below the opening).
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlc/motion.hpp"
+
+namespace dlc {
+
+struct Obstacle {
+  Interval u, z;
+};
+
+struct Terrain {
+  double ground_start = 0;     // world z of the ground the robot starts on
+  double ground_land = 0;      // world z of the ground it lands on
+  std::optional<double> edge;  // u where the ground changes; needed when the heights differ
+  std::vector<Obstacle> obstacles;
+
+  bool flat() const { return ground_start == ground_land && obstacles.empty(); }
+  double ground_height(double u) const { return edge && u >= *edge ? ground_land : ground_start; }
+  // Empty when consistent (finite, ordered intervals, an edge when the heights differ).
+  std::string validate() const;
+};
+
+// Obstacles from a JSON file: {"obstacles": [{"u": [u0, u1], "z": [z0, z1]}, ...]} or a bare
+// array of such rectangles. Throws naming the file and the entry.
+std::vector<Obstacle> load_obstacles_json(const std::string& path);
+
+// Penetration depth (m, ≥ 0) of a world point into the terrain along the plane: below the ground
+// at its u, or inside an obstacle (distance to the nearest obstacle side). 0 when clear.
+// obstacle_margin inflates the obstacles (a point with a radius).
+double terrain_penetration(const Terrain& terrain, double u, double z, double obstacle_margin = 0);
+// Penetration depth of a convex polygon (plane coordinates, any vertex order) into the obstacle
+// rectangles: the smallest overlap over the separating axes, summed over obstacles.
+double polygon_obstacle_penetration(const Terrain& terrain,
+                                    const std::vector<Eigen::Vector2d>& pts);
+
+}  // namespace dlc
