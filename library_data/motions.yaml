@@ -90,3 +90,30 @@ motions:
     range: {u: [-0.2, 0.2], z: [0.4, 0.55], theta: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60
+  side_jump:
+    description: sideways jump in the coronal plane, the trailing pair (right pair for a jump to the left) pushes last
+    plane: coronal
+    mirror: true  # a jump to the right is the jump to the left mirrored
+    schedule: four_then_rear
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, rear_pair]
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    range: {u: [0.0, 0.4], z: [0.2, 0.35], theta: [0.0, 0.0]}
+    default: {y: 0.3, z: 0.28}
+    energy_ref: 50
+  side_flip:
+    description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
+    plane: coronal
+    mirror: true  # roll +2π in the plane e_u = +y, the paper's left flip (roll −2π) mirrored
+    schedule: four_then_rear
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, rear_pair]
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.75]}
+    search_window:
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.5]}
+      - {u: [-0.20, 0.10], z: [0.15, 0.35], theta: [-0.6, 0.6]}
+      - {u: [-0.25, 0.05], z: [0.30, 0.45], theta: [-1.9, -0.3]}
+    range: {u: [-0.3, 0.3], z: [0.2, 0.3], theta: [-6.283185307179586, -6.283185307179586]}
+    default: {y: 0.0, z: 0.26, roll: -6.283185307179586}
+    energy_ref: 80
+    max_touchdown_pitch_rate: 10.0

@@ -64,7 +64,7 @@ CSpaceBox default_cspace_box(PlaneKind plane) {
   if (plane == PlaneKind::sagittal)
     b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-2.0, 1.0}};
   else  // the feet are closer across the body, so the roll workspace is narrower
-    b.axis = {Interval{-0.35, 0.35}, Interval{0.0, 0.6}, Interval{-1.5, 1.5}};
+    b.axis = {Interval{-0.35, 0.35}, Interval{0.0, 0.6}, Interval{-2.0, 2.0}};
   return b;
 }
 

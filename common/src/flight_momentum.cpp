@@ -1,6 +1,8 @@
 #include "dlc/flight_momentum.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <vector>
 
 namespace dlc {
 namespace {
@@ -65,6 +67,59 @@ SagittalMomentum sagittal_momentum(const RobotModel& m, const std::array<Eigen::
 
 namespace {
 
+// Link CoMs of one leg in the body frame: abad link at the abad joint, thigh and shank CoMs along
+// their links (hip_com / knee_com are on the link axes).
+std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& m, int leg,
+                                             const Eigen::Vector3d& q) {
+  const LegPoints p = leg_points(m, leg, q);
+  const Eigen::Vector3d base = m.hip_location(leg);
+  return {base, base + p.hip + (p.knee - p.hip) * (std::abs(m.hip_com.y()) / m.l2),
+          base + p.knee + (p.foot - p.knee) * (std::abs(m.knee_com.y()) / m.l3)};
+}
+
+}  // namespace
+
+SagittalMomentum axis_momentum(const RobotModel& m, const Eigen::Vector3d& axis,
+                               const std::array<Eigen::Vector3d, kLegs>& q,
+                               const std::array<Eigen::Vector3d, kLegs>& qd) {
+  constexpr double kEps = 1e-6;  // s: joint velocities by a forward step of the kinematics
+  struct Mass {
+    double m;
+    Eigen::Vector3d r, v;
+  };
+  std::vector<Mass> pts;
+  pts.reserve(1 + 3 * kLegs);
+  pts.push_back({m.mass_body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  // Roll and pitch inertias of the links about their CoMs, projected on the axis.
+  const double ax2 = axis.x() * axis.x(), ay2 = axis.y() * axis.y();
+  double rotational = m.body_ixx * ax2 + m.body_iyy * ay2;
+  const double link_masses[3] = {m.mass_abad, m.mass_hip, m.mass_knee};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto now = leg_link_coms(m, leg, q[leg]);
+    const auto next = leg_link_coms(m, leg, q[leg] + kEps * qd[leg]);
+    for (int k = 0; k < 3; ++k) pts.push_back({link_masses[k], now[k], (next[k] - now[k]) / kEps});
+    rotational += (m.abad_ixx + m.hip_ixx + m.knee_ixx) * ax2 +
+                  (m.abad_iyy + m.hip_iyy + m.knee_iyy) * ay2;
+  }
+  double M = 0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Mass& p : pts) {
+    M += p.m;
+    c += p.m * p.r;
+  }
+  c /= M;
+  SagittalMomentum out;
+  out.inertia = rotational;
+  for (const Mass& p : pts) {
+    const Eigen::Vector3d r = p.r - c;
+    out.inertia += p.m * (r.squaredNorm() - std::pow(r.dot(axis), 2));
+    out.coupling += p.m * axis.dot(r.cross(p.v));
+  }
+  return out;
+}
+
+namespace {
+
 // Integrates the flight with angular momentum L: returns θ(t3) − θ2 and fills the tables.
 struct FlightIntegral {
   double inv_inertia = 0;                         // ∫ 1/A dt
@@ -72,8 +127,14 @@ struct FlightIntegral {
   double omega_start_num = 0, inertia_start = 0;  // C and A at take-off
 };
 
-FlightIntegral integrate(const RobotModel& model, const JumpKinematics& kin, const JumpProfile& p,
-                         int steps, std::vector<double>* inv_a, std::vector<double>* c_over_a) {
+FlightIntegral integrate(const RobotModel& model, const JumpSetup& setup, const JumpKinematics& kin,
+                         const JumpProfile& p, int steps, std::vector<double>* inv_a,
+                         std::vector<double>* c_over_a) {
+  // Legs left out of the kinematics move like their pair partner (JumpSetup::mirror_mask).
+  const std::array<bool, kLegs> mask = setup.mirror_mask();
+  std::array<int, kLegs> source{FR, FL, HR, HL};
+  if (!mask[FL]) source[FL] = FR, source[HL] = HR;  // sagittal: left legs mirror the right ones
+  if (!mask[HR]) source[HR] = FR, source[HL] = FL;  // coronal: hind legs move like the front ones
   FlightIntegral f;
   const double T3 = p.t3 - p.t2, h = T3 / steps;
   inv_a->assign(steps + 1, 0.0);
@@ -82,11 +143,11 @@ FlightIntegral integrate(const RobotModel& model, const JumpKinematics& kin, con
   for (int k = 0; k <= steps; ++k) {
     const double t = p.t2 + k * h;
     for (int leg = 0; leg < kLegs; ++leg) {
-      // FL and HL mirror FR and HR in the sagittal plane.
-      const int source = (leg == FL) ? FR : (leg == HL ? HR : leg);
-      kin.swings()[source].at(t, &q[leg], &qd[leg]);
+      kin.swings()[source[leg]].at(t, &q[leg], &qd[leg]);
+      // A mirrored left leg has the same joint angles as the right one (abad sign aside).
     }
-    const SagittalMomentum sm = sagittal_momentum(model, q, qd);
+    const SagittalMomentum sm = setup.pitch_axis ? sagittal_momentum(model, q, qd)
+                                                 : axis_momentum(model, setup.plane.axis(), q, qd);
     (*inv_a)[k] = 1.0 / sm.inertia;
     (*c_over_a)[k] = sm.coupling / sm.inertia;
     if (k == 0) {
@@ -114,8 +175,8 @@ std::string apply_flight_momentum(const RobotModel& model, const MotionSpec& mot
   std::vector<double> inv_a, c_over_a;
   double prev_omega = 0, prev_residual = 0;
   for (int it = 0; it < kMaxIterations; ++it) {
-    const JumpKinematics kin(model, setup, *profile, landing, {true, false, true, false});
-    const FlightIntegral f = integrate(model, kin, *profile, steps, &inv_a, &c_over_a);
+    const JumpKinematics kin(model, setup, *profile, landing, setup.mirror_mask());
+    const FlightIntegral f = integrate(model, setup, kin, *profile, steps, &inv_a, &c_over_a);
     const double dtheta = setup.target_plane.theta - profile->waypoints.s2.theta;
     const double L = (dtheta + f.coupling_term) / f.inv_inertia;
     const double omega2 = (L - f.omega_start_num) / f.inertia_start;

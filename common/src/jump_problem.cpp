@@ -79,7 +79,7 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
   JumpProfile& profile = profile_out ? *profile_out : local;
   std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
   const LandingPose landing = failure.empty() ? landing_for(profile) : LandingPose{};
-  if (failure.empty() && options_.flight_leg_momentum && setup_.pitch_axis) {
+  if (failure.empty() && options_.flight_leg_momentum) {
     // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
     const double T3 = profile.t3 - profile.t2;
     const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dlc/flight_momentum.hpp"
 #include "dlc/kinematics.hpp"
 
 // Derivation (sagittal plane, single rigid body, pitch θ positive nose-down, lever arm r = foot −
@@ -141,8 +142,19 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
     (pair == 0 ? s.pair_u_front : s.pair_u_rear) = s.share[i] * u[i] + s.share[j] * u[j];
   }
   const Eigen::Vector3d a = plane.axis();
-  s.inertia = a.cwiseProduct(a).dot(model.inertia);
   s.pitch_axis = a.y() > 1.0 - 1e-9;
+  // The pitch axis keeps the planning inertia of the paper (tuned with it); about any other axis
+  // the stance uses the composite inertia of the standing robot, so the momentum the push makes
+  // is what the multibody robot carries into the flight (about roll the legs' share is large:
+  // 0.07 kg·m² planned vs ≈0.11 for the robot standing).
+  if (s.pitch_axis) {
+    s.inertia = model.inertia.y();
+  } else {
+    std::array<Eigen::Vector3d, kLegs> q, qd;
+    q.fill(model.stand_joints);
+    qd.fill(Eigen::Vector3d::Zero());
+    s.inertia = axis_momentum(model, a, q, qd).inertia;
+  }
   s.target_plane = s.start;
   return s;
 }

@@ -90,6 +90,10 @@ std::string RobotModel::hash() const {
   put(abad_iyy);
   put(hip_iyy);
   put(knee_iyy);
+  put(body_ixx);
+  put(abad_ixx);
+  put(hip_ixx);
+  put(knee_ixx);
   put(hip_com.x());
   put(hip_com.y());
   put(knee_com.x());
@@ -134,6 +138,10 @@ RobotModel load_robot_model(const std::string& path) {
   m.abad_iyy = number(links, "abad_iyy", path, "links.");
   m.hip_iyy = number(links, "hip_iyy", path, "links.");
   m.knee_iyy = number(links, "knee_iyy", path, "links.");
+  m.body_ixx = number(links, "body_ixx", path, "links.");
+  m.abad_ixx = number(links, "abad_ixx", path, "links.");
+  m.hip_ixx = number(links, "hip_ixx", path, "links.");
+  m.knee_ixx = number(links, "knee_ixx", path, "links.");
   for (auto [key, out] : {std::pair<const char*, Eigen::Vector2d*>{"hip_com", &m.hip_com},
                           {"knee_com", &m.knee_com}}) {
     YAML::Node v = child(links, key, path, "links.");

@@ -28,6 +28,10 @@ links:                           # multibody details used by the planner's fligh
   knee_com: [0.0, -0.061]        # m, shank CoM (x, z) in the shank frame, from the knee joint
   knee_iyy: 0.000248             # kg·m², shank inertia about its CoM
   abad_iyy: 0.00056              # kg·m², abad link (moves with the trunk in the sagittal plane)
+  body_ixx: 0.011253             # kg·m², trunk roll inertia (MiniCheetah.h bodyRotationalInertia)
+  abad_ixx: 0.000381             # kg·m², roll inertias of the links about their CoMs
+  hip_ixx: 0.001983              #        (MiniCheetah.h abad/hip/knee RotationalInertia)
+  knee_ixx: 0.000006
 limits:
   torque: [17.0, 17.0, 26.0]     # N·m abad, hip, knee (Cheetah-Software rt_spi hardware clamp)
   joint_speed: 27.0              # rad/s, every joint (CUHK Mini Cheetah fork)

@@ -21,6 +21,14 @@ SagittalMomentum sagittal_momentum(const RobotModel& model,
                                    const std::array<Eigen::Vector3d, kLegs>& q,
                                    const std::array<Eigen::Vector3d, kLegs>& qd);
 
+// The same about any body axis (unit vector, body frame) from the full 3-D leg kinematics: the
+// composite inertia about the axis through the whole-body CoM and the angular momentum of the
+// joint motion about it. Used for the coronal and turned planes (for the roll axis, left and
+// right legs swinging alike cancel in C, so the trunk rolls at L / A(q)).
+SagittalMomentum axis_momentum(const RobotModel& model, const Eigen::Vector3d& axis,
+                               const std::array<Eigen::Vector3d, kLegs>& q,
+                               const std::array<Eigen::Vector3d, kLegs>& qd);
+
 // Replaces the rigid-body flight of profile by the momentum-conserving one: iterates the take-off
 // pitch rate (phase 2 is rebuilt with it) until the trunk lands at the target pitch, and fills
 // the profile's flight pitch table. `steps` is the flight integration resolution, `tolerance`

@@ -22,8 +22,7 @@ struct JumpProblemOptions {
   double final_dt = 0.002;
   // Flight with the legs' momentum (flight_momentum.hpp): the take-off pitch rate accounts for
   // the trunk's counter-rotation while the legs swing. Off = rigid-body flight, which lands
-  // flips short of their turn on the multibody robot. Costs ~1.5x per evaluation. Used when the
-  // plane axis is the body pitch axis (sagittal plane of heading 0); other planes fly rigid.
+  // flips short of their turn on the multibody robot. Costs ~1.5x per evaluation.
   bool flight_leg_momentum = true;
 };
 

@@ -33,6 +33,8 @@ struct RobotModel {
   // Sagittal multibody details for the flight model: link CoMs (x, z) in their link frames and
   // pitch inertias about the link CoMs.
   double body_iyy = 0, abad_iyy = 0, hip_iyy = 0, knee_iyy = 0;
+  // Roll inertias about the link CoMs (coronal plane: composite roll inertia of the robot).
+  double body_ixx = 0, abad_ixx = 0, hip_ixx = 0, knee_ixx = 0;
   Eigen::Vector2d hip_com = Eigen::Vector2d::Zero(), knee_com = Eigen::Vector2d::Zero();
   Eigen::Vector3d torque_limit = Eigen::Vector3d::Zero();
   double joint_speed_limit = 0;
