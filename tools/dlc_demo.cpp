@@ -94,10 +94,11 @@ int main(int argc, char** argv) {
         "simulator verdict |\n|---|---|---|---|---|---|---|---|\n");
     int feasible = 0, landed = 0, total = 0;
     for (const char* motion : kDemoMotions) {
-      const dlc::Target target = ctx.catalogue.get(motion).default_target;
+      const dlc::JumpRequest request = dlc::default_request(ctx.catalogue.get(motion));
+      const dlc::Target& target = request.target;
       dlc::PlannerParameters params;
       params.seed = seed;
-      const dlc::Plan plan = dlc::plan_jump(ctx, motion, target, params, &pool);
+      const dlc::Plan plan = dlc::plan_jump(ctx, motion, request, params, &pool);
       const std::string plan_path = out_dir + "/plans/" + motion + ".json";
       dlc::write_json_file(plan_path,
                            dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz));

@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
   dlc::JumpRequest request;
   request.heading = heading;
   request.enforce_ranges = !beyond_range;
+  // A platform motion brings its own terrain unless the request gives one.
+  if (!ground_land && !edge && spec.default_ground_land) {
+    ground_land = spec.default_ground_land;
+    edge = spec.default_edge;
+  }
   request.terrain.ground_land = ground_land.value_or(0.0);
   request.terrain.edge = edge;
   if (!obstacles_file.empty()) {
@@ -113,6 +118,7 @@ int main(int argc, char** argv) {
   dlc::Target target = spec.default_target;
   target.z += request.terrain.ground_land;
   if (target.apex) *target.apex += request.terrain.ground_land;
+  if (z) *z += 0.0;  // --z is a world height
   if (x) target.x = *x;
   if (y) target.y = *y;
   if (z) target.z = *z;

@@ -77,7 +77,9 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
     over += std::max(0.0, ground + model.min_joint_height - knee_z) / 0.05;
     // Landing feet must be on the landing ground, a foot length past the edge.
     if (setup.terrain.edge)
-      over += std::max(0.0, *setup.terrain.edge + 0.03 - setup.plane.u_of(foot)) / 0.05;
+      over += std::max(0.0, 0.03 - setup.terrain.land_side *
+                                       (setup.plane.u_of(foot) - *setup.terrain.edge)) /
+              0.05;
     if (over > 0) {
       out.reachable = false;
       out.excess += over;

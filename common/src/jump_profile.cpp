@@ -183,14 +183,28 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
   out->mirrored = r.mirrored;
   out->target = request.target;
   out->target_plane = {r.u, r.z, r.theta};
-  const Terrain& t = request.terrain;
+  Terrain& t = out->terrain;
   if (t.edge) {
+    // The landing ground is on the target's side of the edge; the start feet on the other.
+    t.land_side = r.u >= *t.edge ? 1 : -1;
     for (int leg = 0; leg < kLegs; ++leg)
-      if (out->plane.u_of(out->feet[leg]) >= *t.edge)
-        return "terrain: the start feet must be before the edge (u < " + std::to_string(*t.edge) +
-               ")";
+      if (t.land_side * (out->plane.u_of(out->feet[leg]) - *t.edge) >= 0)
+        return "terrain: the edge at u = " + std::to_string(*t.edge) +
+               " must lie between the start feet and the target";
   }
   return {};
+}
+
+JumpRequest default_request(const MotionSpec& motion) {
+  JumpRequest r;
+  r.target = motion.default_target;
+  if (motion.default_ground_land) {
+    r.terrain.ground_land = *motion.default_ground_land;
+    r.terrain.edge = motion.default_edge;
+  }
+  r.target.z += r.terrain.ground_land;
+  if (r.target.apex) *r.target.apex += r.terrain.ground_land;
+  return r;
 }
 
 JumpSetup standard_setup(const RobotModel& model, const Target& target) {

@@ -130,6 +130,13 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
                                 {"yaw", &m.default_target.yaw}})
         if (def[key]) *field = number(def[key], path, where + "default." + key);
       if (m.uses_apex()) m.default_target.apex = number(def["apex"], path, where + "default.apex");
+      if (const YAML::Node terrain = n["terrain"]) {
+        m.default_ground_land = number(terrain["ground_land"], path, where + "terrain.ground_land");
+        m.default_edge = number(terrain["edge"], path, where + "terrain.edge");
+        if (terrain["range_ground_land"])
+          m.range_ground_land =
+              interval(terrain["range_ground_land"], path, where + "terrain.range_ground_land");
+      }
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =

@@ -90,6 +90,7 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
                   {"ground_start", terrain.ground_start},
                   {"ground_land", terrain.ground_land},
                   {"edge", terrain.edge ? json(*terrain.edge) : json(nullptr)},
+                  {"land_side", terrain.land_side},
                   {"obstacles", obstacles}};
   const auto d = plan.d_res.to_array();
   j["d_res"] = json(std::vector<double>(d.begin(), d.end()));

@@ -197,7 +197,11 @@ inline nlohmann::ordered_json results_to_json(const BenchResults& results) {
   for (const MotionResult& m : results.motions) {
     auto& jm = motions[m.motion];
     jm["targets"] = nlohmann::ordered_json::array();
-    for (const Target& t : m.targets) jm["targets"].push_back(target_to_json(t));
+    for (const JumpRequest& r : m.targets) {
+      nlohmann::ordered_json t = target_to_json(r.target);
+      if (!r.terrain.flat()) t["ground_land"] = r.terrain.ground_land;
+      jm["targets"].push_back(t);
+    }
     for (const ConfigResult& c : m.configs) jm["configs"][c.config.name] = config_to_json(c);
     jm["ratios"] = ratios_to_json(m);
   }

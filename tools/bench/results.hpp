@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "dlc/jump_profile.hpp"
 #include "dlc/motion.hpp"
 #include "run_record.hpp"
 #include "stats.hpp"
@@ -36,7 +37,7 @@ struct ConfigResult {
 
 struct MotionResult {
   std::string motion;
-  std::vector<Target> targets;
+  std::vector<JumpRequest> targets;  // target and terrain per random draw
   std::vector<ConfigResult> configs;
 
   const ConfigResult* find(const std::string& config_name) const {

@@ -69,6 +69,10 @@ struct JumpSetup {
   // legs otherwise.
   std::array<bool, kLegs> mirror_mask() const;
 };
+// The motion's default request: its default target on its own terrain (platform motions) or on
+// flat ground; the target height is above the landing ground.
+JumpRequest default_request(const MotionSpec& motion);
+
 // The stand on the start ground, in a plane; throws std::invalid_argument when the plane passes
 // outside a pair's feet (a heading the planar model cannot represent).
 JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Terrain& terrain = {});

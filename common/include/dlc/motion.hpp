@@ -52,6 +52,11 @@ struct MotionSpec {
   Interval range_u, range_z, range_theta;
   std::optional<Interval> range_apex;  // present ⇔ the motion is specified by its apex height
   Target default_target;
+  // Platform motions: the terrain a request gets when it gives none (landing ground height
+  // relative to the start ground, and the edge), and the range of landing heights the motion is
+  // documented for.
+  std::optional<double> default_ground_land, default_edge;
+  std::optional<Interval> range_ground_land;
   double energy_ref = 50;
   // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
   // that still pitches forward hits with the front feet first and tips over (group 5).

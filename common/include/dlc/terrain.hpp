@@ -20,10 +20,16 @@ struct Terrain {
   double ground_start = 0;     // world z of the ground the robot starts on
   double ground_land = 0;      // world z of the ground it lands on
   std::optional<double> edge;  // u where the ground changes; needed when the heights differ
+  // Which side of the edge the landing ground is on: +1 from the edge on (u ≥ edge), −1 up to
+  // it (u ≤ edge, a back-flip down from a platform behind it). Set from the target by the
+  // planner.
+  int land_side = 1;
   std::vector<Obstacle> obstacles;
 
   bool flat() const { return ground_start == ground_land && obstacles.empty(); }
-  double ground_height(double u) const { return edge && u >= *edge ? ground_land : ground_start; }
+  double ground_height(double u) const {
+    return edge && land_side * (u - *edge) >= 0 ? ground_land : ground_start;
+  }
   // Empty when consistent (finite, ordered intervals, an edge when the heights differ).
   std::string validate() const;
 };
