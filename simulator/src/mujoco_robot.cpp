@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dlc_sim/terrain_scene.hpp"
+
 namespace dlc::sim {
 namespace {
 
@@ -31,23 +33,58 @@ MujocoRobot::MujocoRobot(const std::string& scene_xml) {
   char error[1000] = "";
   m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
   if (!m_) throw std::runtime_error("cannot load simulator scene " + scene_xml + ": " + error);
-  d_ = mj_makeData(m_);
-  floor_geom_ = require_id(m_, mjOBJ_GEOM, "floor");
-  trunk_geom_ = require_id(m_, mjOBJ_GEOM, "trunk");
-  for (int leg = 0; leg < 4; ++leg) {
-    foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(kLegNames[leg]) + "_foot");
-    for (int j = 0; j < 3; ++j) {
-      const std::string name = std::string(kLegNames[leg]) + "_" + kJointNames[j];
-      const int jid = require_id(m_, mjOBJ_JOINT, name);
-      qpos_adr_[3 * leg + j] = m_->jnt_qposadr[jid];
-      qvel_adr_[3 * leg + j] = m_->jnt_dofadr[jid];
-      const int aid = require_id(m_, mjOBJ_ACTUATOR, name);
-      if (aid != 3 * leg + j)
-        throw std::runtime_error("actuator order must be FR FL HR HL × abad hip knee");
+  init();
+}
+
+MujocoRobot::MujocoRobot(mjModel* model) : m_(model) {
+  if (!m_) throw std::runtime_error("no simulator model");
+  init();
+}
+
+void MujocoRobot::init() {
+  try {
+    d_ = mj_makeData(m_);
+    require_id(m_, mjOBJ_GEOM, "floor");
+    trunk_geom_ = require_id(m_, mjOBJ_GEOM, "trunk");
+    for (int leg = 0; leg < 4; ++leg) {
+      foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(kLegNames[leg]) + "_foot");
+      for (int j = 0; j < 3; ++j) {
+        const std::string name = std::string(kLegNames[leg]) + "_" + kJointNames[j];
+        const int jid = require_id(m_, mjOBJ_JOINT, name);
+        qpos_adr_[3 * leg + j] = m_->jnt_qposadr[jid];
+        qvel_adr_[3 * leg + j] = m_->jnt_dofadr[jid];
+        const int aid = require_id(m_, mjOBJ_ACTUATOR, name);
+        if (aid != 3 * leg + j)
+          throw std::runtime_error("actuator order must be FR FL HR HL × abad hip knee");
+      }
     }
+    quat_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_quat")];
+    gyro_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_gyro")];
+  } catch (...) {
+    if (d_) mj_deleteData(d_);
+    mj_deleteModel(m_);
+    d_ = nullptr;
+    m_ = nullptr;
+    throw;
   }
-  quat_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_quat")];
-  gyro_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_gyro")];
+  // Every geom of the world body is terrain; the robot's geoms belong to its leg by body name.
+  terrain_geom_.assign(m_->ngeom, 0);
+  obstacle_geom_.assign(m_->ngeom, 0);
+  geom_leg_.assign(m_->ngeom, -1);
+  const std::string obstacle_prefix = "obstacle";
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const int body = m_->geom_bodyid[g];
+    if (body == 0) {
+      terrain_geom_[g] = 1;
+      const char* name = mj_id2name(m_, mjOBJ_GEOM, g);
+      obstacle_geom_[g] = name && std::string(name).rfind(obstacle_prefix, 0) == 0;
+      continue;
+    }
+    const char* body_name = mj_id2name(m_, mjOBJ_BODY, body);
+    for (int leg = 0; leg < 4 && body_name; ++leg)
+      if (std::string(body_name).rfind(std::string(kLegNames[leg]) + "_", 0) == 0)
+        geom_leg_[g] = leg;
+  }
 }
 
 MujocoRobot::~MujocoRobot() {
@@ -109,23 +146,43 @@ BaseState MujocoRobot::base() const {
   return b;
 }
 
-bool MujocoRobot::body_touches_ground() const {
+ContactState MujocoRobot::contacts() const {
+  ContactState s;
+  std::array<bool, 4> foot_down{};
   for (int i = 0; i < d_->ncon; ++i) {
     const mjContact& c = d_->contact[i];
-    if ((c.geom1 == trunk_geom_ && c.geom2 == floor_geom_) ||
-        (c.geom2 == trunk_geom_ && c.geom1 == floor_geom_))
-      return true;
+    int world = c.geom1, robot = c.geom2;
+    if (!terrain_geom_[world]) std::swap(world, robot);
+    if (!terrain_geom_[world] || terrain_geom_[robot]) continue;  // not robot against terrain
+    if (robot == trunk_geom_) s.body_on_terrain = true;
+    for (int leg = 0; leg < 4; ++leg)
+      if (robot == foot_geom_[leg]) foot_down[leg] = true;
+    if (obstacle_geom_[world]) {
+      const bool body = geom_leg_[robot] < 0;
+      if (!s.obstacle_contact()) {
+        const char* name = mj_id2name(m_, mjOBJ_GEOM, world);
+        s.obstacle = name ? name : "obstacle";
+        s.part = body ? "body" : std::string(kLegNames[geom_leg_[robot]]) + " leg";
+      }
+      (body ? s.obstacle_body : s.obstacle_leg) = true;
+    }
   }
-  return false;
+  for (const bool down : foot_down) s.feet_on_ground += down;
+  return s;
 }
 
-int MujocoRobot::feet_on_ground() const {
+int MujocoRobot::feet_on_surface(double ground, double tolerance) const {
+  const double surface = ground - kFootRadius;
   int n = 0;
   for (int leg = 0; leg < 4; ++leg)
     for (int i = 0; i < d_->ncon; ++i) {
       const mjContact& c = d_->contact[i];
-      if ((c.geom1 == foot_geom_[leg] && c.geom2 == floor_geom_) ||
-          (c.geom2 == foot_geom_[leg] && c.geom1 == floor_geom_)) {
+      const int other = c.geom1 == foot_geom_[leg]   ? c.geom2
+                        : c.geom2 == foot_geom_[leg] ? c.geom1
+                                                     : -1;
+      if (other < 0 || !terrain_geom_[other] || obstacle_geom_[other]) continue;
+      // frame[0..2] is the contact normal; the contact point lies midway in the penetration.
+      if (std::abs(c.frame[2]) >= std::sqrt(0.5) && std::abs(c.pos[2] - surface) <= tolerance) {
         ++n;
         break;
       }

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "dlc_robot/controller.hpp"
 
@@ -15,9 +16,21 @@ struct BaseState {
   std::array<double, 3> pos{}, rpy{}, vel{};
 };
 
+// Ground-truth contacts of one instant. Terrain = every geom of the world body (floor, desk,
+// platform, obstacles); obstacles = the terrain geoms named "obstacle_*".
+struct ContactState {
+  bool body_on_terrain = false;  // the trunk touches any terrain geom (obstacles included)
+  int feet_on_ground = 0;        // foot spheres touching any terrain geom
+  bool obstacle_body = false;    // the trunk touches an obstacle
+  bool obstacle_leg = false;     // a leg (foot included) touches an obstacle
+  std::string obstacle, part;    // the first obstacle contact found: geom name, "body" or "FR leg"
+  bool obstacle_contact() const { return obstacle_body || obstacle_leg; }
+};
+
 class MujocoRobot {
  public:
   explicit MujocoRobot(const std::string& scene_xml);  // throws with MuJoCo's message
+  explicit MujocoRobot(mjModel* model);  // takes ownership; throws if the robot is incomplete
   ~MujocoRobot();
   MujocoRobot(const MujocoRobot&) = delete;
   MujocoRobot& operator=(const MujocoRobot&) = delete;
@@ -32,8 +45,13 @@ class MujocoRobot {
   double time() const;
   double timestep() const;
   BaseState base() const;  // ground truth
-  bool body_touches_ground() const;
-  int feet_on_ground() const;  // number of foot spheres touching the floor
+  ContactState contacts() const;
+  bool body_touches_ground() const { return contacts().body_on_terrain; }
+  int feet_on_ground() const { return contacts().feet_on_ground; }  // on any terrain geom
+  // Feet standing on a top face (contact normal within 45° of vertical) of a non-obstacle terrain
+  // geom whose surface is at the planner's ground height `ground` (surface = ground − foot
+  // radius), within tolerance.
+  int feet_on_surface(double ground, double tolerance = 0.02) const;
 
   const mjModel* model() const { return m_; }
   mjData* data() const { return d_; }
@@ -41,8 +59,11 @@ class MujocoRobot {
  private:
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
-  int floor_geom_ = -1, trunk_geom_ = -1;
+  void init();
+  int trunk_geom_ = -1;
   std::array<int, 4> foot_geom_{};
+  std::vector<char> terrain_geom_, obstacle_geom_;
+  std::vector<int> geom_leg_;  // leg index of a robot geom, -1 for the trunk and the world
   std::array<int, robot::kJoints> qpos_adr_{}, qvel_adr_{};
   int quat_sensor_adr_ = -1, gyro_sensor_adr_ = -1;
 };
