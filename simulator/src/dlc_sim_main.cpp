@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   run->add_option("plan", plan_path, "plan file (dlc.plan/1 JSON)")->required();
   run->add_option("--out", out_dir, "write result.json (and filmstrip.png) here");
   run->add_option("--scene", options.scene,
-                  "MJCF scene (default: library_data/sim/scene_floor.xml)");
+                  "MJCF scene (default: generated from the plan's terrain, or "
+                  "library_data/sim/scene_floor.xml when the plan has none)");
   run->add_option("--kp-track", options.kp_track, "tracking stiffness, N·m/rad (all joints)");
   run->add_option("--kd-track", options.kd_track, "tracking damping, N·m·s/rad");
   run->add_option("--kp-land", options.kp_land, "landing stiffness, N·m/rad");
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   try {
     if (!out_dir.empty()) {
       std::filesystem::create_directories(out_dir);
+      options.scene_out = out_dir + "/scene.xml";  // written only when generated
       if (frames > 0) {
         options.filmstrip_frames = frames;
         options.filmstrip_path = out_dir + "/filmstrip.png";
@@ -49,6 +51,15 @@ int main(int argc, char** argv) {
                 r.planned_touchdown_time);
     std::printf("landing error    %.3f m horizontal, %+.3f m height\n", r.landing_error,
                 r.landing_error_z);
+    if (r.terrain_from_plan) {
+      const dlc::sim::Terrain& t = r.terrain;
+      std::printf("terrain          %s, heading %.3f rad, ground %.3f -> %.3f m, %zu obstacle(s)\n",
+                  t.plane.c_str(), t.heading, t.ground_start, t.ground_land, t.obstacles.size());
+      std::printf("scene            %s\n", r.scene.c_str());
+      std::printf(
+          "obstacle contact %s\n",
+          r.obstacle_contact ? (r.obstacle_hit_part + " on " + r.obstacle_hit).c_str() : "none");
+    }
     std::printf("tracking         rms %.3f rad, max %.3f rad\n", r.tracking_rms, r.tracking_max);
     double peak_hip = 0, peak_knee = 0, peak_abad = 0;
     for (int leg = 0; leg < 4; ++leg) {

@@ -4,6 +4,8 @@
 #include <EGL/eglext.h>
 #include <png.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -85,7 +87,7 @@ void write_png(const std::string& path, const std::vector<unsigned char>& rgb, i
 }  // namespace
 
 void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
-                     const std::string& path, int w, int h) {
+                     const std::string& path, int w, int h, const FilmstripView& view) {
   if (snapshots.empty()) throw std::runtime_error("filmstrip: no snapshots");
   EglContext egl;
   mjvScene scn;
@@ -105,18 +107,36 @@ void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
     throw std::runtime_error("filmstrip: offscreen buffer not available");
   }
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
-  // One fixed side view covering the whole jump, so the snapshots show the travel.
-  double xmin = 1e9, xmax = -1e9;
+  // One fixed side view covering the whole jump, so the snapshots show the travel: u runs along
+  // the jump plane's direction, v across it.
+  const double eu[2] = {std::cos(view.heading), std::sin(view.heading)};
+  const double ev[2] = {-eu[1], eu[0]};
+  double umin = 1e9, umax = -1e9, zmin = view.ground, zmax = view.ground, vsum = 0;
+  auto extend = [&](const double* p) {
+    const double u = p[0] * eu[0] + p[1] * eu[1];
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    zmin = std::min(zmin, p[2]);
+    zmax = std::max(zmax, p[2]);
+  };
   for (const Snapshot& s : snapshots) {
-    xmin = std::min(xmin, s.qpos[0]);
-    xmax = std::max(xmax, s.qpos[0]);
+    extend(s.qpos.data());
+    vsum += s.qpos[0] * ev[0] + s.qpos[1] * ev[1];
   }
+  const double base_span = umax - umin;
+  for (const auto& p : view.keep_in_view) extend(p.data());
+  const double uc = 0.5 * (umin + umax), vc = vsum / static_cast<double>(snapshots.size());
+  const double zc = std::max(view.ground + 0.3, 0.5 * (zmin + zmax) + 0.05);
+  const double tan_half = std::tan(0.5 * m->vis.global.fovy * 3.14159265358979323846 / 180);
+  const double aspect = static_cast<double>(w) / h;
   cam.type = mjCAMERA_FREE;
-  cam.lookat[0] = 0.5 * (xmin + xmax);
-  cam.lookat[1] = 0;
-  cam.lookat[2] = 0.3;
-  cam.distance = 1.6 + 0.6 * (xmax - xmin);
-  cam.azimuth = 90;
+  cam.lookat[0] = uc * eu[0] + vc * ev[0];
+  cam.lookat[1] = uc * eu[1] + vc * ev[1];
+  cam.lookat[2] = zc;
+  cam.distance =
+      std::max({1.6 + 0.6 * base_span, (0.5 * (umax - umin) + 0.35) / (tan_half * aspect),
+                (std::max(zmax - zc, zc - zmin) + 0.25) / tan_half});
+  cam.azimuth = 90 + view.heading * 180 / 3.14159265358979323846;
   cam.elevation = -8;
 
   const int n = static_cast<int>(snapshots.size());

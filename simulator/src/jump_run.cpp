@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include "dlc_sim/filmstrip.hpp"
@@ -19,7 +22,34 @@ struct PlanInfo {
   double target_pitch = 0;
   double takeoff_time = 0;
   std::array<double, 3> start_pos{}, start_rpy{};
+  std::optional<Terrain> terrain;
 };
+
+// The start feet of a plan on a terrain must stand on ground_start: the samples are world frame,
+// so a plan from raised ground carries the ground height in its z values.
+void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::string& path) {
+  const auto& feet = s0.at("foot_pos");
+  const auto& contact = s0.at("contact");
+  static const char* legs[4] = {"FR", "FL", "HR", "HL"};
+  for (int leg = 0; leg < 4; ++leg) {
+    const auto& c = contact.at(leg);
+    if (!(c.is_boolean() ? c.get<bool>() : c.get<int>() != 0)) continue;
+    const double x = feet.at(leg).at(0).get<double>(), y = feet.at(leg).at(1).get<double>();
+    const double z = feet.at(leg).at(2).get<double>();
+    const double u = t.u_of(x, y);
+    std::string problem;
+    if (t.ground_at(u) != t.ground_start)
+      problem = "stands beyond the edge (u = " + std::to_string(u) +
+                " >= " + std::to_string(*t.edge) + ")";
+    else if (std::abs(z - t.ground_start) > 0.02)
+      problem = "is at z = " + std::to_string(z) +
+                ", not on ground_start = " + std::to_string(t.ground_start) +
+                " (samples are world frame)";
+    if (!problem.empty())
+      throw BadPlanFile("plan file " + path + ": terrain: the " + legs[leg] +
+                        " foot of the first sample " + problem);
+  }
+}
 
 PlanInfo read_plan_info(const std::string& path) {
   std::ifstream f(path);
@@ -40,6 +70,12 @@ PlanInfo read_plan_info(const std::string& path) {
       p.start_pos[k] = s0.at("com_pos").at(k).get<double>();
       p.start_rpy[k] = s0.at("com_rpy").at(k).get<double>();
     }
+    try {
+      p.terrain = terrain_of_plan(j);
+    } catch (const BadTerrain& e) {
+      throw BadPlanFile("plan file " + path + ": " + e.what());
+    }
+    if (p.terrain) check_start_feet(s0, *p.terrain, path);
     return p;
   } catch (const nlohmann::json::exception& e) {
     throw BadPlanFile("plan file " + path + ": " + e.what());
@@ -66,6 +102,26 @@ double wrap(double a) {
   return std::remainder(a, 2 * kPi);
 }
 
+// The camera frames the jump plane and keeps the edge and the obstacles in the picture (an
+// obstacle's parts far above the jump are left out: a tall wall would shrink the robot).
+FilmstripView filmstrip_view(const Terrain& t) {
+  FilmstripView v;
+  v.heading = t.heading;
+  v.ground = t.ground_min();
+  const double e[2] = {t.direction[0], t.direction[1]};
+  auto at = [&](double u, double z) { return std::array<double, 3>{u * e[0], u * e[1], z}; };
+  const double zmax = std::max(t.ground_start, t.ground_land) + 1.0;
+  if (t.edge && t.ground_start != t.ground_land) {
+    v.keep_in_view.push_back(at(*t.edge - 0.3, std::max(t.ground_start, t.ground_land)));
+    v.keep_in_view.push_back(at(*t.edge + 0.3, std::max(t.ground_start, t.ground_land)));
+  }
+  for (const Obstacle& o : t.obstacles) {
+    v.keep_in_view.push_back(at(o.u[0], std::clamp(o.z[0], v.ground, zmax)));
+    v.keep_in_view.push_back(at(o.u[1], std::clamp(o.z[1], v.ground, zmax)));
+  }
+  return v;
+}
+
 }  // namespace
 
 std::string default_scene_path() {
@@ -80,7 +136,34 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     throw BadPlanFile(err);
   const PlanInfo info = read_plan_info(plan_path);
 
-  MujocoRobot sim(opt.scene.empty() ? default_scene_path() : opt.scene);
+  const Terrain terrain = info.terrain.value_or(Terrain{});
+  std::unique_ptr<MujocoRobot> robot;
+  std::string scene_used = opt.scene;
+  if (!opt.scene.empty()) {
+    robot = std::make_unique<MujocoRobot>(opt.scene);
+  } else if (info.terrain) {
+    const std::string robot_model = default_robot_model_path();
+    if (!opt.scene_out.empty()) {
+      const auto dir = std::filesystem::absolute(opt.scene_out).parent_path();
+      const std::string include = std::filesystem::relative(robot_model, dir).string();
+      const std::string tmp = opt.scene_out + ".tmp";
+      {
+        std::ofstream f(tmp);
+        f << terrain_scene_xml(terrain, include);
+        if (!f) throw std::runtime_error("cannot write " + tmp);
+      }
+      std::filesystem::rename(tmp, opt.scene_out);
+      scene_used = opt.scene_out;
+    } else {
+      scene_used = "generated from the plan's terrain";
+    }
+    robot = std::make_unique<MujocoRobot>(
+        load_scene_from_string(terrain_scene_xml(terrain, robot_model)));
+  } else {
+    scene_used = default_scene_path();
+    robot = std::make_unique<MujocoRobot>(scene_used);
+  }
+  MujocoRobot& sim = *robot;
   sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
 
   robot::ControllerParameters params;
@@ -102,6 +185,9 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   SimResult r;
   r.motion = info.motion;
   r.target = info.target;
+  r.terrain = terrain;
+  r.terrain_from_plan = info.terrain.has_value();
+  r.scene = scene_used;
   r.planned_touchdown_time = plan->duration();
   const int steps_per_control =
       std::max(1, static_cast<int>(std::lround(1.0 / (opt.control_rate_hz * sim.timestep()))));
@@ -142,11 +228,20 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
         err_count += robot::kJoints;
       }
     }
-    const bool body_contact = sim.body_touches_ground();
+    const ContactState contacts = sim.contacts();
+    const bool body_contact = contacts.body_on_terrain;
     r.body_touched_ground |= body_contact;
+    if (contacts.obstacle_contact() && !r.obstacle_contact) {
+      r.obstacle_hit = contacts.obstacle;
+      r.obstacle_hit_part = contacts.part;
+      r.obstacle_hit_time = t;
+    }
+    r.obstacle_contact |= contacts.obstacle_contact();
+    r.obstacle_body_contact |= contacts.obstacle_body;
+    r.obstacle_leg_contact |= contacts.obstacle_leg;
     // Touchdown: the first foot contact after the robot has really been airborne (no foot on the
     // ground) once the plan's flight phase has begun — a foot that leaves late is not a landing.
-    const int feet_down = sim.feet_on_ground();
+    const int feet_down = contacts.feet_on_ground;
     // Airborne = no foot on the ground for 30 ms in a row (a foot grazing at lift-off is not).
     if (t >= info.takeoff_time && feet_down == 0) {
       if (no_feet_since < 0) no_feet_since = t;
@@ -162,7 +257,8 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     }
     if (t + 1e-9 >= next_log) {
       const BaseState b = sim.base();
-      r.trajectory.push_back({t, b.pos, b.rpy, sim.sense().gyro, body_contact, feet_down});
+      r.trajectory.push_back({t, b.pos, b.rpy, sim.sense().gyro, body_contact,
+                              contacts.obstacle_contact(), feet_down});
       next_log += log_period;
     }
     if (opt.filmstrip_frames > 0 && t + 1e-9 >= next_frame) {
@@ -182,8 +278,20 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   const bool level = std::abs(wrap(tilt.roll)) <= opt.upright_tolerance &&
                      std::abs(wrap(tilt.pitch)) <= opt.upright_tolerance;
   const bool on_hind_legs = hind_leg_landing && tilt.nose_up_angle <= opt.upright_tolerance;
-  const bool standing = sim.feet_on_ground() > 0 && sim.base().pos[2] > 0.1;
-  if (r.touchdown_time < 0) {
+  // Standing on the landing ground: a foot on a top face at ground_land (the desk top when the
+  // robot jumps up, the floor below a platform), the base clear of that ground.
+  r.feet_on_landing_ground = sim.feet_on_surface(terrain.ground_land);
+  const bool standing =
+      r.feet_on_landing_ground > 0 && sim.base().pos[2] > terrain.ground_land + 0.1;
+  const std::string landing_ground = terrain.ground_land > terrain.ground_start ? "the desk top"
+                                     : terrain.ground_land < terrain.ground_start
+                                         ? "the ground below the platform"
+                                         : "the ground";
+  char when[32];
+  std::snprintf(when, sizeof when, "%.3f s", r.obstacle_hit_time);
+  if (r.obstacle_contact) {
+    r.verdict = "the " + r.obstacle_hit_part + " hit obstacle " + r.obstacle_hit + " at " + when;
+  } else if (r.touchdown_time < 0) {
     r.verdict = "no touchdown detected";
   } else if (r.body_touched_ground) {
     r.verdict = "the body hit the ground";
@@ -191,7 +299,8 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     r.verdict = "not upright one second after touchdown (roll " + std::to_string(tilt.roll) +
                 ", pitch " + std::to_string(tilt.pitch) + ")";
   } else if (!standing) {
-    r.verdict = "not standing on its feet one second after touchdown";
+    r.verdict = "not standing on " + landing_ground +
+                " (z = " + std::to_string(terrain.ground_land) + ") one second after touchdown";
   } else if (controller.mode() == robot::ControllerMode::safe_damping) {
     r.verdict = "controller fault: " + controller.fault();
   } else {
@@ -201,7 +310,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty()) {
     // A picture is a bonus: a machine without a working offscreen GL still gets its verdict.
     try {
-      write_filmstrip(sim.model(), frames, opt.filmstrip_path);
+      write_filmstrip(sim.model(), frames, opt.filmstrip_path, 320, 240, filmstrip_view(terrain));
     } catch (const std::exception& e) {
       r.filmstrip_error = e.what();
     }
@@ -225,6 +334,18 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["tracking_max"] = r.tracking_max;
   j["torque_saturated"] = r.torque_saturated;
   j["body_touched_ground"] = r.body_touched_ground;
+  j["obstacle_contact"] = r.obstacle_contact;
+  j["obstacle_body_contact"] = r.obstacle_body_contact;
+  j["obstacle_leg_contact"] = r.obstacle_leg_contact;
+  if (r.obstacle_contact)
+    j["obstacle_hit"] = {
+        {"t", r.obstacle_hit_time}, {"obstacle", r.obstacle_hit}, {"part", r.obstacle_hit_part}};
+  else
+    j["obstacle_hit"] = nullptr;
+  j["feet_on_landing_ground"] = r.feet_on_landing_ground;
+  j["terrain"] = to_json(r.terrain);
+  j["terrain_from_plan"] = r.terrain_from_plan;
+  j["scene"] = r.scene;
   j["final_mode"] = r.final_mode;
   j["fault"] = r.fault;
   if (!r.filmstrip_error.empty()) j["filmstrip_error"] = r.filmstrip_error;
@@ -235,6 +356,7 @@ nlohmann::ordered_json to_json(const SimResult& r) {
                     {"base_rpy", p.base_rpy},
                     {"base_omega", p.base_omega},
                     {"body_ground_contact", p.body_ground_contact},
+                    {"obstacle_contact", p.obstacle_contact},
                     {"feet_on_ground", p.feet_on_ground}});
   j["trajectory"] = traj;
   return j;

@@ -1,16 +1,24 @@
 #pragma once
 // Runs one plan file in the simulator with the robot's own controller and judges the landing.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dlc_robot/controller.hpp"
+#include "dlc_sim/terrain_scene.hpp"
 
 namespace dlc::sim {
 
 struct RunOptions {
-  std::string scene;                // MJCF scene; default library_data/sim/scene_floor.xml
+  // MJCF scene. Empty: generated from the plan's terrain when it has one (see terrain_scene.hpp),
+  // else library_data/sim/scene_floor.xml. A given scene overrides the plan's terrain for the
+  // physics; the verdict still judges the landing against the plan's ground heights.
+  std::string scene;
+  // When the scene is generated: also write it to this file (its robot include relative to the
+  // file's directory, so `--scene` can load it again). Empty: kept in memory only.
+  std::string scene_out;
   double control_rate_hz = 500;     // controller rate (physics runs at the scene's timestep)
   double settle_time = 1.0;         // s after touchdown before the verdict
   double trajectory_rate_hz = 100;  // base-state log rate in result.json
@@ -27,6 +35,7 @@ struct TrajectoryPoint {
   std::array<double, 3> base_pos{}, base_rpy{};
   std::array<double, 3> base_omega{};  // body-frame angular velocity (the IMU's gyro)
   bool body_ground_contact = false;
+  bool obstacle_contact = false;
   int feet_on_ground = 0;
 };
 
@@ -41,7 +50,15 @@ struct SimResult {
   robot::Joints peak_tau{};                                // N·m, per joint, over the whole run
   double tracking_rms = 0, tracking_max = 0;               // rad, while the plan plays
   bool torque_saturated = false;
-  bool body_touched_ground = false;
+  bool body_touched_ground = false;  // the trunk touched any terrain (floor, platform, obstacles)
+  bool obstacle_contact = false;     // the body or a leg touched an obstacle
+  bool obstacle_body_contact = false, obstacle_leg_contact = false;
+  std::string obstacle_hit, obstacle_hit_part;  // first contact: geom name, "body" or "FR leg"
+  double obstacle_hit_time = -1;
+  int feet_on_landing_ground = 0;  // at the verdict: feet on a top face at ground_land
+  Terrain terrain;  // the terrain judged against (flat default when the plan has none)
+  bool terrain_from_plan = false;
+  std::string scene;  // the scene file, or "generated from the plan's terrain"
   std::string final_mode, fault;
   std::string filmstrip_error;  // set when the picture could not be rendered
   std::vector<TrajectoryPoint> trajectory;
