@@ -174,6 +174,12 @@ TEST_CASE("the terrain scene puts a platform under the start and a raised flat f
     CHECK(p[0] - s[0] < -0.5);           // and reaches well behind the start
     CHECK(p[2] + s[2] == Approx(0.3 - r));
     CHECK(p[2] - s[2] == Approx(-r));
+    // The start pose raised by ground_start stands on the platform top.
+    dlc::sim::MujocoRobot robot(dlc::sim::load_scene_from_string(dlc::sim::terrain_scene_xml(
+        dlc::sim::parse_terrain(j), dlc::sim::default_robot_model_path())));
+    place_start_pose(robot, 0, 0, 0.3);
+    CHECK(robot.feet_on_surface(0.3) == 4);
+    CHECK_FALSE(robot.contacts().body_on_terrain);
   }
   {
     json j = flat_terrain();
