@@ -25,6 +25,7 @@
 #include "dlc/optim/random.hpp"
 #include "dlc/optim/thread_pool.hpp"
 #include "dlc/planner.hpp"
+#include "dlc/target_sampling.hpp"
 
 namespace {
 
@@ -91,38 +92,12 @@ std::uint64_t planner_seed(std::uint64_t bench_seed, const std::string& motion,
   return dlc::optim::Rng::derive_seed(motion_seed(bench_seed, motion), 1 + target);
 }
 
-// Uniform over the documented range, in the motion's base plane (mirrored half of the time when
-// the motion allows it), on the motion's own terrain (its landing height drawn from its range);
-// a range with min == max pins the field (Rng::uniform returns lo).
-dlc::JumpRequest draw_target(const dlc::MotionSpec& spec, dlc::optim::Rng& rng) {
-  const double u = rng.uniform(spec.range_u.min, spec.range_u.max);
-  const double z = rng.uniform(spec.range_z.min, spec.range_z.max);
-  const double theta = rng.uniform(spec.range_theta.min, spec.range_theta.max);
-  std::optional<double> apex;
-  if (spec.range_apex) apex = rng.uniform(spec.range_apex->min, spec.range_apex->max);
-  const bool mirrored = spec.mirror && rng.uniform(0.0, 1.0) < 0.5;
-  dlc::JumpRequest request = dlc::default_request(spec);
-  if (spec.range_ground_land)
-    request.terrain.ground_land =
-        rng.uniform(spec.range_ground_land->min, spec.range_ground_land->max);
-  const double ground = request.terrain.ground_land;
-  const dlc::JumpPlane plane{dlc::base_heading(spec.plane, mirrored)};
-  request.target = dlc::world_target(spec, plane, mirrored, u, z + ground, theta,
-                                     apex ? std::optional<double>(*apex + ground) : std::nullopt);
-  dlc::PlaneResolution resolved;
-  if (const std::string err =
-          dlc::resolve_jump_plane(spec, request.target, std::nullopt, ground, &resolved);
-      !err.empty())
-    throw std::logic_error("drawn target invalid for " + spec.name + ": " + err);
-  return request;
-}
-
 std::vector<dlc::JumpRequest> draw_targets(const dlc::MotionSpec& spec, std::uint64_t bench_seed,
-                                      std::size_t n) {
+                                           std::size_t n) {
   dlc::optim::Rng rng(
       dlc::optim::Rng::derive_seed(motion_seed(bench_seed, spec.name), kTargetStream));
   std::vector<dlc::JumpRequest> targets;
-  for (std::size_t i = 0; i < n; ++i) targets.push_back(draw_target(spec, rng));
+  for (std::size_t i = 0; i < n; ++i) targets.push_back(dlc::draw_request(spec, rng));
   return targets;
 }
 

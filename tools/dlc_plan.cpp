@@ -11,6 +11,7 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc/target_sampling.hpp"
 
 namespace {
 std::string fmt_opt(const std::optional<double>& v) {
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   std::size_t threads = 0;
   std::string out, data_dir = dlc::default_data_dir();
   dlc::PlannerParameters params;
-  app.add_option("--motion", motion, "catalogue motion (library_data/motions.yaml)")->required();
+  app.add_option("--motion", motion, "catalogue motion (library_data/motions.yaml)");
   app.add_option("--x", x, "landing CoM x (m)");
   app.add_option("--y", y, "landing CoM y (m)");
   app.add_option("--z", z, "landing CoM height (m)");
@@ -43,6 +44,12 @@ int main(int argc, char** argv) {
                  "landing ground height relative to the start ground (m); negative jumps down");
   app.add_option("--edge", edge,
                  "where the landing ground begins, along the jump plane from the start CoM (m)");
+  std::optional<std::uint64_t> random_target;
+  app.add_option("--random-target", random_target,
+                 "draw the target (and a platform motion's landing height) uniformly from the "
+                 "motion's documented range with this seed; target flags given override it");
+  bool list_motions = false;
+  app.add_flag("--list-motions", list_motions, "print the catalogue's motion names and exit");
   bool beyond_range = false;
   app.add_flag("--beyond-range", beyond_range,
                "plan a target outside the motion's documented range (reported infeasible when "
@@ -83,6 +90,14 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_plan: " << e.what() << "\n";
     return 1;
   }
+  if (list_motions) {
+    for (const std::string& name : ctx.catalogue.names()) std::printf("%s\n", name.c_str());
+    return 0;
+  }
+  if (motion.empty()) {
+    std::cerr << "dlc_plan: --motion is required\n";
+    return 2;
+  }
   if (!ctx.catalogue.contains(motion)) {
     try {
       ctx.catalogue.get(motion);
@@ -95,6 +110,21 @@ int main(int argc, char** argv) {
   dlc::JumpRequest request;
   request.heading = heading;
   request.enforce_ranges = !beyond_range;
+  if (random_target) {
+    dlc::optim::Rng rng(*random_target);
+    const dlc::JumpRequest drawn = dlc::draw_request(spec, rng);
+    if (!ground_land && !edge) {
+      ground_land = drawn.terrain.ground_land;
+      edge = drawn.terrain.edge;
+    }
+    const dlc::Target& t = drawn.target;
+    if (!x) x = t.x;
+    if (!y) y = t.y;
+    if (!z) z = t.z;
+    if (!roll) roll = t.roll;
+    if (!pitch) pitch = t.pitch;
+    if (!apex && t.apex) apex = t.apex;
+  }
   // A platform motion brings its own terrain unless the request gives one.
   if (!ground_land && !edge && spec.default_ground_land) {
     ground_land = spec.default_ground_land;

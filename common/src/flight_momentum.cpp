@@ -98,8 +98,8 @@ SagittalMomentum axis_momentum(const RobotModel& m, const Eigen::Vector3d& axis,
     const auto now = leg_link_coms(m, leg, q[leg]);
     const auto next = leg_link_coms(m, leg, q[leg] + kEps * qd[leg]);
     for (int k = 0; k < 3; ++k) pts.push_back({link_masses[k], now[k], (next[k] - now[k]) / kEps});
-    rotational += (m.abad_ixx + m.hip_ixx + m.knee_ixx) * ax2 +
-                  (m.abad_iyy + m.hip_iyy + m.knee_iyy) * ay2;
+    rotational +=
+        (m.abad_ixx + m.hip_ixx + m.knee_ixx) * ax2 + (m.abad_iyy + m.hip_iyy + m.knee_iyy) * ay2;
   }
   double M = 0;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();

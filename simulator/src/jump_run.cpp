@@ -39,8 +39,8 @@ void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::str
     const double u = t.u_of(x, y);
     std::string problem;
     if (t.ground_at(u) != t.ground_start)
-      problem = "stands beyond the edge (u = " + std::to_string(u) +
-                " >= " + std::to_string(*t.edge) + ")";
+      problem = "stands on the landing side of the edge (u = " + std::to_string(u) + ", edge " +
+                std::to_string(*t.edge) + ")";
     else if (std::abs(z - t.ground_start) > 0.02)
       problem = "is at z = " + std::to_string(z) +
                 ", not on ground_start = " + std::to_string(t.ground_start) +

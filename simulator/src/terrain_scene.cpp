@@ -81,14 +81,15 @@ const char* const kObstacleColours[] = {"0.9 0.5 0.1 0.6",   "0.2 0.6 0.3 0.6",
 
 double Terrain::ground_at(double u) const {
   if (!edge) return ground_start;
-  return u < *edge ? ground_start : ground_land;
+  return land_side * (u - *edge) >= 0 ? ground_land : ground_start;
 }
 
 Terrain parse_terrain(const json& j) {
   if (!j.is_object()) fail("terrain", "expected an object, got " + j.dump());
-  reject_unknown_keys(
-      j, {"plane", "direction", "heading", "ground_start", "ground_land", "edge", "obstacles"},
-      "terrain");
+  reject_unknown_keys(j,
+                      {"plane", "direction", "heading", "ground_start", "ground_land", "edge",
+                       "land_side", "obstacles"},
+                      "terrain");
   Terrain t;
   if (j.contains("plane")) {
     const json& p = j["plane"];
@@ -122,6 +123,12 @@ Terrain parse_terrain(const json& j) {
   if (j.contains("ground_land"))
     t.ground_land = finite_number(j["ground_land"], "terrain.ground_land");
   if (j.contains("edge") && !j["edge"].is_null()) t.edge = finite_number(j["edge"], "terrain.edge");
+  if (j.contains("land_side")) {
+    const json& side = j["land_side"];
+    if (!side.is_number_integer() || (side.get<int>() != 1 && side.get<int>() != -1))
+      fail("terrain.land_side", "must be 1 or -1, got " + side.dump());
+    t.land_side = side.get<int>();
+  }
   if (!t.edge && t.ground_land != t.ground_start)
     fail("terrain.edge", "is required (a number) when ground_start (" +
                              std::to_string(t.ground_start) + ") and ground_land (" +
@@ -156,6 +163,7 @@ nlohmann::ordered_json to_json(const Terrain& t) {
   j["ground_start"] = t.ground_start;
   j["ground_land"] = t.ground_land;
   j["edge"] = t.edge ? nlohmann::ordered_json(*t.edge) : nlohmann::ordered_json(nullptr);
+  j["land_side"] = t.land_side;
   auto obs = nlohmann::ordered_json::array();
   for (const Obstacle& o : t.obstacles) obs.push_back({{"u", o.u}, {"z", o.z}});
   j["obstacles"] = obs;
@@ -207,12 +215,18 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
     << "\" xyaxes=\"" << axes
     << "\" size=\"5 5 0.1\" material=\"grid\" contype=\"1\" conaffinity=\"1\" "
        "friction=\"0.8 0.02 0.01\"/>\n";
-  if (t.edge && t.ground_land > t.ground_start)  // a desk from the edge on
-    box(kDeskGeom, *t.edge, *t.edge + kStepLength, kStepHalfWidth, t.ground_start - r,
+  // The raised part: a desk on the landing side of the edge, or a platform under the start.
+  const double s = t.land_side;
+  if (t.edge && t.ground_land > t.ground_start) {
+    const double a = *t.edge, b = *t.edge + s * kStepLength;
+    box(kDeskGeom, std::min(a, b), std::max(a, b), kStepHalfWidth, t.ground_start - r,
         t.ground_land - r, "0.35 0.5 0.65 1");
-  if (t.edge && t.ground_start > t.ground_land)  // a platform up to the edge, under the start
-    box(kPlatformGeom, *t.edge - kStepLength - std::max(0.0, *t.edge), *t.edge, kStepHalfWidth,
-        t.ground_land - r, t.ground_start - r, "0.55 0.42 0.3 1");
+  }
+  if (t.edge && t.ground_start > t.ground_land) {
+    const double a = *t.edge, b = *t.edge - s * (kStepLength + std::max(0.0, s * *t.edge));
+    box(kPlatformGeom, std::min(a, b), std::max(a, b), kStepHalfWidth, t.ground_land - r,
+        t.ground_start - r, "0.55 0.42 0.3 1");
+  }
   const std::size_t colours = sizeof kObstacleColours / sizeof kObstacleColours[0];
   for (std::size_t i = 0; i < t.obstacles.size(); ++i) {
     const Obstacle& o = t.obstacles[i];

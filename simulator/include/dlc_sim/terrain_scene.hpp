@@ -38,10 +38,11 @@ struct Terrain {
   double heading = 0;                        // atan2(direction[1], direction[0])
   double ground_start = 0, ground_land = 0;  // world z of the ground at the start / landing
   std::optional<double> edge;                // u where the ground changes; none: flat
+  int land_side = 1;  // +1: the landing ground is from the edge on (u ≥ edge); −1: up to it
   std::vector<Obstacle> obstacles;
 
   double u_of(double x, double y) const { return x * direction[0] + y * direction[1]; }
-  // The planner's ground height at u (ground_start before the edge, ground_land from it on).
+  // The planner's ground height at u (ground_land on the landing side of the edge).
   double ground_at(double u) const;
   double ground_min() const { return ground_start < ground_land ? ground_start : ground_land; }
 };
