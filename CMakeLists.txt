@@ -17,10 +17,14 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Networking: Asio is header-only (no Boost components).
+find_package(Boost 1.74 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
 add_subdirectory(common)
+add_subdirectory(proto)
+add_subdirectory(protocol)
 add_subdirectory(robot_client)
 add_subdirectory(simulator)
 add_subdirectory(tools)

@@ -3,7 +3,9 @@
 # Used by ./dlc and by the Dockerfiles, so a machine and an image get the same set.
 set -euo pipefail
 packages=(
-  build-essential cmake ca-certificates
+  build-essential cmake ca-certificates pkg-config
+  # server and robot client: protobuf schema, libsodium tags, Asio (header-only Boost)
+  libprotobuf-dev protobuf-compiler libsodium-dev libboost-dev
   libeigen3-dev libyaml-cpp-dev catch2 libcli11-dev nlohmann-json3-dev
   # simulator: MuJoCo (its CMake config wants qhull and OpenGL headers), EGL offscreen, PNG
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri

@@ -1,7 +1,8 @@
 # One Catch2 binary for all unit tests: a Catch2 main is expensive to compile.
 file(GLOB DLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(dlc_tests ${DLC_TEST_SOURCES})
-target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot Catch2::Catch2WithMain)
+add_executable(dlc_tests ${DLC_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_protocol.cpp)
+target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
+                                        Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 include(Catch)
 catch_discover_tests(dlc_tests)

@@ -1,0 +1,8 @@
+# dlc_proto: the C++ classes generated from dlc.proto (package dlc.v1), header "dlc.pb.h".
+find_package(Protobuf REQUIRED)
+add_library(dlc_proto STATIC dlc.proto)
+protobuf_generate(TARGET dlc_proto LANGUAGES cpp)
+target_include_directories(dlc_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(dlc_proto PUBLIC protobuf::libprotobuf)
+target_compile_options(dlc_proto PRIVATE -Wno-unused-parameter)
+set_target_properties(dlc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,76 @@
+#pragma once
+// Reassembles messages from chunks that arrive in any order, with bounded memory: at most
+// max_partial_messages incomplete messages holding at most max_partial_bytes, each evicted when
+// no chunk of it arrived for timeout. Messages are keyed by (sender id, type, request id).
+// Not thread-safe.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "dlc_protocol/drop_counters.hpp"
+#include "dlc_protocol/framing.hpp"
+
+namespace dlc::protocol {
+
+struct ReassemblerOptions {
+  std::size_t max_partial_messages = 64;
+  std::size_t max_partial_bytes = 16u << 20;  // payload bytes held by incomplete messages
+  std::size_t max_message_bytes = 8u << 20;   // chunk_count * largest chunk payload
+  std::size_t max_chunk_payload = kDefaultMaxDatagram - kOverhead;
+  std::chrono::milliseconds timeout{2000};
+  std::size_t remember_completed = 256;  // late duplicates of these count as duplicate_chunk
+};
+
+struct Message {
+  MessageType type = MessageType::plan_request;
+  std::uint32_t sender_id = 0;
+  std::uint64_t request_id = 0;
+  std::string bytes;
+};
+
+class Reassembler {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit Reassembler(ReassemblerOptions options = {});
+
+  // Adds one opened datagram. Returns the message when this chunk completed it.
+  std::optional<Message> add(const Datagram& d, Clock::time_point now, DropCounters& drops);
+  // Evicts partial messages idle for longer than the timeout (counted as evicted).
+  void expire(Clock::time_point now, DropCounters& drops);
+  // Missing chunk indices of a partial message (empty when unknown or complete).
+  std::vector<std::uint16_t> missing(std::uint32_t sender, MessageType type,
+                                     std::uint64_t request_id) const;
+  // Number of chunks of a partial message seen so far, and its chunk count (0 when unknown).
+  std::size_t received(std::uint32_t sender, MessageType type, std::uint64_t request_id) const;
+  std::size_t partial_messages() const { return partials_.size(); }
+  std::size_t partial_bytes() const { return bytes_; }
+  const ReassemblerOptions& options() const { return options_; }
+
+ private:
+  using Key = std::tuple<std::uint32_t, std::uint8_t, std::uint64_t>;
+  struct Partial {
+    std::uint16_t chunk_count = 0;
+    std::size_t received = 0;
+    std::size_t bytes = 0;
+    std::vector<std::string> chunks;
+    std::vector<bool> have;
+    Clock::time_point last;
+  };
+  void remember(const Key& key);
+  void erase(std::map<Key, Partial>::iterator it);
+
+  ReassemblerOptions options_;
+  std::map<Key, Partial> partials_;
+  std::size_t bytes_ = 0;
+  std::set<Key> completed_;
+  std::deque<Key> completed_order_;
+};
+
+}  // namespace dlc::protocol

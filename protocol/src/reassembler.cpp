@@ -1,0 +1,116 @@
+#include "dlc_protocol/reassembler.hpp"
+
+namespace dlc::protocol {
+
+Reassembler::Reassembler(ReassemblerOptions options) : options_(options) {}
+
+void Reassembler::erase(std::map<Key, Partial>::iterator it) {
+  bytes_ -= it->second.bytes;
+  partials_.erase(it);
+}
+
+void Reassembler::remember(const Key& key) {
+  if (options_.remember_completed == 0) return;
+  if (completed_.insert(key).second) completed_order_.push_back(key);
+  while (completed_order_.size() > options_.remember_completed) {
+    completed_.erase(completed_order_.front());
+    completed_order_.pop_front();
+  }
+}
+
+void Reassembler::expire(Clock::time_point now, DropCounters& drops) {
+  for (auto it = partials_.begin(); it != partials_.end();) {
+    if (now - it->second.last > options_.timeout) {
+      auto dead = it++;
+      erase(dead);
+      drops.count(DropReason::evicted);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now,
+                                        DropCounters& drops) {
+  const Header& h = d.header;
+  if (h.chunk_count == 0 || h.chunk_index >= h.chunk_count) {
+    drops.count(DropReason::bad_chunk_index);
+    return std::nullopt;
+  }
+  if (d.payload.size() > options_.max_chunk_payload ||
+      std::size_t{h.chunk_count} * options_.max_chunk_payload >
+          options_.max_message_bytes + options_.max_chunk_payload) {
+    drops.count(DropReason::oversize);
+    return std::nullopt;
+  }
+  const Key key{h.sender_id, static_cast<std::uint8_t>(h.type), h.request_id};
+  if (completed_.count(key)) {
+    drops.count(DropReason::duplicate_chunk);
+    return std::nullopt;
+  }
+  if (h.chunk_count == 1) {  // the common small message: no partial state at all
+    remember(key);
+    return Message{h.type, h.sender_id, h.request_id, d.payload};
+  }
+  auto it = partials_.find(key);
+  if (it == partials_.end()) {
+    if (partials_.size() >= options_.max_partial_messages ||
+        bytes_ + d.payload.size() > options_.max_partial_bytes)
+      expire(now, drops);
+    if (partials_.size() >= options_.max_partial_messages ||
+        bytes_ + d.payload.size() > options_.max_partial_bytes) {
+      drops.count(DropReason::memory_bound);
+      return std::nullopt;
+    }
+    Partial p;
+    p.chunk_count = h.chunk_count;
+    p.chunks.resize(h.chunk_count);
+    p.have.assign(h.chunk_count, false);
+    it = partials_.emplace(key, std::move(p)).first;
+  } else {
+    if (it->second.chunk_count != h.chunk_count) {
+      drops.count(DropReason::inconsistent_chunk_count);
+      return std::nullopt;
+    }
+    if (it->second.have[h.chunk_index]) {
+      drops.count(DropReason::duplicate_chunk);
+      return std::nullopt;
+    }
+    if (bytes_ + d.payload.size() > options_.max_partial_bytes) {
+      drops.count(DropReason::memory_bound);
+      return std::nullopt;
+    }
+  }
+  Partial& p = it->second;
+  p.chunks[h.chunk_index] = d.payload;
+  p.have[h.chunk_index] = true;
+  p.bytes += d.payload.size();
+  bytes_ += d.payload.size();
+  p.last = now;
+  if (++p.received < p.chunk_count) return std::nullopt;
+
+  Message m{h.type, h.sender_id, h.request_id, {}};
+  m.bytes.reserve(p.bytes);
+  for (const std::string& c : p.chunks) m.bytes += c;
+  erase(it);
+  remember(key);
+  return m;
+}
+
+std::vector<std::uint16_t> Reassembler::missing(std::uint32_t sender, MessageType type,
+                                                std::uint64_t request_id) const {
+  std::vector<std::uint16_t> out;
+  const auto it = partials_.find(Key{sender, static_cast<std::uint8_t>(type), request_id});
+  if (it == partials_.end()) return out;
+  for (std::uint16_t i = 0; i < it->second.chunk_count; ++i)
+    if (!it->second.have[i]) out.push_back(i);
+  return out;
+}
+
+std::size_t Reassembler::received(std::uint32_t sender, MessageType type,
+                                  std::uint64_t request_id) const {
+  const auto it = partials_.find(Key{sender, static_cast<std::uint8_t>(type), request_id});
+  return it == partials_.end() ? 0 : it->second.received;
+}
+
+}  // namespace dlc::protocol
