@@ -1,0 +1,10 @@
+# The UDP plan server: dlc_server_core (everything but main, also used by the tests) and dlc_server.
+add_library(dlc_server_core STATIC
+  src/server_config.cpp src/metrics.cpp src/response_cache.cpp src/solver_pool.cpp
+  src/request_mapping.cpp src/plan_encoding.cpp src/planner_solver.cpp src/plan_server.cpp)
+target_include_directories(dlc_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dlc_server_core PUBLIC dlc_common dlc_protocol dlc_proto Boost::headers
+                                             Threads::Threads yaml-cpp)
+
+add_executable(dlc_server src/main.cpp)
+target_link_libraries(dlc_server PRIVATE dlc_server_core CLI11::CLI11)

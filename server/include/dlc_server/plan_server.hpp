@@ -1,0 +1,88 @@
+#pragma once
+// The UDP plan server: one I/O thread (Asio) receives, authenticates, reassembles and answers;
+// plan requests go to a SolverPool; responses are cached by request id and chunks re-sent on
+// request. Nothing is ever sent to a datagram that failed authentication.
+#include <boost/asio.hpp>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+#include "dlc.pb.h"
+#include "dlc_protocol/framing.hpp"
+#include "dlc_protocol/reassembler.hpp"
+#include "dlc_server/metrics.hpp"
+#include "dlc_server/planner_solver.hpp"
+#include "dlc_server/response_cache.hpp"
+#include "dlc_server/server_config.hpp"
+#include "dlc_server/solver_pool.hpp"
+
+namespace dlc::server {
+
+constexpr const char* kServerVersion = "dlc_server 0.1.0 (protocol dlc.v1)";
+
+class PlanServer {
+ public:
+  // Binds the socket (throws std::runtime_error naming the address on failure) and starts the
+  // solver threads. Call run() or start() to serve.
+  PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve);
+  ~PlanServer();
+  PlanServer(const PlanServer&) = delete;
+  PlanServer& operator=(const PlanServer&) = delete;
+
+  std::uint16_t port() const;
+  // Serves on the calling thread until stop() or SIGINT/SIGTERM (when handle_signals).
+  void run(bool handle_signals);
+  // Serves on a background I/O thread.
+  void start();
+  // Stops serving, drops queued requests, waits for running solves; idempotent.
+  void stop();
+  dlc::v1::StatusResponse status() const;
+  const Metrics& metrics() const { return metrics_; }
+
+ private:
+  using udp = boost::asio::ip::udp;
+  using Clock = std::chrono::steady_clock;
+  struct InFlight {
+    udp::endpoint client;
+    std::uint64_t request_hash;
+    Clock::time_point arrival;
+  };
+
+  void receive();
+  void on_datagram(std::size_t n);
+  void on_message(const dlc::protocol::Message& m, const udp::endpoint& from);
+  void on_plan_request(const dlc::protocol::Message& m, const udp::endpoint& from);
+  void on_chunk_ack(const dlc::protocol::Message& m, const udp::endpoint& from);
+  void on_status_request(const dlc::protocol::Message& m, const udp::endpoint& from);
+  void finish(std::uint64_t request_id, dlc::v1::PlanResponse response);
+  void reply(const udp::endpoint& to, std::uint64_t request_id, dlc::v1::PlanResponse response,
+             Clock::time_point arrival, bool cache, std::uint64_t request_hash);
+  void send_chunk(const udp::endpoint& to, dlc::protocol::MessageType type,
+                  std::uint64_t request_id, std::uint16_t index, std::uint16_t count,
+                  const std::string& payload);
+  void tick();
+
+  ServerConfig config_;
+  SolveFn solve_;
+  boost::asio::io_context io_;
+  udp::socket socket_;
+  boost::asio::steady_timer timer_;
+  std::unique_ptr<boost::asio::signal_set> signals_;
+  dlc::protocol::Sealer sealer_;
+  dlc::protocol::Opener opener_;
+  dlc::protocol::Reassembler reassembler_;
+  ResponseCache cache_;
+  std::unordered_map<std::uint64_t, InFlight> in_flight_;
+  Metrics metrics_;
+  SolverPool pool_;
+  std::vector<std::uint8_t> buffer_;
+  udp::endpoint from_;
+  std::thread io_thread_;
+  Clock::time_point started_;
+  bool stopped_ = false;
+};
+
+}  // namespace dlc::server

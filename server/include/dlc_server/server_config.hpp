@@ -1,0 +1,44 @@
+#pragma once
+// Server settings: defaults, then the YAML config file (--config), then command-line flags.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace dlc::server {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ServerConfig {
+  std::string bind = "127.0.0.1";
+  std::uint16_t port = 7600;        // 0 = an ephemeral port (tests)
+  std::string data_dir;             // library_data; empty = the build's default
+  std::string library_dir;          // pre-motion library (validated, not used yet)
+  std::string key_file;             // empty = default_key_path()
+  std::size_t solver_threads = 1;   // concurrent solves
+  std::size_t planner_threads = 0;  // fitness threads per solve; 0 = cores / solver_threads
+  std::size_t queue = 8;            // requests waiting for a solver; more are answered busy
+  std::uint32_t default_deadline_ms = 2000;
+  std::uint32_t max_deadline_ms = 10000;
+  std::size_t max_datagram = 1400;
+  std::size_t cache_entries = 256;
+  std::size_t cache_bytes = 64u << 20;
+  std::chrono::seconds cache_ttl{60};
+  std::chrono::milliseconds reassembly_timeout{2000};
+  std::size_t max_partial_messages = 64;
+  std::size_t max_partial_bytes = 16u << 20;
+};
+
+// Applies a YAML file's keys onto config (unknown keys and bad values: ConfigError naming the
+// file and the key). Keys: bind, port, data_dir, library_dir, key_file, solver_threads,
+// planner_threads, queue, default_deadline_ms, max_deadline_ms, max_datagram, cache_entries,
+// cache_megabytes, cache_ttl_s, reassembly_timeout_ms, max_partial_messages,
+// max_partial_megabytes.
+void apply_config_file(const std::string& path, ServerConfig* config);
+// Empty when the config is usable, otherwise what is wrong (ranges, directories).
+std::string validate(const ServerConfig& config);
+
+}  // namespace dlc::server

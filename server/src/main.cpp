@@ -1,0 +1,97 @@
+// dlc_server: the UDP plan server (protocol dlc.v1, proto/README.md).
+// Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 2 bad option or config, 1 start-up failure
+// (key file, data files, socket).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "dlc/robot_model.hpp"
+#include "dlc_protocol/key_file.hpp"
+#include "dlc_server/plan_server.hpp"
+#include "dlc_server/planner_solver.hpp"
+#include "dlc_server/server_config.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"DLC plan server: plans jumps for robots over authenticated UDP"};
+  std::string config_file;
+  std::optional<std::string> bind, data_dir, library_dir, key_file;
+  std::optional<std::uint16_t> port;
+  std::optional<std::size_t> threads, queue;
+  app.add_option("--config", config_file, "YAML config file (server.yaml); flags override it");
+  app.add_option("--bind", bind, "address to listen on (default 127.0.0.1)");
+  app.add_option("--port", port, "UDP port (default 7600; 0 = any free port)");
+  app.add_option("--data-dir", data_dir, "library_data directory (robot, motions, C-space)");
+  app.add_option("--library", library_dir,
+                 "pre-motion library directory (checked; the library is not used yet)");
+  app.add_option("--threads", threads, "solver threads, i.e. concurrent solves (default 1)");
+  app.add_option("--key-file", key_file,
+                 "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
+                 "created when missing)");
+  app.add_option("--queue", queue, "requests that may wait for a solver (default 8)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  dlc::server::ServerConfig config;
+  try {
+    if (!config_file.empty()) dlc::server::apply_config_file(config_file, &config);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_server: " << e.what() << "\n";
+    return 2;
+  }
+  if (bind) config.bind = *bind;
+  if (port) config.port = *port;
+  if (data_dir) config.data_dir = *data_dir;
+  if (library_dir) config.library_dir = *library_dir;
+  if (key_file) config.key_file = *key_file;
+  if (threads) config.solver_threads = *threads;
+  if (queue) config.queue = *queue;
+  if (config.data_dir.empty()) config.data_dir = dlc::default_data_dir();
+  if (config.planner_threads == 0)
+    config.planner_threads =
+        std::max<std::size_t>(1, std::thread::hardware_concurrency() / config.solver_threads);
+  if (const std::string err = dlc::server::validate(config); !err.empty()) {
+    std::cerr << "dlc_server: " << err << "\n";
+    return 2;
+  }
+
+  dlc::protocol::Key key;
+  try {
+    if (config.key_file.empty()) config.key_file = dlc::protocol::default_key_path();
+    bool created = false;
+    key = dlc::protocol::load_or_create_key_file(config.key_file, &created);
+    std::fprintf(stderr, "dlc_server: %s key file %s\n", created ? "created new" : "using",
+                 config.key_file.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_server: " << e.what() << "\n";
+    return 1;
+  }
+  dlc::PlannerContext ctx;
+  try {
+    ctx = dlc::PlannerContext::load(config.data_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_server: data directory " << config.data_dir << ": " << e.what() << "\n";
+    return 1;
+  }
+  try {
+    dlc::server::PlanServer server(config, key,
+                                   dlc::server::make_planner_solver(ctx, config.planner_threads));
+    std::fprintf(stderr,
+                 "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
+                 "%zu, deadline default %u ms, max %u ms)%s\n",
+                 config.bind.c_str(), server.port(), config.solver_threads, config.planner_threads,
+                 config.queue, config.default_deadline_ms, config.max_deadline_ms,
+                 config.library_dir.empty() ? "" : "; --library accepted but not used yet");
+    server.run(true);
+    std::fprintf(stderr, "dlc_server: shutting down\n");
+    server.stop();
+    std::fprintf(stderr, "%s", server.metrics().report().c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_server: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,95 @@
+#include "dlc_server/server_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+namespace dlc::server {
+namespace {
+
+template <typename T>
+T get(const YAML::Node& node, const std::string& path, const std::string& key) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError("config " + path + ": key '" + key + "': invalid value '" + YAML::Dump(node) +
+                      "'");
+  }
+}
+
+}  // namespace
+
+void apply_config_file(const std::string& path, ServerConfig* c) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError("config " + path + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("config " + path + ": invalid YAML: " + e.what());
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw ConfigError("config " + path + ": expected a mapping of keys");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    if (key == "bind")
+      c->bind = get<std::string>(v, path, key);
+    else if (key == "port")
+      c->port = get<std::uint16_t>(v, path, key);
+    else if (key == "data_dir")
+      c->data_dir = get<std::string>(v, path, key);
+    else if (key == "library_dir")
+      c->library_dir = get<std::string>(v, path, key);
+    else if (key == "key_file")
+      c->key_file = get<std::string>(v, path, key);
+    else if (key == "solver_threads")
+      c->solver_threads = get<std::size_t>(v, path, key);
+    else if (key == "planner_threads")
+      c->planner_threads = get<std::size_t>(v, path, key);
+    else if (key == "queue")
+      c->queue = get<std::size_t>(v, path, key);
+    else if (key == "default_deadline_ms")
+      c->default_deadline_ms = get<std::uint32_t>(v, path, key);
+    else if (key == "max_deadline_ms")
+      c->max_deadline_ms = get<std::uint32_t>(v, path, key);
+    else if (key == "max_datagram")
+      c->max_datagram = get<std::size_t>(v, path, key);
+    else if (key == "cache_entries")
+      c->cache_entries = get<std::size_t>(v, path, key);
+    else if (key == "cache_megabytes")
+      c->cache_bytes = get<std::size_t>(v, path, key) << 20;
+    else if (key == "cache_ttl_s")
+      c->cache_ttl = std::chrono::seconds(get<std::uint32_t>(v, path, key));
+    else if (key == "reassembly_timeout_ms")
+      c->reassembly_timeout = std::chrono::milliseconds(get<std::uint32_t>(v, path, key));
+    else if (key == "max_partial_messages")
+      c->max_partial_messages = get<std::size_t>(v, path, key);
+    else if (key == "max_partial_megabytes")
+      c->max_partial_bytes = get<std::size_t>(v, path, key) << 20;
+    else
+      throw ConfigError("config " + path + ": unknown key '" + key + "'");
+  }
+}
+
+std::string validate(const ServerConfig& c) {
+  namespace fs = std::filesystem;
+  if (c.solver_threads < 1 || c.solver_threads > 256) return "threads must be within [1, 256]";
+  if (c.planner_threads > 256) return "planner_threads must be within [0, 256]";
+  if (c.queue > 100000) return "queue must be at most 100000";
+  if (c.max_datagram < 132 || c.max_datagram > 65507)
+    return "max_datagram must be within [132, 65507] bytes";
+  if (c.default_deadline_ms < 1 || c.max_deadline_ms < 1)
+    return "default_deadline_ms and max_deadline_ms must be at least 1";
+  if (c.default_deadline_ms > c.max_deadline_ms)
+    return "default_deadline_ms exceeds max_deadline_ms";
+  if (c.max_partial_messages < 1) return "max_partial_messages must be at least 1";
+  std::error_code ec;
+  if (!c.data_dir.empty() && !fs::is_directory(c.data_dir, ec))
+    return "data directory " + c.data_dir + " does not exist or is not a directory";
+  if (!c.library_dir.empty() && !fs::is_directory(c.library_dir, ec))
+    return "library directory " + c.library_dir + " does not exist or is not a directory";
+  return "";
+}
+
+}  // namespace dlc::server
