@@ -28,6 +28,7 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(robot_client)
 add_subdirectory(simulator)
+add_subdirectory(robot_client/client)  # after simulator: --execute sim links it when built
 add_subdirectory(tools)
 
 include(CTest)

@@ -24,6 +24,7 @@ SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_
     const dlc::Plan plan = dlc::plan_jump(ctx, m.motion, m.target, params, &pool);
     const auto doc = dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz);
     plan_json_to_response(doc, &response);
+    response.mutable_summary()->set_stop_reason(plan.stats.stop_reason);
     if (plan.feasible) {
       response.set_status(dlc::v1::STATUS_OK);
     } else if (plan.stats.stop_reason == "deadline") {

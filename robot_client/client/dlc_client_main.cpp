@@ -1,0 +1,277 @@
+// dlc_client: asks a dlc_server for a jump plan over UDP, verifies it and writes the plan file.
+//   dlc_client plan --server HOST:PORT --motion NAME [target flags] [--out plan.json]
+//                   [--record FILE] [--execute sim|dry-run]
+//   dlc_client status --server HOST:PORT
+// Exit codes: 0 feasible plan (or status answered), 3 best-effort plan only (infeasible or
+// deadline; still written), 2 invalid input or bad request, 4 no complete answer (timeout or busy),
+// 1 verification, key, file or simulator error.
+#include <google/protobuf/text_format.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "dlc_client/plan_client.hpp"
+#include "dlc_client/plan_conversion.hpp"
+#include "dlc_client/request_log.hpp"
+#include "dlc_protocol/key_file.hpp"
+#include "dlc_robot/controller.hpp"
+#ifdef DLC_HAVE_SIM
+#include "dlc_sim/jump_run.hpp"
+#endif
+
+namespace {
+
+bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == s.size()) return false;
+  *host = s.substr(0, colon);
+  if (host->size() > 2 && host->front() == '[' && host->back() == ']')
+    *host = host->substr(1, host->size() - 2);
+  try {
+    const long p = std::stol(s.substr(colon + 1));
+    if (p < 1 || p > 65535) return false;
+    *port = static_cast<std::uint16_t>(p);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    f << text;
+    if (!f.flush()) throw std::runtime_error("write error on " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+// Plays the plan through the robot controller with perfect tracking (sensors = the reference):
+// checks the controller accepts the plan and runs it to landing without a fault.
+int dry_run(const std::shared_ptr<dlc::robot::JointTrajectory>& plan) {
+  dlc::robot::ControllerParameters params;
+  dlc::robot::JumpController controller(params);
+  controller.publish(plan);
+  dlc::robot::SensorData s;
+  s.q = plan->samples.front().q;
+  if (!controller.start(s)) {
+    std::printf("dry run         refused: %s\n", controller.fault().c_str());
+    return 1;
+  }
+  const double period = 0.002;
+  int ticks = 0;
+  for (double t = period; t <= plan->duration() + 0.1; t += period, ++ticks) {
+    const auto ref = plan->at(t);
+    s.time = t;
+    s.q = ref.q;
+    s.qd = ref.qd;
+    const auto cmd = controller.update(s);
+    if (cmd.mode == dlc::robot::ControllerMode::safe_damping) {
+      std::printf("dry run         fault at t = %.3f s: %s\n", t, controller.fault().c_str());
+      return 1;
+    }
+  }
+  std::printf("dry run         %d control ticks at 500 Hz, ended in %s, no fault\n", ticks,
+              dlc::robot::to_string(controller.mode()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"DLC robot client: request a jump plan from dlc_server"};
+  app.require_subcommand(1);
+  std::string server, key_file, motion, out, record, execute;
+  std::optional<double> x, y, z, roll, pitch, yaw, apex;
+  std::optional<std::uint64_t> seed;
+  std::uint32_t deadline_ms = 0;
+  std::uint32_t timeout_ms = 0;
+  bool use_library = false;
+  auto* plan_cmd = app.add_subcommand("plan", "request, verify and write a plan");
+  auto* status_cmd = app.add_subcommand("status", "print the server's status and metrics");
+  for (auto* cmd : {plan_cmd, status_cmd}) {
+    cmd->add_option("--server", server, "HOST:PORT of dlc_server")->required();
+    cmd->add_option(
+        "--key-file", key_file,
+        "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key)");
+    cmd->add_option("--timeout-ms", timeout_ms,
+                    "give up after this long (default deadline + 5000 ms, status 3000 ms)");
+  }
+  plan_cmd->add_option("--motion", motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
+      ->required();
+  plan_cmd->add_option("--x", x, "landing CoM x (m)");
+  plan_cmd->add_option("--y", y, "landing CoM y (m)");
+  plan_cmd->add_option("--z", z, "landing CoM height (m)");
+  plan_cmd->add_option("--roll", roll, "landing roll (rad)");
+  plan_cmd->add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)");
+  plan_cmd->add_option("--yaw", yaw, "landing yaw (rad)");
+  plan_cmd->add_option("--apex", apex, "apex CoM height (m), vertical_jump");
+  plan_cmd->add_option("--seed", seed, "planner seed (default 1)");
+  plan_cmd->add_option("--deadline-ms", deadline_ms, "planning deadline (0 = server default)");
+  plan_cmd->add_flag("--use-library", use_library, "ask for a library warm start");
+  plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/1 JSON)");
+  plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
+  plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
+      ->check(CLI::IsMember({"sim", "dry-run"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  dlc::client::ClientOptions options;
+  if (!parse_server(server, &options.host, &options.port)) {
+    std::cerr << "dlc_client: --server must be HOST:PORT, got '" << server << "'\n";
+    return 2;
+  }
+  for (const auto& [name, v] : {std::pair{"x", x},
+                                {"y", y},
+                                {"z", z},
+                                {"roll", roll},
+                                {"pitch", pitch},
+                                {"yaw", yaw},
+                                {"apex", apex}})
+    if (v && !std::isfinite(*v)) {
+      std::cerr << "dlc_client: --" << name << " is not a finite number\n";
+      return 2;
+    }
+  try {
+    options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
+                                                                : key_file);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
+    return 1;
+  }
+  const bool is_status = status_cmd->parsed();
+  options.timeout = std::chrono::milliseconds(
+      timeout_ms ? timeout_ms : (is_status ? 3000 : (deadline_ms ? deadline_ms : 2000) + 5000));
+  std::unique_ptr<dlc::client::PlanClient> client;
+  try {
+    client = std::make_unique<dlc::client::PlanClient>(options);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
+    return 2;
+  }
+
+  if (is_status) {
+    const auto st = client->status();
+    if (!st.complete) {
+      std::cerr << "dlc_client: " << st.error << "\n";
+      return 4;
+    }
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(st.response, &text);
+    std::printf("%s", text.c_str());
+    return 0;
+  }
+
+  dlc::v1::PlanRequest request;
+  request.set_request_id(dlc::protocol::random_request_id());
+  request.set_motion(motion);
+  auto* t = request.mutable_target();
+  if (x) t->set_x(*x);
+  if (y) t->set_y(*y);
+  if (z) t->set_z(*z);
+  if (roll) t->set_roll(*roll);
+  if (pitch) t->set_pitch(*pitch);
+  if (yaw) t->set_yaw(*yaw);
+  if (apex) t->set_apex(*apex);
+  if (seed) request.set_seed(*seed);
+  request.set_deadline_ms(deadline_ms);
+  request.set_use_library(use_library);
+  if (!record.empty()) {
+    dlc::v1::RecordedRequest rec;
+    rec.set_send_time_us(dlc::client::unix_time_us());
+    *rec.mutable_request() = request;
+    try {
+      dlc::client::append_record(record, rec);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_client: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  const auto ex = client->plan(request);
+  std::printf("server          %s:%u\n", options.host.c_str(), options.port);
+  std::printf("request id      %016llx\n", static_cast<unsigned long long>(request.request_id()));
+  if (!ex.complete) {
+    std::printf("answer          none (%s)\n", ex.error.c_str());
+    std::cerr << "dlc_client: " << ex.error << "\n";
+    return 4;
+  }
+  const auto& r = ex.response;
+  const auto& s = r.summary();
+  std::printf("status          %s%s%s\n", dlc::client::status_name(r.status()),
+              r.error().empty() ? "" : ": ", r.error().c_str());
+  std::printf(
+      "transport       %.1f ms round trip, %zu chunks, %d request datagram(s), %d chunk "
+      "re-request(s) for %zu chunks, %d busy answer(s)\n",
+      ex.latency_ms, ex.chunks, ex.attempts, ex.ack_requests, ex.chunks_requested, ex.busy_answers);
+  if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
+  if (r.status() == dlc::v1::STATUS_BUSY) return 4;
+  auto traj = std::make_shared<dlc::robot::JointTrajectory>();
+  if (const std::string err = dlc::client::verify_response(r, traj.get()); !err.empty()) {
+    std::printf("verification    FAILED: %s\n", err.c_str());
+    std::cerr << "dlc_client: plan refused: " << err << "\n";
+    return 1;
+  }
+  std::printf("motion          %s\n", r.motion().c_str());
+  std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", r.target().x(), r.target().z(),
+              r.target().pitch(),
+              r.target().has_apex() ? std::to_string(r.target().apex()).c_str() : "-");
+  std::printf("feasible        %s\n", s.feasible() ? "yes" : "NO");
+  std::printf("fitness         %.6g\n", s.fitness());
+  std::printf("violated group  %s\n",
+              s.violated_group().empty() ? "none" : s.violated_group().c_str());
+  std::printf("solve time      %.1f ms (%u generations, %s), queued %.1f ms\n", s.solve_ms(),
+              s.generations(), s.stop_reason().empty() ? "-" : s.stop_reason().c_str(),
+              s.queue_ms());
+  std::printf(
+      "trajectory      %zu samples, dt %.3f s, touchdown at %.3f s; verified (limits, "
+      "finite, time grid)\n",
+      traj->samples.size(), traj->dt, traj->duration());
+  if (!out.empty()) {
+    try {
+      write_text_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
+      dlc::robot::JointTrajectory check;
+      if (const std::string err = dlc::robot::load_plan_file(out, &check); !err.empty())
+        throw std::runtime_error(err);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_client: " << e.what() << "\n";
+      return 1;
+    }
+    std::printf("plan file       %s\n", out.c_str());
+  }
+  int exec_rc = 0;
+  if (execute == "dry-run") {
+    exec_rc = dry_run(traj);
+  } else if (execute == "sim") {
+#ifdef DLC_HAVE_SIM
+    if (out.empty()) {
+      std::cerr << "dlc_client: --execute sim needs --out (the simulator reads the plan file)\n";
+      return 2;
+    }
+    try {
+      const auto res = dlc::sim::run_plan_file(out, dlc::sim::RunOptions{});
+      std::printf("simulator       %s (%s), landing error %.3f m\n",
+                  res.landed ? "landed" : "NOT landed", res.verdict.c_str(), res.landing_error);
+      exec_rc = res.landed ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_client: simulator: " << e.what() << "\n";
+      return 1;
+    }
+#else
+    std::cerr
+        << "dlc_client: built without the simulator (MuJoCo missing); use --execute dry-run\n";
+    return 1;
+#endif
+  }
+  if (exec_rc != 0) return 1;
+  return s.feasible() ? 0 : 3;
+}

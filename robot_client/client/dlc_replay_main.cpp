@@ -1,0 +1,265 @@
+// dlc_replay: re-sends the requests of a dlc_client --record log to a server and measures.
+//   dlc_replay --server HOST:PORT --log FILE [--rate recorded|max|N] [--concurrency K] [--out DIR]
+// Every request gets a fresh request id (the server would otherwise answer from its cache).
+// Writes DIR/replay.csv (one row per request), DIR/summary.txt and DIR/latency_histogram.png.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "dlc_client/plan_client.hpp"
+#include "dlc_client/plan_conversion.hpp"
+#include "dlc_client/request_log.hpp"
+#include "dlc_protocol/key_file.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Row {
+  std::size_t index = 0;
+  std::string motion;
+  double scheduled_ms = 0, sent_ms = 0, latency_ms = 0;
+  std::string status = "timeout";
+  bool complete = false, verified = false;
+  int attempts = 0, ack_requests = 0, busy_answers = 0;
+  std::size_t chunks_requested = 0, chunks = 0;
+  double solve_ms = 0, queue_ms = 0, transport_ms = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double rank = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(rank));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  *host = s.substr(0, colon);
+  try {
+    const long p = std::stol(s.substr(colon + 1));
+    if (p < 1 || p > 65535) return false;
+    *port = static_cast<std::uint16_t>(p);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Replay a recorded request log against dlc_server and measure latency"};
+  std::string server, key_file, log, rate = "recorded", out_dir = "out/replay", plot_script;
+  std::size_t concurrency = 1;
+  std::uint32_t timeout_ms = 0;
+  bool no_plot = false;
+  app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
+  app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
+  app.add_option("--log", log, "request log written by dlc_client --record")->required();
+  app.add_option("--rate", rate,
+                 "recorded (keep the recorded gaps), max (as fast as the concurrency allows) or "
+                 "N requests per second");
+  app.add_option("--concurrency", concurrency, "requests in flight at once (clients)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--out", out_dir, "output directory");
+  app.add_option("--timeout-ms", timeout_ms, "per-request timeout (default deadline + 5000 ms)");
+  app.add_option("--plot-script", plot_script, "histogram script (default scripts/plot_replay.py)");
+  app.add_flag("--no-plot", no_plot, "skip the PNG histogram");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  dlc::client::ClientOptions options;
+  if (!parse_server(server, &options.host, &options.port)) {
+    std::cerr << "dlc_replay: --server must be HOST:PORT\n";
+    return 2;
+  }
+  double per_second = 0;
+  if (rate != "recorded" && rate != "max") {
+    try {
+      per_second = std::stod(rate);
+    } catch (...) {
+    }
+    if (!(per_second > 0 && std::isfinite(per_second))) {
+      std::cerr << "dlc_replay: --rate must be recorded, max or a positive number\n";
+      return 2;
+    }
+  }
+  std::vector<dlc::v1::RecordedRequest> records;
+  try {
+    options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
+                                                                : key_file);
+    records = dlc::client::read_records(log);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_replay: " << e.what() << "\n";
+    return 1;
+  }
+  if (records.empty()) {
+    std::cerr << "dlc_replay: " << log << " holds no requests\n";
+    return 2;
+  }
+  std::vector<double> offset_ms(records.size(), 0.0);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (rate == "recorded")
+      offset_ms[i] = std::max(0.0, (static_cast<double>(records[i].send_time_us()) -
+                                    static_cast<double>(records[0].send_time_us())) /
+                                       1000.0);
+    else if (per_second > 0)
+      offset_ms[i] = 1000.0 * static_cast<double>(i) / per_second;
+  }
+
+  std::vector<Row> rows(records.size());
+  std::atomic<std::size_t> next{0};
+  const auto start = Clock::now();
+  std::mutex error_mutex;
+  std::string setup_error;
+  auto worker = [&] {
+    std::unique_ptr<dlc::client::PlanClient> client;
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= records.size()) return;
+      dlc::v1::PlanRequest req = records[i].request();
+      req.set_request_id(dlc::protocol::random_request_id());
+      dlc::client::ClientOptions o = options;
+      o.timeout = std::chrono::milliseconds(
+          timeout_ms ? timeout_ms : (req.deadline_ms() ? req.deadline_ms() : 2000) + 5000);
+      try {
+        if (!client || o.timeout != options.timeout)
+          client = std::make_unique<dlc::client::PlanClient>(o);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        setup_error = e.what();
+        return;
+      }
+      Row& row = rows[i];
+      row.index = i;
+      row.motion = req.motion();
+      row.scheduled_ms = offset_ms[i];
+      std::this_thread::sleep_until(
+          start + std::chrono::microseconds(static_cast<long long>(offset_ms[i] * 1000)));
+      row.sent_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      const auto ex = client->plan(req);
+      row.latency_ms = ex.latency_ms;
+      row.complete = ex.complete;
+      row.attempts = ex.attempts;
+      row.ack_requests = ex.ack_requests;
+      row.busy_answers = ex.busy_answers;
+      row.chunks_requested = ex.chunks_requested;
+      row.chunks = ex.chunks;
+      if (ex.complete) {
+        const auto& r = ex.response;
+        row.status = dlc::v1::Status_Name(r.status());
+        row.solve_ms = r.summary().solve_ms();
+        row.queue_ms = r.summary().queue_ms();
+        row.transport_ms = std::max(0.0, row.latency_ms - row.solve_ms - row.queue_ms);
+        row.verified = dlc::client::verify_response(r, nullptr).empty();
+      } else if (ex.busy_answers > 0) {
+        row.status = "busy_timeout";
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < std::min(concurrency, records.size()); ++k)
+    threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  const double wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (!setup_error.empty()) {
+    std::cerr << "dlc_replay: " << setup_error << "\n";
+    return 1;
+  }
+
+  std::filesystem::create_directories(out_dir);
+  const std::string csv = out_dir + "/replay.csv";
+  {
+    std::ofstream f(csv);
+    f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
+         "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,transport_ms\n";
+    char buf[512];
+    for (const Row& r : rows) {
+      std::snprintf(buf, sizeof buf,
+                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f\n", r.index,
+                    r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms, r.status.c_str(),
+                    r.complete, r.verified, r.attempts, r.ack_requests, r.chunks_requested,
+                    r.chunks, r.busy_answers, r.solve_ms, r.queue_ms, r.transport_ms);
+      f << buf;
+    }
+  }
+  std::vector<double> lat, solve, transport, queue;
+  std::size_t ok = 0, best_effort = 0, bad = 0, timeouts = 0, retries = 0, acks = 0, chunks_req = 0,
+              busy = 0;
+  for (const Row& r : rows) {
+    retries += static_cast<std::size_t>(std::max(0, r.attempts - 1));
+    acks += static_cast<std::size_t>(r.ack_requests);
+    chunks_req += r.chunks_requested;
+    busy += static_cast<std::size_t>(r.busy_answers);
+    if (!r.complete) {
+      ++timeouts;
+      continue;
+    }
+    lat.push_back(r.latency_ms);
+    solve.push_back(r.solve_ms);
+    queue.push_back(r.queue_ms);
+    transport.push_back(r.transport_ms);
+    if (r.status == "STATUS_OK" && r.verified)
+      ++ok;
+    else if (r.status == "STATUS_BAD_REQUEST")
+      ++bad;
+    else
+      ++best_effort;
+  }
+  std::ostringstream s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "requests        %zu (rate %s, concurrency %zu) in %.1f s\n",
+                rows.size(), rate.c_str(), concurrency, wall_ms / 1000.0);
+  s << buf;
+  std::snprintf(
+      buf, sizeof buf,
+      "answered        %zu: %zu ok (verified), %zu best effort/deadline, %zu bad request; "
+      "%zu timeouts\n",
+      lat.size(), ok, best_effort, bad, timeouts);
+  s << buf;
+  std::snprintf(buf, sizeof buf,
+                "retransmission  %zu request retries, %zu chunk re-requests (%zu chunks), %zu busy "
+                "answers\n",
+                retries, acks, chunks_req, busy);
+  s << buf;
+  std::snprintf(buf, sizeof buf, "latency ms      p50 %.1f  p90 %.1f  p99 %.1f  max %.1f\n",
+                percentile(lat, 0.5), percentile(lat, 0.9), percentile(lat, 0.99),
+                lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end()));
+  s << buf;
+  std::snprintf(buf, sizeof buf,
+                "median ms       solve %.1f  queue %.1f  transport+service %.2f (latency - solve - "
+                "queue)\n",
+                percentile(solve, 0.5), percentile(queue, 0.5), percentile(transport, 0.5));
+  s << buf;
+  std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
+  s << buf;
+  if (!no_plot) {
+    if (plot_script.empty()) plot_script = std::string(DLC_SCRIPTS_DIR) + "/plot_replay.py";
+    const std::string png = out_dir + "/latency_histogram.png";
+    const std::string cmd =
+        "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + png + "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0)
+      s << "histogram       " << png << "\n";
+    else
+      s << "histogram       not drawn (" << plot_script << " failed; needs python3-matplotlib)\n";
+  }
+  std::ofstream(out_dir + "/summary.txt") << s.str();
+  std::printf("%s", s.str().c_str());
+  return timeouts == 0 ? 0 : 4;
+}

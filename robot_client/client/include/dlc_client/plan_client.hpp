@@ -1,0 +1,85 @@
+#pragma once
+// The robot side of the dlc.v1 protocol: sends a request, reassembles the chunked response,
+// re-requests missing chunks and retries with backoff (proto/README.md, "Retransmission").
+// One request at a time per PlanClient; use one client per thread.
+#include <boost/asio.hpp>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlc.pb.h"
+#include "dlc_protocol/framing.hpp"
+#include "dlc_protocol/reassembler.hpp"
+
+namespace dlc::client {
+
+struct ClientOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 7600;
+  dlc::protocol::Key key{};
+  std::size_t max_datagram = dlc::protocol::kDefaultMaxDatagram;
+  std::chrono::milliseconds first_retry{250};  // resend the request when nothing came back
+  std::chrono::milliseconds max_retry{2000};   // backoff cap
+  std::chrono::milliseconds chunk_gap{50};     // silence that triggers a ChunkAck for missing ones
+  std::chrono::milliseconds timeout{10000};    // overall, per request
+};
+
+struct Exchange {
+  bool complete = false;  // an authentic, complete response arrived
+  bool timed_out = false;
+  std::string error;      // why not complete
+  double latency_ms = 0;  // first send -> response complete
+  int attempts = 0;       // request datagrams sent (1 + retries)
+  int busy_answers = 0;   // STATUS_BUSY answers retried
+  int ack_requests = 0;   // ChunkAcks sent for missing chunks
+  std::size_t chunks_requested = 0;
+  std::size_t chunks = 0;  // chunk count of the response
+};
+
+struct PlanExchange : Exchange {
+  dlc::v1::PlanResponse response;
+};
+
+struct StatusExchange : Exchange {
+  dlc::v1::StatusResponse response;
+};
+
+class PlanClient {
+ public:
+  // Resolves host (throws std::runtime_error when it cannot) and opens a socket.
+  explicit PlanClient(const ClientOptions& options);
+  // Sends request (a zero request_id is replaced by a random one) and waits for its response.
+  // STATUS_BUSY answers are retried until the timeout; every other status is returned.
+  PlanExchange plan(dlc::v1::PlanRequest request);
+  StatusExchange status();
+  const dlc::protocol::DropCounters& drops() const { return drops_; }
+  std::uint32_t sender_id() const { return sealer_.sender_id(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  using udp = boost::asio::ip::udp;
+  // Request/response loop shared by plan() and status(); returns the reassembled bytes.
+  std::optional<std::string> exchange(dlc::protocol::MessageType type, std::uint64_t id,
+                                      const std::string& request,
+                                      dlc::protocol::MessageType reply_type, Exchange* stats,
+                                      bool retry_busy);
+  void send(dlc::protocol::MessageType type, std::uint64_t id, const std::string& message);
+  std::optional<std::size_t> receive_until(Clock::time_point until);
+
+  ClientOptions options_;
+  boost::asio::io_context io_;
+  udp::socket socket_;
+  udp::endpoint server_;
+  dlc::protocol::Sealer sealer_;
+  dlc::protocol::Opener opener_;
+  dlc::protocol::DropCounters drops_;
+  std::vector<std::uint8_t> buffer_;
+  udp::endpoint from_;
+  bool pending_ = false, done_ = false;
+  boost::system::error_code ec_;
+  std::size_t n_ = 0;
+};
+
+}  // namespace dlc::client

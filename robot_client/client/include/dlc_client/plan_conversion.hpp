@@ -1,0 +1,22 @@
+#pragma once
+// A received PlanResponse -> the robot's JointTrajectory (verified) and the dlc.plan/1 document.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dlc.pb.h"
+#include "dlc_robot/trajectory.hpp"
+
+namespace dlc::client {
+
+// Empty when the response carries a playable plan: schema version 1, a status with a plan
+// (OK, INFEASIBLE_BEST_EFFORT, DEADLINE_EXCEEDED), arrays of the right length, every number
+// finite, and JointTrajectory::validate() passes (time grid, torque, speed and joint limits).
+// out receives the trajectory when it is not null.
+std::string verify_response(const dlc::v1::PlanResponse& response,
+                            dlc::robot::JointTrajectory* out);
+// The dlc.plan/1 document of a verified response (docs/plan-format.md). Not carried over the wire,
+// hence absent: robot.links and the samples' grf (no loader needs them).
+nlohmann::ordered_json response_to_plan_json(const dlc::v1::PlanResponse& response);
+const char* status_name(dlc::v1::Status status);
+
+}  // namespace dlc::client

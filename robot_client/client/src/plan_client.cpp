@@ -1,0 +1,201 @@
+#include "dlc_client/plan_client.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "dlc_protocol/chunker.hpp"
+
+namespace dlc::client {
+
+namespace asio = boost::asio;
+using dlc::protocol::MessageType;
+
+namespace {
+
+double ms_between(std::chrono::steady_clock::time_point a,
+                  std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+dlc::protocol::OpenerOptions opener_options(const ClientOptions& o) {
+  dlc::protocol::OpenerOptions x;
+  x.max_datagram = o.max_datagram;
+  return x;
+}
+
+constexpr int kMaxMissingPerAck = 400;
+constexpr int kAcksWithoutProgress = 4;  // then resend the whole request (answered from cache)
+
+}  // namespace
+
+PlanClient::PlanClient(const ClientOptions& options)
+    : options_(options),
+      socket_(io_),
+      sealer_(options.key, dlc::protocol::random_sender_id()),
+      opener_(options.key, opener_options(options)),
+      buffer_(options.max_datagram + 1) {
+  udp::resolver resolver(io_);
+  boost::system::error_code ec;
+  const auto results = resolver.resolve(options.host, std::to_string(options.port), ec);
+  if (ec || results.empty())
+    throw std::runtime_error("cannot resolve server " + options.host + ": " + ec.message());
+  server_ = *results.begin();
+  socket_.open(server_.protocol());
+  socket_.bind(udp::endpoint(server_.protocol(), 0));
+  socket_.set_option(asio::socket_base::receive_buffer_size(4 << 20), ec);
+}
+
+void PlanClient::send(MessageType type, std::uint64_t id, const std::string& message) {
+  for (const auto& dg :
+       dlc::protocol::chunk_message(sealer_, type, id, message, options_.max_datagram)) {
+    boost::system::error_code ec;
+    socket_.send_to(asio::buffer(dg), server_, 0, ec);
+  }
+}
+
+std::optional<std::size_t> PlanClient::receive_until(Clock::time_point until) {
+  if (!pending_) {
+    pending_ = true;
+    done_ = false;
+    socket_.async_receive_from(asio::buffer(buffer_), from_,
+                               [this](const boost::system::error_code& ec, std::size_t n) {
+                                 done_ = true;
+                                 ec_ = ec;
+                                 n_ = n;
+                               });
+  }
+  io_.restart();
+  io_.run_until(until);
+  if (!done_) return std::nullopt;
+  pending_ = false;
+  if (ec_) return std::nullopt;
+  return n_;
+}
+
+std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t id,
+                                                const std::string& request, MessageType reply_type,
+                                                Exchange* stats, bool retry_busy) {
+  dlc::protocol::ReassemblerOptions ro;
+  ro.max_chunk_payload = options_.max_datagram - dlc::protocol::kOverhead;
+  ro.max_partial_messages = 4;
+  ro.timeout = options_.timeout;
+  dlc::protocol::Reassembler reassembler(ro);
+
+  const auto start = Clock::now();
+  const auto end = start + options_.timeout;
+  auto retry = options_.first_retry;
+  send(type, id, request);
+  stats->attempts = 1;
+  auto next_retry = start + retry;
+  bool partial = false;
+  std::uint32_t server_sender = 0;
+  auto last_chunk = start;
+  int acks_without_progress = 0;
+
+  while (true) {
+    const auto now = Clock::now();
+    if (now >= end) break;
+    const auto wake = std::min(end, partial ? last_chunk + options_.chunk_gap : next_retry);
+    if (const auto n = receive_until(wake)) {
+      const auto d = opener_.open(buffer_.data(), *n, drops_);
+      if (!d) continue;
+      if (d->header.type != reply_type || d->header.request_id != id) {
+        drops_.count(dlc::protocol::DropReason::unexpected_type);  // e.g. a late older answer
+        continue;
+      }
+      server_sender = d->header.sender_id;
+      partial = true;
+      last_chunk = Clock::now();
+      acks_without_progress = 0;
+      stats->chunks = d->header.chunk_count;
+      auto m = reassembler.add(*d, last_chunk, drops_);
+      if (!m) continue;
+      if (reply_type == MessageType::plan_response && retry_busy) {
+        dlc::v1::PlanResponse peek;
+        if (peek.ParseFromString(m->bytes) && peek.status() == dlc::v1::STATUS_BUSY) {
+          ++stats->busy_answers;
+          partial = false;
+          next_retry = Clock::now() + retry;
+          retry = std::min(retry * 2, options_.max_retry);
+          continue;
+        }
+      }
+      stats->complete = true;
+      stats->latency_ms = ms_between(start, Clock::now());
+      if (reply_type == MessageType::plan_response) {
+        dlc::v1::ChunkAck ack;
+        ack.set_request_id(id);
+        ack.set_complete(true);
+        send(MessageType::chunk_ack, id, ack.SerializeAsString());
+      }
+      return std::move(m->bytes);
+    }
+    const auto t = Clock::now();
+    if (partial && t >= last_chunk + options_.chunk_gap) {
+      const auto missing = reassembler.missing(server_sender, reply_type, id);
+      if (missing.empty() || acks_without_progress >= kAcksWithoutProgress) {
+        // Lost track (evicted) or the server no longer answers acks: start over.
+        partial = false;
+        next_retry = t;
+        acks_without_progress = 0;
+        continue;
+      }
+      if (reply_type != MessageType::plan_response) {  // status: just ask again
+        partial = false;
+        next_retry = t;
+        continue;
+      }
+      dlc::v1::ChunkAck ack;
+      ack.set_request_id(id);
+      for (std::size_t i = 0; i < missing.size() && i < kMaxMissingPerAck; ++i)
+        ack.add_missing(missing[i]);
+      send(MessageType::chunk_ack, id, ack.SerializeAsString());
+      ++stats->ack_requests;
+      stats->chunks_requested += static_cast<std::size_t>(ack.missing_size());
+      ++acks_without_progress;
+      last_chunk = t;
+    } else if (!partial && t >= next_retry) {
+      send(type, id, request);
+      ++stats->attempts;
+      retry = std::min(retry * 2, options_.max_retry);
+      next_retry = t + retry;
+    }
+  }
+  stats->timed_out = true;
+  stats->latency_ms = ms_between(start, Clock::now());
+  stats->error = stats->busy_answers > 0 && !partial
+                     ? "server busy until the timeout (" + std::to_string(stats->busy_answers) +
+                           " busy answers)"
+                     : "no complete answer within " + std::to_string(options_.timeout.count()) +
+                           " ms (" + std::to_string(stats->attempts) + " attempts)";
+  return std::nullopt;
+}
+
+PlanExchange PlanClient::plan(dlc::v1::PlanRequest request) {
+  PlanExchange out;
+  if (request.request_id() == 0) request.set_request_id(dlc::protocol::random_request_id());
+  const auto bytes = exchange(MessageType::plan_request, request.request_id(),
+                              request.SerializeAsString(), MessageType::plan_response, &out, true);
+  if (!bytes) return out;
+  if (!out.response.ParseFromString(*bytes)) {
+    out.complete = false;
+    out.error = "the response does not parse as a PlanResponse";
+  }
+  return out;
+}
+
+StatusExchange PlanClient::status() {
+  StatusExchange out;
+  dlc::v1::StatusRequest req;
+  req.set_request_id(dlc::protocol::random_request_id());
+  const auto bytes = exchange(MessageType::status_request, req.request_id(),
+                              req.SerializeAsString(), MessageType::status_response, &out, false);
+  if (!bytes) return out;
+  if (!out.response.ParseFromString(*bytes)) {
+    out.complete = false;
+    out.error = "the response does not parse as a StatusResponse";
+  }
+  return out;
+}
+
+}  // namespace dlc::client

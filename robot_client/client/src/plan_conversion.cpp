@@ -1,0 +1,179 @@
+#include "dlc_client/plan_conversion.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+namespace dlc::client {
+namespace {
+
+using json = nlohmann::ordered_json;
+using dlc::robot::kJoints;
+using dlc::robot::kLegs;
+
+// The double nearest to the shortest decimal that reads back as f: 0.3f becomes 0.3, not
+// 0.30000001192092896, so the plan file stays readable and the value is still exactly f as float.
+double tidy(float f) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, f);
+  *r.ptr = '\0';
+  return std::strtod(buf, nullptr);
+}
+
+template <typename Repeated>
+json array_of(const Repeated& r, std::size_t from = 0, std::size_t n = std::size_t(-1)) {
+  json a = json::array();
+  for (std::size_t i = from; i < static_cast<std::size_t>(r.size()) && i - from < n; ++i) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(r.Get(0))>, float>)
+      a.push_back(tidy(r.Get(static_cast<int>(i))));
+    else
+      a.push_back(r.Get(static_cast<int>(i)));
+  }
+  return a;
+}
+
+json contact_array(std::uint32_t mask) {
+  json a = json::array();
+  for (int leg = 0; leg < kLegs; ++leg) a.push_back((mask >> leg) & 1u);
+  return a;
+}
+
+template <typename Repeated>
+std::string check(const Repeated& r, int n, const std::string& what) {
+  if (r.size() != n)
+    return what + " has " + std::to_string(r.size()) + " values, expected " + std::to_string(n);
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(r.Get(i))) return what + "[" + std::to_string(i) + "] is not finite";
+  return "";
+}
+
+}  // namespace
+
+const char* status_name(dlc::v1::Status s) {
+  switch (s) {
+    case dlc::v1::STATUS_OK:
+      return "ok";
+    case dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT:
+      return "infeasible (best effort)";
+    case dlc::v1::STATUS_BAD_REQUEST:
+      return "bad request";
+    case dlc::v1::STATUS_BUSY:
+      return "busy";
+    case dlc::v1::STATUS_DEADLINE_EXCEEDED:
+      return "deadline exceeded";
+    default:
+      return "unspecified";
+  }
+}
+
+std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTrajectory* out) {
+  if (r.schema_version() != 1)
+    return "response schema version " + std::to_string(r.schema_version()) +
+           " is not the supported 1";
+  const auto st = r.status();
+  if (st != dlc::v1::STATUS_OK && st != dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT &&
+      st != dlc::v1::STATUS_DEADLINE_EXCEEDED)
+    return std::string("the response carries no plan (status ") + status_name(st) + ")";
+  if (!r.has_trajectory() || r.trajectory().samples_size() == 0)
+    return "the response has no trajectory";
+  const auto& lim = r.robot();
+  for (const auto& e :
+       {check(lim.torque_limits(), 3, "robot.torque_limits"),
+        check(lim.joint_min(), 3, "robot.joint_min"), check(lim.joint_max(), 3, "robot.joint_max")})
+    if (!e.empty()) return e;
+  dlc::robot::JointTrajectory tr;
+  tr.motion = r.motion();
+  tr.dt = r.trajectory().dt();
+  tr.feasible = r.summary().feasible();
+  tr.velocity_limit = lim.velocity_limit();
+  for (int j = 0; j < kJoints; ++j) {
+    tr.torque_limit[j] = lim.torque_limits(j % 3);
+    tr.joint_min[j] = lim.joint_min(j % 3);
+    tr.joint_max[j] = lim.joint_max(j % 3);
+  }
+  const auto& samples = r.trajectory().samples();
+  tr.samples.reserve(samples.size());
+  for (int i = 0; i < samples.size(); ++i) {
+    const auto& s = samples.Get(i);
+    const std::string at = "sample " + std::to_string(i) + ": ";
+    for (const auto& e :
+         {check(s.q(), kJoints, at + "q"), check(s.qd(), kJoints, at + "qd"),
+          check(s.tau_ff(), kJoints, at + "tau_ff"), check(s.com_pos(), 3, at + "com_pos"),
+          check(s.com_vel(), 3, at + "com_vel"), check(s.com_rpy(), 3, at + "com_rpy"),
+          check(s.com_omega(), 3, at + "com_omega"), check(s.foot_pos(), 12, at + "foot_pos")})
+      if (!e.empty()) return e;
+    if (s.contact_mask() >> kLegs) return at + "contact_mask has bits above leg 3";
+    dlc::robot::TrajectorySample x;
+    x.t = s.t();
+    for (int j = 0; j < kJoints; ++j) {
+      x.q[j] = s.q(j);
+      x.qd[j] = s.qd(j);
+      x.tau[j] = s.tau_ff(j);
+    }
+    for (int leg = 0; leg < kLegs; ++leg) x.contact[leg] = (s.contact_mask() >> leg) & 1u;
+    tr.samples.push_back(x);
+  }
+  if (const std::string e = tr.validate(); !e.empty()) return e;
+  if (out) *out = std::move(tr);
+  return "";
+}
+
+json response_to_plan_json(const dlc::v1::PlanResponse& r) {
+  json j;
+  j["schema"] = "dlc.plan/1";
+  j["motion"] = r.motion();
+  const auto& t = r.target();
+  j["target"] = {{"x", t.x()},
+                 {"y", t.y()},
+                 {"z", t.z()},
+                 {"roll", t.roll()},
+                 {"pitch", t.pitch()},
+                 {"yaw", t.yaw()},
+                 {"apex", t.has_apex() ? json(t.apex()) : json(nullptr)}};
+  const auto& s = r.summary();
+  j["feasible"] = s.feasible();
+  j["fitness"] = s.fitness();
+  j["violated_group"] = s.violated_group().empty() ? json(nullptr) : json(s.violated_group());
+  j["stats"] = {{"solve_ms", s.solve_ms()},       {"generations", s.generations()},
+                {"evaluations", s.evaluations()}, {"seed", s.seed()},
+                {"threads", s.threads()},         {"warm_start", s.warm_start()}};
+  j["d_res"] = array_of(s.d_res());
+  j["energy"] = s.energy();
+  j["robot_hash"] = s.robot_hash();
+  j["phases"] = json::array();
+  for (const auto& p : r.phases())
+    j["phases"].push_back({{"name", p.name()},
+                           {"start", p.start()},
+                           {"end", p.end()},
+                           {"contact", contact_array(p.contact_mask())}});
+  const auto& lim = r.robot();
+  j["robot"] = {{"mass", lim.mass()},
+                {"inertia", array_of(lim.inertia())},
+                {"mu", lim.mu()},
+                {"torque_limits", array_of(lim.torque_limits())},
+                {"velocity_limit", lim.velocity_limit()},
+                {"joint_min", array_of(lim.joint_min())},
+                {"joint_max", array_of(lim.joint_max())},
+                {"gravity", lim.gravity()}};
+  j["dt"] = r.trajectory().dt();
+  j["samples"] = json::array();
+  for (const auto& x : r.trajectory().samples()) {
+    json js;
+    js["t"] = x.t();
+    js["com_pos"] = array_of(x.com_pos());
+    js["com_rpy"] = array_of(x.com_rpy());
+    js["com_vel"] = array_of(x.com_vel());
+    js["com_omega"] = array_of(x.com_omega());
+    js["contact"] = contact_array(x.contact_mask());
+    json feet = json::array();
+    for (int leg = 0; leg < kLegs; ++leg) feet.push_back(array_of(x.foot_pos(), 3 * leg, 3));
+    js["foot_pos"] = feet;
+    js["q"] = array_of(x.q());
+    js["qd"] = array_of(x.qd());
+    js["tau"] = array_of(x.tau_ff());
+    j["samples"].push_back(js);
+  }
+  return j;
+}
+
+}  // namespace dlc::client
