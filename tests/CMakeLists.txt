@@ -2,8 +2,11 @@
 file(GLOB DLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(dlc_tests ${DLC_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_protocol.cpp)
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
+                                        dlc_server_core dlc_client_core
                                         Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+# The loopback tests run the client binaries.
+add_dependencies(dlc_tests dlc_client dlc_replay)
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)

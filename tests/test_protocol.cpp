@@ -229,14 +229,22 @@ TEST_CASE("chunker: sizes, limits and reassembly in any order", "[protocol]") {
   CHECK(done->request_id == 77);
   CHECK(r.partial_messages() == 0);
   CHECK(r.partial_bytes() == 0);
-  // A late copy of a chunk of a completed message is a duplicate, not a new partial message.
+  // A late copy of a chunk of a completed message opens a partial message, evicted later; a
+  // retry of the whole message is reassembled again.
   const Bytes late = sealer.seal(MessageType::plan_response, 77, 0,
                                  static_cast<std::uint16_t>(dgs.size()), std::string("zz"));
   const auto dl = opener.open(late.data(), late.size(), drops);
   REQUIRE(dl);
   CHECK_FALSE(r.add(*dl, now, drops));
-  CHECK(drops.get(DropReason::duplicate_chunk) == 2);
+  CHECK(r.partial_messages() == 1);
+  r.expire(now + std::chrono::seconds(3), drops);
+  CHECK(drops.get(DropReason::evicted) == 1);
   CHECK(r.partial_messages() == 0);
+  std::optional<Message> again;
+  for (const auto& dg : chunk_message(sealer, MessageType::plan_response, 77, msg))
+    if (auto d = opener.open(dg.data(), dg.size(), drops)) again = r.add(*d, now, drops);
+  REQUIRE(again);
+  CHECK(again->bytes == msg);
 }
 
 TEST_CASE("reassembler: inconsistent chunk count, eviction and memory bounds", "[protocol]") {

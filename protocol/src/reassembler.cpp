@@ -9,15 +9,6 @@ void Reassembler::erase(std::map<Key, Partial>::iterator it) {
   partials_.erase(it);
 }
 
-void Reassembler::remember(const Key& key) {
-  if (options_.remember_completed == 0) return;
-  if (completed_.insert(key).second) completed_order_.push_back(key);
-  while (completed_order_.size() > options_.remember_completed) {
-    completed_.erase(completed_order_.front());
-    completed_order_.pop_front();
-  }
-}
-
 void Reassembler::expire(Clock::time_point now, DropCounters& drops) {
   for (auto it = partials_.begin(); it != partials_.end();) {
     if (now - it->second.last > options_.timeout) {
@@ -44,12 +35,7 @@ std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now
     return std::nullopt;
   }
   const Key key{h.sender_id, static_cast<std::uint8_t>(h.type), h.request_id};
-  if (completed_.count(key)) {
-    drops.count(DropReason::duplicate_chunk);
-    return std::nullopt;
-  }
   if (h.chunk_count == 1) {  // the common small message: no partial state at all
-    remember(key);
     return Message{h.type, h.sender_id, h.request_id, d.payload};
   }
   auto it = partials_.find(key);
@@ -93,7 +79,6 @@ std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now
   m.bytes.reserve(p.bytes);
   for (const std::string& c : p.chunks) m.bytes += c;
   erase(it);
-  remember(key);
   return m;
 }
 

@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
   }
   try {
     dlc::server::PlanServer server(config, key,
-                                   dlc::server::make_planner_solver(ctx, config.planner_threads));
+                                   dlc::server::make_planner_solver(ctx, config.planner_threads),
+                                   dlc::server::make_planner_checker(ctx));
     std::fprintf(stderr,
                  "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
                  "%zu, deadline default %u ms, max %u ms)%s\n",

@@ -39,9 +39,11 @@ std::uint64_t hash_bytes(const std::string& s) {
 
 }  // namespace
 
-PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve)
+PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve,
+                       CheckFn check)
     : config_(config),
       solve_(std::move(solve)),
+      check_(std::move(check)),
       socket_(io_),
       timer_(io_),
       sealer_(key, dlc::protocol::random_sender_id()),
@@ -183,6 +185,12 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
     ++metrics_.in_progress_retries;
     it->second.client = from;  // answer where the client now is
     return;
+  }
+  if (check_) {
+    if (const std::string err = check_(request); !err.empty()) {
+      bad(err);
+      return;
+    }
   }
   std::uint32_t deadline_ms =
       request.deadline_ms() ? request.deadline_ms() : config_.default_deadline_ms;

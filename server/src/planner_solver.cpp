@@ -6,6 +6,12 @@
 
 namespace dlc::server {
 
+CheckFn make_planner_checker(const dlc::PlannerContext& ctx) {
+  return [&ctx](const dlc::v1::PlanRequest& request) {
+    return map_request(request, ctx.catalogue).error;
+  };
+}
+
 SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads) {
   if (planner_threads < 1) planner_threads = 1;
   return [&ctx, planner_threads](const dlc::v1::PlanRequest& request,

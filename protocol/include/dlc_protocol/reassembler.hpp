@@ -2,14 +2,14 @@
 // Reassembles messages from chunks that arrive in any order, with bounded memory: at most
 // max_partial_messages incomplete messages holding at most max_partial_bytes, each evicted when
 // no chunk of it arrived for timeout. Messages are keyed by (sender id, type, request id).
+// Completed messages are forgotten at once: a retry of a whole message (same key) is reassembled
+// again, and a late duplicate chunk of a completed message opens a partial message that is evicted.
 // Not thread-safe.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -25,7 +25,6 @@ struct ReassemblerOptions {
   std::size_t max_message_bytes = 8u << 20;   // chunk_count * largest chunk payload
   std::size_t max_chunk_payload = kDefaultMaxDatagram - kOverhead;
   std::chrono::milliseconds timeout{2000};
-  std::size_t remember_completed = 256;  // late duplicates of these count as duplicate_chunk
 };
 
 struct Message {
@@ -63,14 +62,11 @@ class Reassembler {
     std::vector<bool> have;
     Clock::time_point last;
   };
-  void remember(const Key& key);
   void erase(std::map<Key, Partial>::iterator it);
 
   ReassemblerOptions options_;
   std::map<Key, Partial> partials_;
   std::size_t bytes_ = 0;
-  std::set<Key> completed_;
-  std::deque<Key> completed_order_;
 };
 
 }  // namespace dlc::protocol

@@ -26,8 +26,10 @@ constexpr const char* kServerVersion = "dlc_server 0.1.0 (protocol dlc.v1)";
 class PlanServer {
  public:
   // Binds the socket (throws std::runtime_error naming the address on failure) and starts the
-  // solver threads. Call run() or start() to serve.
-  PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve);
+  // solver threads. Call run() or start() to serve. check (optional) refuses bad requests before
+  // they are queued.
+  PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve,
+             CheckFn check = {});
   ~PlanServer();
   PlanServer(const PlanServer&) = delete;
   PlanServer& operator=(const PlanServer&) = delete;
@@ -67,6 +69,7 @@ class PlanServer {
 
   ServerConfig config_;
   SolveFn solve_;
+  CheckFn check_;
   boost::asio::io_context io_;
   udp::socket socket_;
   boost::asio::steady_timer timer_;

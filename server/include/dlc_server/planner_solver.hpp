@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <string>
 
 #include "dlc.pb.h"
 #include "dlc/planner.hpp"
@@ -13,7 +14,13 @@ namespace dlc::server {
 using SolveFn = std::function<dlc::v1::PlanResponse(const dlc::v1::PlanRequest&,
                                                     std::chrono::steady_clock::time_point)>;
 
-// ctx must outlive the function. planner_threads: fitness threads per solve (>= 1).
+// Checked on the I/O thread before a request is queued: empty when the request can be planned,
+// otherwise the STATUS_BAD_REQUEST reason (answered at once, without taking a queue slot).
+using CheckFn = std::function<std::string(const dlc::v1::PlanRequest&)>;
+
+// ctx must outlive the functions.
+CheckFn make_planner_checker(const dlc::PlannerContext& ctx);
+// planner_threads: fitness threads per solve (>= 1).
 SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads);
 
 }  // namespace dlc::server

@@ -1,0 +1,295 @@
+// The plan server and the robot client over real UDP datagrams on loopback: an in-process server
+// on an ephemeral port, the client library and the dlc_client / dlc_replay binaries.
+#include <sys/stat.h>
+
+#include <boost/asio.hpp>
+#include <catch2/catch.hpp>
+#include <thread>
+
+#include "dlc_client/plan_client.hpp"
+#include "dlc_client/plan_conversion.hpp"
+#include "dlc_client/request_log.hpp"
+#include "dlc_protocol/key_file.hpp"
+#include "dlc_robot/trajectory.hpp"
+#include "dlc_server/plan_server.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using dlc::protocol::DropReason;
+
+dlc::protocol::Key key_a() {
+  dlc::protocol::Key k;
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(3 * i + 1);
+  return k;
+}
+
+dlc::server::ServerConfig loopback_config() {
+  dlc::server::ServerConfig c;
+  c.bind = "127.0.0.1";
+  c.port = 0;
+  c.solver_threads = 1;
+  c.planner_threads = 2;
+  return c;
+}
+
+dlc::client::ClientOptions client_options(std::uint16_t port, const dlc::protocol::Key& key) {
+  dlc::client::ClientOptions o;
+  o.host = "127.0.0.1";
+  o.port = port;
+  o.key = key;
+  o.timeout = std::chrono::milliseconds(8000);
+  return o;
+}
+
+dlc::v1::PlanRequest vertical_jump_request() {
+  dlc::v1::PlanRequest r;
+  r.set_motion("vertical_jump");
+  r.mutable_target()->set_apex(0.6);
+  r.set_seed(1);
+  return r;
+}
+
+struct Server {
+  explicit Server(dlc::server::ServerConfig config = loopback_config(),
+                  dlc::server::SolveFn solve = {})
+      : server(config, key_a(),
+               solve
+                   ? solve
+                   : dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
+               dlc::server::make_planner_checker(dlc_test::context())) {
+    server.start();
+  }
+  dlc::server::PlanServer server;
+};
+
+// Forwards datagrams between a client and the server, dropping every n-th server -> client one.
+class LossyProxy {
+ public:
+  LossyProxy(std::uint16_t server_port, int drop_every)
+      : socket_(io_, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0)),
+        server_(boost::asio::ip::make_address("127.0.0.1"), server_port),
+        drop_every_(drop_every) {
+    socket_.non_blocking(true);
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~LossyProxy() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::uint16_t port() const { return socket_.local_endpoint().port(); }
+  int dropped() const { return dropped_; }
+
+ private:
+  using udp = boost::asio::ip::udp;
+  void loop() {
+    std::vector<std::uint8_t> buf(65536);
+    int from_server = 0;
+    while (!stop_) {
+      udp::endpoint from;
+      boost::system::error_code ec;
+      const std::size_t n = socket_.receive_from(boost::asio::buffer(buf), from, 0, ec);
+      if (ec) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
+      }
+      if (from == server_) {
+        if (++from_server % drop_every_ == 0) {
+          ++dropped_;
+          continue;
+        }
+        socket_.send_to(boost::asio::buffer(buf.data(), n), client_, 0, ec);
+      } else {
+        client_ = from;
+        socket_.send_to(boost::asio::buffer(buf.data(), n), server_, 0, ec);
+      }
+    }
+  }
+  boost::asio::io_context io_;
+  udp::socket socket_;
+  udp::endpoint server_, client_;
+  int drop_every_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> dropped_{0};
+  std::thread thread_;
+};
+
+}  // namespace
+
+TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader accepts",
+          "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  const auto ex = client.plan(vertical_jump_request());
+  REQUIRE(ex.complete);
+  const auto& r = ex.response;
+  CHECK(r.status() == dlc::v1::STATUS_OK);
+  CHECK(r.schema_version() == 1);
+  CHECK(r.motion() == "vertical_jump");
+  CHECK(r.target().apex() == Approx(0.6));
+  CHECK(r.summary().feasible());
+  CHECK(ex.chunks > 1);  // a real multi-chunk response
+  dlc::robot::JointTrajectory traj;
+  REQUIRE(dlc::client::verify_response(r, &traj) == "");
+  CHECK(traj.samples.size() == static_cast<std::size_t>(r.trajectory().samples_size()));
+
+  dlc_test::TempDir dir("loopback_plan");
+  const std::string path = dir.file("plan.json");
+  dlc_test::write_text(path, dlc::client::response_to_plan_json(r).dump(1));
+  dlc::robot::JointTrajectory loaded;
+  CHECK(dlc::robot::load_plan_file(path, &loaded) == "");
+  CHECK(loaded.samples.size() == traj.samples.size());
+  CHECK(s.server.metrics().solves == 1);
+}
+
+TEST_CASE("loopback: a client with the wrong key gets no answer and the drop is counted",
+          "[server][udp]") {
+  Server s;
+  dlc::protocol::Key wrong = key_a();
+  wrong[0] ^= 1;
+  auto o = client_options(s.server.port(), wrong);
+  o.timeout = std::chrono::milliseconds(700);
+  dlc::client::PlanClient intruder(o);
+  const auto ex = intruder.plan(vertical_jump_request());
+  CHECK_FALSE(ex.complete);
+  CHECK(ex.timed_out);
+  CHECK(ex.attempts >= 2);  // it retried, and still nothing came back
+  CHECK(s.server.metrics().datagrams_sent == 0);
+  CHECK(s.server.metrics().requests == 0);
+
+  dlc::client::PlanClient friendly(client_options(s.server.port(), key_a()));
+  const auto st = friendly.status();
+  REQUIRE(st.complete);
+  CHECK(st.response.drops().at("bad_tag") == static_cast<std::uint64_t>(ex.attempts));
+  CHECK(st.response.solves() == 0);
+}
+
+TEST_CASE("loopback: a retried request id is answered from the cache, not solved again",
+          "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  auto req = vertical_jump_request();
+  req.set_request_id(0x1234abcd);
+  const auto first = client.plan(req);
+  REQUIRE(first.complete);
+  const auto again = client.plan(req);
+  REQUIRE(again.complete);
+  CHECK(s.server.metrics().solves == 1);
+  CHECK(s.server.metrics().cache_hits == 1);
+  CHECK(again.response.SerializeAsString() == first.response.SerializeAsString());
+
+  // The same id for a different request is refused, not answered with the old plan.
+  auto other = req;
+  other.mutable_target()->set_apex(0.7);
+  const auto clash = client.plan(other);
+  REQUIRE(clash.complete);
+  CHECK(clash.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+  CHECK_THAT(clash.response.error(), Catch::Contains("already used"));
+}
+
+TEST_CASE("loopback: a full queue answers busy, and the client's retry gets served",
+          "[server][udp]") {
+  auto config = loopback_config();
+  config.queue = 1;
+  std::atomic<int> solves{0};
+  auto slow = [&solves](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+    ++solves;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    dlc::v1::PlanResponse r;
+    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+    r.set_error("fake solver");
+    return r;
+  };
+  Server s(config, slow);
+  std::vector<dlc::client::PlanExchange> results(3);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 3; ++i)
+    threads.emplace_back([&, i] {
+      dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+      results[i] = c.plan(vertical_jump_request());
+    });
+  for (auto& t : threads) t.join();
+  int busy_answers = 0;
+  for (const auto& r : results) {
+    CHECK(r.complete);
+    CHECK(r.response.status() == dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+    busy_answers += r.busy_answers;
+  }
+  CHECK(busy_answers >= 1);
+  CHECK(s.server.metrics().busy == static_cast<std::uint64_t>(busy_answers));
+  CHECK(solves == 3);
+}
+
+TEST_CASE("loopback: bad requests and unsupported terrain are answered with the reason",
+          "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  auto req = vertical_jump_request();
+  req.mutable_terrain()->set_ground_land(0.2);
+  auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+  CHECK_THAT(ex.response.error(), Catch::Contains("ground_land is not supported yet"));
+  req = vertical_jump_request();
+  req.set_motion("moonwalk");
+  ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+  req = vertical_jump_request();
+  req.mutable_target()->set_apex(5);
+  ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK_THAT(ex.response.error(), Catch::Contains("apex"));
+  CHECK(s.server.metrics().solves == 0);
+}
+
+TEST_CASE("loopback: lost chunks are re-requested and the plan still arrives", "[server][udp]") {
+  Server s;
+  LossyProxy proxy(s.server.port(), 5);  // every 5th server datagram lost
+  dlc::client::PlanClient client(client_options(proxy.port(), key_a()));
+  const auto ex = client.plan(vertical_jump_request());
+  REQUIRE(ex.complete);
+  CHECK(proxy.dropped() > 0);
+  CHECK(ex.ack_requests >= 1);
+  CHECK(ex.chunks_requested >= 1);
+  CHECK(s.server.metrics().retransmitted_chunks >= ex.chunks_requested);
+  CHECK(dlc::client::verify_response(ex.response, nullptr) == "");
+}
+
+TEST_CASE("dlc_client and dlc_replay binaries against an in-process server", "[server][cli]") {
+  Server s;
+  dlc_test::TempDir dir("client_cli");
+  const std::string key = dir.file("psk.key");
+  dlc_test::write_text(key, dlc::protocol::key_to_hex(key_a()) + "\n");
+  ::chmod(key.c_str(), 0600);
+  const std::string server = "--server 127.0.0.1:" + std::to_string(s.server.port());
+  const std::string plan = dir.file("plan.json"), log = dir.file("requests.log");
+  auto run = dlc_test::run_tool(dir, "dlc_client",
+                                "plan " + server + " --key-file '" + key +
+                                    "' --motion vertical_jump --apex 0.6 --out '" + plan +
+                                    "' --record '" + log + "' --execute dry-run");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("verified"));
+  CHECK_THAT(run.out, Catch::Contains("no fault"));
+  dlc::robot::JointTrajectory traj;
+  CHECK(dlc::robot::load_plan_file(plan, &traj) == "");
+  const auto records = dlc::client::read_records(log);
+  REQUIRE(records.size() == 1);
+  CHECK(records[0].request().motion() == "vertical_jump");
+
+  ::chmod(key.c_str(), 0644);
+  run = dlc_test::run_tool(dir, "dlc_client",
+                           "plan " + server + " --key-file '" + key + "' --motion vertical_jump");
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.err, Catch::Contains("chmod 600"));
+  ::chmod(key.c_str(), 0600);
+
+  run = dlc_test::run_tool(dir, "dlc_replay",
+                           server + " --key-file '" + key + "' --log '" + log +
+                               "' --rate max --no-plot --out '" + dir.file("replay") + "'");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("1 ok"));
+  CHECK(std::filesystem::exists(dir.file("replay/replay.csv")));
+}
