@@ -32,7 +32,7 @@ struct Row {
   bool complete = false, verified = false;
   int attempts = 0, ack_requests = 0, busy_answers = 0;
   std::size_t chunks_requested = 0, chunks = 0;
-  double solve_ms = 0, queue_ms = 0, transport_ms = 0;
+  double solve_ms = 0, queue_ms = 0, server_ms = 0, encode_ms = 0, network_ms = 0;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -166,7 +166,9 @@ int main(int argc, char** argv) {
         row.status = dlc::v1::Status_Name(r.status());
         row.solve_ms = r.summary().solve_ms();
         row.queue_ms = r.summary().queue_ms();
-        row.transport_ms = std::max(0.0, row.latency_ms - row.solve_ms - row.queue_ms);
+        row.server_ms = r.summary().server_ms();
+        row.encode_ms = std::max(0.0, row.server_ms - row.solve_ms - row.queue_ms);
+        row.network_ms = std::max(0.0, row.latency_ms - row.server_ms);
         row.verified = dlc::client::verify_response(r, nullptr).empty();
       } else if (ex.busy_answers > 0) {
         row.status = "busy_timeout";
@@ -188,18 +190,20 @@ int main(int argc, char** argv) {
   {
     std::ofstream f(csv);
     f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
-         "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,transport_ms\n";
+         "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
+         "network_ms\n";
     char buf[512];
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf,
-                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f\n", r.index,
-                    r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms, r.status.c_str(),
-                    r.complete, r.verified, r.attempts, r.ack_requests, r.chunks_requested,
-                    r.chunks, r.busy_answers, r.solve_ms, r.queue_ms, r.transport_ms);
+                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                    r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
+                    r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
+                    r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
+                    r.server_ms, r.encode_ms, r.network_ms);
       f << buf;
     }
   }
-  std::vector<double> lat, solve, transport, queue;
+  std::vector<double> lat, solve, queue, encode, network;
   std::size_t ok = 0, best_effort = 0, bad = 0, timeouts = 0, retries = 0, acks = 0, chunks_req = 0,
               busy = 0;
   for (const Row& r : rows) {
@@ -214,7 +218,8 @@ int main(int argc, char** argv) {
     lat.push_back(r.latency_ms);
     solve.push_back(r.solve_ms);
     queue.push_back(r.queue_ms);
-    transport.push_back(r.transport_ms);
+    encode.push_back(r.encode_ms);
+    network.push_back(r.network_ms);
     if (r.status == "STATUS_OK" && r.verified)
       ++ok;
     else if (r.status == "STATUS_BAD_REQUEST")
@@ -243,9 +248,10 @@ int main(int argc, char** argv) {
                 lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end()));
   s << buf;
   std::snprintf(buf, sizeof buf,
-                "median ms       solve %.1f  queue %.1f  transport+service %.2f (latency - solve - "
-                "queue)\n",
-                percentile(solve, 0.5), percentile(queue, 0.5), percentile(transport, 0.5));
+                "median ms       solve %.1f  queue %.1f  server encode+send %.2f  transport+client "
+                "%.2f (round trip - server time)\n",
+                percentile(solve, 0.5), percentile(queue, 0.5), percentile(encode, 0.5),
+                percentile(network, 0.5));
   s << buf;
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
   s << buf;

@@ -242,6 +242,7 @@ void PlanServer::reply(const udp::endpoint& to, std::uint64_t id, dlc::v1::PlanR
                        Clock::time_point arrival, bool cache, std::uint64_t request_hash) {
   response.set_request_id(id);
   response.set_schema_version(1);
+  if (response.has_summary()) response.mutable_summary()->set_server_ms(ms_since(arrival));
   const std::string bytes = response.SerializeAsString();
   CachedResponse entry;
   entry.request_hash = request_hash;
