@@ -5,14 +5,13 @@
 // Exit codes: 0 feasible plan (or status answered), 3 best-effort plan only (infeasible or
 // deadline; still written), 2 invalid input or bad request, 4 no complete answer (timeout or busy),
 // 1 verification, key, file or simulator error.
-#include <google/protobuf/text_format.h>
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include "dlc_client/plan_client.hpp"
@@ -81,6 +80,46 @@ int dry_run(const std::shared_ptr<dlc::robot::JointTrajectory>& plan) {
   std::printf("dry run         %d control ticks at 500 Hz, ended in %s, no fault\n", ticks,
               dlc::robot::to_string(controller.mode()));
   return 0;
+}
+
+void print_histogram(const char* name, const dlc::v1::Histogram& h) {
+  std::printf("%-16s n=%llu mean=%.1f ms max=%.1f ms |", name,
+              static_cast<unsigned long long>(h.total()), h.total() ? h.sum_ms() / h.total() : 0.0,
+              h.max_ms());
+  for (int i = 0; i < h.upper_ms_size() && i < h.count_size(); ++i)
+    if (h.count(i) > 0) {
+      if (std::isinf(h.upper_ms(i)))
+        std::printf(" >%g: %llu", i > 0 ? h.upper_ms(i - 1) : 0.0,
+                    static_cast<unsigned long long>(h.count(i)));
+      else
+        std::printf(" <=%g: %llu", h.upper_ms(i), static_cast<unsigned long long>(h.count(i)));
+    }
+  std::printf("\n");
+}
+
+void print_status(const dlc::v1::StatusResponse& s) {
+  std::printf("server           %s, up %.1f s\n", s.server_version().c_str(), s.uptime_s());
+  std::printf("datagrams        %llu received, %llu sent\n",
+              static_cast<unsigned long long>(s.datagrams_received()),
+              static_cast<unsigned long long>(s.datagrams_sent()));
+  std::printf(
+      "requests         %llu: %llu solves, %llu cache hits, %llu retries in progress, %llu "
+      "busy, %llu bad, %llu deadline exceeded; %llu chunks re-sent\n",
+      static_cast<unsigned long long>(s.requests()), static_cast<unsigned long long>(s.solves()),
+      static_cast<unsigned long long>(s.cache_hits()),
+      static_cast<unsigned long long>(s.in_progress_retries()),
+      static_cast<unsigned long long>(s.busy()), static_cast<unsigned long long>(s.bad_requests()),
+      static_cast<unsigned long long>(s.deadline_exceeded()),
+      static_cast<unsigned long long>(s.retransmitted_chunks()));
+  std::printf("queue            %u / %u, %u solver threads, %u cached responses\n", s.queue_depth(),
+              s.queue_capacity(), s.solver_threads(), s.cache_entries());
+  std::map<std::string, std::uint64_t> drops(s.drops().begin(), s.drops().end());
+  std::printf("drops           ");
+  for (const auto& [k, v] : drops)
+    std::printf(" %s=%llu", k.c_str(), static_cast<unsigned long long>(v));
+  std::printf("\n");
+  print_histogram("solve ms", s.solve_ms());
+  print_histogram("service ms", s.service_ms());
 }
 
 }  // namespace
@@ -166,9 +205,7 @@ int main(int argc, char** argv) {
       std::cerr << "dlc_client: " << st.error << "\n";
       return 4;
     }
-    std::string text;
-    google::protobuf::TextFormat::PrintToString(st.response, &text);
-    std::printf("%s", text.c_str());
+    print_status(st.response);
     return 0;
   }
 
@@ -229,9 +266,10 @@ int main(int argc, char** argv) {
   std::printf("fitness         %.6g\n", s.fitness());
   std::printf("violated group  %s\n",
               s.violated_group().empty() ? "none" : s.violated_group().c_str());
-  std::printf("solve time      %.1f ms (%u generations, %s), queued %.1f ms\n", s.solve_ms(),
-              s.generations(), s.stop_reason().empty() ? "-" : s.stop_reason().c_str(),
-              s.queue_ms());
+  std::printf(
+      "solve time      %.1f ms (%u generations, %s), queued %.1f ms, server total %.1f ms\n",
+      s.solve_ms(), s.generations(), s.stop_reason().empty() ? "-" : s.stop_reason().c_str(),
+      s.queue_ms(), s.server_ms());
   std::printf(
       "trajectory      %zu samples, dt %.3f s, touchdown at %.3f s; verified (limits, "
       "finite, time grid)\n",
@@ -267,8 +305,8 @@ int main(int argc, char** argv) {
       return 1;
     }
 #else
-    std::cerr
-        << "dlc_client: built without the simulator (MuJoCo missing); use --execute dry-run\n";
+    std::cerr << "dlc_client: built without the simulator (MuJoCo missing or DLC_CLIENT_SIM=OFF); "
+                 "use --execute dry-run\n";
     return 1;
 #endif
   }

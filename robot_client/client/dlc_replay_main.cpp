@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
                 lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end()));
   s << buf;
   std::snprintf(buf, sizeof buf,
-                "median ms       solve %.1f  queue %.1f  server encode+send %.2f  transport+client "
+                "median ms       solve %.1f  queue %.1f  server encoding %.2f  transport+client "
                 "%.2f (round trip - server time)\n",
                 percentile(solve, 0.5), percentile(queue, 0.5), percentile(encode, 0.5),
                 percentile(network, 0.5));
