@@ -293,3 +293,31 @@ TEST_CASE("dlc_client and dlc_replay binaries against an in-process server", "[s
   CHECK_THAT(run.out, Catch::Contains("1 ok"));
   CHECK(std::filesystem::exists(dir.file("replay/replay.csv")));
 }
+
+TEST_CASE("loopback: a request whose deadline passes in the queue is answered deadline exceeded",
+          "[server][udp]") {
+  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    dlc::v1::PlanResponse r;
+    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+    return r;
+  };
+  Server s(loopback_config(), slow);
+  dlc::client::PlanExchange first, late;
+  std::thread a([&] {
+    dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+    first = c.plan(vertical_jump_request());
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the first one is solving
+  dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+  auto req = vertical_jump_request();
+  req.set_deadline_ms(100);
+  late = c.plan(req);
+  a.join();
+  REQUIRE(first.complete);
+  REQUIRE(late.complete);
+  CHECK(late.response.status() == dlc::v1::STATUS_DEADLINE_EXCEEDED);
+  CHECK_THAT(late.response.error(), Catch::Contains("waited"));
+  CHECK(s.server.metrics().solves == 1);
+  CHECK(s.server.metrics().deadline_exceeded == 1);
+}
