@@ -50,13 +50,13 @@ int main(int argc, char** argv) {
   if (threads) config.solver_threads = *threads;
   if (queue) config.queue = *queue;
   if (config.data_dir.empty()) config.data_dir = dlc::default_data_dir();
-  if (config.planner_threads == 0)
-    config.planner_threads =
-        std::max<std::size_t>(1, std::thread::hardware_concurrency() / config.solver_threads);
   if (const std::string err = dlc::server::validate(config); !err.empty()) {
     std::cerr << "dlc_server: " << err << "\n";
     return 2;
   }
+  if (config.planner_threads == 0)
+    config.planner_threads =
+        std::max<std::size_t>(1, std::thread::hardware_concurrency() / config.solver_threads);
 
   dlc::protocol::Key key;
   try {

@@ -1,0 +1,19 @@
+# Example dlc_server configuration (dlc_server --config server/server.yaml). Every key is optional;
+# command-line flags override the file. Unknown keys are an error.
+bind: 127.0.0.1            # address to listen on; 0.0.0.0 for every interface
+port: 7600                 # UDP port
+# data_dir: library_data   # robot, motion catalogue and C-space tables (default: the build's)
+# library_dir: ...         # pre-motion library (checked to exist; not used yet)
+# key_file: ...            # default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key
+solver_threads: 1          # concurrent solves (--threads)
+planner_threads: 0         # fitness threads per solve; 0 = cores / solver_threads
+queue: 8                   # requests waiting for a solver; beyond that: STATUS_BUSY
+default_deadline_ms: 2000  # for requests with deadline_ms = 0
+max_deadline_ms: 10000     # larger requested deadlines are capped
+max_datagram: 1400         # largest datagram sent and accepted (bytes)
+cache_entries: 256         # responses kept for retries and chunk re-requests
+cache_megabytes: 64
+cache_ttl_s: 60
+reassembly_timeout_ms: 2000
+max_partial_messages: 64
+max_partial_megabytes: 16
