@@ -5,8 +5,8 @@ target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost:
                                         dlc_server_core dlc_client_core
                                         Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-# The loopback tests run the client binaries.
-add_dependencies(dlc_tests dlc_client dlc_replay)
+# The loopback tests run the server and client binaries.
+add_dependencies(dlc_tests dlc_client dlc_replay dlc_server)
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)

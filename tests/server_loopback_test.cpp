@@ -321,3 +321,27 @@ TEST_CASE("loopback: a request whose deadline passes in the queue is answered de
   CHECK(s.server.metrics().solves == 1);
   CHECK(s.server.metrics().deadline_exceeded == 1);
 }
+
+TEST_CASE("dlc_server refuses bad start-up input with a clear message", "[server][cli]") {
+  dlc_test::TempDir dir("server_cli");
+  const std::string key = dir.file("psk.key");
+  dlc_test::write_text(key, dlc::protocol::key_to_hex(key_a()) + "\n");
+  ::chmod(key.c_str(), 0644);
+  auto run = dlc_test::run_tool(dir, "dlc_server", "--port 0 --key-file '" + key + "'");
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.err, Catch::Contains("lets group or others access the key"));
+  const std::string empty = dir.file("empty.key");
+  dlc_test::write_text(empty, "");
+  ::chmod(empty.c_str(), 0600);
+  run = dlc_test::run_tool(dir, "dlc_server", "--port 0 --key-file '" + empty + "'");
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.err, Catch::Contains("empty"));
+  const std::string config = dir.file("server.yaml");
+  dlc_test::write_text(config, "port: 7600\nsolver_thread: 2\n");
+  run = dlc_test::run_tool(dir, "dlc_server", "--config '" + config + "'");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("unknown key 'solver_thread'"));
+  run = dlc_test::run_tool(dir, "dlc_server", "--data-dir '" + dir.file("nowhere") + "'");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("does not exist"));
+}

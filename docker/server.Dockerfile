@@ -1,0 +1,16 @@
+# Plan server image: dlc_server on UDP 7600. The key is created in /config on first start; mount
+# a volume there to keep it and to hand it to the robot.
+#   docker build -f docker/server.Dockerfile -t dlc-server .
+#   docker run --rm -p 7600:7600/udp -v dlc-config:/config dlc-server
+FROM debian:12-slim
+WORKDIR /src
+COPY scripts/install_deps.sh scripts/install_deps.sh
+RUN ./scripts/install_deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+ && cmake --build build -j "$(nproc)" --target dlc_server dlc_client \
+ && cp build/bin/dlc_server build/bin/dlc_client /usr/local/bin/
+ENV DLC_DATA_DIR=/src/library_data XDG_CONFIG_HOME=/config
+VOLUME /config
+EXPOSE 7600/udp
+CMD ["dlc_server", "--bind", "0.0.0.0", "--port", "7600"]
