@@ -345,3 +345,17 @@ TEST_CASE("dlc_server refuses bad start-up input with a clear message", "[server
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("does not exist"));
 }
+
+TEST_CASE("loopback: the planner stops at the request's deadline", "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  dlc::v1::PlanRequest req;
+  req.set_motion("backflip");
+  req.set_deadline_ms(3);
+  const auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK(ex.response.summary().stop_reason() == "deadline");
+  CHECK(ex.response.summary().generations() < 30);
+  if (!ex.response.summary().feasible())
+    CHECK(ex.response.status() == dlc::v1::STATUS_DEADLINE_EXCEEDED);
+}

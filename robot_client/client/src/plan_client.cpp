@@ -39,7 +39,13 @@ PlanClient::PlanClient(const ClientOptions& options)
   const auto results = resolver.resolve(options.host, std::to_string(options.port), ec);
   if (ec || results.empty())
     throw std::runtime_error("cannot resolve server " + options.host + ": " + ec.message());
+  // Prefer IPv4 ("localhost" may list ::1 first while the server listens on 127.0.0.1).
   server_ = *results.begin();
+  for (const auto& r : results)
+    if (r.endpoint().address().is_v4()) {
+      server_ = r.endpoint();
+      break;
+    }
   socket_.open(server_.protocol());
   socket_.bind(udp::endpoint(server_.protocol(), 0));
   socket_.set_option(asio::socket_base::receive_buffer_size(4 << 20), ec);
