@@ -140,6 +140,8 @@ TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader ac
   CHECK(dlc::robot::load_plan_file(path, &loaded) == "");
   CHECK(loaded.samples.size() == traj.samples.size());
   CHECK(s.server.metrics().solves == 1);
+  // Same seed, same plan as the planner called directly.
+  CHECK(r.summary().fitness() == Approx(dlc_test::default_plan("vertical_jump").fitness));
 }
 
 TEST_CASE("loopback: a client with the wrong key gets no answer and the drop is counted",
