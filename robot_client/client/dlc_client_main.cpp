@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
   std::uint32_t deadline_ms = 0;
   std::uint32_t timeout_ms = 0;
   bool use_library = false;
+  dlc::client::ClientOptions options;
   auto* plan_cmd = app.add_subcommand("plan", "request, verify and write a plan");
   auto* status_cmd = app.add_subcommand("status", "print the server's status and metrics");
   for (auto* cmd : {plan_cmd, status_cmd}) {
@@ -140,6 +141,9 @@ int main(int argc, char** argv) {
     cmd->add_option(
         "--key-file", key_file,
         "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key)");
+    cmd->add_option("--max-datagram", options.max_datagram,
+                    "largest datagram sent and accepted (bytes, default 1400; as the server's)")
+        ->check(CLI::Range(132, 65507));
     cmd->add_option("--timeout-ms", timeout_ms,
                     "give up after this long (default deadline + 5000 ms, status 3000 ms)");
   }
@@ -165,7 +169,6 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  dlc::client::ClientOptions options;
   if (!parse_server(server, &options.host, &options.port)) {
     std::cerr << "dlc_client: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;

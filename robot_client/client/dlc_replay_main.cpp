@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   std::size_t concurrency = 1;
   std::uint32_t timeout_ms = 0;
   bool no_plot = false;
+  dlc::client::ClientOptions options;
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
   app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
   app.add_option("--log", log, "request log written by dlc_client --record")->required();
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--concurrency", concurrency, "requests in flight at once (clients)")
       ->check(CLI::Range(1, 256));
   app.add_option("--out", out_dir, "output directory");
+  app.add_option("--max-datagram", options.max_datagram,
+                 "largest datagram sent and accepted (bytes, default 1400; as the server's)")
+      ->check(CLI::Range(132, 65507));
   app.add_option("--timeout-ms", timeout_ms, "per-request timeout (default deadline + 5000 ms)");
   app.add_option("--plot-script", plot_script, "histogram script (default scripts/plot_replay.py)");
   app.add_flag("--no-plot", no_plot, "skip the PNG histogram");
@@ -84,7 +88,6 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  dlc::client::ClientOptions options;
   if (!parse_server(server, &options.host, &options.port)) {
     std::cerr << "dlc_replay: --server must be HOST:PORT\n";
     return 2;
