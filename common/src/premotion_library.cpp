@@ -1,0 +1,366 @@
+#include "dlc/premotion_library.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "dlc/file_io.hpp"
+#include "dlc/library_grid.hpp"
+#include "dlc/robot_model.hpp"
+
+namespace dlc {
+namespace {
+
+constexpr const char* kChecksumKey = "checksum_fnv1a64: \"";
+constexpr const char* kEntrySumKey = ", sum: \"";
+constexpr const char* kEntryPrefix = "  - {";
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw LibraryError("pre-motion library " + path + ": " + what);
+}
+
+// Shortest text that reads back as the same double; YAML's spelling for the special values.
+std::string num(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string yaml_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string utc_now_iso() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    fail(path,
+         "cannot open file (build one with: dlc_library build --motions all --out DIR; see "
+         "library_data/README.md)");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The id of an entry line, read without YAML (for error messages about a damaged line).
+std::string raw_entry_id(const std::string& line) {
+  const std::size_t a = line.find("id: \"");
+  if (a == std::string::npos) return "?";
+  const std::size_t b = line.find('"', a + 5);
+  return b == std::string::npos ? line.substr(a + 5) : line.substr(a + 5, b - a - 5);
+}
+
+// Empty when the entry line's own checksum matches.
+bool entry_line_ok(const std::string& line) {
+  const std::size_t p = line.rfind(kEntrySumKey);
+  if (p == std::string::npos) return false;
+  const std::string body =
+      line.substr(std::string(kEntryPrefix).size() - 1, p - (std::string(kEntryPrefix).size() - 1));
+  const std::size_t h = p + std::string(kEntrySumKey).size();
+  return line.size() == h + 18 && line.compare(h + 16, 2, "\"}") == 0 &&
+         line.compare(h, 16, fnv1a64_hex(body.data(), body.size())) == 0;
+}
+
+// Explains a file checksum mismatch: the first damaged entry, a truncation, or an edit elsewhere.
+[[noreturn]] void explain_checksum_mismatch(const std::string& path, const std::string& text,
+                                            std::size_t declared_entries) {
+  std::istringstream in(text);
+  std::string line, last_good;
+  std::size_t line_no = 0, entry_lines = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.rfind(kEntryPrefix, 0) != 0) continue;
+    ++entry_lines;
+    if (!entry_line_ok(line)) {
+      const bool last = in.peek() == std::char_traits<char>::eof();
+      fail(path, "entry '" + raw_entry_id(line) + "' (line " + std::to_string(line_no) +
+                     "): checksum mismatch" +
+                     (last && text.back() != '\n' ? " (file truncated)"
+                                                  : " (entry edited or corrupted)"));
+    }
+    last_good = raw_entry_id(line);
+  }
+  if (entry_lines < declared_entries)
+    fail(path, "file truncated: " + std::to_string(entry_lines) + " of " +
+                   std::to_string(declared_entries) + " entries" +
+                   (last_good.empty() ? "" : ", the last complete one is '" + last_good + "'"));
+  fail(path, "checksum mismatch (file edited or corrupted outside the entries)");
+}
+
+template <typename T>
+T get(const YAML::Node& n, const char* key, const std::string& path, const std::string& where) {
+  const YAML::Node v = n[key];
+  if (!v) fail(path, where + ": missing key '" + key + "'");
+  try {
+    return v.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(path, where + ": key '" + key + "' has the wrong type");
+  }
+}
+
+LibraryEntry parse_entry(const YAML::Node& n, const std::string& path, std::size_t index) {
+  std::string where = "entry " + std::to_string(index);
+  if (!n.IsMap()) fail(path, where + ": not a map");
+  LibraryEntry e;
+  e.id = get<std::string>(n, "id", path, where);
+  where = "entry '" + e.id + "'";
+  e.motion = get<std::string>(n, "motion", path, where);
+  const YAML::Node t = n["target"];
+  if (!t || !t.IsMap()) fail(path, where + ": missing map 'target'");
+  e.target.x = get<double>(t, "x", path, where + " target");
+  e.target.y = get<double>(t, "y", path, where + " target");
+  e.target.z = get<double>(t, "z", path, where + " target");
+  e.target.roll = get<double>(t, "roll", path, where + " target");
+  e.target.pitch = get<double>(t, "pitch", path, where + " target");
+  e.target.yaw = get<double>(t, "yaw", path, where + " target");
+  if (t["apex"]) e.target.apex = get<double>(t, "apex", path, where + " target");
+  const YAML::Node d = n["d_res"];
+  if (!d || !d.IsSequence() || d.size() != 12) fail(path, where + ": d_res must be 12 numbers");
+  for (std::size_t i = 0; i < 12; ++i) {
+    try {
+      e.d_res[i] = d[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, where + ": d_res[" + std::to_string(i) + "] is not a number");
+    }
+    if (!std::isfinite(e.d_res[i]))
+      fail(path, where + ": d_res[" + std::to_string(i) + "] is not finite");
+  }
+  e.fitness = get<double>(n, "fitness", path, where);
+  e.feasible = get<bool>(n, "feasible", path, where);
+  e.violated_group = get<int>(n, "violated_group", path, where);
+  e.energy = get<double>(n, "energy", path, where);
+  const YAML::Node s = n["stats"];
+  if (!s || !s.IsMap()) fail(path, where + ": missing map 'stats'");
+  e.stats.solve_ms = get<double>(s, "solve_ms", path, where + " stats");
+  e.stats.generations = get<std::size_t>(s, "generations", path, where + " stats");
+  e.stats.evaluations = get<std::size_t>(s, "evaluations", path, where + " stats");
+  e.stats.seed = std::stoull(get<std::string>(s, "seed", path, where + " stats"));
+  e.stats.attempts = get<std::size_t>(s, "attempts", path, where + " stats");
+  e.stats.stop_reason = get<std::string>(s, "stop_reason", path, where + " stats");
+  return e;
+}
+
+}  // namespace
+
+std::string library_entry_line(const LibraryEntry& e) {
+  std::string s = "{id: " + yaml_quoted(e.id) + ", motion: " + yaml_quoted(e.motion) +
+                  ", target: {x: " + num(e.target.x) + ", y: " + num(e.target.y) +
+                  ", z: " + num(e.target.z) + ", roll: " + num(e.target.roll) +
+                  ", pitch: " + num(e.target.pitch) + ", yaw: " + num(e.target.yaw);
+  if (e.target.apex) s += ", apex: " + num(*e.target.apex);
+  s += "}, d_res: [";
+  for (std::size_t i = 0; i < 12; ++i) s += (i ? ", " : "") + num(e.d_res[i]);
+  s += "], fitness: " + num(e.fitness) + ", feasible: " + (e.feasible ? "true" : "false") +
+       ", violated_group: " + std::to_string(e.violated_group) + ", energy: " + num(e.energy) +
+       ", stats: {solve_ms: " + num(e.stats.solve_ms) +
+       ", generations: " + std::to_string(e.stats.generations) +
+       ", evaluations: " + std::to_string(e.stats.evaluations) + ", seed: \"" +
+       std::to_string(e.stats.seed) + "\", attempts: " + std::to_string(e.stats.attempts) +
+       ", stop_reason: " + yaml_quoted(e.stats.stop_reason) + "}";
+  return s + kEntrySumKey + fnv1a64_hex(s.data(), s.size()) + "\"}";
+}
+
+std::string PremotionLibrary::index_path(const std::string& dir) {
+  return dir + "/index.yaml";
+}
+
+std::string PremotionLibrary::default_dir() {
+  return default_data_dir() + "/premotion";
+}
+
+void PremotionLibrary::reindex() {
+  by_id_.clear();
+  by_motion_.clear();
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    by_id_[entries_[i].id] = i;
+    by_motion_[entries_[i].motion].push_back(i);
+  }
+}
+
+void PremotionLibrary::add(LibraryEntry entry) {
+  if (by_id_.count(entry.id)) throw LibraryError("duplicate library entry '" + entry.id + "'");
+  by_id_[entry.id] = entries_.size();
+  by_motion_[entry.motion].push_back(entries_.size());
+  entries_.push_back(std::move(entry));
+}
+
+void PremotionLibrary::put(LibraryEntry entry) {
+  const auto it = by_id_.find(entry.id);
+  if (it == by_id_.end()) return add(std::move(entry));
+  entries_[it->second] = std::move(entry);
+}
+
+const LibraryEntry* PremotionLibrary::find(const std::string& id) const {
+  const auto it = by_id_.find(id);
+  return it == by_id_.end() ? nullptr : &entries_[it->second];
+}
+
+std::map<std::string, std::size_t> PremotionLibrary::count_per_motion() const {
+  std::map<std::string, std::size_t> out;
+  for (const auto& [motion, idx] : by_motion_) out[motion] = idx.size();
+  return out;
+}
+
+const LibraryEntry* PremotionLibrary::nearest(const std::string& motion, const Target& target,
+                                              double threshold, double* distance) const {
+  const auto it = by_motion_.find(motion);
+  if (it == by_motion_.end()) return nullptr;
+  const LibraryEntry* best = nullptr;
+  double best_d = threshold;
+  for (const std::size_t i : it->second) {
+    const LibraryEntry& e = entries_[i];
+    if (!e.feasible) continue;
+    const double d = target_distance(e.target, target);
+    if (d < best_d || (d == best_d && !best)) {
+      best = &e;
+      best_d = d;
+    }
+  }
+  if (best && distance) *distance = best_d;
+  return best;
+}
+
+void PremotionLibrary::save(const std::string& dir) {
+  std::sort(entries_.begin(), entries_.end(),
+            [](const LibraryEntry& a, const LibraryEntry& b) { return a.id < b.id; });
+  reindex();
+  header_.format = kLibraryFormat;
+  header_.created = utc_now_iso();
+  std::string body;
+  body += "format: " + header_.format + "\n";
+  body += "robot_model: " + yaml_quoted(header_.robot_model) + "\n";
+  body += "robot_model_hash: " + yaml_quoted(header_.robot_model_hash) + "\n";
+  body += "generator: " + yaml_quoted(header_.generator) + "\n";
+  body += "created: " + yaml_quoted(header_.created) + "\n";
+  body += "seeds: [";
+  for (std::size_t i = 0; i < header_.seeds.size(); ++i)
+    body += (i ? ", \"" : "\"") + std::to_string(header_.seeds[i]) + "\"";
+  body += "]\n";
+  body += "step: " + num(header_.step) + "  # m; angle fields use step * " +
+          num(kAngleStepPerLengthStep) + " rad\n";
+  body += "motions: [";
+  for (std::size_t i = 0; i < header_.motions.size(); ++i)
+    body += (i ? ", " : "") + yaml_quoted(header_.motions[i]);
+  body += "]\n";
+  body += "grid_entries: " + std::to_string(header_.grid_entries) + "\n";
+  body += std::string("complete: ") + (header_.complete ? "true" : "false") + "\n";
+  body += "entry_count: " + std::to_string(entries_.size()) + "\n";
+  body +=
+      "# d_res = [s(t1/2) x, z, pitch, s(t1) x, z, pitch, s(t2) x, z, pitch, T1, T2, T3]; "
+      "sum = FNV-1a 64 of the entry up to ', sum'\n";
+  if (entries_.empty()) {
+    body += "entries: []\n";
+  } else {
+    body += "entries:\n";
+    for (const LibraryEntry& e : entries_)
+      body += std::string(kEntryPrefix, 4) + library_entry_line(e) + "\n";
+  }
+  std::string text =
+      "# Pre-motion library index, written by dlc_library: do not edit (format: "
+      "library_data/README.md)\n";
+  text += kChecksumKey + fnv1a64_hex(body.data(), body.size()) +
+          "\"  # FNV-1a 64 of every byte after this line\n";
+  text += body;
+  std::filesystem::create_directories(dir);
+  write_file_atomically(index_path(dir), text);
+}
+
+PremotionLibrary PremotionLibrary::load(const std::string& dir,
+                                        const std::string& expected_model_hash) {
+  const std::string path = index_path(dir);
+  const std::string text = read_all(path);
+
+  // 1. The format version, read before anything else: another version may checksum differently.
+  std::string format;
+  {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("format:", 0) == 0) {
+        format = line.substr(7);
+        format.erase(0, format.find_first_not_of(" \""));
+        format.erase(format.find_last_not_of(" \"\r") + 1);
+        break;
+      }
+  }
+  if (format.empty()) fail(path, "not a pre-motion library index (no 'format:' line)");
+  if (format != kLibraryFormat)
+    fail(path,
+         "format '" + format + "' is not supported (this build reads " + kLibraryFormat + ")");
+
+  // 2. The file checksum covers every byte after its own line.
+  const std::size_t key = text.find(kChecksumKey);
+  const std::size_t eol = text.find('\n', key == std::string::npos ? 0 : key);
+  if (key == std::string::npos || eol == std::string::npos)
+    fail(path, "no checksum line (file truncated or not written by dlc_library)");
+  const std::string stored = text.substr(key + std::string(kChecksumKey).size(), 16);
+  const std::size_t body_start = eol + 1;
+  std::size_t declared = 0;
+  {
+    const std::size_t c = text.find("\nentry_count: ");
+    if (c != std::string::npos) declared = std::strtoull(text.c_str() + c + 14, nullptr, 10);
+  }
+  if (fnv1a64_hex(text.data() + body_start, text.size() - body_start) != stored)
+    explain_checksum_mismatch(path, text, declared);
+
+  // 3. The content.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(path, std::string("invalid YAML: ") + e.what());
+  }
+  PremotionLibrary lib;
+  LibraryHeader& h = lib.header_;
+  h.format = format;
+  h.robot_model = get<std::string>(root, "robot_model", path, "header");
+  h.robot_model_hash = get<std::string>(root, "robot_model_hash", path, "header");
+  h.generator = get<std::string>(root, "generator", path, "header");
+  h.created = get<std::string>(root, "created", path, "header");
+  for (const std::string& s : get<std::vector<std::string>>(root, "seeds", path, "header"))
+    h.seeds.push_back(std::stoull(s));
+  h.step = get<double>(root, "step", path, "header");
+  h.motions = get<std::vector<std::string>>(root, "motions", path, "header");
+  h.grid_entries = get<std::size_t>(root, "grid_entries", path, "header");
+  h.complete = get<bool>(root, "complete", path, "header");
+  if (!expected_model_hash.empty() && h.robot_model_hash != expected_model_hash)
+    fail(path, "built for robot-model hash " + h.robot_model_hash +
+                   ", but the loaded robot model has hash " + expected_model_hash +
+                   " (robot file changed?); rebuild it with dlc_library build");
+  const YAML::Node entries = root["entries"];
+  if (!entries || !entries.IsSequence()) fail(path, "missing list 'entries'");
+  const std::size_t count = get<std::size_t>(root, "entry_count", path, "header");
+  if (entries.size() != count)
+    fail(path, "has " + std::to_string(entries.size()) + " entries, the header says " +
+                   std::to_string(count));
+  lib.entries_.reserve(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    LibraryEntry e = parse_entry(entries[i], path, i);
+    if (lib.by_id_.count(e.id)) fail(path, "entry '" + e.id + "': duplicate id");
+    lib.add(std::move(e));
+  }
+  return lib;
+}
+
+}  // namespace dlc
