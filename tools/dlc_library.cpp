@@ -1,0 +1,630 @@
+// dlc_library: builds, merges, verifies and describes pre-motion libraries (format dlc.library/1,
+// library_data/README.md).
+//   build --motions all|a,b --out DIR [--step 0.05] [--seed S] [--threads N] [--shard i/N]
+//         [--resume] [--max-entries N]
+//   merge OUT IN1 IN2 ...
+//   check [DIR]        re-verifies every entry with the current robot model and planner
+//   info [DIR] [--json]
+// Exit codes: 0 done, 1 a library or data file is bad (check: any entry failed), 2 invalid input,
+// 130 build interrupted (the library holds every finished entry; continue with --resume).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dlc/file_io.hpp"
+#include "dlc/library_grid.hpp"
+#include "dlc/optim/random.hpp"
+#include "dlc/planner.hpp"
+#include "dlc/premotion_library.hpp"
+
+namespace {
+
+constexpr std::size_t kAttempts = 3;        // planner runs per entry before giving up
+constexpr double kCheckpointSeconds = 2.0;  // the library is rewritten at least this often
+constexpr double kProgressSeconds = 1.0;    // progress line period
+constexpr double kCheckTolerance = 1e-9;    // relative, on fitness and energy
+
+volatile std::sig_atomic_t g_stop_requested = 0;
+
+// The first Ctrl-C lets the entries in flight finish and be saved; a second one kills at once
+// (the last checkpoint is still a valid library).
+extern "C" void request_stop(int signal) {
+  g_stop_requested = 1;
+  std::signal(signal, SIG_DFL);
+}
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds)) return "-";
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::vector<std::string> resolve_motions(const dlc::MotionCatalogue& catalogue,
+                                         const std::vector<std::string>& requested) {
+  if (requested.empty() || (requested.size() == 1 && requested[0] == "all"))
+    return catalogue.names();
+  std::vector<std::string> out;
+  for (const std::string& m : requested) {
+    if (!catalogue.contains(m)) {
+      std::string known;
+      for (const std::string& n : catalogue.names()) known += " " + n;
+      throw UsageError("unknown motion '" + m + "' (known:" + known + ")");
+    }
+    if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  }
+  return out;
+}
+
+// A library's motions in catalogue order (motions the catalogue no longer has go last).
+std::vector<std::string> catalogue_order(const dlc::MotionCatalogue& catalogue,
+                                         const std::set<std::string>& motions) {
+  std::vector<std::string> out;
+  for (const std::string& n : catalogue.names())
+    if (motions.count(n)) out.push_back(n);
+  for (const std::string& m : motions)
+    if (!catalogue.contains(m)) out.push_back(m);
+  return out;
+}
+
+struct GridTarget {
+  std::string motion, id;
+  dlc::Target target;
+};
+
+// Every grid target of the motions, motion by motion, in grid order.
+std::vector<GridTarget> full_grid(const dlc::MotionCatalogue& catalogue,
+                                  const std::vector<std::string>& motions, double step) {
+  std::vector<GridTarget> out;
+  for (const std::string& m : motions) {
+    if (!catalogue.contains(m)) continue;
+    const dlc::MotionSpec& spec = catalogue.get(m);
+    for (const dlc::Target& t : dlc::library_grid(spec, step))
+      out.push_back({m, dlc::library_entry_id(spec, t), t});
+  }
+  return out;
+}
+
+// grid_entries and complete from the header's motions and step.
+void update_coverage(dlc::PremotionLibrary& lib, const dlc::MotionCatalogue& catalogue) {
+  const std::vector<GridTarget> grid =
+      full_grid(catalogue, lib.header().motions, lib.header().step);
+  std::size_t present = 0;
+  for (const GridTarget& g : grid) present += lib.find(g.id) ? 1 : 0;
+  lib.header().grid_entries = grid.size();
+  lib.header().complete = present == grid.size();
+}
+
+std::uint64_t entry_seed(std::uint64_t build_seed, const std::string& id, std::size_t attempt) {
+  const std::uint64_t per_entry = dlc::optim::Rng::derive_seed(
+      build_seed, std::stoull(dlc::fnv1a64_hex(id.data(), id.size()), nullptr, 16));
+  return dlc::optim::Rng::derive_seed(per_entry, attempt);
+}
+
+// Solves one grid target: up to kAttempts seeded planner runs, the first feasible one kept (else
+// the lowest fitness). Serial planner (the build parallelises over entries).
+dlc::LibraryEntry solve_entry(const dlc::PlannerContext& ctx, const GridTarget& g,
+                              std::uint64_t build_seed) {
+  dlc::LibraryEntry best;
+  for (std::size_t attempt = 0; attempt < kAttempts; ++attempt) {
+    dlc::PlannerParameters params;  // the planner as shipped, cold
+    params.seed = entry_seed(build_seed, g.id, attempt);
+    const dlc::Plan plan = dlc::plan_jump(ctx, g.motion, g.target, params, nullptr);
+    if (attempt == 0 || (plan.feasible && !best.feasible) ||
+        (plan.feasible == best.feasible && plan.fitness < best.fitness)) {
+      best.id = g.id;
+      best.motion = g.motion;
+      best.target = g.target;
+      best.d_res = plan.d_res.to_array();
+      best.fitness = plan.fitness;
+      best.feasible = plan.feasible;
+      best.violated_group = plan.violated_group;
+      best.energy = plan.evaluation.energy;
+      best.stats.solve_ms = plan.stats.solve_ms;
+      best.stats.generations = plan.stats.generations;
+      best.stats.evaluations = plan.stats.evaluations;
+      best.stats.seed = plan.stats.seed;
+      best.stats.stop_reason = plan.stats.stop_reason;
+    }
+    best.stats.attempts = attempt + 1;
+    if (best.feasible) break;
+  }
+  return best;
+}
+
+struct BuildOptions {
+  std::vector<std::string> motions{"all"};
+  std::string out;
+  double step = dlc::kDefaultLibraryStep;
+  std::uint64_t seed = 1;
+  std::size_t threads = 0;
+  std::string shard = "1/1";
+  bool resume = false;
+  std::size_t max_entries = 0;  // 0 = no limit
+};
+
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& s) {
+  std::size_t i = 0, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%zu%c%zu%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n == 0 ||
+      i == 0 || i > n)
+    throw UsageError("--shard must be i/N with 1 <= i <= N (got '" + s + "')");
+  return {i, n};
+}
+
+int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
+  if (o.out.empty()) throw UsageError("build needs --out DIR");
+  const std::vector<std::string> motions = resolve_motions(ctx.catalogue, o.motions);
+  const auto [shard_i, shard_n] = parse_shard(o.shard);
+  std::vector<GridTarget> grid = full_grid(ctx.catalogue, motions, o.step);
+
+  dlc::PremotionLibrary lib;
+  const std::string index = dlc::PremotionLibrary::index_path(o.out);
+  if (o.resume && std::filesystem::exists(index)) {
+    lib = dlc::PremotionLibrary::load(o.out, ctx.model.hash());
+    const dlc::LibraryHeader& h = lib.header();
+    if (h.generator != dlc::kLibraryGenerator)
+      throw UsageError(index + " was made by generator '" + h.generator + "'; this one is '" +
+                       dlc::kLibraryGenerator + "': rebuild without --resume");
+    if (std::fabs(h.step - o.step) > 1e-12)
+      throw UsageError(index + " has grid step " + std::to_string(h.step) +
+                       "; resume with that --step or rebuild without --resume");
+    if (h.seeds != std::vector<std::uint64_t>{o.seed})
+      throw UsageError(index + " was built with another --seed; resume with it");
+    std::cerr << "dlc_library: resuming " << index << " (" << lib.size() << " entries)\n";
+  } else {
+    if (o.resume) std::cerr << "dlc_library: no library at " << o.out << ", starting fresh\n";
+    dlc::LibraryHeader h;
+    h.robot_model = ctx.model.name;
+    h.robot_model_hash = ctx.model.hash();
+    h.seeds = {o.seed};
+    h.step = o.step;
+    lib = dlc::PremotionLibrary(h);
+  }
+  std::set<std::string> all_motions(lib.header().motions.begin(), lib.header().motions.end());
+  all_motions.insert(motions.begin(), motions.end());
+  lib.header().motions = catalogue_order(ctx.catalogue, all_motions);
+
+  // This shard's slice of the grid, minus what is already there.
+  std::vector<GridTarget> pending;
+  std::size_t slice = 0;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    if (k % shard_n != shard_i - 1) continue;
+    ++slice;
+    if (!lib.find(grid[k].id)) pending.push_back(grid[k]);
+  }
+  if (o.max_entries > 0 && pending.size() > o.max_entries) pending.resize(o.max_entries);
+  std::cerr << "dlc_library: " << slice << " grid targets in this build (shard " << shard_i << "/"
+            << shard_n << ", step " << o.step << " m), " << slice - pending.size()
+            << " already done, " << pending.size() << " to solve\n";
+
+  const std::size_t threads =
+      o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<dlc::LibraryEntry> finished;  // not yet in lib; guarded by mutex
+  std::atomic<std::size_t> next{0};
+  std::size_t running = threads;
+  std::exception_ptr error;
+  auto worker = [&] {
+    try {
+      for (;;) {
+        if (g_stop_requested) break;
+        const std::size_t k = next++;
+        if (k >= pending.size()) break;
+        dlc::LibraryEntry e = solve_entry(ctx, pending[k], o.seed);
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.push_back(std::move(e));
+        cv.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      g_stop_requested = 1;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    cv.notify_all();
+  };
+  std::vector<std::thread> pool;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+
+  std::size_t solved = 0, infeasible = 0, unsaved = 0;
+  auto last_save = std::chrono::steady_clock::now();
+  auto last_progress = last_save;
+  auto progress = [&] {
+    const double elapsed = seconds_since(start);
+    const double rate = elapsed > 0 ? static_cast<double>(solved) / elapsed : 0;
+    const double eta =
+        rate > 0 ? static_cast<double>(pending.size() - solved) / rate : std::nan("");
+    std::fprintf(stderr,
+                 "dlc_library: %zu/%zu done (%zu infeasible), %.1f entries/s, elapsed %s, ETA %s\n",
+                 slice - pending.size() + solved, slice, infeasible, rate,
+                 format_duration(elapsed).c_str(), format_duration(eta).c_str());
+  };
+  auto checkpoint = [&] {
+    update_coverage(lib, ctx.catalogue);
+    lib.save(o.out);
+    unsaved = 0;
+    last_save = std::chrono::steady_clock::now();
+  };
+  checkpoint();  // an empty or resumed library is valid from the start
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      cv.wait_for(lock, std::chrono::milliseconds(200));
+      for (dlc::LibraryEntry& e : finished) {
+        infeasible += e.feasible ? 0 : 1;
+        ++solved;
+        ++unsaved;
+        lib.put(std::move(e));
+      }
+      finished.clear();
+      const bool done = running == 0;
+      if (unsaved > 0 && (done || seconds_since(last_save) >= kCheckpointSeconds)) checkpoint();
+      if (done || seconds_since(last_progress) >= kProgressSeconds) {
+        progress();
+        last_progress = std::chrono::steady_clock::now();
+      }
+      if (done) break;
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  checkpoint();
+  if (error) std::rethrow_exception(error);
+  const auto per_motion = lib.count_per_motion();
+  std::size_t lib_infeasible = 0;
+  for (const dlc::LibraryEntry& e : lib.entries()) lib_infeasible += e.feasible ? 0 : 1;
+  if (g_stop_requested && solved < pending.size()) {
+    std::cerr << "dlc_library: interrupted; " << lib.size() << " finished entries are in " << index
+              << " (continue with --resume)\n";
+    return 130;
+  }
+  std::printf("library      %s\n", index.c_str());
+  std::printf("entries      %zu (%zu infeasible after %zu attempts each), grid %zu, %s\n",
+              lib.size(), lib_infeasible, kAttempts, lib.header().grid_entries,
+              lib.header().complete ? "complete" : "partial");
+  for (const auto& [m, n] : per_motion) std::printf("  %-14s %zu\n", m.c_str(), n);
+  std::printf("solved now   %zu in %.1f s on %zu threads\n", solved, seconds_since(start), threads);
+  return 0;
+}
+
+int merge(const dlc::PlannerContext& ctx, const std::string& out,
+          const std::vector<std::string>& inputs) {
+  if (inputs.empty()) throw UsageError("merge needs OUT and at least one input library");
+  std::vector<dlc::PremotionLibrary> libs;
+  for (const std::string& in : inputs) libs.push_back(dlc::PremotionLibrary::load(in, ""));
+  const dlc::LibraryHeader& first = libs[0].header();
+  for (std::size_t i = 0; i < libs.size(); ++i) {
+    const dlc::LibraryHeader& h = libs[i].header();
+    const std::string path = dlc::PremotionLibrary::index_path(inputs[i]);
+    if (h.robot_model_hash != ctx.model.hash())
+      throw dlc::LibraryError("merge: " + path + " has robot-model hash " + h.robot_model_hash +
+                              ", the loaded robot model " + ctx.model.hash());
+    if (h.robot_model_hash != first.robot_model_hash || h.robot_model != first.robot_model)
+      throw dlc::LibraryError("merge: " + path + " and " +
+                              dlc::PremotionLibrary::index_path(inputs[0]) +
+                              " have different robot models");
+    if (h.generator != first.generator)
+      throw dlc::LibraryError("merge: " + path + " was made by generator '" + h.generator + "', " +
+                              inputs[0] + " by '" + first.generator + "'");
+    if (std::fabs(h.step - first.step) > 1e-12)
+      throw dlc::LibraryError("merge: " + path + " has grid step " + std::to_string(h.step) + ", " +
+                              inputs[0] + " " + std::to_string(first.step));
+  }
+  dlc::LibraryHeader h = first;
+  std::set<std::string> motions;
+  std::set<std::uint64_t> seeds;
+  for (const auto& lib : libs) {
+    motions.insert(lib.header().motions.begin(), lib.header().motions.end());
+    seeds.insert(lib.header().seeds.begin(), lib.header().seeds.end());
+  }
+  h.motions = catalogue_order(ctx.catalogue, motions);
+  h.seeds.assign(seeds.begin(), seeds.end());
+  dlc::PremotionLibrary merged(h);
+  std::size_t duplicates = 0, conflicts = 0;
+  for (std::size_t i = 0; i < libs.size(); ++i)
+    for (const dlc::LibraryEntry& e : libs[i].entries()) {
+      const dlc::LibraryEntry* have = merged.find(e.id);
+      if (!have) {
+        merged.add(e);
+        continue;
+      }
+      ++duplicates;
+      if (have->d_res == e.d_res) continue;
+      ++conflicts;
+      // Different solutions of the same target: keep the feasible one, then the lower fitness.
+      if ((e.feasible && !have->feasible) ||
+          (e.feasible == have->feasible && e.fitness < have->fitness))
+        merged.put(e);
+    }
+  update_coverage(merged, ctx.catalogue);
+  merged.save(out);
+  std::printf(
+      "merged       %zu libraries into %s: %zu entries (%zu duplicate ids, %zu with "
+      "different solutions: the better kept), grid %zu, %s\n",
+      libs.size(), dlc::PremotionLibrary::index_path(out).c_str(), merged.size(), duplicates,
+      conflicts, merged.header().grid_entries, merged.header().complete ? "complete" : "partial");
+  return 0;
+}
+
+std::uintmax_t dir_size(const std::string& dir) {
+  std::uintmax_t total = 0;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(dir, ec))
+    if (f.is_regular_file(ec)) total += f.file_size(ec);
+  return total;
+}
+
+struct CheckFailure {
+  std::string id, what;
+};
+
+// Re-evaluates one entry's D_res with the JumpProblem of its motion and target.
+std::optional<std::string> check_entry(const dlc::PlannerContext& ctx, const dlc::LibraryEntry& e) {
+  if (!ctx.catalogue.contains(e.motion)) return "motion '" + e.motion + "' is not in the catalogue";
+  const dlc::MotionSpec& spec = ctx.catalogue.get(e.motion);
+  if (const std::string err = spec.validate(e.target); !err.empty())
+    return "target invalid for " + e.motion + ": " + err;
+  if (dlc::library_entry_id(spec, e.target) != e.id)
+    return "id does not match its target (expected '" + dlc::library_entry_id(spec, e.target) +
+           "')";
+  const dlc::PlannerParameters defaults;
+  const dlc::JumpSetup setup = dlc::standard_setup(ctx.model, e.target);
+  const dlc::JumpProblem problem(ctx.model, spec, setup, &ctx.cspace, defaults.problem);
+  dlc::EvaluationOptions fine;
+  fine.dt = defaults.problem.final_dt;
+  const dlc::Evaluation ev =
+      problem.evaluate(problem.encode(dlc::JumpWaypoints::from_array(e.d_res)), fine);
+  const bool feasible = ev.violated_group() == 0;
+  const double fitness = ev.fitness(spec.energy_ref);
+  auto close = [](double a, double b) {
+    return std::fabs(a - b) <= kCheckTolerance * std::max(1.0, std::fabs(b));
+  };
+  char buf[256];
+  if (feasible != e.feasible) {
+    std::snprintf(buf, sizeof buf, "stored %s, re-evaluated %s (violated group %d)",
+                  e.feasible ? "feasible" : "infeasible", feasible ? "feasible" : "infeasible",
+                  ev.violated_group());
+    return std::string(buf);
+  }
+  if (!close(fitness, e.fitness)) {
+    std::snprintf(buf, sizeof buf, "fitness stored %.12g, re-evaluated %.12g", e.fitness, fitness);
+    return std::string(buf);
+  }
+  if (!close(ev.energy, e.energy)) {
+    std::snprintf(buf, sizeof buf, "energy stored %.12g J, re-evaluated %.12g J", e.energy,
+                  ev.energy);
+    return std::string(buf);
+  }
+  return std::nullopt;
+}
+
+int check(const dlc::PlannerContext& ctx, const std::string& dir) {
+  const std::string index = dlc::PremotionLibrary::index_path(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  dlc::PremotionLibrary lib;
+  try {
+    lib = dlc::PremotionLibrary::load(dir, ctx.model.hash());
+  } catch (const dlc::LibraryError& e) {
+    std::printf("FAIL  %s\n", e.what());
+    std::printf("check: the library does not load; 0 entries verified\n");
+    return 1;
+  }
+  const double load_ms = seconds_since(t0) * 1e3;
+  std::printf("library      %s: format %s, checksums ok, robot-model hash %s (matches)\n",
+              index.c_str(), lib.header().format.c_str(), lib.header().robot_model_hash.c_str());
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<std::optional<std::string>> verdicts(lib.size());
+  {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (std::size_t k; (k = next++) < lib.size();)
+          verdicts[k] = check_entry(ctx, lib.entries()[k]);
+      });
+    for (std::thread& t : pool) t.join();
+  }
+  std::map<std::string, std::array<std::size_t, 3>> per_motion;  // entries, feasible, failed
+  std::vector<CheckFailure> failures;
+  for (std::size_t k = 0; k < lib.size(); ++k) {
+    const dlc::LibraryEntry& e = lib.entries()[k];
+    auto& row = per_motion[e.motion];
+    ++row[0];
+    row[1] += e.feasible ? 1 : 0;
+    if (verdicts[k]) {
+      ++row[2];
+      failures.push_back({e.id, *verdicts[k]});
+    }
+  }
+  std::printf("%-14s %8s %9s %8s\n", "motion", "entries", "feasible", "failed");
+  for (const auto& [m, row] : per_motion)
+    std::printf("%-14s %8zu %9zu %8zu\n", m.c_str(), row[0], row[1], row[2]);
+  for (const CheckFailure& f : failures)
+    std::printf("FAIL  entry '%s': %s\n", f.id.c_str(), f.what.c_str());
+  std::printf("check: %zu entries re-evaluated in %.0f ms (load %.0f ms): %zu ok, %zu failed\n",
+              lib.size(), seconds_since(t1) * 1e3, load_ms, lib.size() - failures.size(),
+              failures.size());
+  return failures.empty() ? 0 : 1;
+}
+
+int info(const dlc::PlannerContext& ctx, const std::string& dir, bool json) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const dlc::PremotionLibrary lib = dlc::PremotionLibrary::load(dir, "");
+  const double load_ms = seconds_since(t0) * 1e3;
+  const dlc::LibraryHeader& h = lib.header();
+  const std::uintmax_t size = dir_size(dir);
+  const bool hash_ok = h.robot_model_hash == ctx.model.hash();
+  std::map<std::string, std::size_t> grid_per_motion;
+  for (const std::string& m : h.motions)
+    if (ctx.catalogue.contains(m))
+      grid_per_motion[m] = dlc::library_grid(ctx.catalogue.get(m), h.step).size();
+  struct Row {
+    std::size_t entries = 0, feasible = 0;
+    std::map<std::string, std::pair<double, double>> span;  // varying field -> min, max
+  };
+  std::map<std::string, Row> rows;
+  for (const dlc::LibraryEntry& e : lib.entries()) {
+    Row& r = rows[e.motion];
+    ++r.entries;
+    r.feasible += e.feasible ? 1 : 0;
+    if (!ctx.catalogue.contains(e.motion)) continue;
+    for (const dlc::GridField& f : dlc::library_grid_fields(ctx.catalogue.get(e.motion), h.step)) {
+      const double v = dlc::target_field(e.target, f.name);
+      auto it = r.span.find(f.name);
+      if (it == r.span.end())
+        r.span[f.name] = {v, v};
+      else
+        it->second = {std::min(it->second.first, v), std::max(it->second.second, v)};
+    }
+  }
+  std::size_t feasible = 0;
+  for (const auto& [m, r] : rows) feasible += r.feasible;
+  if (json) {
+    nlohmann::ordered_json j;
+    j["library"] = dlc::PremotionLibrary::index_path(dir);
+    j["format"] = h.format;
+    j["generator"] = h.generator;
+    j["created"] = h.created;
+    j["robot_model"] = h.robot_model;
+    j["robot_model_hash"] = h.robot_model_hash;
+    j["robot_model_hash_matches"] = hash_ok;
+    j["seeds"] = nlohmann::ordered_json::array();
+    for (const auto s : h.seeds) j["seeds"].push_back(std::to_string(s));
+    j["step"] = h.step;
+    j["entries"] = lib.size();
+    j["feasible"] = feasible;
+    j["grid_entries"] = h.grid_entries;
+    j["complete"] = h.complete;
+    j["per_motion"] = nlohmann::ordered_json::object();
+    j["per_motion_feasible"] = nlohmann::ordered_json::object();
+    j["coverage"] = nlohmann::ordered_json::object();
+    for (const auto& [m, r] : rows) {
+      j["per_motion"][m] = r.entries;
+      j["per_motion_feasible"][m] = r.feasible;
+      if (grid_per_motion.count(m) && grid_per_motion[m] > 0)
+        j["coverage"][m] = static_cast<double>(r.entries) / grid_per_motion[m];
+    }
+    j["size_bytes"] = size;
+    j["load_ms"] = load_ms;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("library      %s\n", dlc::PremotionLibrary::index_path(dir).c_str());
+  std::printf("format       %s, generator \"%s\"\n", h.format.c_str(), h.generator.c_str());
+  std::printf("created      %s, seeds", h.created.c_str());
+  for (const auto s : h.seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+  std::printf("\n");
+  std::printf("robot model  %s %s (%s)\n", h.robot_model.c_str(), h.robot_model_hash.c_str(),
+              hash_ok ? "matches the loaded robot model" : "DOES NOT match the loaded robot model");
+  std::printf("entries      %zu (%zu feasible) of a %zu-target grid, step %.3g m (%s)\n",
+              lib.size(), feasible, h.grid_entries, h.step, h.complete ? "complete" : "partial");
+  std::printf("size         %.1f kB on disk, loaded in %.1f ms\n", size / 1000.0, load_ms);
+  std::printf("%-14s %7s %8s %5s %8s  %s\n", "motion", "entries", "feasible", "grid", "coverage",
+              "target span");
+  for (const auto& [m, r] : rows) {
+    std::string span;
+    char buf[96];
+    for (const auto& [f, mm] : r.span) {
+      std::snprintf(buf, sizeof buf, "%s%s [%.3f, %.3f]", span.empty() ? "" : "  ", f.c_str(),
+                    mm.first, mm.second);
+      span += buf;
+    }
+    const std::size_t g = grid_per_motion.count(m) ? grid_per_motion[m] : 0;
+    std::printf("%-14s %7zu %8zu %5zu %7.0f%%  %s\n", m.c_str(), r.entries, r.feasible, g,
+                g ? 100.0 * r.entries / g : 0.0, span.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Build, merge, check and describe pre-motion libraries (dlc.library/1)"};
+  app.require_subcommand(1);
+  std::string data_dir = dlc::default_data_dir();
+  app.add_option("--data-dir", data_dir, "library_data directory (robot, catalogue, C-space)");
+
+  BuildOptions b;
+  auto* build_cmd = app.add_subcommand("build", "solve a uniform grid of targets per motion");
+  build_cmd->add_option("--motions", b.motions, "'all' or a comma-separated list")->delimiter(',');
+  build_cmd->add_option("--out", b.out, "library directory (index.yaml)")->required();
+  build_cmd->add_option("--step", b.step,
+                        "grid step of the length fields, m (angles: step x 2 rad/m)");
+  build_cmd->add_option("--seed", b.seed, "build seed (each entry's planner seed derives from it)");
+  build_cmd->add_option("--threads", b.threads, "entries solved in parallel (default: all cores)");
+  build_cmd->add_option("--shard", b.shard,
+                        "build slice i of N (1-based): grid targets k with k % N == i-1");
+  build_cmd->add_flag("--resume", b.resume, "keep the entries already in --out, solve the rest");
+  build_cmd->add_option("--max-entries", b.max_entries,
+                        "solve at most this many new entries, then stop as if interrupted");
+
+  std::string merge_out;
+  std::vector<std::string> merge_in;
+  auto* merge_cmd = app.add_subcommand("merge", "join libraries (e.g. shards) into OUT");
+  merge_cmd->add_option("out", merge_out, "output library directory")->required();
+  merge_cmd->add_option("inputs", merge_in, "input library directories")->required();
+
+  std::string check_dir = dlc::PremotionLibrary::default_dir();
+  auto* check_cmd = app.add_subcommand("check", "re-verify every entry with the current model");
+  check_cmd->add_option("dir", check_dir, "library directory (default: the shipped library)");
+
+  std::string info_dir = dlc::PremotionLibrary::default_dir();
+  bool info_json = false;
+  auto* info_cmd = app.add_subcommand("info", "entries per motion, size on disk, coverage");
+  info_cmd->add_option("dir", info_dir, "library directory (default: the shipped library)");
+  info_cmd->add_flag("--json", info_json, "machine-readable summary");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  try {
+    const dlc::PlannerContext ctx = dlc::PlannerContext::load(data_dir);
+    if (*build_cmd) return build(ctx, b);
+    if (*merge_cmd) return merge(ctx, merge_out, merge_in);
+    if (*check_cmd) return check(ctx, check_dir);
+    if (*info_cmd) return info(ctx, info_dir, info_json);
+  } catch (const UsageError& e) {
+    std::cerr << "dlc_library: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dlc_library: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_library: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
