@@ -154,9 +154,10 @@ PlanFile parse(const std::string& text) {
                "plan");
   CHECK(d["schema"] == "dlc.plan/1");
   require_keys(d["target"], {"x", "y", "z", "roll", "pitch", "yaw", "apex"}, "target");
-  require_keys(d["stats"],
-               {"solve_ms", "generations", "evaluations", "seed", "threads", "warm_start"},
-               "stats");
+  require_keys(
+      d["stats"],
+      {"solve_ms", "generations", "evaluations", "seed", "threads", "warm_start", "library_entry"},
+      "stats");
   require_keys(
       d["robot"],
       {"mass", "inertia", "mu", "torque_limits", "velocity_limit", "joint_min", "joint_max"},

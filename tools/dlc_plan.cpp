@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <thread>
 
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc/premotion_library.hpp"
 
 namespace {
 std::string fmt_opt(const std::optional<double>& v) {
@@ -56,6 +58,16 @@ int main(int argc, char** argv) {
   app.add_option("--data-dir", data_dir, "library_data directory");
   std::optional<double> dt;
   app.add_option("--dt", dt, "plan file sample period (s); default the robot's control period");
+  std::optional<std::string> library_dir;
+  bool no_library = false;
+  app.add_option("--library", library_dir,
+                 "pre-motion library directory for the warm start (default: the shipped "
+                 "library_data/premotion, when present)");
+  app.add_flag("--no-library", no_library, "cold start: LHS over the whole search space");
+  app.add_option("--library-threshold", params.warm_start.threshold,
+                 "largest target distance of a usable library entry (default 0.05)");
+  app.add_option("--library-radius", params.warm_start.radius,
+                 "LHS radius around the entry's D_res*, fraction of each bound (default 0.1)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -68,6 +80,31 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "dlc_plan: " << e.what() << "\n";
     return 1;
+  }
+  // The library: the one asked for must load; the shipped one is used when it is there.
+  dlc::PremotionLibrary library;
+  std::string library_used;
+  if (no_library && library_dir) {
+    std::cerr << "dlc_plan: --library and --no-library exclude each other\n";
+    return 2;
+  }
+  if (!no_library) {
+    const std::string dir = library_dir.value_or(data_dir + "/premotion");
+    if (library_dir || std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
+      try {
+        library = dlc::PremotionLibrary::load(dir, ctx.model.hash());
+        library_used = dir;
+      } catch (const std::exception& e) {
+        std::cerr << "dlc_plan: " << e.what() << "\n";
+        return 1;
+      }
+      params.warm_start.library = &library;
+    }
+  }
+  if (!(params.warm_start.threshold >= 0) ||
+      !(params.warm_start.radius > 0 && params.warm_start.radius <= 1)) {
+    std::cerr << "dlc_plan: --library-threshold must be >= 0 and --library-radius in (0, 1]\n";
+    return 2;
   }
   if (!ctx.catalogue.contains(motion)) {
     try {
@@ -147,6 +184,13 @@ int main(int argc, char** argv) {
   std::printf("\n");
   if (!plan.evaluation.transformed)
     std::printf("                (transformation failed: %s)\n", plan.evaluation.failure.c_str());
+  if (plan.stats.warm_start)
+    std::printf("warm start      %s (target distance %.3f) from %s\n",
+                plan.stats.library_entry.c_str(), plan.stats.library_distance,
+                library_used.c_str());
+  else
+    std::printf("warm start      none (%s)\n",
+                library_used.empty() ? "no library" : "no library entry within the threshold");
   std::printf("generations     %zu (%s)\n", plan.stats.generations, plan.stats.stop_reason.c_str());
   std::printf("evaluations     %zu\n", plan.stats.evaluations);
   std::printf("solve time      %.1f ms on %zu threads, seed %llu\n", plan.stats.solve_ms,

@@ -67,6 +67,9 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   j["stats"] = {{"solve_ms", plan.stats.solve_ms},       {"generations", plan.stats.generations},
                 {"evaluations", plan.stats.evaluations}, {"seed", plan.stats.seed},
                 {"threads", plan.stats.threads},         {"warm_start", plan.stats.warm_start}};
+  // The pre-motion library entry that seeded the search, null on a cold start.
+  j["stats"]["library_entry"] =
+      plan.stats.warm_start ? json(plan.stats.library_entry) : json(nullptr);
   const auto d = plan.d_res.to_array();
   j["d_res"] = json(std::vector<double>(d.begin(), d.end()));
   j["energy"] = plan.evaluation.energy;

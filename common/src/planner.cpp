@@ -1,7 +1,10 @@
 #include "dlc/planner.hpp"
 
+#include <algorithm>
+
 #include "dlc/optim/lhs.hpp"
 #include "dlc/optim/population.hpp"
+#include "dlc/premotion_library.hpp"
 
 namespace dlc {
 
@@ -24,6 +27,18 @@ const char* stop_reason_name(optim::DeResult::StopReason r) {
   }
   return "?";
 }
+
+// The box of half-width radius (a fraction of each bound's width) around x, inside the bounds.
+optim::Bounds neighbourhood(const optim::Bounds& bounds, const optim::Vector& x, double radius) {
+  optim::Bounds box = bounds;
+  for (std::size_t j = 0; j < bounds.size(); ++j) {
+    const double half = radius * (bounds.upper[j] - bounds.lower[j]);
+    const double c = std::clamp(x[j], bounds.lower[j], bounds.upper[j]);
+    box.lower[j] = std::max(bounds.lower[j], c - half);
+    box.upper[j] = std::min(bounds.upper[j], c + half);
+  }
+  return box;
+}
 }  // namespace
 
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const Target& target,
@@ -40,7 +55,21 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
                                   : optim::uniform_random(problem.bounds(), n, rng);
   };
   optim::Population population;
-  population.members = draw(params.population);
+  const LibraryEntry* entry = nullptr;
+  double entry_distance = 0;
+  if (params.warm_start.library)
+    entry = params.warm_start.library->nearest(motion_name, target, params.warm_start.threshold,
+                                               &entry_distance);
+  if (entry) {
+    // D_res* itself plus LHS around it; evolve repairs every member into the C-space.
+    const optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
+    population.members =
+        optim::latin_hypercube(neighbourhood(problem.bounds(), seed, params.warm_start.radius),
+                               params.population - 1, rng);
+    population.members.push_back(seed);
+  } else {
+    population.members = draw(params.population);
+  }
 
   // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
   const std::size_t budget = params.de.max_generations;
@@ -91,7 +120,11 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
   plan.stats.evaluations = result.evaluations;
   plan.stats.seed = params.seed;
   plan.stats.threads = pool ? pool->size() : 1;
-  plan.stats.warm_start = false;
+  plan.stats.warm_start = entry != nullptr;
+  if (entry) {
+    plan.stats.library_entry = entry->id;
+    plan.stats.library_distance = entry_distance;
+  }
   plan.stats.stop_reason = stop_reason_name(result.stop_reason);
   plan.stats.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();

@@ -13,6 +13,22 @@
 
 namespace dlc {
 
+class PremotionLibrary;
+
+// Warm start from the pre-motion library (paper section IV-A): when the library has a feasible
+// entry of the same motion whose target is within `threshold` of the requested one, the initial
+// population is D_res* of that entry plus an LHS design inside a box of half-width `radius` around
+// it (normalised decision space: a fraction of each bound's width; clipped to the bounds, then
+// repaired into the C-space like every member); otherwise LHS over the whole search space.
+struct WarmStart {
+  const PremotionLibrary* library = nullptr;  // not owned; nullptr = cold start
+  // Largest target distance (Euclidean over the target fields, m / rad) of a usable entry.
+  double threshold = 0.05;
+  // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width.
+  // Smaller converges faster near the entry but explores less when D_res* is far from feasible.
+  double radius = 0.1;
+};
+
 struct PlannerParameters {
   optim::DeParameters de;  // DE knobs; stop_fitness defaults to "first feasible plan"
   // Population size NP. Larger explores more per generation (more robust on hard targets) but
@@ -29,6 +45,7 @@ struct PlannerParameters {
   std::size_t restart_generations = 0;
   JumpProblemOptions problem;
   std::uint64_t seed = 1;
+  WarmStart warm_start;
 };
 
 struct PlanStats {
@@ -37,7 +54,9 @@ struct PlanStats {
   std::size_t evaluations = 0;
   std::uint64_t seed = 0;
   std::size_t threads = 1;
-  bool warm_start = false;
+  bool warm_start = false;      // the initial population was seeded from a library entry
+  std::string library_entry;    // its id (empty on a cold start)
+  double library_distance = 0;  // target distance to that entry
   std::string stop_reason;
 };
 
