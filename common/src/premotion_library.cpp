@@ -119,47 +119,119 @@ T get(const YAML::Node& n, const char* key, const std::string& path, const std::
   }
 }
 
-LibraryEntry parse_entry(const YAML::Node& n, const std::string& path, std::size_t index) {
-  std::string where = "entry " + std::to_string(index);
-  if (!n.IsMap()) fail(path, where + ": not a map");
-  LibraryEntry e;
-  e.id = get<std::string>(n, "id", path, where);
-  where = "entry '" + e.id + "'";
-  e.motion = get<std::string>(n, "motion", path, where);
-  const YAML::Node t = n["target"];
-  if (!t || !t.IsMap()) fail(path, where + ": missing map 'target'");
-  e.target.x = get<double>(t, "x", path, where + " target");
-  e.target.y = get<double>(t, "y", path, where + " target");
-  e.target.z = get<double>(t, "z", path, where + " target");
-  e.target.roll = get<double>(t, "roll", path, where + " target");
-  e.target.pitch = get<double>(t, "pitch", path, where + " target");
-  e.target.yaw = get<double>(t, "yaw", path, where + " target");
-  if (t["apex"]) e.target.apex = get<double>(t, "apex", path, where + " target");
-  const YAML::Node d = n["d_res"];
-  if (!d || !d.IsSequence() || d.size() != 12) fail(path, where + ": d_res must be 12 numbers");
-  for (std::size_t i = 0; i < 12; ++i) {
-    try {
-      e.d_res[i] = d[i].as<double>();
-    } catch (const YAML::Exception&) {
-      fail(path, where + ": d_res[" + std::to_string(i) + "] is not a number");
+// Reads one entry line exactly as library_entry_line() writes it (the index is YAML, and every
+// YAML reader can read it, but a line-by-line reader is ten times faster than a YAML parser). Any
+// deviation is an error naming the entry and the line.
+class EntryLineParser {
+ public:
+  EntryLineParser(const std::string& line, const std::string& path, std::size_t line_no)
+      : s_(line), path_(path), line_no_(line_no) {}
+
+  LibraryEntry parse() {
+    if (!entry_line_ok(s_))
+      fail(path_, "entry '" + raw_entry_id(s_) + "' (line " + std::to_string(line_no_) +
+                      "): checksum mismatch (entry edited or corrupted)");
+    LibraryEntry e;
+    expect("  - {id: ");
+    e.id = quoted_string();
+    expect(", motion: ");
+    e.motion = quoted_string();
+    expect(", target: {x: ");
+    e.target.x = number();
+    expect(", y: ");
+    e.target.y = number();
+    expect(", z: ");
+    e.target.z = number();
+    expect(", roll: ");
+    e.target.roll = number();
+    expect(", pitch: ");
+    e.target.pitch = number();
+    expect(", yaw: ");
+    e.target.yaw = number();
+    if (accept(", apex: ")) e.target.apex = number();
+    expect("}, d_res: [");
+    for (std::size_t i = 0; i < 12; ++i) {
+      if (i) expect(", ");
+      e.d_res[i] = number();
+      if (!std::isfinite(e.d_res[i])) bad("d_res[" + std::to_string(i) + "] is not finite");
     }
-    if (!std::isfinite(e.d_res[i]))
-      fail(path, where + ": d_res[" + std::to_string(i) + "] is not finite");
+    expect("], fitness: ");
+    e.fitness = number();
+    expect(", feasible: ");
+    if (accept("true"))
+      e.feasible = true;
+    else if (accept("false"))
+      e.feasible = false;
+    else
+      bad("'feasible' must be true or false");
+    expect(", violated_group: ");
+    e.violated_group = static_cast<int>(integer());
+    expect(", energy: ");
+    e.energy = number();
+    expect(", stats: {solve_ms: ");
+    e.stats.solve_ms = number();
+    expect(", generations: ");
+    e.stats.generations = integer();
+    expect(", evaluations: ");
+    e.stats.evaluations = integer();
+    expect(", seed: \"");
+    e.stats.seed = integer();
+    expect("\", attempts: ");
+    e.stats.attempts = integer();
+    expect(", stop_reason: ");
+    e.stats.stop_reason = quoted_string();
+    expect("}, sum: \"");
+    return e;  // the rest was verified by entry_line_ok
   }
-  e.fitness = get<double>(n, "fitness", path, where);
-  e.feasible = get<bool>(n, "feasible", path, where);
-  e.violated_group = get<int>(n, "violated_group", path, where);
-  e.energy = get<double>(n, "energy", path, where);
-  const YAML::Node s = n["stats"];
-  if (!s || !s.IsMap()) fail(path, where + ": missing map 'stats'");
-  e.stats.solve_ms = get<double>(s, "solve_ms", path, where + " stats");
-  e.stats.generations = get<std::size_t>(s, "generations", path, where + " stats");
-  e.stats.evaluations = get<std::size_t>(s, "evaluations", path, where + " stats");
-  e.stats.seed = std::stoull(get<std::string>(s, "seed", path, where + " stats"));
-  e.stats.attempts = get<std::size_t>(s, "attempts", path, where + " stats");
-  e.stats.stop_reason = get<std::string>(s, "stop_reason", path, where + " stats");
-  return e;
-}
+
+ private:
+  [[noreturn]] void bad(const std::string& what) const {
+    fail(path_, "entry '" + raw_entry_id(s_) + "' (line " + std::to_string(line_no_) +
+                    "): malformed at column " + std::to_string(pos_ + 1) + ": " + what);
+  }
+  bool accept(const char* lit) {
+    const std::size_t n = std::char_traits<char>::length(lit);
+    if (s_.compare(pos_, n, lit) != 0) return false;
+    pos_ += n;
+    return true;
+  }
+  void expect(const char* lit) {
+    if (!accept(lit)) bad(std::string("expected '") + lit + "'");
+  }
+  std::string quoted_string() {
+    expect("\"");
+    std::string out;
+    while (pos_ < s_.size() && s_[pos_] != '"') {
+      if (s_[pos_] == '\\' && pos_ + 1 < s_.size()) ++pos_;
+      out += s_[pos_++];
+    }
+    expect("\"");
+    return out;
+  }
+  double number() {
+    for (const auto& [lit, v] : {std::pair<const char*, double>{".nan", std::nan("")},
+                                 {".inf", HUGE_VAL},
+                                 {"-.inf", -HUGE_VAL}})
+      if (accept(lit)) return v;
+    double v = 0;
+    const auto r = std::from_chars(s_.data() + pos_, s_.data() + s_.size(), v);
+    if (r.ec != std::errc()) bad("expected a number");
+    pos_ = static_cast<std::size_t>(r.ptr - s_.data());
+    return v;
+  }
+  std::uint64_t integer() {
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(s_.data() + pos_, s_.data() + s_.size(), v);
+    if (r.ec != std::errc()) bad("expected an integer");
+    pos_ = static_cast<std::size_t>(r.ptr - s_.data());
+    return v;
+  }
+
+  const std::string& s_;
+  const std::string& path_;
+  std::size_t line_no_;
+  std::size_t pos_ = 0;
+};
 
 }  // namespace
 
@@ -324,10 +396,12 @@ PremotionLibrary PremotionLibrary::load(const std::string& dir,
   if (fnv1a64_hex(text.data() + body_start, text.size() - body_start) != stored)
     explain_checksum_mismatch(path, text, declared);
 
-  // 3. The content.
+  // 3. The header (YAML, everything before the entries), then the entries, one per line.
+  const std::size_t entries_at = text.find("\nentries:");
+  if (entries_at == std::string::npos) fail(path, "missing list 'entries'");
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(text.substr(0, entries_at + 1));
   } catch (const YAML::Exception& e) {
     fail(path, std::string("invalid YAML: ") + e.what());
   }
@@ -348,18 +422,33 @@ PremotionLibrary PremotionLibrary::load(const std::string& dir,
     fail(path, "built for robot-model hash " + h.robot_model_hash +
                    ", but the loaded robot model has hash " + expected_model_hash +
                    " (robot file changed?); rebuild it with dlc_library build");
-  const YAML::Node entries = root["entries"];
-  if (!entries || !entries.IsSequence()) fail(path, "missing list 'entries'");
   const std::size_t count = get<std::size_t>(root, "entry_count", path, "header");
-  if (entries.size() != count)
-    fail(path, "has " + std::to_string(entries.size()) + " entries, the header says " +
-                   std::to_string(count));
-  lib.entries_.reserve(entries.size());
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    LibraryEntry e = parse_entry(entries[i], path, i);
+  lib.entries_.reserve(count);
+  std::size_t line_no = static_cast<std::size_t>(
+      std::count(text.begin(), text.begin() + static_cast<long>(entries_at) + 1, '\n'));
+  std::size_t pos = entries_at + 1;
+  const std::size_t first_eol = text.find('\n', pos);
+  const std::string first = text.substr(pos, first_eol - pos);
+  ++line_no;
+  if (first != "entries:" && first != "entries: []")
+    fail(path, "line " + std::to_string(line_no) + ": expected 'entries:'");
+  pos = first_eol + 1;
+  std::string line;
+  while (pos < text.size()) {
+    const std::size_t eol = std::min(text.find('\n', pos), text.size());
+    line.assign(text, pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    if (line.empty()) continue;
+    if (line.rfind(kEntryPrefix, 0) != 0)
+      fail(path, "line " + std::to_string(line_no) + ": expected an entry ('  - {id: ...}')");
+    LibraryEntry e = EntryLineParser(line, path, line_no).parse();
     if (lib.by_id_.count(e.id)) fail(path, "entry '" + e.id + "': duplicate id");
     lib.add(std::move(e));
   }
+  if (lib.entries_.size() != count)
+    fail(path, "has " + std::to_string(lib.entries_.size()) + " entries, the header says " +
+                   std::to_string(count));
   return lib;
 }
 
