@@ -217,10 +217,14 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
     ++slice;
     if (!lib.find(grid[k].id)) pending.push_back(grid[k]);
   }
-  if (o.max_entries > 0 && pending.size() > o.max_entries) pending.resize(o.max_entries);
+  const std::size_t missing = pending.size();
+  const bool limited = o.max_entries > 0 && pending.size() > o.max_entries;
+  if (limited) pending.resize(o.max_entries);
   std::cerr << "dlc_library: " << slice << " grid targets in this build (shard " << shard_i << "/"
-            << shard_n << ", step " << o.step << " m), " << slice - pending.size()
-            << " already done, " << pending.size() << " to solve\n";
+            << shard_n << ", step " << o.step << " m), " << slice - missing << " already done, "
+            << missing << " to solve";
+  if (limited) std::cerr << " (" << pending.size() << " in this run: --max-entries)";
+  std::cerr << "\n";
 
   const std::size_t threads =
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
@@ -264,7 +268,7 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
         rate > 0 ? static_cast<double>(pending.size() - solved) / rate : std::nan("");
     std::fprintf(stderr,
                  "dlc_library: %zu/%zu done (%zu infeasible), %.1f entries/s, elapsed %s, ETA %s\n",
-                 slice - pending.size() + solved, slice, infeasible, rate,
+                 slice - missing + solved, slice, infeasible, rate,
                  format_duration(elapsed).c_str(), format_duration(eta).c_str());
   };
   auto checkpoint = [&] {
@@ -300,8 +304,9 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
   const auto per_motion = lib.count_per_motion();
   std::size_t lib_infeasible = 0;
   for (const dlc::LibraryEntry& e : lib.entries()) lib_infeasible += e.feasible ? 0 : 1;
-  if (g_stop_requested && solved < pending.size()) {
-    std::cerr << "dlc_library: interrupted; " << lib.size() << " finished entries are in " << index
+  if ((g_stop_requested && solved < pending.size()) || limited) {
+    std::cerr << "dlc_library: " << (g_stop_requested ? "interrupted" : "stopped (--max-entries)")
+              << "; " << lib.size() << " finished entries are in " << index
               << " (continue with --resume)\n";
     return 130;
   }
