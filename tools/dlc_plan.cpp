@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   app.add_option("--library-threshold", params.warm_start.threshold,
                  "largest target distance of a usable library entry (default 0.05)");
   app.add_option("--library-radius", params.warm_start.radius,
-                 "LHS radius around the entry's D_res*, fraction of each bound (default 0.1)");
+                 "LHS radius around the entry's D_res*, fraction of each bound (default 0.03)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -54,19 +54,36 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
     return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
                                   : optim::uniform_random(problem.bounds(), n, rng);
   };
-  optim::Population population;
   const LibraryEntry* entry = nullptr;
   double entry_distance = 0;
   if (params.warm_start.library)
     entry = params.warm_start.library->nearest(motion_name, target, params.warm_start.threshold,
                                                &entry_distance);
+  optim::DeResult result;
+  std::size_t generations = 0, evaluations = 0;
+  std::vector<double> history;
+  bool done = false;
+  optim::Population population;
   if (entry) {
-    // D_res* itself plus LHS around it; evolve repairs every member into the C-space.
-    const optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
-    population.members =
-        optim::latin_hypercube(neighbourhood(problem.bounds(), seed, params.warm_start.radius),
-                               params.population - 1, rng);
-    population.members.push_back(seed);
+    // D_res* first, on its own: near its target it is often good enough as it is, and then the
+    // population is never drawn. Otherwise D_res* plus LHS around it; evolve repairs every member
+    // into the C-space (and evaluates D_res* once more, as a member).
+    optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
+    problem.repair(seed);
+    const double seed_fitness = problem.fitness(seed);
+    evaluations = 1;
+    if (seed_fitness <= params.de.stop_fitness) {
+      result.best = seed;
+      result.best_fitness = seed_fitness;
+      result.stop_reason = optim::DeResult::StopReason::reached_target;
+      if (params.de.record_history) history.push_back(seed_fitness);
+      done = true;
+    } else {
+      population.members =
+          optim::latin_hypercube(neighbourhood(problem.bounds(), seed, params.warm_start.radius),
+                                 params.population - 1, rng);
+      population.members.push_back(seed);
+    }
   } else {
     population.members = draw(params.population);
   }
@@ -74,10 +91,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
   // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
   const std::size_t budget = params.de.max_generations;
   const std::size_t epoch = params.restart_generations > 0 ? params.restart_generations : budget;
-  optim::DeResult result;
-  std::size_t generations = 0, evaluations = 0;
-  std::vector<double> history;
-  while (true) {
+  while (!done) {
     optim::DeParameters de_params = params.de;
     de_params.max_generations = std::min(epoch, budget - generations);
     const optim::DifferentialEvolution de(de_params);

@@ -26,7 +26,9 @@ struct WarmStart {
   double threshold = 0.05;
   // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width.
   // Smaller converges faster near the entry but explores less when D_res* is far from feasible.
-  double radius = 0.1;
+  // Measured (dlc_bench --table1, 40 targets ±0.05 m, library step 0.025 m): two-leg jump median
+  // 58 ms at 0.2, 12 ms at 0.05, 4-8 ms at 0.02-0.03; at 0.01 a front jump got stuck (98 %).
+  double radius = 0.03;
 };
 
 struct PlannerParameters {
