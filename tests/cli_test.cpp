@@ -87,10 +87,11 @@ TEST_CASE("dlc_plan plans the default front jump, exit 0, and writes the plan fi
 TEST_CASE("dlc_plan exit code 3 means a best-effort plan, still written and flagged", "[cli]") {
   dlc_test::TempDir dir("cli_best_effort");
   const std::string out = dir.file("flip.json");
-  // Four random candidates and no evolution are far too few for a back-flip.
+  // Four random candidates and no evolution are far too few for a back-flip (started cold: a
+  // library entry near the target could be feasible at once).
   const dlc_test::ToolRun r = dlc_test::run_tool(
       dir, "dlc_plan",
-      "--motion backflip --seed 1 --population 4 --max-generations 0 --out " + out);
+      "--motion backflip --seed 1 --population 4 --max-generations 0 --no-library --out " + out);
   INFO("stderr: " << r.err << "\nstdout: " << r.out);
   REQUIRE((r.exit_code == 0 || r.exit_code == 3));
   REQUIRE(std::filesystem::exists(out));

@@ -266,7 +266,7 @@ TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot]") {
   dlc_test::TempDir dir("robot_plan");
   const std::string path = dir.file("p.json");
   const dlc_test::ToolRun r =
-      dlc_test::run_tool(dir, "dlc_plan", "--motion vertical_jump --out " + path);
+      dlc_test::run_tool(dir, "dlc_plan", "--motion vertical_jump --no-library --out " + path);
   INFO("stderr: " << r.err);
   REQUIRE(r.exit_code == 0);
 

@@ -1,0 +1,348 @@
+// The pre-motion library: the shipped library loads and covers the catalogue; damaged, foreign or
+// stale files are errors naming the file and the entry; dlc_library build / resume / shards / merge
+// give the same entries; the warm start finds the nearest entry, is reproducible and needs fewer
+// generations than a cold start on a perturbed target.
+#include "dlc/premotion_library.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dlc/library_grid.hpp"
+#include "dlc/plan_file.hpp"
+#include "test_support.hpp"
+
+namespace {
+using Catch::Matchers::Contains;
+
+const dlc::PremotionLibrary& shipped() {
+  static const dlc::PremotionLibrary lib = dlc::PremotionLibrary::load(
+      dlc::PremotionLibrary::default_dir(), dlc_test::context().model.hash());
+  return lib;
+}
+
+// A small library made of the shipped library's first entries, saved into dir.
+dlc::PremotionLibrary small_library(const std::string& dir, std::size_t n = 4) {
+  dlc::PremotionLibrary lib(shipped().header());
+  for (std::size_t i = 0; i < n; ++i) lib.add(shipped().entries()[i]);
+  lib.save(dir);
+  return lib;
+}
+
+std::string load_error(const std::string& dir, const std::string& hash) {
+  try {
+    dlc::PremotionLibrary::load(dir, hash);
+  } catch (const dlc::LibraryError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The solver's output of two entries (not the timings).
+void check_same_entries(const dlc::PremotionLibrary& a, const dlc::PremotionLibrary& b) {
+  REQUIRE(a.size() == b.size());
+  for (const dlc::LibraryEntry& e : a.entries()) {
+    INFO(e.id);
+    const dlc::LibraryEntry* f = b.find(e.id);
+    REQUIRE(f);
+    CHECK(f->d_res == e.d_res);
+    CHECK(f->fitness == e.fitness);
+    CHECK(f->feasible == e.feasible);
+    CHECK(f->energy == e.energy);
+    CHECK(f->stats.generations == e.stats.generations);
+    CHECK(f->stats.seed == e.stats.seed);
+    CHECK(f->stats.attempts == e.stats.attempts);
+  }
+}
+
+dlc::Plan plan(const std::string& motion, const dlc::Target& t, const dlc::PremotionLibrary* lib,
+               dlc::optim::ThreadPool* pool, std::uint64_t seed = 3) {
+  dlc::PlannerParameters params;
+  params.seed = seed;
+  params.warm_start.library = lib;
+  return dlc::plan_jump(dlc_test::context(), motion, t, params, pool);
+}
+
+}  // namespace
+
+TEST_CASE("The shipped library loads and covers every motion of the catalogue", "[library]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const dlc::PremotionLibrary& lib = shipped();
+  CHECK(lib.size() >= 567);
+  CHECK(lib.header().format == dlc::kLibraryFormat);
+  CHECK(lib.header().robot_model_hash == ctx.model.hash());
+  CHECK(lib.header().complete);
+  const auto per_motion = lib.count_per_motion();
+  for (const std::string& m : ctx.catalogue.names()) {
+    INFO(m);
+    CHECK(per_motion.count(m) == 1);
+    CHECK(per_motion.at(m) == dlc::library_grid(ctx.catalogue.get(m), lib.header().step).size());
+  }
+  std::size_t feasible = 0;
+  for (const dlc::LibraryEntry& e : lib.entries()) {
+    INFO(e.id);
+    REQUIRE(ctx.catalogue.contains(e.motion));
+    const dlc::MotionSpec& spec = ctx.catalogue.get(e.motion);
+    CHECK(spec.validate(e.target).empty());
+    CHECK(dlc::library_entry_id(spec, e.target) == e.id);
+    feasible += e.feasible ? 1 : 0;
+  }
+  CHECK(feasible >= 0.98 * static_cast<double>(lib.size()));
+}
+
+TEST_CASE("The grid of a motion follows its catalogue range", "[library]") {
+  const dlc::MotionSpec& front = dlc_test::context().catalogue.get("front_jump");
+  const auto fields = dlc::library_grid_fields(front, 0.05);
+  REQUIRE(fields.size() == 2);  // x and z; pitch is pinned
+  CHECK(fields[0].name == "x");
+  CHECK(fields[0].points == 13);
+  CHECK(fields[1].name == "z");
+  CHECK(fields[1].points == 4);
+  const auto grid = dlc::library_grid(front, 0.05);
+  REQUIRE(grid.size() == 52);
+  CHECK(grid.front().x == 0.2);
+  CHECK(grid.back().x == 0.8);
+  CHECK(grid.back().z == 0.35);
+  CHECK(dlc::library_entry_id(front, grid.front()) == "front_jump/x0.200_z0.200");
+  const dlc::MotionSpec& vertical = dlc_test::context().catalogue.get("vertical_jump");
+  const auto vgrid = dlc::library_grid(vertical, 0.05);
+  CHECK(vgrid.size() == 4 * 9);
+  CHECK(dlc::library_entry_id(vertical, vgrid.front()) == "vertical_jump/z0.200_apex0.400");
+}
+
+TEST_CASE("A damaged, foreign or stale library is an error naming the file and entry",
+          "[library]") {
+  const std::string hash = dlc_test::context().model.hash();
+  dlc_test::TempDir dir("library_bad");
+  const std::string d = dir.path().string();
+  const std::string index = dlc::PremotionLibrary::index_path(d);
+  const dlc::PremotionLibrary lib = small_library(d);
+  const std::string good = dlc_test::read_text(index);
+  REQUIRE(dlc::PremotionLibrary::load(d, hash).size() == 4);
+
+  SECTION("truncated in the middle of an entry") {
+    dlc_test::write_text(index, good.substr(0, good.size() - 100));
+    const std::string e = load_error(d, hash);
+    CHECK_THAT(e, Contains(index));
+    CHECK_THAT(e, Contains(lib.entries().back().id));
+    CHECK_THAT(e, Contains("truncated"));
+  }
+  SECTION("truncated at a line break") {
+    dlc_test::write_text(index, good.substr(0, good.rfind('\n', good.size() - 2) + 1));
+    const std::string e = load_error(d, hash);
+    CHECK_THAT(e, Contains(index));
+    CHECK_THAT(e, Contains("truncated: 3 of 4 entries"));
+  }
+  SECTION("a flipped byte in an entry") {
+    std::string bad = good;
+    const std::size_t at = bad.find("d_res: [", bad.find(lib.entries()[1].id)) + 10;
+    bad[at] = static_cast<char>(bad[at] ^ 0x01);
+    dlc_test::write_text(index, bad);
+    const std::string e = load_error(d, hash);
+    CHECK_THAT(e, Contains(index));
+    CHECK_THAT(e, Contains("entry '" + lib.entries()[1].id + "'"));
+    CHECK_THAT(e, Contains("checksum mismatch"));
+  }
+  SECTION("a wrong format version") {
+    std::string bad = good;
+    bad.replace(bad.find("dlc.library/1"), 13, "dlc.library/9");
+    dlc_test::write_text(index, bad);
+    const std::string e = load_error(d, hash);
+    CHECK_THAT(e, Contains(index));
+    CHECK_THAT(e, Contains("'dlc.library/9' is not supported"));
+  }
+  SECTION("made for another robot model") {
+    dlc::PremotionLibrary other = lib;
+    other.header().robot_model_hash = "0123456789abcdef";
+    other.save(d);  // a consistent file, checksums and all
+    const std::string e = load_error(d, hash);
+    CHECK_THAT(e, Contains(index));
+    CHECK_THAT(e, Contains("robot-model hash 0123456789abcdef"));
+    CHECK_THAT(e, Contains(hash));
+    CHECK(dlc::PremotionLibrary::load(d, "").size() == 4);  // info may still read it
+  }
+  SECTION("missing") {
+    std::filesystem::remove(index);
+    CHECK_THAT(load_error(d, hash), Contains(index));
+  }
+}
+
+TEST_CASE("dlc_library: resumed, sharded and merged, and full builds give the same entries",
+          "[library][cli]") {
+  dlc_test::TempDir dir("library_build");
+  const std::string full = dir.file("full"), part = dir.file("part"), s1 = dir.file("s1"),
+                    s2 = dir.file("s2"), merged = dir.file("merged"), cut = dir.file("cut");
+  // front_jump at a 0.6 m step: x in {0.2, 0.8}, z in {0.2, 0.35}, 4 entries.
+  const std::string grid = "--motions front_jump --step 0.6 --seed 5 --threads 2";
+  const auto r = dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --out " + full);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Contains("4/4 done"));  // the progress line
+  const auto hash = dlc_test::context().model.hash();
+  const dlc::PremotionLibrary a = dlc::PremotionLibrary::load(full, hash);
+  REQUIRE(a.size() == 4);
+  CHECK(a.header().complete);
+  CHECK(a.find("front_jump/x0.800_z0.350"));
+
+  // An interrupted build: stop after one entry (as Ctrl-C does), then resume.
+  auto c =
+      dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --max-entries 1 --out " + cut);
+  CHECK(c.exit_code == 130);
+  CHECK_THAT(c.err, Contains("--resume"));
+  const dlc::PremotionLibrary partial = dlc::PremotionLibrary::load(cut, hash);
+  CHECK(partial.size() == 1);
+  CHECK_FALSE(partial.header().complete);
+  c = dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --resume --out " + cut);
+  CHECK(c.exit_code == 0);
+  CHECK_THAT(c.err, Contains("1 already done, 3 to solve"));
+  check_same_entries(a, dlc::PremotionLibrary::load(cut, hash));
+
+  // One shard, then resumed to the whole grid.
+  REQUIRE(dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --shard 1/2 --out " + part)
+              .exit_code == 0);
+  CHECK(dlc::PremotionLibrary::load(part, hash).size() == 2);
+  REQUIRE(dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --resume --out " + part)
+              .exit_code == 0);
+  check_same_entries(a, dlc::PremotionLibrary::load(part, hash));
+
+  // Two shards merged.
+  REQUIRE(dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --shard 1/2 --out " + s1)
+              .exit_code == 0);
+  REQUIRE(dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --shard 2/2 --out " + s2)
+              .exit_code == 0);
+  const auto m = dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + s1 + " " + s2);
+  INFO(m.out << m.err);
+  REQUIRE(m.exit_code == 0);
+  const dlc::PremotionLibrary joined = dlc::PremotionLibrary::load(merged, hash);
+  check_same_entries(a, joined);
+  CHECK(joined.header().complete);
+  // Merging a library with itself keeps one entry per id.
+  REQUIRE(
+      dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + full + " " + s1).exit_code ==
+      0);
+  CHECK(dlc::PremotionLibrary::load(merged, hash).size() == 4);
+
+  // check re-verifies every entry; info summarises.
+  const auto k = dlc_test::run_tool(dir, "dlc_library", "check " + full);
+  CHECK(k.exit_code == 0);
+  CHECK_THAT(k.out, Contains("4 ok, 0 failed"));
+  const auto i = dlc_test::run_tool(dir, "dlc_library", "info " + full + " --json");
+  REQUIRE(i.exit_code == 0);
+  const auto j = nlohmann::json::parse(i.out);
+  CHECK(j["entries"] == 4);
+  CHECK(j["per_motion"]["front_jump"] == 4);
+  CHECK(j["size_bytes"].get<std::size_t>() > 1000);
+
+  // Another seed, or a library of another robot model, is refused.
+  CHECK(dlc_test::run_tool(dir, "dlc_library", "build " + grid + " --seed 6 --resume --out " + full)
+            .exit_code == 2);
+  dlc::PremotionLibrary foreign = dlc::PremotionLibrary::load(s2, hash);
+  foreign.header().robot_model_hash = "0123456789abcdef";
+  foreign.save(s2);
+  const auto bad = dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + s1 + " " + s2);
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.err, Contains("0123456789abcdef"));
+}
+
+TEST_CASE("dlc_library check fails on an entry the current model does not reproduce",
+          "[library][cli]") {
+  dlc_test::TempDir dir("library_check");
+  dlc::PremotionLibrary lib = small_library(dir.file("lib"), 3);
+  dlc::LibraryEntry e = lib.entries()[1];
+  e.fitness += 0.01;  // saved consistently (checksums recomputed), but not what D_res gives
+  lib.put(e);
+  lib.save(dir.file("lib"));
+  const auto r = dlc_test::run_tool(dir, "dlc_library", "check " + dir.file("lib"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out, Contains("FAIL  entry '" + e.id + "'"));
+  CHECK_THAT(r.out, Contains("2 ok, 1 failed"));
+}
+
+TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations than cold",
+          "[library][planner]") {
+  const dlc::PremotionLibrary& lib = shipped();
+  std::size_t warm_generations = 0, cold_generations = 0;
+  for (const auto& [motion, dx, dz] :
+       std::vector<std::tuple<std::string, double, double>>{{"front_jump", 0.012, -0.009},
+                                                            {"front_jump", -0.03, 0.02},
+                                                            {"backflip", 0.02, 0.01},
+                                                            {"two_leg_jump", -0.01, 0.02}}) {
+    dlc::Target t = dlc_test::context().catalogue.get(motion).default_target;
+    t.x += dx;
+    t.z += dz;
+    const dlc::Plan warm = plan(motion, t, &lib, &dlc_test::pool());
+    const dlc::Plan cold = plan(motion, t, nullptr, &dlc_test::pool());
+    INFO(motion << " warm " << warm.stats.generations << " cold " << cold.stats.generations);
+    double d = 0;
+    const dlc::LibraryEntry* nearest = lib.nearest(motion, t, 0.05, &d);
+    REQUIRE(nearest);
+    CHECK(warm.stats.warm_start);
+    CHECK(warm.stats.library_entry == nearest->id);
+    CHECK(warm.stats.library_distance == d);
+    CHECK_FALSE(cold.stats.warm_start);
+    CHECK(cold.stats.library_entry.empty());
+    CHECK(warm.feasible);
+    warm_generations += warm.stats.generations;
+    cold_generations += cold.stats.generations;
+  }
+  CHECK(warm_generations < cold_generations);
+}
+
+TEST_CASE("Warm start: beyond the threshold the planner starts cold; the plan file says which",
+          "[library][planner]") {
+  dlc::PremotionLibrary lib(shipped().header());
+  lib.add(*shipped().find("front_jump/x0.600_z0.275"));
+  dlc::Target t = dlc_test::context().catalogue.get("front_jump").default_target;
+  t.x = 0.68;  // 0.08 from the only entry
+  const dlc::Plan far = plan("front_jump", t, &lib, &dlc_test::pool());
+  CHECK_FALSE(far.stats.warm_start);
+  t.x = 0.62;
+  const dlc::Plan near = plan("front_jump", t, &lib, &dlc_test::pool());
+  CHECK(near.stats.warm_start);
+  const auto j = dlc::plan_to_json(dlc_test::context().model, near, 0.01);
+  CHECK(j["stats"]["warm_start"] == true);
+  CHECK(j["stats"]["library_entry"] == "front_jump/x0.600_z0.275");
+  const auto k = dlc::plan_to_json(dlc_test::context().model, far, 0.01);
+  CHECK(k["stats"]["warm_start"] == false);
+  CHECK(k["stats"]["library_entry"].is_null());
+}
+
+TEST_CASE("Warm start: a fixed seed gives the same plan with 1 or 2 threads",
+          "[library][planner]") {
+  dlc::Target t = dlc_test::context().catalogue.get("backflip").default_target;
+  t.x += 0.021;
+  t.z -= 0.013;
+  dlc::optim::ThreadPool one(1);
+  const dlc::Plan a = plan("backflip", t, &shipped(), &dlc_test::pool(), 11);
+  const dlc::Plan b = plan("backflip", t, &shipped(), &one, 11);
+  const dlc::Plan c = plan("backflip", t, &shipped(), nullptr, 11);
+  REQUIRE(a.stats.warm_start);
+  CHECK(a.d_res.to_array() == b.d_res.to_array());
+  CHECK(a.d_res.to_array() == c.d_res.to_array());
+  CHECK(a.fitness == b.fitness);
+  CHECK(a.stats.generations == b.stats.generations);
+  CHECK(a.stats.evaluations == c.stats.evaluations);
+  CHECK(a.stats.library_entry == c.stats.library_entry);
+}
+
+TEST_CASE("dlc_plan: --library warm-starts, --no-library does not, a bad library is an error",
+          "[library][cli]") {
+  dlc_test::TempDir dir("library_plan");
+  auto r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --x 0.61 --z 0.27");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("warm start      front_jump/x0.600_z0.275"));
+  r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --x 0.61 --z 0.27 --no-library");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("warm start      none"));
+  small_library(dir.file("lib"));
+  std::string text = dlc_test::read_text(dir.file("lib/index.yaml"));
+  dlc_test::write_text(dir.file("lib/index.yaml"), text.substr(0, text.size() / 2));
+  r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --library " + dir.file("lib"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Contains(dir.file("lib/index.yaml")));
+  r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --library " + dir.file("none"));
+  CHECK(r.exit_code == 1);
+}
