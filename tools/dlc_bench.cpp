@@ -22,9 +22,12 @@
 #include "bench/files.hpp"
 #include "bench/report.hpp"
 #include "bench/results.hpp"
+#include "bench/table1.hpp"
+#include "dlc/library_grid.hpp"
 #include "dlc/optim/random.hpp"
 #include "dlc/optim/thread_pool.hpp"
 #include "dlc/planner.hpp"
+#include "dlc/premotion_library.hpp"
 
 namespace {
 
@@ -56,6 +59,10 @@ struct BenchOptions {
   bool resume = false;
   std::string out_dir = "build/bench";
   std::string data_dir = dlc::default_data_dir();
+  bool table1 = false;
+  std::string library;  // empty = <data_dir>/premotion
+  double perturbation = 0.05;
+  std::optional<double> radius;  // --table1: WarmStart::radius (default PlannerParameters')
 };
 
 struct BenchPaths {
@@ -320,6 +327,112 @@ int interrupted(const BenchPaths& paths, std::size_t checkpointed) {
   return 130;
 }
 
+// Random stream of the Table I targets, beyond any target index of the main benchmark.
+constexpr std::uint64_t kTable1Stream = std::uint64_t{3} << 32;
+
+// A feasible entry of the motion at random, each varying length field moved by a uniform offset in
+// ±perturbation (clipped to the range); angle fields keep the entry's value.
+dlc::Target perturbed_target(const dlc::MotionSpec& spec, const dlc::LibraryEntry& entry,
+                             double perturbation, double step, dlc::optim::Rng& rng) {
+  dlc::Target t = entry.target;
+  for (const dlc::GridField& f : dlc::library_grid_fields(spec, step)) {
+    if (f.name == "pitch" || f.name == "roll" || f.name == "yaw") continue;
+    const double v = dlc::target_field(t, f.name) + rng.uniform(-perturbation, perturbation);
+    dlc::set_target_field(t, f.name, std::clamp(v, f.range.min, f.range.max));
+  }
+  return t;
+}
+
+int run_table1(const BenchOptions& options) {
+  using namespace dlc::bench;
+  const dlc::PlannerContext ctx = dlc::PlannerContext::load(options.data_dir);
+  const std::string library_dir =
+      options.library.empty() ? options.data_dir + "/premotion" : options.library;
+  const auto t_load = std::chrono::steady_clock::now();
+  const dlc::PremotionLibrary library = dlc::PremotionLibrary::load(library_dir, ctx.model.hash());
+  Table1Results r;
+  r.library_load_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
+  r.library = library_dir;
+  r.library_entries = library.size();
+  r.date = utc_now();
+  r.cores = std::max(1u, std::thread::hardware_concurrency());
+  r.cpu_model = cpu_model();
+  r.load_before = load_average();
+  r.threads = options.threads == 0 ? r.cores : options.threads;
+  r.seed = options.seed;
+  r.targets = options.targets;
+  r.perturbation = options.perturbation;
+  const dlc::PlannerParameters defaults;
+  r.threshold = defaults.warm_start.threshold;
+  r.radius = options.radius.value_or(defaults.warm_start.radius);
+  dlc::optim::ThreadPool pool(r.threads);
+
+  std::size_t total = 0, done = 0;
+  for (const PaperTable1Column& column : paper_table1())
+    if (ctx.catalogue.contains(column.motion)) total += 2 * options.targets;
+  const auto start = std::chrono::steady_clock::now();
+  for (const PaperTable1Column& column : paper_table1()) {
+    if (!ctx.catalogue.contains(column.motion)) continue;
+    const dlc::MotionSpec& spec = ctx.catalogue.get(column.motion);
+    std::vector<const dlc::LibraryEntry*> candidates;
+    for (const dlc::LibraryEntry& e : library.entries())
+      if (e.motion == column.motion && e.feasible) candidates.push_back(&e);
+    if (candidates.empty())
+      throw std::runtime_error("the library has no feasible " + column.motion + " entry");
+    dlc::optim::Rng rng(
+        dlc::optim::Rng::derive_seed(motion_seed(options.seed, column.motion), kTable1Stream));
+    Table1Motion m;
+    m.paper = column;
+    std::vector<RunRecord> warm, cold;
+    for (std::size_t i = 0; i < options.targets; ++i) {
+      if (g_stop_requested) {
+        std::cerr << "dlc_bench: interrupted; --table1 writes nothing until it has finished\n";
+        return 130;
+      }
+      Table1Run run;
+      const dlc::LibraryEntry& origin = *candidates[rng.index(candidates.size())];
+      run.entry = origin.id;
+      run.target = perturbed_target(spec, origin, options.perturbation, library.header().step, rng);
+      run.seed = planner_seed(options.seed, column.motion, kTable1Stream + i);
+      dlc::PlannerParameters params;
+      params.seed = run.seed;
+      const dlc::Plan cold_plan = dlc::plan_jump(ctx, column.motion, run.target, params, &pool);
+      params.warm_start.library = &library;
+      params.warm_start.radius = r.radius;
+      const dlc::Plan warm_plan = dlc::plan_jump(ctx, column.motion, run.target, params, &pool);
+      run.cold = record_of({column.motion, "cold", i, r.threads}, cold_plan);
+      run.warm = record_of({column.motion, "warm", i, r.threads}, warm_plan);
+      run.warm_started = warm_plan.stats.warm_start;
+      run.used_entry = warm_plan.stats.library_entry;
+      warm.push_back(run.warm);
+      cold.push_back(run.cold);
+      done += 2;
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::cerr << format(
+          "[%4zu/%zu] %-14s %3zu/%zu warm %7.1f ms %3zu gens %-8s cold %7.1f ms "
+          "%3zu gens %-8s ETA %s\n",
+          done, total, column.motion.c_str(), i + 1, options.targets, run.warm.solve_ms,
+          run.warm.generations, run.warm.feasible ? "feasible" : "FAILED", run.cold.solve_ms,
+          run.cold.generations, run.cold.feasible ? "feasible" : "FAILED",
+          format_duration(elapsed / done * (total - done)).c_str());
+      m.runs.push_back(std::move(run));
+    }
+    m.warm = summarize(warm);
+    m.cold = summarize(cold);
+    r.motions.push_back(std::move(m));
+  }
+  r.load_after = load_average();
+  std::filesystem::create_directories(options.out_dir);
+  const std::string md = options.out_dir + "/table1.md", json = options.out_dir + "/table1.json";
+  write_text_atomically(json, table1_json(r).dump(2) + "\n");
+  write_text_atomically(md, table1_document(r));
+  std::cout << table1_markdown(r);
+  std::cerr << "dlc_bench: wrote " << md << ", " << json << "\n";
+  return 0;
+}
+
 int run(const BenchOptions& options) {
   const dlc::PlannerContext ctx = dlc::PlannerContext::load(options.data_dir);
   std::vector<std::string> motions;
@@ -389,6 +502,18 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", options.quick, "smoke run: 5 targets, DLC and plain DE only");
   app.add_flag("--resume", options.resume, "skip runs already in the out dir's checkpoint");
   app.add_option("--data-dir", options.data_dir, "library_data directory");
+  app.add_flag("--table1", options.table1,
+               "the paper's Table I instead: targets perturbed around library entries, planned "
+               "with and without the library (front_jump, backflip, two_leg_jump); writes "
+               "table1.md and table1.json");
+  app.add_option("--library", options.library,
+                 "pre-motion library for --table1 (default: <data-dir>/premotion)");
+  app.add_option("--perturbation", options.perturbation,
+                 "--table1: largest offset of each length field from the entry's target, m")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--library-radius", options.radius,
+                 "--table1: LHS radius around D_res*, fraction of each bound (default 0.03)")
+      ->check(CLI::Range(0.001, 1.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -400,6 +525,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   try {
+    if (options.table1) return run_table1(options);
     return run(options);
   } catch (const dlc::bench::CheckpointMismatch& e) {
     std::cerr << "dlc_bench: " << e.what() << "\n";
