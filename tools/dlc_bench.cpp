@@ -353,7 +353,7 @@ int run_table1(const BenchOptions& options) {
   Table1Results r;
   r.library_load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_load).count();
-  r.library = library_dir;
+  r.library = options.library.empty() ? "library_data/premotion (shipped)" : library_dir;
   r.library_entries = library.size();
   r.date = utc_now();
   r.cores = std::max(1u, std::thread::hardware_concurrency());

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     if (library_dir || std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
       try {
         library = dlc::PremotionLibrary::load(dir, ctx.model.hash());
-        library_used = dir;
+        library_used = library_dir ? dir : "the shipped library";
       } catch (const std::exception& e) {
         std::cerr << "dlc_plan: " << e.what() << "\n";
         return 1;
