@@ -48,6 +48,14 @@ extern "C" void request_stop(int signal) {
   std::signal(signal, SIG_DFL);
 }
 
+// A path as printed: relative to the working directory when it lies below it.
+std::string display_path(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path rel = std::filesystem::proximate(path, ec);
+  if (ec || rel.empty() || *rel.begin() == "..") return path;
+  return rel.string();
+}
+
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -310,7 +318,7 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
               << " (continue with --resume)\n";
     return 130;
   }
-  std::printf("library      %s\n", index.c_str());
+  std::printf("library      %s\n", display_path(index).c_str());
   std::printf("entries      %zu (%zu infeasible after %zu attempts each), grid %zu, %s\n",
               lib.size(), lib_infeasible, kAttempts, lib.header().grid_entries,
               lib.header().complete ? "complete" : "partial");
@@ -373,8 +381,9 @@ int merge(const dlc::PlannerContext& ctx, const std::string& out,
   std::printf(
       "merged       %zu libraries into %s: %zu entries (%zu duplicate ids, %zu with "
       "different solutions: the better kept), grid %zu, %s\n",
-      libs.size(), dlc::PremotionLibrary::index_path(out).c_str(), merged.size(), duplicates,
-      conflicts, merged.header().grid_entries, merged.header().complete ? "complete" : "partial");
+      libs.size(), display_path(dlc::PremotionLibrary::index_path(out)).c_str(), merged.size(),
+      duplicates, conflicts, merged.header().grid_entries,
+      merged.header().complete ? "complete" : "partial");
   return 0;
 }
 
@@ -443,7 +452,8 @@ int check(const dlc::PlannerContext& ctx, const std::string& dir) {
   }
   const double load_ms = seconds_since(t0) * 1e3;
   std::printf("library      %s: format %s, checksums ok, robot-model hash %s (matches)\n",
-              index.c_str(), lib.header().format.c_str(), lib.header().robot_model_hash.c_str());
+              display_path(index).c_str(), lib.header().format.c_str(),
+              lib.header().robot_model_hash.c_str());
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<std::optional<std::string>> verdicts(lib.size());
   {
@@ -514,7 +524,7 @@ int info(const dlc::PlannerContext& ctx, const std::string& dir, bool json) {
   for (const auto& [m, r] : rows) feasible += r.feasible;
   if (json) {
     nlohmann::ordered_json j;
-    j["library"] = dlc::PremotionLibrary::index_path(dir);
+    j["library"] = display_path(dlc::PremotionLibrary::index_path(dir));
     j["format"] = h.format;
     j["generator"] = h.generator;
     j["created"] = h.created;
@@ -542,7 +552,7 @@ int info(const dlc::PlannerContext& ctx, const std::string& dir, bool json) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::printf("library      %s\n", dlc::PremotionLibrary::index_path(dir).c_str());
+  std::printf("library      %s\n", display_path(dlc::PremotionLibrary::index_path(dir)).c_str());
   std::printf("format       %s, generator \"%s\"\n", h.format.c_str(), h.generator.c_str());
   std::printf("created      %s, seeds", h.created.c_str());
   for (const auto s : h.seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
