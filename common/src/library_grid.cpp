@@ -70,8 +70,12 @@ std::string library_entry_id(const MotionSpec& motion, const Target& target) {
 
 double target_distance(const Target& a, const Target& b) {
   double s = 0;
-  for (const char* f : {"x", "y", "z", "roll", "pitch", "yaw"}) {
+  for (const char* f : {"x", "y", "z"}) {
     const double d = target_field(a, f) - target_field(b, f);
+    s += d * d;
+  }
+  for (const char* f : {"roll", "pitch", "yaw"}) {
+    const double d = (target_field(a, f) - target_field(b, f)) / kAngleStepPerLengthStep;
     s += d * d;
   }
   if (a.apex && b.apex) s += (*a.apex - *b.apex) * (*a.apex - *b.apex);

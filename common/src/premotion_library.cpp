@@ -1,5 +1,7 @@
 #include "dlc/premotion_library.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -356,6 +358,12 @@ void PremotionLibrary::save(const std::string& dir) {
   text += body;
   std::filesystem::create_directories(dir);
   write_file_atomically(index_path(dir), text);
+  // The rename is durable once the directory is synced too.
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
 }
 
 PremotionLibrary PremotionLibrary::load(const std::string& dir,

@@ -36,8 +36,9 @@ std::vector<Target> library_grid(const MotionSpec& motion, double length_step);
 // "front_jump/x0.600_z0.280" (3 decimals; grids finer than 1 mm are not supported).
 std::string library_entry_id(const MotionSpec& motion, const Target& target);
 
-// Euclidean distance between two targets over all target fields (x, y, z, roll, pitch, yaw and
-// apex when both have one). Fields pinned by a motion are equal and do not count.
+// Euclidean distance between two targets over all target fields (x, y, z and apex when both have
+// one in m; roll, pitch and yaw in rad divided by kAngleStepPerLengthStep, so one grid step of an
+// angle counts as much as one of a length). Fields pinned by a motion are equal and do not count.
 double target_distance(const Target& a, const Target& b);
 
 // A target field by name (one of x, y, z, roll, pitch, yaw, apex); throws on an unknown name.
