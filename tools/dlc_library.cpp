@@ -623,8 +623,11 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
+  // Only a build stops gracefully; the other commands end at the first Ctrl-C.
+  if (*build_cmd) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
   try {
     const dlc::PlannerContext ctx = dlc::PlannerContext::load(data_dir);
     if (*build_cmd) return build(ctx, b);
