@@ -16,13 +16,14 @@ namespace dlc {
 class PremotionLibrary;
 
 // Warm start from the pre-motion library (paper section IV-A): when the library has a feasible
-// entry of the same motion whose target is within `threshold` of the requested one, the initial
-// population is D_res* of that entry plus an LHS design inside a box of half-width `radius` around
-// it (normalised decision space: a fraction of each bound's width; clipped to the bounds, then
-// repaired into the C-space like every member); otherwise LHS over the whole search space.
+// entry of the same motion whose target is within `threshold` of the requested one, its D_res* is
+// evaluated first and returned if it already meets de.stop_fitness; otherwise the initial
+// population is D_res* plus an LHS design inside a box of half-width `radius` around it
+// (normalised decision space: a fraction of each bound's width; clipped to the bounds, then
+// repaired into the C-space like every member). Without such an entry: LHS over the whole space.
 struct WarmStart {
   const PremotionLibrary* library = nullptr;  // not owned; nullptr = cold start
-  // Largest target distance (Euclidean over the target fields, m / rad) of a usable entry.
+  // Largest target distance (target_distance(): m, angles in rad / 2) of a usable entry.
   double threshold = 0.05;
   // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width.
   // Smaller converges faster near the entry but explores less when D_res* is far from feasible.
