@@ -4,11 +4,19 @@
 // generations than a cold start on a perturbed target.
 #include "dlc/premotion_library.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dlc/library_grid.hpp"
@@ -345,4 +353,62 @@ TEST_CASE("dlc_plan: --library warm-starts, --no-library does not, a bad library
   CHECK_THAT(r.err, Contains(dir.file("lib/index.yaml")));
   r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --library " + dir.file("none"));
   CHECK(r.exit_code == 1);
+}
+
+TEST_CASE("dlc_library build: SIGINT leaves a valid library with the finished entries",
+          "[library][cli]") {
+  dlc_test::TempDir dir("library_sigint");
+  const std::string out = dir.file("lib");
+  const std::string tool = std::string(DLC_BIN_DIR) + "/dlc_library";
+  const std::string err = dir.file("stderr.txt");
+  // back-flip at 0.05 m: 27 entries, several seconds of work.
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec (the test process has threads).
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int n = ::open("/dev/null", O_WRONLY);
+    if (e < 0 || n < 0) std::_Exit(126);
+    ::dup2(e, 2);
+    ::dup2(n, 1);
+    ::execl(tool.c_str(), tool.c_str(), "build", "--motions", "backflip", "--step", "0.05",
+            "--threads", "2", "--out", out.c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  // Wait for the first checkpoint that holds an entry, then interrupt.
+  const auto hash = dlc_test::context().model.hash();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t seen = 0;
+  while (seen == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    try {
+      seen = dlc::PremotionLibrary::load(out, hash).size();
+    } catch (const dlc::LibraryError&) {
+      // not written yet
+    }
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  INFO(dlc_test::read_text(err));
+  REQUIRE(WIFEXITED(status));
+  const dlc::PremotionLibrary partial = dlc::PremotionLibrary::load(out, hash);
+  if (partial.size() < 27) {  // (on a very fast machine the build may have finished)
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK_THAT(dlc_test::read_text(err), Contains("interrupted"));
+    CHECK_FALSE(partial.header().complete);
+  }
+  CHECK(partial.size() >= seen);
+  const auto r = dlc_test::run_tool(
+      dir, "dlc_library", "build --motions backflip --step 0.05 --threads 2 --resume --out " + out);
+  CHECK(r.exit_code == 0);
+  const dlc::PremotionLibrary done = dlc::PremotionLibrary::load(out, hash);
+  CHECK(done.size() == 27);
+  CHECK(done.header().complete);
+  for (const dlc::LibraryEntry& e : partial.entries()) {
+    INFO(e.id);
+    REQUIRE(done.find(e.id));
+    CHECK(done.find(e.id)->d_res == e.d_res);  // kept, not redone
+    CHECK(done.find(e.id)->stats.solve_ms == e.stats.solve_ms);
+  }
 }
