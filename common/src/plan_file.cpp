@@ -92,6 +92,9 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
                   {"edge", terrain.edge ? json(*terrain.edge) : json(nullptr)},
                   {"land_side", terrain.land_side},
                   {"obstacles", obstacles}};
+  // The pre-motion library entry that seeded the search, null on a cold start.
+  j["stats"]["library_entry"] =
+      plan.stats.warm_start ? json(plan.stats.library_entry) : json(nullptr);
   const auto d = plan.d_res.to_array();
   j["d_res"] = json(std::vector<double>(d.begin(), d.end()));
   j["energy"] = plan.evaluation.energy;

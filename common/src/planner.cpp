@@ -1,7 +1,10 @@
 #include "dlc/planner.hpp"
 
+#include <algorithm>
+
 #include "dlc/optim/lhs.hpp"
 #include "dlc/optim/population.hpp"
+#include "dlc/premotion_library.hpp"
 
 namespace dlc {
 
@@ -23,6 +26,18 @@ const char* stop_reason_name(optim::DeResult::StopReason r) {
       return "deadline";
   }
   return "?";
+}
+
+// The box of half-width radius (a fraction of each bound's width) around x, inside the bounds.
+optim::Bounds neighbourhood(const optim::Bounds& bounds, const optim::Vector& x, double radius) {
+  optim::Bounds box = bounds;
+  for (std::size_t j = 0; j < bounds.size(); ++j) {
+    const double half = radius * (bounds.upper[j] - bounds.lower[j]);
+    const double c = std::clamp(x[j], bounds.lower[j], bounds.upper[j]);
+    box.lower[j] = std::max(bounds.lower[j], c - half);
+    box.upper[j] = std::min(bounds.upper[j], c + half);
+  }
+  return box;
 }
 }  // namespace
 
@@ -58,16 +73,44 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
                                   : optim::uniform_random(problem.bounds(), n, rng);
   };
+  const LibraryEntry* entry = nullptr;
+  double entry_distance = 0;
+  if (params.warm_start.library)
+    entry = params.warm_start.library->nearest(motion_name, target, params.warm_start.threshold,
+                                               &entry_distance);
+  optim::DeResult result;
+  std::size_t generations = 0, evaluations = 0;
+  std::vector<double> history;
+  bool done = false;
   optim::Population population;
-  population.members = draw(params.population);
+  if (entry) {
+    // D_res* first, on its own: near its target it is often good enough as it is, and then the
+    // population is never drawn. Otherwise D_res* plus LHS around it; evolve repairs every member
+    // into the C-space (and evaluates D_res* once more, as a member).
+    optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
+    problem.repair(seed);
+    const double seed_fitness = problem.fitness(seed);
+    evaluations = 1;
+    if (seed_fitness <= params.de.stop_fitness) {
+      result.best = seed;
+      result.best_fitness = seed_fitness;
+      result.stop_reason = optim::DeResult::StopReason::reached_target;
+      if (params.de.record_history) history.push_back(seed_fitness);
+      done = true;
+    } else {
+      population.members =
+          optim::latin_hypercube(neighbourhood(problem.bounds(), seed, params.warm_start.radius),
+                                 params.population - 1, rng);
+      population.members.push_back(seed);
+    }
+  } else {
+    population.members = draw(params.population);
+  }
 
   // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
   const std::size_t budget = params.de.max_generations;
   const std::size_t epoch = params.restart_generations > 0 ? params.restart_generations : budget;
-  optim::DeResult result;
-  std::size_t generations = 0, evaluations = 0;
-  std::vector<double> history;
-  while (true) {
+  while (!done) {
     optim::DeParameters de_params = params.de;
     de_params.max_generations = std::min(epoch, budget - generations);
     const optim::DifferentialEvolution de(de_params);
@@ -110,7 +153,11 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   plan.stats.evaluations = result.evaluations;
   plan.stats.seed = params.seed;
   plan.stats.threads = pool ? pool->size() : 1;
-  plan.stats.warm_start = false;
+  plan.stats.warm_start = entry != nullptr;
+  if (entry) {
+    plan.stats.library_entry = entry->id;
+    plan.stats.library_distance = entry_distance;
+  }
   plan.stats.stop_reason = stop_reason_name(result.stop_reason);
   plan.stats.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();

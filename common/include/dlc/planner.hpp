@@ -14,6 +14,25 @@
 
 namespace dlc {
 
+class PremotionLibrary;
+
+// Warm start from the pre-motion library (paper section IV-A): when the library has a feasible
+// entry of the same motion whose target is within `threshold` of the requested one, its D_res* is
+// evaluated first and returned if it already meets de.stop_fitness; otherwise the initial
+// population is D_res* plus an LHS design inside a box of half-width `radius` around it
+// (normalised decision space: a fraction of each bound's width; clipped to the bounds, then
+// repaired into the C-space like every member). Without such an entry: LHS over the whole space.
+struct WarmStart {
+  const PremotionLibrary* library = nullptr;  // not owned; nullptr = cold start
+  // Largest target distance (target_distance(): m, angles in rad / 2) of a usable entry.
+  double threshold = 0.05;
+  // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width.
+  // Smaller converges faster near the entry but explores less when D_res* is far from feasible.
+  // Measured (dlc_bench --table1, 40 targets ±0.05 m, library step 0.025 m): two-leg jump median
+  // 58 ms at 0.2, 12 ms at 0.05, 4-8 ms at 0.02-0.03; at 0.01 a front jump got stuck (98 %).
+  double radius = 0.03;
+};
+
 struct PlannerParameters {
   optim::DeParameters de;  // DE knobs; stop_fitness defaults to "first feasible plan"
   // Population size NP. Larger explores more per generation (more robust on hard targets) but
@@ -30,6 +49,7 @@ struct PlannerParameters {
   std::size_t restart_generations = 0;
   JumpProblemOptions problem;
   std::uint64_t seed = 1;
+  WarmStart warm_start;
 };
 
 struct PlanStats {
@@ -38,7 +58,9 @@ struct PlanStats {
   std::size_t evaluations = 0;
   std::uint64_t seed = 0;
   std::size_t threads = 1;
-  bool warm_start = false;
+  bool warm_start = false;      // the initial population was seeded from a library entry
+  std::string library_entry;    // its id (empty on a cold start)
+  double library_distance = 0;  // target distance to that entry
   std::string stop_reason;
 };
 
