@@ -86,6 +86,11 @@ TEST_CASE("The shipped library loads and covers every motion of the catalogue", 
   const auto per_motion = lib.count_per_motion();
   for (const std::string& m : ctx.catalogue.names()) {
     INFO(m);
+    // Entries are planned on flat ground; motions with their own terrain are left out.
+    if (ctx.catalogue.get(m).default_ground_land) {
+      CHECK(per_motion.count(m) == 0);
+      continue;
+    }
     CHECK(per_motion.count(m) == 1);
     CHECK(per_motion.at(m) == dlc::library_grid(ctx.catalogue.get(m), lib.header().step).size());
   }

@@ -18,13 +18,16 @@
 
 namespace {
 
-const char* kDemoMotions[] = {"front_jump", "rear_jump", "vertical_jump", "backflip",
-                              "two_leg_jump"};
+const char* kDemoMotions[] = {"front_jump", "rear_jump",    "vertical_jump",
+                              "backflip",   "two_leg_jump", "side_jump",
+                              "side_flip",  "desk_jump",    "platform_backflip"};
 
 std::string describe_target(const dlc::Target& t) {
   char buf[96];
   if (t.apex)
     std::snprintf(buf, sizeof buf, "x %.2f, z %.2f, apex %.2f", t.x, t.z, *t.apex);
+  else if (t.roll != 0 || t.y != 0)
+    std::snprintf(buf, sizeof buf, "y %.2f, z %.2f, roll %.2f", t.y, t.z, t.roll);
   else
     std::snprintf(buf, sizeof buf, "x %.2f, z %.2f, pitch %.2f", t.x, t.z, t.pitch);
   return buf;

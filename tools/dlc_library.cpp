@@ -416,7 +416,11 @@ std::optional<std::string> check_entry(const dlc::PlannerContext& ctx, const dlc
     return "id does not match its target (expected '" + dlc::library_entry_id(spec, e.target) +
            "')";
   const dlc::PlannerParameters defaults;
-  const dlc::JumpSetup setup = dlc::standard_setup(ctx.model, e.target);
+  dlc::JumpRequest request;
+  request.target = e.target;
+  dlc::JumpSetup setup;
+  if (const std::string err = dlc::make_jump_setup(ctx.model, spec, request, &setup); !err.empty())
+    return "target invalid for " + e.motion + ": " + err;
   const dlc::JumpProblem problem(ctx.model, spec, setup, &ctx.cspace, defaults.problem);
   dlc::EvaluationOptions fine;
   fine.dt = defaults.problem.final_dt;

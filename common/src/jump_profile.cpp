@@ -144,9 +144,8 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
   const Eigen::Vector3d a = plane.axis();
   s.pitch_axis = a.y() > 1.0 - 1e-9;
   // The pitch axis keeps the planning inertia of the paper (tuned with it); about any other axis
-  // the stance uses the composite inertia of the standing robot, so the momentum the push makes
-  // is what the multibody robot carries into the flight (about roll the legs' share is large:
-  // 0.07 kg·m² planned vs ≈0.11 for the robot standing).
+  // the stance uses the composite inertia of the standing robot, consistent with the flight
+  // model's A(q) at take-off (about roll it is 0.069 kg·m², the paper's 0.07).
   if (s.pitch_axis) {
     s.inertia = model.inertia.y();
   } else {

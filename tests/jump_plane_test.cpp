@@ -1,0 +1,143 @@
+// The jump plane and the terrain: which plane a target resolves to (base, turned, mirrored), the
+// geometric facts behind it (the pairs' resultants lie in the plane, the inertia about its axis),
+// and what the planner does with platforms and windows — including a window too small to pass,
+// which must come back infeasible with the clearance group named.
+#include "dlc/jump_plane.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "dlc/planner.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+dlc::PlaneResolution resolve(const std::string& motion, const dlc::Target& t,
+                             std::optional<double> heading = std::nullopt) {
+  dlc::PlaneResolution r;
+  const std::string err =
+      dlc::resolve_jump_plane(dlc_test::context().catalogue.get(motion), t, heading, 0.0, &r);
+  INFO(err);
+  REQUIRE(err.empty());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("Targets resolve to the base, turned or mirrored plane", "[plane]") {
+  dlc::Target t;
+  t.x = 0.5;
+  t.z = 0.28;
+  dlc::PlaneResolution r = resolve("front_jump", t);
+  CHECK(r.plane.heading == Approx(0.0).margin(1e-12));
+  CHECK(r.u == Approx(0.5));
+  // A target off the body axis turns the plane through it.
+  t.x = 0.4;
+  t.y = 0.2;
+  r = resolve("front_jump", t);
+  CHECK(r.plane.heading == Approx(std::atan2(0.2, 0.4)));
+  CHECK(r.u == Approx(std::hypot(0.4, 0.2)));
+  // A side jump to the right is the left one mirrored: e_u = −y, u > 0.
+  dlc::Target side;
+  side.y = -0.3;
+  side.z = 0.28;
+  r = resolve("side_jump", side);
+  CHECK(r.mirrored);
+  CHECK(r.plane.heading == Approx(-kPi / 2));
+  CHECK(r.u == Approx(0.3));
+  // Side flips: roll +2π in e_u = +y (θ = −roll = −2π), the left flip roll −2π mirrored.
+  dlc::Target flip;
+  flip.z = 0.26;
+  flip.roll = 2 * kPi;
+  r = resolve("side_flip", flip);
+  CHECK_FALSE(r.mirrored);
+  CHECK(r.theta == Approx(-2 * kPi));
+  flip.roll = -2 * kPi;
+  r = resolve("side_flip", flip);
+  CHECK(r.mirrored);
+  CHECK(r.theta == Approx(-2 * kPi));
+}
+
+TEST_CASE("Targets that fit no plane of the motion are refused with the reason", "[plane]") {
+  const dlc::MotionSpec& front = dlc_test::context().catalogue.get("front_jump");
+  dlc::PlaneResolution r;
+  dlc::Target t = front.default_target;
+  t.y = 0.2;
+  CHECK_THAT(dlc::resolve_jump_plane(front, t, 0.0, 0.0, &r),
+             Catch::Matchers::Contains("off the jump plane"));
+  t = front.default_target;
+  t.roll = 0.3;
+  CHECK_THAT(dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r),
+             Catch::Matchers::Contains("roll"));
+  t = front.default_target;
+  t.x = 1.5;
+  CHECK_THAT(dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r),
+             Catch::Matchers::Contains("outside the range"));
+  // Without range enforcement the same target is accepted (the planner judges it).
+  CHECK(dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r, false).empty());
+}
+
+TEST_CASE("Each pair's resultant lies in the jump plane; a plane outside the feet is refused",
+          "[plane]") {
+  const dlc::RobotModel& m = dlc_test::context().model;
+  for (double heading : {0.0, 0.3, -0.4, kPi / 2, -kPi / 2, 1.2}) {
+    INFO("heading " << heading);
+    const dlc::JumpSetup s = dlc::stand_setup(m, dlc::JumpPlane{heading});
+    for (bool front : {true, false}) {
+      double n = 0, share = 0;
+      for (int leg = 0; leg < dlc::kLegs; ++leg) {
+        if (s.leading[leg] != front) continue;
+        n += s.share[leg] * s.plane.n_of(s.feet[leg]);
+        share += s.share[leg];
+        CHECK(s.share[leg] >= 0.0);
+      }
+      CHECK(share == Approx(1.0));
+      CHECK(n == Approx(0.0).margin(1e-12));  // no moment out of the plane
+    }
+    CHECK(s.pair_u_front > s.pair_u_rear);
+  }
+  // Sagittal: the paper's pitch inertia; coronal: the standing robot's composite roll inertia,
+  // several times the trunk's own (the legs stand out to the sides), close to the paper's
+  // single-body 0.07 kg·m².
+  CHECK(dlc::stand_setup(m, dlc::JumpPlane{0.0}).inertia == Approx(m.inertia.y()));
+  const double roll = dlc::stand_setup(m, dlc::JumpPlane{kPi / 2}).inertia;
+  CHECK(roll > 3 * m.body_ixx);
+  CHECK(roll == Approx(m.inertia.x()).epsilon(0.2));
+  // At 45° the plane passes outside the front feet.
+  CHECK_THROWS_WITH(dlc::stand_setup(m, dlc::JumpPlane{kPi / 4}),
+                    Catch::Matchers::Contains("cannot push in the plane"));
+}
+
+TEST_CASE("A window too small to pass is infeasible with the clearance group named",
+          "[plane][planner]") {
+  dlc::JumpRequest request = dlc::default_request(dlc_test::context().catalogue.get("front_jump"));
+  // A 0.1 m opening at 0.45–0.55 m, where a 0.1 m-high body with legs cannot fit.
+  request.terrain.obstacles = {{{0.28, 0.33}, {0.55, 2.0}}, {{0.28, 0.33}, {-0.1, 0.45}}};
+  dlc::PlannerParameters params;
+  params.seed = 3;
+  params.de.max_generations = 60;
+  const dlc::Plan p =
+      dlc::plan_jump(dlc_test::context(), "front_jump", request, params, &dlc_test::pool());
+  CHECK_FALSE(p.feasible);
+  CHECK(p.violated_group == static_cast<int>(dlc::ConstraintGroup::flight));
+  CHECK(p.evaluation.violation[4] > 0);
+}
+
+TEST_CASE("A desk jump lands on the desk, feet past its edge", "[plane][planner]") {
+  const dlc::MotionSpec& desk = dlc_test::context().catalogue.get("desk_jump");
+  const dlc::JumpRequest request = dlc::default_request(desk);
+  REQUIRE(request.terrain.edge);
+  dlc::PlannerParameters params;
+  params.seed = 2;
+  params.de.max_generations = 600;
+  const dlc::Plan p =
+      dlc::plan_jump(dlc_test::context(), "desk_jump", request, params, &dlc_test::pool());
+  REQUIRE(p.feasible);
+  CHECK(p.landing.reachable);
+  CHECK(p.target.z == Approx(request.terrain.ground_land + desk.default_target.z));
+  // The touchdown CoM is above the desk by the catalogue's landing height.
+  const dlc::CoMState td = p.profile.state(p.profile.t3);
+  CHECK(td.pos.z - p.setup.terrain.ground_land == Approx(desk.default_target.z).margin(1e-6));
+}
