@@ -51,7 +51,7 @@ TEST_CASE("dlc_plan rejects invalid input with exit code 2 and a message", "[cli
        "--motion front_jump --y 0.2 --heading 0",
        {"off the jump plane"}},
       {"roll in a sagittal motion", "--motion front_jump --roll 0.3", {"roll ="}},
-      {"a desk without its edge", "--motion front_jump --ground-land 0.2", {"--edge"}},
+      {"a desk without its edge", "--motion front_jump --ground-land 0.2", {"edge"}},
   };
   for (const BadInput& c : cases) {
     const dlc_test::ToolRun r = dlc_test::run_tool(dir, "dlc_plan", c.args + " --out " + out);
@@ -105,4 +105,50 @@ TEST_CASE("dlc_plan exit code 3 means a best-effort plan, still written and flag
   CHECK(j.at("violated_group").is_null() == (r.exit_code == 0));
   CHECK(r.exit_code == 3);
   if (r.exit_code == 3) CHECK(j.at("violated_group").is_string());
+}
+
+TEST_CASE("dlc_plan --sequence chains jumps, each from where the previous one landed", "[cli]") {
+  dlc_test::TempDir dir("cli_sequence");
+  const std::string seq = dir.file("seq.json"), out = dir.file("plans");
+  dlc_test::write_text(seq, R"({"settle_time": 0.5, "jumps": [
+      {"motion": "front_jump", "x": 0.4},
+      {"motion": "desk_jump", "ground_land": 0.2, "edge": 0.35, "x": 0.6},
+      {"motion": "vertical_jump", "apex": 0.75}]})");
+  const dlc_test::ToolRun r =
+      dlc_test::run_tool(dir, "dlc_plan", "--sequence " + seq + " --seed 2 --out " + out);
+  INFO("stderr: " << r.err << "\nstdout: " << r.out);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 3));
+  const nlohmann::json chain = nlohmann::json::parse(dlc_test::read_text(out + "/sequence.json"));
+  CHECK(chain.at("schema") == "dlc.sequence/1");
+  const nlohmann::json& jumps = chain.at("jumps");
+  REQUIRE(jumps.size() == 3u);
+  // Frames: the second jump starts 0.4 m ahead, the third 0.6 m further and 0.2 m higher.
+  CHECK(jumps[1].at("world_offset")[0].get<double>() == Approx(0.4));
+  CHECK(jumps[2].at("world_offset")[0].get<double>() == Approx(1.0));
+  CHECK(jumps[2].at("world_offset")[2].get<double>() == Approx(0.2));
+  CHECK(chain.at("end_position")[2].get<double>() == Approx(0.2));
+  double previous_touchdown = -1;
+  for (const nlohmann::json& jmp : jumps) {
+    const nlohmann::json plan =
+        nlohmann::json::parse(dlc_test::read_text(out + "/" + jmp.at("plan").get<std::string>()));
+    CHECK(plan.at("schema") == "dlc.plan/1");
+    CHECK(plan.at("motion") == jmp.at("motion"));
+    CHECK(plan.at("feasible") == jmp.at("feasible"));
+    // Each jump starts after the previous touchdown plus the settle time.
+    CHECK(jmp.at("start_time").get<double>() >= previous_touchdown + 0.5 - 1e-9);
+    previous_touchdown = jmp.at("touchdown_time").get<double>();
+  }
+  // The desk jump's plan records its terrain.
+  const nlohmann::json desk = nlohmann::json::parse(
+      dlc_test::read_text(out + "/" + jumps[1].at("plan").get<std::string>()));
+  CHECK(desk.at("terrain").at("ground_land").get<double>() == Approx(0.2));
+
+  // A bad jump anywhere is refused before anything is planned, naming the jump.
+  dlc_test::write_text(seq, R"({"jumps": [{"motion": "front_jump"}, {"motion": "moonwalk"}]})");
+  const std::string out2 = dir.file("plans2");
+  const dlc_test::ToolRun bad =
+      dlc_test::run_tool(dir, "dlc_plan", "--sequence " + seq + " --out " + out2);
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("moonwalk"));
+  CHECK_FALSE(std::filesystem::exists(out2 + "/sequence.json"));
 }

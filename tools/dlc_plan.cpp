@@ -13,7 +13,8 @@
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
-#include "dlc/target_sampling.hpp"
+#include "dlc/request_fields.hpp"
+#include "plan/sequence.hpp"
 
 namespace {
 std::string fmt_opt(const std::optional<double>& v) {
@@ -50,6 +51,10 @@ int main(int argc, char** argv) {
   app.add_option("--random-target", random_target,
                  "draw the target (and a platform motion's landing height) uniformly from the "
                  "motion's documented range with this seed; target flags given override it");
+  std::string sequence_file;
+  app.add_option("--sequence", sequence_file,
+                 "plan the jumps of a JSON sequence file in a row, each from where the previous "
+                 "one landed; --out is then a directory");
   bool list_motions = false;
   app.add_flag("--list-motions", list_motions, "print the catalogue's motion names and exit");
   bool beyond_range = false;
@@ -106,8 +111,8 @@ int main(int argc, char** argv) {
     for (const std::string& name : ctx.catalogue.names()) std::printf("%s\n", name.c_str());
     return 0;
   }
-  if (motion.empty()) {
-    std::cerr << "dlc_plan: --motion is required\n";
+  if (motion.empty() && sequence_file.empty()) {
+    std::cerr << "dlc_plan: --motion (or --sequence) is required\n";
     return 2;
   }
   // The library: the one asked for must load; the shipped one is used when it is there.
@@ -134,73 +139,6 @@ int main(int argc, char** argv) {
       !(params.warm_start.radius > 0 && params.warm_start.radius <= 1)) {
     std::cerr << "dlc_plan: --library-threshold must be >= 0 and --library-radius in (0, 1]\n";
     return 2;
-  }
-  if (!ctx.catalogue.contains(motion)) {
-    try {
-      ctx.catalogue.get(motion);
-    } catch (const std::exception& e) {
-      std::cerr << "dlc_plan: " << e.what() << "\n";
-    }
-    return 2;
-  }
-  const dlc::MotionSpec& spec = ctx.catalogue.get(motion);
-  dlc::JumpRequest request;
-  request.heading = heading;
-  request.enforce_ranges = !beyond_range;
-  if (random_target) {
-    dlc::optim::Rng rng(*random_target);
-    const dlc::JumpRequest drawn = dlc::draw_request(spec, rng);
-    if (!ground_land && !edge) {
-      ground_land = drawn.terrain.ground_land;
-      edge = drawn.terrain.edge;
-    }
-    const dlc::Target& t = drawn.target;
-    if (!x) x = t.x;
-    if (!y) y = t.y;
-    if (!z) z = t.z;
-    if (!roll) roll = t.roll;
-    if (!pitch) pitch = t.pitch;
-    if (!apex && t.apex) apex = t.apex;
-  }
-  // A platform motion brings its own terrain unless the request gives one.
-  if (!ground_land && !edge && spec.default_ground_land) {
-    ground_land = spec.default_ground_land;
-    edge = spec.default_edge;
-  }
-  request.terrain.ground_land = ground_land.value_or(0.0);
-  request.terrain.edge = edge;
-  if (!obstacles_file.empty()) {
-    try {
-      request.terrain.obstacles = dlc::load_obstacles_json(obstacles_file);
-    } catch (const std::exception& e) {
-      std::cerr << "dlc_plan: " << e.what() << "\n";
-      return 2;
-    }
-  }
-  if (ground_land && *ground_land != 0 && !edge) {
-    std::cerr << "dlc_plan: --ground-land needs --edge (where the landing ground begins)\n";
-    return 2;
-  }
-  // The default target is on the landing ground.
-  dlc::Target target = spec.default_target;
-  target.z += request.terrain.ground_land;
-  if (target.apex) *target.apex += request.terrain.ground_land;
-  if (z) *z += 0.0;  // --z is a world height
-  if (x) target.x = *x;
-  if (y) target.y = *y;
-  if (z) target.z = *z;
-  if (roll) target.roll = *roll;
-  if (pitch) target.pitch = *pitch;
-  if (yaw) target.yaw = *yaw;
-  if (apex) target.apex = *apex;
-  request.target = target;
-  {
-    dlc::JumpSetup probe;
-    if (const std::string err = dlc::make_jump_setup(ctx.model, spec, request, &probe);
-        !err.empty()) {
-      std::cerr << "dlc_plan: invalid request for " << motion << ": " << err << "\n";
-      return 2;
-    }
   }
   if (dt && !(*dt >= 1e-4 && *dt <= 0.02)) {
     std::cerr << "dlc_plan: --dt must be within [0.0001, 0.02] s\n";
@@ -242,6 +180,40 @@ int main(int argc, char** argv) {
   }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   dlc::optim::ThreadPool pool(threads);
+  if (!sequence_file.empty()) {
+    if (!out.empty()) std::filesystem::create_directories(out);
+    return dlc::plan_tool::run_sequence(ctx, params, pool, sequence_file, out,
+                                        dt.value_or(1.0 / ctx.model.control_rate_hz), deadline_ms);
+  }
+  if (!ctx.catalogue.contains(motion)) {
+    try {
+      ctx.catalogue.get(motion);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_plan: " << e.what() << "\n";
+    }
+    return 2;
+  }
+  const dlc::MotionSpec& spec = ctx.catalogue.get(motion);
+  dlc::RequestFields fields;
+  fields.x = x, fields.y = y, fields.z = z, fields.roll = roll, fields.pitch = pitch;
+  fields.yaw = yaw, fields.apex = apex, fields.heading = heading;
+  fields.ground_land = ground_land, fields.edge = edge;
+  fields.beyond_range = beyond_range;
+  fields.random_target = random_target;
+  if (!obstacles_file.empty()) {
+    try {
+      fields.obstacles = dlc::load_obstacles_json(obstacles_file);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_plan: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  dlc::JumpRequest request;
+  if (const std::string err = dlc::build_request(ctx.model, spec, fields, &request); !err.empty()) {
+    std::cerr << "dlc_plan: invalid request for " << motion << ": " << err << "\n";
+    return 2;
+  }
+  const dlc::Target& target = request.target;
   const dlc::Plan plan = dlc::plan_jump(ctx, motion, request, params, &pool);
 
   std::printf("motion          %s\n", motion.c_str());

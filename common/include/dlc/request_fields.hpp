@@ -1,0 +1,29 @@
+#pragma once
+// A jump request as a user writes it (command-line flags, a sequence file, a network request):
+// optional target fields over the motion's defaults, optional terrain. One place decides the
+// defaults, so every front end plans the same jump for the same fields.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dlc/jump_profile.hpp"
+
+namespace dlc {
+
+struct RequestFields {
+  std::optional<double> x, y, z, roll, pitch, yaw, apex;  // world target fields
+  std::optional<double> heading;                          // jump plane yaw
+  std::optional<double> ground_land, edge;  // landing ground relative to the start ground
+  std::vector<Obstacle> obstacles;
+  bool beyond_range = false;                   // plan targets outside the documented range
+  std::optional<std::uint64_t> random_target;  // draw unset fields from the motion's range
+};
+
+// Defaults: the motion's default target, on its own terrain (platform motions) unless a ground
+// height or an edge is given; the default height is above the landing ground; explicit fields
+// override. Returns an empty string on success, else what is wrong (the field and why).
+std::string build_request(const RobotModel& model, const MotionSpec& motion,
+                          const RequestFields& fields, JumpRequest* out);
+
+}  // namespace dlc
