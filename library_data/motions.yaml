@@ -101,6 +101,7 @@ motions:
     range: {u: [0.0, 0.4], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
+    landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal

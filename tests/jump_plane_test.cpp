@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "dlc/flight_momentum.hpp"
 #include "dlc/planner.hpp"
 #include "test_support.hpp"
 
@@ -140,4 +141,18 @@ TEST_CASE("A desk jump lands on the desk, feet past its edge", "[plane][planner]
   // The touchdown CoM is above the desk by the catalogue's landing height.
   const dlc::CoMState td = p.profile.state(p.profile.t3);
   CHECK(td.pos.z - p.setup.terrain.ground_land == Approx(desk.default_target.z).margin(1e-6));
+}
+
+TEST_CASE("The 3-D flight momentum about +y equals the sagittal model", "[plane]") {
+  // Two independent formulations of the same physics must agree where both apply.
+  const dlc::RobotModel& m = dlc_test::context().model;
+  std::array<Eigen::Vector3d, dlc::kLegs> q, qd;
+  q.fill(Eigen::Vector3d(0.0, -0.8, 1.6));
+  qd.fill(Eigen::Vector3d(0.0, 10.0, -20.0));
+  const dlc::SagittalMomentum a = dlc::sagittal_momentum(m, q, qd);
+  const dlc::SagittalMomentum b = dlc::axis_momentum(m, Eigen::Vector3d(0, 1, 0), q, qd);
+  CHECK(b.coupling == Approx(a.coupling).epsilon(1e-4));
+  // The composite inertia differs only by the abad links' offset along y (the sagittal model
+  // puts them at the hip location, as does axis_momentum) — equal here.
+  CHECK(b.inertia == Approx(a.inertia).epsilon(1e-3));
 }

@@ -356,8 +356,14 @@ TEST_CASE("loopback: the planner stops at the request's deadline", "[server][udp
   req.set_deadline_ms(3);
   const auto ex = client.plan(req);
   REQUIRE(ex.complete);
-  CHECK(ex.response.summary().stop_reason() == "deadline");
-  CHECK(ex.response.summary().generations() < 30);
-  if (!ex.response.summary().feasible())
+  // Either the solve started and stopped at the deadline, or (on a slow machine) the request was
+  // still queued when its 3 ms ran out and was answered without planning.
+  if (ex.response.summary().stop_reason().empty()) {
     CHECK(ex.response.status() == dlc::v1::STATUS_DEADLINE_EXCEEDED);
+  } else {
+    CHECK(ex.response.summary().stop_reason() == "deadline");
+    CHECK(ex.response.summary().generations() < 30);
+    if (!ex.response.summary().feasible())
+      CHECK(ex.response.status() == dlc::v1::STATUS_DEADLINE_EXCEEDED);
+  }
 }

@@ -49,7 +49,8 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
   const PlanarState& t = setup.target_plane;
   const Eigen::Matrix3d R = setup.plane.rotation(t.theta);
   const Eigen::Vector3d com = setup.plane.to_world(t.x, t.z);
-  const Eigen::Vector3d lead = model.landing_foot_lead * touchdown_vx * setup.plane.e_u();
+  const double lead_time = motion.landing_foot_lead.value_or(model.landing_foot_lead);
+  const Eigen::Vector3d lead = lead_time * touchdown_vx * setup.plane.e_u();
   const double ground = setup.terrain.ground_land;
   for (int leg = 0; leg < kLegs; ++leg) {
     out.lands[leg] = motion.landing == Landing::four_feet || !setup.leading[leg];

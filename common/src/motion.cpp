@@ -138,6 +138,8 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
               interval(terrain["range_ground_land"], path, where + "terrain.range_ground_land");
       }
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
+      if (n["landing_foot_lead"])
+        m.landing_foot_lead = number(n["landing_foot_lead"], path, where + "landing_foot_lead");
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");

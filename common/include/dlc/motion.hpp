@@ -61,6 +61,9 @@ struct MotionSpec {
   // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
   // that still pitches forward hits with the front feet first and tips over (group 5).
   double max_touchdown_pitch_rate = 1e9;
+  // s: how far ahead of the hips (per m/s of touchdown speed) the landing feet go, when the
+  // motion needs other than the robot's default (a sideways landing has a narrow support base).
+  std::optional<double> landing_foot_lead;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // Empty when the target fits the motion on flat ground with an automatic plane; otherwise a
