@@ -115,29 +115,39 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
     phase(push, p.t1, p.t2, p.phase2.front_contact, p.phase2.rear_contact);
     phase("flight", p.t2, p.t3, false, false);
   }
-  j["robot"] = {{"mass", model.mass},
-                {"inertia", vec(model.inertia)},
-                {"mu", model.mu},
-                {"torque_limits", vec(model.torque_limit)},
-                {"velocity_limit", model.joint_speed_limit},
-                {"joint_min", vec(model.joint_min)},
-                {"joint_max", vec(model.joint_max)},
-                {"gravity", model.gravity},
-                // The multibody details behind the flight model: in flight the whole robot's
-                // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
-                {"links",
-                 {{"hip_offset", vec(model.hip_offset)},
-                  {"thigh", model.l2},
-                  {"body", {{"mass", model.mass_body}, {"iyy", model.body_iyy}}},
-                  {"abad", {{"mass", model.mass_abad}, {"iyy", model.abad_iyy}}},
-                  {"hip",
-                   {{"mass", model.mass_hip},
-                    {"iyy", model.hip_iyy},
-                    {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
-                  {"knee",
-                   {{"mass", model.mass_knee},
-                    {"iyy", model.knee_iyy},
-                    {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
+  j["robot"] = {
+      {"mass", model.mass},
+      {"inertia", vec(model.inertia)},
+      {"mu", model.mu},
+      {"torque_limits", vec(model.torque_limit)},
+      {"velocity_limit", model.joint_speed_limit},
+      {"joint_min", vec(model.joint_min)},
+      {"joint_max", vec(model.joint_max)},
+      {"gravity", model.gravity},
+      // The multibody details behind the flight model: in flight the whole robot's
+      // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
+      // Roll inertias and the leg's lateral geometry are there for the planes whose
+      // axis is not the pitch axis (coronal, turned).
+      {"links",
+       {{"hip_offset", vec(model.hip_offset)},
+        {"abad_link", model.l1},
+        {"knee_offset_y", model.l4},
+        {"thigh", model.l2},
+        {"shank", model.l3},
+        {"body", {{"mass", model.mass_body}, {"iyy", model.body_iyy}, {"ixx", model.body_ixx}}},
+        {"abad", {{"mass", model.mass_abad}, {"iyy", model.abad_iyy}, {"ixx", model.abad_ixx}}},
+        {"hip",
+         {{"mass", model.mass_hip},
+          {"iyy", model.hip_iyy},
+          {"ixx", model.hip_ixx},
+          {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
+        {"knee",
+         {{"mass", model.mass_knee},
+          {"iyy", model.knee_iyy},
+          {"ixx", model.knee_ixx},
+          {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
+  // The inertia the stance dynamics turn the trunk with about the plane axis (JumpSetup::inertia).
+  j["plane_inertia"] = setup.inertia;
   j["dt"] = dt;
   j["samples"] = json::array();
   if (plan.evaluation.transformed) {
