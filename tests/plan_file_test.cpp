@@ -792,23 +792,10 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(err_p < 2e-3);
   CHECK(err_v < 1e-2);
   CHECK(err_th_stance < 5e-3);
-  bool spin_free_flight = false;  // the file's flight leaves the link spin out (planner bug)
-  if (err_th_flight < 5e-3 && err_om_flight < 2e-2) {
-    SUCCEED("flight conserves the angular momentum about a");
-  } else if (err_th_ns < 5e-3 && err_om_ns < 2e-2) {
-    spin_free_flight = true;
-    // The file conserves the momentum only without the links' spin relative to the trunk: the
-    // planner's axis_momentum (common/src/flight_momentum.cpp) leaves it out, which its
-    // sagittal model (and physics) does not.
-    WARN(motion << " " << args
-                << ": the flight conserves the angular momentum about a only without the links' "
-                   "spin relative to the trunk (planner bug: axis_momentum omits "
-                   "-sum I_k qdot_rel,k); with it |dtheta| "
-                << err_th_flight << " rad, |domega| " << err_om_flight << " rad/s");
-  } else {
-    CHECK(err_th_flight < 5e-3);
-    CHECK(err_om_flight < 2e-2);
-  }
+  // The flight conserves the whole robot's angular momentum about a, the links' spin included
+  // (the spin-free variant above is printed to tell a missing spin term from other errors).
+  CHECK(err_th_flight < 5e-3);
+  CHECK(err_om_flight < 2e-2);
   // The waypoints of d_res are where the re-integrated body is at t1/2, t1 and t2 (plane
   // coordinates: u along e_u from the world origin under the start CoM, z, θ).
   for (int w = 0; w < 3; ++w) {
@@ -843,18 +830,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(std::abs(land.p.x() - target["x"].get<double>()) < 0.02);
   CHECK(std::abs(land.p.y() - target["y"].get<double>()) < 0.02);
   CHECK(std::abs(land.p.z() - target["z"].get<double>()) < 0.02);
-  if (spin_free_flight) {
-    // The file reaches its target in the planner's (spin-free) flight model; the physical one
-    // lands elsewhere.
-    INFO("spin-free landing theta " << th_ns);
-    CHECK(std::abs(th_ns - target_theta) < 0.05);
-    if (std::abs(land.theta - target_theta) >= 0.05)
-      WARN(motion << " " << args << ": with the links' spin the trunk lands at theta " << land.theta
-                  << " instead of " << target_theta << " (" << land.theta - target_theta
-                  << " rad off)");
-  } else {
-    CHECK(std::abs(land.theta - target_theta) < 0.05);
-  }
+  CHECK(std::abs(land.theta - target_theta) < 0.05);
   if (target["apex"].is_number()) {
     const double apex = takeoff.p.z() + takeoff.v.z() * takeoff.v.z() / (2 * f.gravity);
     CHECK(std::abs(apex - target["apex"].get<double>()) < 0.02);
