@@ -7,10 +7,6 @@
 namespace dlc {
 namespace {
 
-// Swing timing as shares of the time in the air: 40 % to tuck, 40 % to extend to the landing pose,
-// the last 20 % held at the landing pose so the legs are settled at touchdown.
-constexpr double kTuckShare = 0.4;
-constexpr double kExtendShare = 0.4;
 
 // Quintic from (q0, v0, 0) to (q1, 0, 0) over T, evaluated at s ∈ [0, T].
 void quintic(const Eigen::Vector3d& q0, const Eigen::Vector3d& v0, const Eigen::Vector3d& q1,
@@ -38,8 +34,12 @@ void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
   const double s = std::max(0.0, t - t_liftoff);
   if (s < tuck_duration) {
     quintic(q_liftoff, qd_liftoff, q_tuck, tuck_duration, s, q, qd);
+  } else if (s < tuck_duration + hold_duration) {
+    *q = q_tuck;
+    qd->setZero();
   } else {
-    quintic(q_tuck, Eigen::Vector3d::Zero(), q_land, extend_duration, s - tuck_duration, q, qd);
+    quintic(q_tuck, Eigen::Vector3d::Zero(), q_land, extend_duration,
+            s - tuck_duration - hold_duration, q, qd);
   }
 }
 
@@ -106,8 +106,11 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     stance_leg(com, setup_.plane.rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
     LegSwing& sw = swing_[leg];
     sw.t_liftoff = t_lo;
-    sw.tuck_duration = kTuckShare * (profile_.t3 - t_lo);
-    sw.extend_duration = kExtendShare * (profile_.t3 - t_lo);
+    // Shares of this leg's time in the air (the default: 40 % to tuck, 40 % to extend, the last
+    // 20 % held at the landing pose so the legs are settled at touchdown).
+    sw.tuck_duration = setup_.swing_tuck * (profile_.t3 - t_lo);
+    sw.hold_duration = setup_.swing_hold * (profile_.t3 - t_lo);
+    sw.extend_duration = setup_.swing_extend * (profile_.t3 - t_lo);
     sw.q_liftoff = ls.q;
     sw.qd_liftoff = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
     sw.q_tuck = model_.tuck_joints;

@@ -179,6 +179,9 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
     return e.what();
   }
   out->base_plane = motion.plane;
+  out->swing_tuck = motion.swing_tuck;
+  out->swing_hold = motion.swing_hold;
+  out->swing_extend = motion.swing_extend;
   out->mirrored = r.mirrored;
   out->target = request.target;
   out->target_plane = {r.u, r.z, r.theta};
@@ -203,6 +206,7 @@ JumpRequest default_request(const MotionSpec& motion) {
   }
   r.target.z += r.terrain.ground_land;
   if (r.target.apex) *r.target.apex += r.terrain.ground_land;
+  for (const auto& o : motion.default_obstacles) r.terrain.obstacles.push_back({o[0], o[1]});
   return r;
 }
 

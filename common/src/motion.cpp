@@ -137,6 +137,22 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
           m.range_ground_land =
               interval(terrain["range_ground_land"], path, where + "terrain.range_ground_land");
       }
+      if (const YAML::Node obstacles = n["obstacles"]) {
+        if (!obstacles.IsSequence()) fail(path, "'" + where + "obstacles' must be a list");
+        for (std::size_t i = 0; i < obstacles.size(); ++i) {
+          const std::string key = where + "obstacles[" + std::to_string(i) + "].";
+          m.default_obstacles.push_back({interval(obstacles[i]["u"], path, key + "u"),
+                                         interval(obstacles[i]["z"], path, key + "z")});
+        }
+      }
+      if (const YAML::Node swing = n["swing"]) {
+        m.swing_tuck = number(swing["tuck"], path, where + "swing.tuck");
+        m.swing_hold = swing["hold"] ? number(swing["hold"], path, where + "swing.hold") : 0.0;
+        m.swing_extend = number(swing["extend"], path, where + "swing.extend");
+        if (!(m.swing_tuck > 0 && m.swing_hold >= 0 && m.swing_extend > 0 &&
+              m.swing_tuck + m.swing_hold + m.swing_extend <= 1.0 + 1e-9))
+          fail(path, "'" + where + "swing' shares must be positive and sum to at most 1");
+      }
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["landing_foot_lead"])
         m.landing_foot_lead = number(n["landing_foot_lead"], path, where + "landing_foot_lead");

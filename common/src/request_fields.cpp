@@ -35,7 +35,10 @@ std::string build_request(const RobotModel& model, const MotionSpec& spec, const
   r.enforce_ranges = !f.beyond_range;
   r.terrain.ground_land = f.ground_land.value_or(0.0);
   r.terrain.edge = f.edge;
+  // A window motion brings its own obstacles unless the request gives some.
   r.terrain.obstacles = f.obstacles;
+  if (r.terrain.obstacles.empty())
+    for (const auto& o : spec.default_obstacles) r.terrain.obstacles.push_back({o[0], o[1]});
   // The default target is on the landing ground; an explicit z is a world height.
   Target& t = r.target;
   t = spec.default_target;

@@ -63,6 +63,8 @@ struct JumpSetup {
   Terrain terrain;
   Target target;             // CoM at touchdown (world)
   PlanarState target_plane;  // the same in plane coordinates
+  // Leg swing shares of the time in the air (MotionSpec::swing_*).
+  double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
 
   // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
   // mirror image; coronal plane: the same joint motion at the other end of the body); all four

@@ -57,6 +57,12 @@ struct MotionSpec {
   // documented for.
   std::optional<double> default_ground_land, default_edge;
   std::optional<Interval> range_ground_land;
+  // Default obstacles (a window motion): rectangles in the jump plane, u then z.
+  std::vector<std::array<Interval, 2>> default_obstacles;
+  // Leg swing in the air, as shares of each leg's time in the air: fold to the tuck pose, hold
+  // it (to pass a window's lower bar), unfold to the landing pose; the rest is held at the landing
+  // pose so the legs are settled at touchdown.
+  double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
   double energy_ref = 50;
   // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
   // that still pitches forward hits with the front feet first and tips over (group 5).
