@@ -13,6 +13,7 @@
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
+#include "dlc/request_defaults.hpp"
 #include "dlc/target_sampling.hpp"
 
 namespace {
@@ -144,9 +145,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const dlc::MotionSpec& spec = ctx.catalogue.get(motion);
-  dlc::JumpRequest request;
-  request.heading = heading;
-  request.enforce_ranges = !beyond_range;
   if (random_target) {
     dlc::optim::Rng rng(*random_target);
     const dlc::JumpRequest drawn = dlc::draw_request(spec, rng);
@@ -162,38 +160,34 @@ int main(int argc, char** argv) {
     if (!pitch) pitch = t.pitch;
     if (!apex && t.apex) apex = t.apex;
   }
-  // A platform motion brings its own terrain unless the request gives one.
-  if (!ground_land && !edge && spec.default_ground_land) {
-    ground_land = spec.default_ground_land;
-    edge = spec.default_edge;
+  if (ground_land && *ground_land != 0 && !edge) {
+    std::cerr << "dlc_plan: --ground-land needs --edge (where the landing ground begins)\n";
+    return 2;
   }
-  request.terrain.ground_land = ground_land.value_or(0.0);
-  request.terrain.edge = edge;
+  // Defaults (a platform motion's own terrain, the default target on the landing ground) as
+  // everywhere else a request is made: dlc/request_defaults.hpp.
+  dlc::RequestFields fields;
+  fields.x = x;
+  fields.y = y;
+  fields.z = z;  // --z is a world height
+  fields.roll = roll;
+  fields.pitch = pitch;
+  fields.yaw = yaw;
+  fields.apex = apex;
+  fields.heading = heading;
+  fields.ground_land = ground_land;
+  fields.edge = edge;
+  fields.enforce_ranges = !beyond_range;
   if (!obstacles_file.empty()) {
     try {
-      request.terrain.obstacles = dlc::load_obstacles_json(obstacles_file);
+      fields.obstacles = dlc::load_obstacles_json(obstacles_file);
     } catch (const std::exception& e) {
       std::cerr << "dlc_plan: " << e.what() << "\n";
       return 2;
     }
   }
-  if (ground_land && *ground_land != 0 && !edge) {
-    std::cerr << "dlc_plan: --ground-land needs --edge (where the landing ground begins)\n";
-    return 2;
-  }
-  // The default target is on the landing ground.
-  dlc::Target target = spec.default_target;
-  target.z += request.terrain.ground_land;
-  if (target.apex) *target.apex += request.terrain.ground_land;
-  if (z) *z += 0.0;  // --z is a world height
-  if (x) target.x = *x;
-  if (y) target.y = *y;
-  if (z) target.z = *z;
-  if (roll) target.roll = *roll;
-  if (pitch) target.pitch = *pitch;
-  if (yaw) target.yaw = *yaw;
-  if (apex) target.apex = *apex;
-  request.target = target;
+  const dlc::JumpRequest request = dlc::resolve_request(spec, fields);
+  const dlc::Target& target = request.target;
   {
     dlc::JumpSetup probe;
     if (const std::string err = dlc::make_jump_setup(ctx.model, spec, request, &probe);
