@@ -3,7 +3,8 @@
 bind: 127.0.0.1            # address to listen on; 0.0.0.0 for every interface
 port: 7600                 # UDP port
 # data_dir: library_data   # robot, motion catalogue and C-space tables (default: the build's)
-# library_dir: ...         # pre-motion library (checked to exist; not used yet)
+# library_dir: ...         # pre-motion library (default: the shipped <data_dir>/premotion)
+# use_library: true        # false = no library: every plan is cold (--no-library)
 # key_file: ...            # default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key
 solver_threads: 1          # concurrent solves (--threads)
 planner_threads: 0         # fitness threads per solve; 0 = cores / solver_threads

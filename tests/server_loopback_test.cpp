@@ -4,8 +4,12 @@
 
 #include <boost/asio.hpp>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 #include <thread>
 
+#include "dlc/plan_file.hpp"
+#include "dlc/premotion_library.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
@@ -222,27 +226,159 @@ TEST_CASE("loopback: a full queue answers busy, and the client's retry gets serv
   CHECK(solves == 3);
 }
 
-TEST_CASE("loopback: bad requests and unsupported terrain are answered with the reason",
+TEST_CASE("loopback: bad requests are answered with the reason, and the server keeps serving",
           "[server][udp]") {
   Server s;
   dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  auto expect_bad = [&](const dlc::v1::PlanRequest& req, const std::string& mention) {
+    const auto ex = client.plan(req);
+    REQUIRE(ex.complete);
+    CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+    CHECK_THAT(ex.response.error(), Catch::Contains(mention));
+    CHECK(ex.response.trajectory().samples_size() == 0);
+  };
   auto req = vertical_jump_request();
-  req.mutable_terrain()->set_ground_land(0.2);
-  auto ex = client.plan(req);
-  REQUIRE(ex.complete);
-  CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
-  CHECK_THAT(ex.response.error(), Catch::Contains("ground_land is not supported yet"));
+  req.mutable_terrain()->set_ground_land(0.2);  // a higher landing ground without its edge
+  expect_bad(req, "edge");
   req = vertical_jump_request();
   req.set_motion("moonwalk");
-  ex = client.plan(req);
-  REQUIRE(ex.complete);
-  CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+  expect_bad(req, "moonwalk");
   req = vertical_jump_request();
   req.mutable_target()->set_apex(5);
+  expect_bad(req, "apex");
+  req = vertical_jump_request();
+  req.mutable_target()->set_x(std::nan(""));
+  expect_bad(req, "target.x is not a finite number");
+  req = vertical_jump_request();
+  req.mutable_terrain()->set_heading(std::numeric_limits<double>::infinity());
+  expect_bad(req, "terrain.heading is not a finite number");
+  dlc::v1::PlanRequest turned;
+  turned.set_motion("front_jump");
+  turned.mutable_target()->set_y(0.2);
+  turned.mutable_terrain()->set_heading(0);  // the target is off the requested plane
+  expect_bad(turned, "off the jump plane");
+  dlc::v1::PlanRequest window;
+  window.set_motion("front_jump");
+  auto* o = window.mutable_terrain()->add_obstacles();
+  o->set_u_min(0.3);
+  o->set_u_max(0.2);  // empty interval
+  o->set_z_min(0.0);
+  o->set_z_max(0.1);
+  expect_bad(window, "obstacle 0");
+  CHECK(s.server.metrics().solves == 0);
+  CHECK(s.server.metrics().bad_requests >= 7);
+  // Still serving.
+  const auto ok = client.plan(vertical_jump_request());
+  REQUIRE(ok.complete);
+  CHECK(ok.response.status() == dlc::v1::STATUS_OK);
+  CHECK(s.server.metrics().solves == 1);
+}
+
+TEST_CASE("loopback: a platform motion gets its own terrain, as dlc_plan gives it",
+          "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  dlc::v1::PlanRequest req;
+  req.set_motion("desk_jump");
+  req.set_deadline_ms(10000);
+  const auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  const auto& r = ex.response;
+  REQUIRE(r.status() == dlc::v1::STATUS_OK);
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const dlc::MotionSpec& spec = ctx.catalogue.get("desk_jump");
+  REQUIRE(r.has_terrain());
+  CHECK(r.terrain().ground_start() == 0);
+  CHECK(r.terrain().ground_land() == Approx(*spec.default_ground_land));
+  REQUIRE(r.terrain().has_edge());
+  CHECK(r.terrain().edge() == Approx(*spec.default_edge));
+  CHECK(r.terrain().land_side() == 1);
+  CHECK(r.terrain().heading() == 0);
+  CHECK(r.terrain().plane() == "sagittal");
+  CHECK(r.target().z() == Approx(spec.default_target.z + *spec.default_ground_land));
+
+  // The same plan as the planner's on the motion's default request (same seed, cold).
+  dlc::PlannerParameters params;
+  params.seed = 1;
+  const dlc::Plan direct =
+      dlc::plan_jump(ctx, "desk_jump", dlc::default_request(spec), params, &dlc_test::pool());
+  CHECK(r.summary().fitness() == Approx(direct.fitness));
+  CHECK(r.summary().generations() == direct.stats.generations);
+
+  // The plan file the client writes carries the terrain the simulator builds its scene from,
+  // equal to the planner's own plan file.
+  const auto mine = dlc::client::response_to_plan_json(r).at("terrain");
+  const auto theirs = dlc::plan_to_json(ctx.model, direct, 0.002).at("terrain");
+  CHECK(mine.at("plane") == theirs.at("plane"));
+  CHECK(mine.at("ground_land").get<double>() == Approx(theirs.at("ground_land").get<double>()));
+  CHECK(mine.at("edge").get<double>() == Approx(theirs.at("edge").get<double>()));
+  CHECK(mine.at("land_side") == theirs.at("land_side"));
+  CHECK(mine.at("heading").get<double>() == Approx(theirs.at("heading").get<double>()));
+  for (int i = 0; i < 2; ++i)
+    CHECK(mine.at("direction").at(i).get<double>() ==
+          Approx(theirs.at("direction").at(i).get<double>()).margin(1e-12));
+  CHECK(mine.at("obstacles").size() == 0);
+
+  // A terrain in the request replaces the default (dlc_plan --ground-land 0): flat ground, the
+  // default target on it.
+  dlc::v1::PlanRequest flat;
+  flat.set_motion("desk_jump");
+  flat.mutable_terrain()->set_ground_land(0);
+  const auto ex2 = client.plan(flat);
+  REQUIRE(ex2.complete);
+  INFO(ex2.response.error());
+  CHECK(ex2.response.status() != dlc::v1::STATUS_BAD_REQUEST);
+  CHECK(ex2.response.terrain().ground_land() == 0);
+  CHECK_FALSE(ex2.response.terrain().has_edge());
+  CHECK(ex2.response.target().z() == Approx(spec.default_target.z));
+}
+
+TEST_CASE("loopback: heading and obstacles reach the planner", "[server][udp]") {
+  Server s;
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  dlc::v1::PlanRequest req;
+  req.set_motion("vertical_jump");
+  req.mutable_terrain()->set_heading(0.3);
+  auto* o = req.mutable_terrain()->add_obstacles();  // far off, a wall behind the robot
+  o->set_u_min(-1.5);
+  o->set_u_max(-1.4);
+  o->set_z_min(0.0);
+  o->set_z_max(1.0);
+  const auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  INFO(ex.response.error());
+  REQUIRE(ex.response.has_terrain());
+  CHECK(ex.response.terrain().heading() == Approx(0.3));
+  REQUIRE(ex.response.terrain().obstacles_size() == 1);
+  CHECK(ex.response.terrain().obstacles(0).u_min() == Approx(-1.5));
+  const auto j = dlc::client::response_to_plan_json(ex.response).at("terrain");
+  CHECK(j.at("direction").at(0).get<double>() == Approx(std::cos(0.3)));
+  CHECK(j.at("direction").at(1).get<double>() == Approx(std::sin(0.3)));
+}
+
+TEST_CASE("loopback: use_library warm-starts from the server's library and names the entry",
+          "[server][udp]") {
+  static const dlc::PremotionLibrary library = dlc::PremotionLibrary::load(
+      dlc::PremotionLibrary::default_dir(), dlc_test::context().model.hash());
+  const auto config = loopback_config();
+  Server s(config,
+           dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads, &library));
+  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  dlc::v1::PlanRequest req;
+  req.set_motion("front_jump");
+  req.set_use_library(true);
+  auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK(ex.response.summary().warm_start());
+  CHECK(ex.response.summary().library_entry_id().rfind("front_jump/", 0) == 0);
+  CHECK(dlc::client::response_to_plan_json(ex.response).at("stats").at("library_entry") ==
+        ex.response.summary().library_entry_id());
+  req.set_use_library(false);
   ex = client.plan(req);
   REQUIRE(ex.complete);
-  CHECK_THAT(ex.response.error(), Catch::Contains("apex"));
-  CHECK(s.server.metrics().solves == 0);
+  CHECK_FALSE(ex.response.summary().warm_start());
+  CHECK(ex.response.summary().library_entry_id().empty());
+  CHECK(dlc::client::response_to_plan_json(ex.response).at("stats").at("library_entry").is_null());
 }
 
 TEST_CASE("loopback: lost chunks are re-requested and the plan still arrives", "[server][udp]") {
@@ -346,6 +482,26 @@ TEST_CASE("dlc_server refuses bad start-up input with a clear message", "[server
   run = dlc_test::run_tool(dir, "dlc_server", "--data-dir '" + dir.file("nowhere") + "'");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("does not exist"));
+  // A library that does not load stops the start-up (before the socket is bound).
+  ::chmod(key.c_str(), 0600);
+  std::filesystem::create_directories(dir.file("badlib"));
+  std::string index =
+      dlc_test::read_text(dlc::PremotionLibrary::index_path(dlc::PremotionLibrary::default_dir()));
+  const auto at = index.find("front_jump/");
+  REQUIRE(at != std::string::npos);
+  index[at + index.substr(at).find('_') + 2] ^= 1;  // one digit of an entry id
+  dlc_test::write_text(dir.file("badlib/index.yaml"), index);
+  run = dlc_test::run_tool(
+      dir, "dlc_server",
+      "--port 0 --key-file '" + key + "' --library '" + dir.file("badlib") + "'");
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.err, Catch::Contains("cannot use the pre-motion library"));
+  CHECK_THAT(run.err, Catch::Contains("badlib/index.yaml"));
+  run = dlc_test::run_tool(
+      dir, "dlc_server",
+      "--port 0 --key-file '" + key + "' --no-library --library '" + dir.file("badlib") + "'");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("exclude each other"));
 }
 
 TEST_CASE("loopback: the planner stops at the request's deadline", "[server][udp]") {

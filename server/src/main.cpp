@@ -2,10 +2,13 @@
 // Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 2 bad option or config, 1 start-up failure
 // (key file, data files, socket).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
+#include "dlc/premotion_library.hpp"
 #include "dlc/robot_model.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_server/plan_server.hpp"
@@ -23,7 +26,10 @@ int main(int argc, char** argv) {
   app.add_option("--port", port, "UDP port (default 7600; 0 = any free port)");
   app.add_option("--data-dir", data_dir, "library_data directory (robot, motions, C-space)");
   app.add_option("--library", library_dir,
-                 "pre-motion library directory (checked; the library is not used yet)");
+                 "pre-motion library directory for warm starts (default: the shipped "
+                 "library_data/premotion, when present)");
+  bool no_library = false;
+  app.add_flag("--no-library", no_library, "no pre-motion library: every plan is cold");
   app.add_option("--threads", threads, "solver threads, i.e. concurrent solves (default 1)");
   app.add_option("--key-file", key_file,
                  "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
@@ -46,6 +52,7 @@ int main(int argc, char** argv) {
   if (port) config.port = *port;
   if (data_dir) config.data_dir = *data_dir;
   if (library_dir) config.library_dir = *library_dir;
+  if (no_library) config.use_library = false;
   if (key_file) config.key_file = *key_file;
   if (threads) config.solver_threads = *threads;
   if (queue) config.queue = *queue;
@@ -76,16 +83,43 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_server: data directory " << config.data_dir << ": " << e.what() << "\n";
     return 1;
   }
+  // The library: the one asked for must load; the shipped one is used when it is there.
+  dlc::PremotionLibrary library;
+  const dlc::PremotionLibrary* library_used = nullptr;
+  if (config.use_library) {
+    const bool asked = !config.library_dir.empty();
+    const std::string dir = asked ? config.library_dir : config.data_dir + "/premotion";
+    if (asked || std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        library = dlc::PremotionLibrary::load(dir, ctx.model.hash());
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        library_used = &library;
+        std::fprintf(stderr, "dlc_server: pre-motion library %s: %zu entries, loaded in %.1f ms\n",
+                     dlc::PremotionLibrary::index_path(dir).c_str(), library.size(), ms);
+      } catch (const std::exception& e) {
+        std::cerr << "dlc_server: cannot use the pre-motion library (" << e.what()
+                  << "); fix or rebuild it (dlc_library check), or start with --no-library\n";
+        return 1;
+      }
+    } else {
+      std::fprintf(stderr, "dlc_server: no pre-motion library at %s: every plan is cold\n",
+                   dir.c_str());
+    }
+  } else {
+    std::fprintf(stderr, "dlc_server: --no-library: every plan is cold\n");
+  }
   try {
-    dlc::server::PlanServer server(config, key,
-                                   dlc::server::make_planner_solver(ctx, config.planner_threads),
-                                   dlc::server::make_planner_checker(ctx));
+    dlc::server::PlanServer server(
+        config, key, dlc::server::make_planner_solver(ctx, config.planner_threads, library_used),
+        dlc::server::make_planner_checker(ctx));
     std::fprintf(stderr,
                  "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
-                 "%zu, deadline default %u ms, max %u ms)%s\n",
+                 "%zu, deadline default %u ms, max %u ms)\n",
                  config.bind.c_str(), server.port(), config.solver_threads, config.planner_threads,
-                 config.queue, config.default_deadline_ms, config.max_deadline_ms,
-                 config.library_dir.empty() ? "" : "; --library accepted but not used yet");
+                 config.queue, config.default_deadline_ms, config.max_deadline_ms);
     server.run(true);
     std::fprintf(stderr, "dlc_server: shutting down\n");
     server.stop();

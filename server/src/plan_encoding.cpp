@@ -47,9 +47,29 @@ void plan_json_to_response(const json& j, dlc::v1::PlanResponse* out) {
   s->set_seed(st.at("seed").get<std::uint64_t>());
   s->set_threads(st.at("threads").get<std::uint32_t>());
   s->set_warm_start(st.at("warm_start").get<bool>());
+  if (st.contains("library_entry") && !st.at("library_entry").is_null())
+    s->set_library_entry_id(st.at("library_entry").get<std::string>());
   s->set_energy(j.at("energy").get<double>());
   add_all(j.at("d_res"), s->mutable_d_res());
   s->set_robot_hash(j.at("robot_hash").get<std::string>());
+
+  if (j.contains("terrain") && !j.at("terrain").is_null()) {
+    const json& g = j.at("terrain");
+    auto* terrain = out->mutable_terrain();
+    terrain->set_plane(g.at("plane").get<std::string>());
+    terrain->set_heading(g.at("heading").get<double>());
+    terrain->set_ground_start(g.at("ground_start").get<double>());
+    terrain->set_ground_land(g.at("ground_land").get<double>());
+    if (!g.at("edge").is_null()) terrain->set_edge(g.at("edge").get<double>());
+    terrain->set_land_side(g.at("land_side").get<int>());
+    for (const json& o : g.at("obstacles")) {
+      auto* r = terrain->add_obstacles();
+      r->set_u_min(o.at("u").at(0).get<double>());
+      r->set_u_max(o.at("u").at(1).get<double>());
+      r->set_z_min(o.at("z").at(0).get<double>());
+      r->set_z_max(o.at("z").at(1).get<double>());
+    }
+  }
 
   for (const json& ph : j.at("phases")) {
     auto* p = out->add_phases();

@@ -1,33 +1,45 @@
 #include "dlc_server/planner_solver.hpp"
 
 #include "dlc/plan_file.hpp"
+#include "dlc/premotion_library.hpp"
 #include "dlc_server/plan_encoding.hpp"
 #include "dlc_server/request_mapping.hpp"
 
 namespace dlc::server {
+namespace {
 
-CheckFn make_planner_checker(const dlc::PlannerContext& ctx) {
-  return [&ctx](const dlc::v1::PlanRequest& request) {
-    return map_request(request, ctx.catalogue).error;
-  };
+dlc::v1::PlanResponse bad_request(const std::string& error) {
+  dlc::v1::PlanResponse response;
+  response.set_status(dlc::v1::STATUS_BAD_REQUEST);
+  response.set_error(error);
+  return response;
 }
 
-SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads) {
+}  // namespace
+
+CheckFn make_planner_checker(const dlc::PlannerContext& ctx) {
+  return [&ctx](const dlc::v1::PlanRequest& request) { return map_request(request, ctx).error; };
+}
+
+SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads,
+                            const dlc::PremotionLibrary* library) {
   if (planner_threads < 1) planner_threads = 1;
-  return [&ctx, planner_threads](const dlc::v1::PlanRequest& request,
-                                 std::chrono::steady_clock::time_point deadline) {
-    dlc::v1::PlanResponse response;
-    const MappedRequest m = map_request(request, ctx.catalogue);
-    if (!m.error.empty()) {
-      response.set_status(dlc::v1::STATUS_BAD_REQUEST);
-      response.set_error(m.error);
-      return response;
-    }
+  return [&ctx, planner_threads, library](const dlc::v1::PlanRequest& request,
+                                          std::chrono::steady_clock::time_point deadline) {
+    const MappedRequest m = map_request(request, ctx);
+    if (!m.error.empty()) return bad_request(m.error);
     dlc::PlannerParameters params;
     params.seed = m.seed;
     params.de.deadline = deadline;
+    if (m.use_library) params.warm_start.library = library;
     dlc::optim::ThreadPool pool(planner_threads);
-    const dlc::Plan plan = dlc::plan_jump(ctx, m.motion, m.target, params, &pool);
+    dlc::Plan plan;
+    try {
+      plan = dlc::plan_jump(ctx, m.motion, m.request, params, &pool);
+    } catch (const dlc::BadRequest& e) {
+      return bad_request(e.what());
+    }
+    dlc::v1::PlanResponse response;
     const auto doc = dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz);
     plan_json_to_response(doc, &response);
     response.mutable_summary()->set_stop_reason(plan.stats.stop_reason);

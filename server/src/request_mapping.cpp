@@ -1,64 +1,97 @@
-// The request -> planner mapping. The planner plans on flat ground at z = 0 from the stand pose at
-// the origin; terrain, heading, obstacles and start states are refused until it supports them.
+// The request -> planner mapping: the request's fields into dlc::RequestFields, the defaults of
+// dlc::resolve_request (as dlc_plan), then the planner's own checks (make_jump_setup) so that a bad
+// request is answered from the I/O thread without taking a queue slot.
 #include "dlc_server/request_mapping.hpp"
 
 #include <cmath>
 
+#include "dlc/request_defaults.hpp"
+
 namespace dlc::server {
 namespace {
 
-std::string terrain_error(const dlc::v1::PlanRequest& r) {
+std::string not_finite(const std::string& field) {
+  return field + " is not a finite number";
+}
+
+// Copies the request's numbers into fields; returns the first field that is not finite.
+std::string read_fields(const dlc::v1::PlanRequest& r, dlc::RequestFields* f) {
+  const dlc::v1::Target& t = r.target();
+  const std::pair<const char*, std::pair<bool, double>> target[] = {
+      {"x", {t.has_x(), t.x()}},
+      {"y", {t.has_y(), t.y()}},
+      {"z", {t.has_z(), t.z()}},
+      {"roll", {t.has_roll(), t.roll()}},
+      {"pitch", {t.has_pitch(), t.pitch()}},
+      {"yaw", {t.has_yaw(), t.yaw()}},
+      {"apex", {t.has_apex(), t.apex()}}};
+  std::optional<double>* slots[] = {&f->x, &f->y, &f->z, &f->roll, &f->pitch, &f->yaw, &f->apex};
+  for (std::size_t i = 0; i < std::size(target); ++i) {
+    const auto& [name, v] = target[i];
+    if (!v.first) continue;
+    if (!std::isfinite(v.second)) return not_finite(std::string("target.") + name);
+    *slots[i] = v.second;
+  }
   if (!r.has_terrain()) return "";
-  const dlc::v1::Terrain& t = r.terrain();
-  auto unsupported = [](const std::string& what) {
-    return "terrain." + what + " is not supported yet (this server plans on flat ground at z = 0)";
-  };
-  if (t.ground_start() != 0.0) return unsupported("ground_start");
-  if (t.ground_land() != 0.0) return unsupported("ground_land");
-  if (t.has_edge()) return unsupported("edge");
-  if (t.heading() != 0.0) return unsupported("heading");
-  if (t.obstacles_size() > 0) return unsupported("obstacles");
+  const dlc::v1::Terrain& g = r.terrain();
+  if (!std::isfinite(g.ground_start())) return not_finite("terrain.ground_start");
+  f->ground_start = g.ground_start();
+  if (g.has_ground_land()) {
+    if (!std::isfinite(g.ground_land())) return not_finite("terrain.ground_land");
+    f->ground_land = g.ground_land();
+  }
+  if (g.has_edge()) {
+    if (!std::isfinite(g.edge())) return not_finite("terrain.edge");
+    f->edge = g.edge();
+  }
+  if (g.has_heading()) {
+    if (!std::isfinite(g.heading())) return not_finite("terrain.heading");
+    f->heading = g.heading();
+  }
+  for (int i = 0; i < g.obstacles_size(); ++i) {
+    const dlc::v1::Rectangle& o = g.obstacles(i);
+    const std::string at = "terrain.obstacles[" + std::to_string(i) + "]";
+    for (const double v : {o.u_min(), o.u_max(), o.z_min(), o.z_max()})
+      if (!std::isfinite(v)) return not_finite(at);
+    f->obstacles.push_back({{o.u_min(), o.u_max()}, {o.z_min(), o.z_max()}});
+  }
   return "";
 }
 
 }  // namespace
 
-MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::MotionCatalogue& catalogue) {
+MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerContext& ctx) {
   MappedRequest m;
   m.motion = r.motion();
   if (m.motion.empty()) {
     m.error = "motion is empty";
     return m;
   }
-  if (!catalogue.contains(m.motion)) {
+  if (!ctx.catalogue.contains(m.motion)) {
     try {
-      catalogue.get(m.motion);  // its message lists the known motions
+      ctx.catalogue.get(m.motion);  // its message lists the known motions
       m.error = "unknown motion '" + m.motion + "'";
     } catch (const std::exception& e) {
       m.error = e.what();
     }
     return m;
   }
-  if (m.error = terrain_error(r); !m.error.empty()) return m;
   if (r.has_start()) {
     m.error = "start is not supported yet (the robot starts standing at the origin)";
     return m;
   }
-  const dlc::MotionSpec& spec = catalogue.get(m.motion);
-  m.target = spec.default_target;
-  const dlc::v1::Target& t = r.target();
-  if (t.has_x()) m.target.x = t.x();
-  if (t.has_y()) m.target.y = t.y();
-  if (t.has_z()) m.target.z = t.z();
-  if (t.has_roll()) m.target.roll = t.roll();
-  if (t.has_pitch()) m.target.pitch = t.pitch();
-  if (t.has_yaw()) m.target.yaw = t.yaw();
-  if (t.has_apex()) m.target.apex = t.apex();
-  if (const std::string err = spec.validate(m.target); !err.empty()) {
-    m.error = "invalid target for " + m.motion + ": " + err;
+  dlc::RequestFields fields;
+  if (m.error = read_fields(r, &fields); !m.error.empty()) return m;
+  const dlc::MotionSpec& spec = ctx.catalogue.get(m.motion);
+  m.request = dlc::resolve_request(spec, fields);
+  dlc::JumpSetup probe;
+  if (const std::string err = dlc::make_jump_setup(ctx.model, spec, m.request, &probe);
+      !err.empty()) {
+    m.error = "invalid request for " + m.motion + ": " + err;
     return m;
   }
   m.seed = r.has_seed() ? r.seed() : 1;
+  m.use_library = r.use_library();
   return m;
 }
 

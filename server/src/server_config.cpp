@@ -41,6 +41,8 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
       c->data_dir = get<std::string>(v, path, key);
     else if (key == "library_dir")
       c->library_dir = get<std::string>(v, path, key);
+    else if (key == "use_library")
+      c->use_library = get<bool>(v, path, key);
     else if (key == "key_file")
       c->key_file = get<std::string>(v, path, key);
     else if (key == "solver_threads")
@@ -84,6 +86,8 @@ std::string validate(const ServerConfig& c) {
   if (c.default_deadline_ms > c.max_deadline_ms)
     return "default_deadline_ms exceeds max_deadline_ms";
   if (c.max_partial_messages < 1) return "max_partial_messages must be at least 1";
+  if (!c.use_library && !c.library_dir.empty())
+    return "--library (library_dir) and --no-library (use_library: false) exclude each other";
   std::error_code ec;
   if (!c.data_dir.empty() && !fs::is_directory(c.data_dir, ec))
     return "data directory " + c.data_dir + " does not exist or is not a directory";

@@ -137,6 +137,23 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
   j["stats"] = {{"solve_ms", s.solve_ms()},       {"generations", s.generations()},
                 {"evaluations", s.evaluations()}, {"seed", s.seed()},
                 {"threads", s.threads()},         {"warm_start", s.warm_start()}};
+  if (r.has_terrain()) {
+    // The plan file's terrain (docs/plan-format.md): what the simulator builds its scene from.
+    const auto& g = r.terrain();
+    json obstacles = json::array();
+    for (const auto& o : g.obstacles())
+      obstacles.push_back({{"u", {o.u_min(), o.u_max()}}, {"z", {o.z_min(), o.z_max()}}});
+    j["terrain"] = {{"plane", g.plane().empty() ? std::string("sagittal") : g.plane()},
+                    {"direction", {std::cos(g.heading()), std::sin(g.heading())}},
+                    {"heading", g.heading()},
+                    {"ground_start", g.ground_start()},
+                    {"ground_land", g.has_ground_land() ? g.ground_land() : g.ground_start()},
+                    {"edge", g.has_edge() ? json(g.edge()) : json(nullptr)},
+                    {"land_side", g.land_side() < 0 ? -1 : 1},
+                    {"obstacles", obstacles}};
+  }
+  j["stats"]["library_entry"] =
+      s.library_entry_id().empty() ? json(nullptr) : json(s.library_entry_id());
   j["d_res"] = array_of(s.d_res());
   j["energy"] = s.energy();
   j["robot_hash"] = s.robot_hash();

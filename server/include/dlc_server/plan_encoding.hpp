@@ -6,7 +6,7 @@
 
 namespace dlc::server {
 
-// Fills motion, target, summary, phases, robot and trajectory of out. Throws
+// Fills motion, target, summary, terrain, phases, robot and trajectory of out. Throws
 // nlohmann::json::exception when the document lacks a key.
 void plan_json_to_response(const nlohmann::ordered_json& plan, dlc::v1::PlanResponse* out);
 

@@ -18,9 +18,11 @@ using SolveFn = std::function<dlc::v1::PlanResponse(const dlc::v1::PlanRequest&,
 // otherwise the STATUS_BAD_REQUEST reason (answered at once, without taking a queue slot).
 using CheckFn = std::function<std::string(const dlc::v1::PlanRequest&)>;
 
-// ctx must outlive the functions.
+// ctx (and library) must outlive the functions.
 CheckFn make_planner_checker(const dlc::PlannerContext& ctx);
-// planner_threads: fitness threads per solve (>= 1).
-SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads);
+// planner_threads: fitness threads per solve (>= 1). library: the pre-motion library for requests
+// that set use_library (nullptr: every plan is cold). The summary names the entry used.
+SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads,
+                            const dlc::PremotionLibrary* library = nullptr);
 
 }  // namespace dlc::server

@@ -16,7 +16,8 @@ struct ServerConfig {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 7600;        // 0 = an ephemeral port (tests)
   std::string data_dir;             // library_data; empty = the build's default
-  std::string library_dir;          // pre-motion library (validated, not used yet)
+  std::string library_dir;          // pre-motion library; empty = <data_dir>/premotion if present
+  bool use_library = true;          // false: no library (every plan cold)
   std::string key_file;             // empty = default_key_path()
   std::size_t solver_threads = 1;   // concurrent solves
   std::size_t planner_threads = 0;  // fitness threads per solve; 0 = cores / solver_threads
@@ -33,9 +34,9 @@ struct ServerConfig {
 };
 
 // Applies a YAML file's keys onto config (unknown keys and bad values: ConfigError naming the
-// file and the key). Keys: bind, port, data_dir, library_dir, key_file, solver_threads,
-// planner_threads, queue, default_deadline_ms, max_deadline_ms, max_datagram, cache_entries,
-// cache_megabytes, cache_ttl_s, reassembly_timeout_ms, max_partial_messages,
+// file and the key). Keys: bind, port, data_dir, library_dir, use_library, key_file,
+// solver_threads, planner_threads, queue, default_deadline_ms, max_deadline_ms, max_datagram,
+// cache_entries, cache_megabytes, cache_ttl_s, reassembly_timeout_ms, max_partial_messages,
 // max_partial_megabytes.
 void apply_config_file(const std::string& path, ServerConfig* config);
 // Empty when the config is usable, otherwise what is wrong (ranges, directories).
