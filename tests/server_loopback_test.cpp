@@ -432,6 +432,68 @@ TEST_CASE("dlc_client and dlc_replay binaries against an in-process server", "[s
   CHECK(std::filesystem::exists(dir.file("replay/replay.csv")));
 }
 
+TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server still serving",
+          "[server][cli]") {
+  Server s;
+  dlc_test::TempDir dir("client_terrain");
+  const std::string key = dir.file("psk.key");
+  dlc_test::write_text(key, dlc::protocol::key_to_hex(key_a()) + "\n");
+  ::chmod(key.c_str(), 0600);
+  const std::string base =
+      "plan --server 127.0.0.1:" + std::to_string(s.server.port()) + " --key-file '" + key + "' ";
+  // A platform motion without terrain flags: its own desk, in the plan file the client writes.
+  const std::string desk = dir.file("desk.json");
+  auto run = dlc_test::run_tool(
+      dir, "dlc_client",
+      base + "--motion desk_jump --deadline-ms 10000 --out '" + desk + "' --execute dry-run");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("terrain         ground 0.000 -> 0.300 m"));
+  auto plan = nlohmann::json::parse(dlc_test::read_text(desk));
+  CHECK(plan.at("terrain").at("ground_land").get<double>() == Approx(0.3));
+  CHECK(plan.at("terrain").at("edge").get<double>() == Approx(0.35));
+  CHECK(plan.at("target").at("z").get<double>() == Approx(0.58));
+
+  // --heading and --obstacles, as dlc_plan reads them.
+  const std::string obstacles = dir.file("wall.json");
+  dlc_test::write_text(obstacles, R"({"obstacles": [{"u": [-1.5, -1.4], "z": [0.0, 1.0]}]})");
+  const std::string turned = dir.file("turned.json");
+  run = dlc_test::run_tool(dir, "dlc_client",
+                           base + "--motion vertical_jump --heading 0.3 --obstacles '" + obstacles +
+                               "' --no-library --out '" + turned + "'");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("warm start      none (--no-library)"));
+  plan = nlohmann::json::parse(dlc_test::read_text(turned));
+  CHECK(plan.at("terrain").at("heading").get<double>() == Approx(0.3));
+  REQUIRE(plan.at("terrain").at("obstacles").size() == 1);
+  CHECK(plan.at("terrain").at("obstacles")[0].at("u")[0].get<double>() == Approx(-1.5));
+
+  // A bad obstacle file never leaves the client.
+  dlc_test::write_text(obstacles, R"([{"u": [0.3, 0.2], "z": [0.0, 1.0]}])");
+  run = dlc_test::run_tool(dir, "dlc_client",
+                           base + "--motion front_jump --obstacles '" + obstacles + "'");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("obstacles[0]: 'u' must be finite with min < max"));
+  // Unknown motion and a landing ground without its edge: bad request from the server, exit 2.
+  run = dlc_test::run_tool(dir, "dlc_client", base + "--motion moonwalk");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.out, Catch::Contains("bad request"));
+  CHECK_THAT(run.out, Catch::Contains("moonwalk"));
+  run = dlc_test::run_tool(dir, "dlc_client", base + "--motion front_jump --ground-land 0.2");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.out, Catch::Contains("edge"));
+  // NaN is refused by the client itself (and by the server: see the loopback test above).
+  run = dlc_test::run_tool(dir, "dlc_client", base + "--motion front_jump --x nan");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("not a finite number"));
+  const std::uint64_t bad = s.server.metrics().bad_requests;
+  CHECK(bad == 2);
+  // Still serving.
+  run = dlc_test::run_tool(dir, "dlc_client", base + "--motion vertical_jump");
+  CHECK(run.exit_code == 0);
+}
+
 TEST_CASE("loopback: a request whose deadline passes in the queue is answered deadline exceeded",
           "[server][udp]") {
   auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {

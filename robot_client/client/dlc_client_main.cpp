@@ -1,6 +1,7 @@
 // dlc_client: asks a dlc_server for a jump plan over UDP, verifies it and writes the plan file.
-//   dlc_client plan --server HOST:PORT --motion NAME [target flags] [--out plan.json]
-//                   [--record FILE] [--execute sim|dry-run]
+//   dlc_client plan --server HOST:PORT --motion NAME [target flags] [--heading H]
+//                   [--ground-land Z --edge U] [--obstacles FILE] [--no-library]
+//                   [--out plan.json] [--record FILE] [--execute sim|dry-run]
 //   dlc_client status --server HOST:PORT
 // Exit codes: 0 feasible plan (or status answered), 3 best-effort plan only (infeasible or
 // deadline; still written), 2 invalid input or bad request, 4 no complete answer (timeout or busy),
@@ -14,6 +15,7 @@
 #include <map>
 #include <optional>
 
+#include "dlc_client/obstacle_file.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
@@ -132,7 +134,9 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   std::uint32_t deadline_ms = 0;
   std::uint32_t timeout_ms = 0;
-  bool use_library = false;
+  bool use_library = false, no_library = false;
+  std::optional<double> heading, ground_land, edge;
+  std::string obstacles_file;
   dlc::client::ClientOptions options;
   auto* plan_cmd = app.add_subcommand("plan", "request, verify and write a plan");
   auto* status_cmd = app.add_subcommand("status", "print the server's status and metrics");
@@ -158,7 +162,23 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--apex", apex, "apex CoM height (m), vertical_jump");
   plan_cmd->add_option("--seed", seed, "planner seed (default 1)");
   plan_cmd->add_option("--deadline-ms", deadline_ms, "planning deadline (0 = server default)");
-  plan_cmd->add_flag("--use-library", use_library, "ask for a library warm start");
+  plan_cmd->add_option("--heading", heading,
+                       "yaw of the jump plane (rad); default: the motion's plane, turned through "
+                       "the target when (x, y) is off it");
+  plan_cmd->add_option(
+      "--ground-land", ground_land,
+      "landing ground height relative to the start ground (m); negative jumps down. Without "
+      "--ground-land and --edge a platform motion (desk_jump, platform_backflip) gets its own");
+  plan_cmd->add_option(
+      "--edge", edge,
+      "where the landing ground begins, along the jump plane from the start CoM (m)");
+  plan_cmd->add_option("--obstacles", obstacles_file,
+                       "JSON file of rectangles {u: [min, max], z: [min, max]} in the jump plane");
+  auto* no_lib = plan_cmd->add_flag("--no-library", no_library,
+                                    "ask for a cold start (default: warm-start from the server's "
+                                    "pre-motion library when it has one)");
+  plan_cmd->add_flag("--use-library", use_library, "the default; kept for old scripts")
+      ->excludes(no_lib);
   plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/1 JSON)");
   plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
   plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
@@ -179,7 +199,10 @@ int main(int argc, char** argv) {
                                 {"roll", roll},
                                 {"pitch", pitch},
                                 {"yaw", yaw},
-                                {"apex", apex}})
+                                {"apex", apex},
+                                {"heading", heading},
+                                {"ground-land", ground_land},
+                                {"edge", edge}})
     if (v && !std::isfinite(*v)) {
       std::cerr << "dlc_client: --" << name << " is not a finite number\n";
       return 2;
@@ -223,9 +246,24 @@ int main(int argc, char** argv) {
   if (pitch) t->set_pitch(*pitch);
   if (yaw) t->set_yaw(*yaw);
   if (apex) t->set_apex(*apex);
+  if (heading || ground_land || edge || !obstacles_file.empty()) {
+    // The start ground is z = 0, so the landing height relative to it is its world height.
+    auto* terrain = request.mutable_terrain();
+    if (heading) terrain->set_heading(*heading);
+    if (ground_land) terrain->set_ground_land(*ground_land);
+    if (edge) terrain->set_edge(*edge);
+    if (!obstacles_file.empty()) {
+      try {
+        dlc::client::read_obstacle_file(obstacles_file, terrain);
+      } catch (const std::exception& e) {
+        std::cerr << "dlc_client: " << e.what() << "\n";
+        return 2;
+      }
+    }
+  }
   if (seed) request.set_seed(*seed);
   request.set_deadline_ms(deadline_ms);
-  request.set_use_library(use_library);
+  request.set_use_library(!no_library);
   if (!record.empty()) {
     dlc::v1::RecordedRequest rec;
     rec.set_send_time_us(dlc::client::unix_time_us());
@@ -265,6 +303,12 @@ int main(int argc, char** argv) {
   std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", r.target().x(), r.target().z(),
               r.target().pitch(),
               r.target().has_apex() ? std::to_string(r.target().apex()).c_str() : "-");
+  if (r.has_terrain() && (r.terrain().ground_land() != r.terrain().ground_start() ||
+                          r.terrain().obstacles_size() > 0 || r.terrain().heading() != 0))
+    std::printf("terrain         ground %.3f -> %.3f m, edge %s, heading %.4f rad, %d obstacles\n",
+                r.terrain().ground_start(), r.terrain().ground_land(),
+                r.terrain().has_edge() ? std::to_string(r.terrain().edge()).c_str() : "-",
+                r.terrain().heading(), r.terrain().obstacles_size());
   std::printf("feasible        %s\n", s.feasible() ? "yes" : "NO");
   std::printf("fitness         %.6g\n", s.fitness());
   std::printf("violated group  %s\n",
@@ -273,6 +317,11 @@ int main(int argc, char** argv) {
       "solve time      %.1f ms (%u generations, %s), queued %.1f ms, server total %.1f ms\n",
       s.solve_ms(), s.generations(), s.stop_reason().empty() ? "-" : s.stop_reason().c_str(),
       s.queue_ms(), s.server_ms());
+  if (s.warm_start())
+    std::printf("warm start      %s (server's pre-motion library)\n", s.library_entry_id().c_str());
+  else
+    std::printf("warm start      none (%s)\n",
+                no_library ? "--no-library" : "no library entry within reach, or no library");
   std::printf(
       "trajectory      %zu samples, dt %.3f s, touchdown at %.3f s; verified (limits, "
       "finite, time grid)\n",
