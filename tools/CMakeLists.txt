@@ -9,3 +9,5 @@ if(TARGET dlc_sim_core)
   target_link_libraries(dlc_demo PRIVATE dlc_sim_core)
   target_compile_definitions(dlc_demo PRIVATE DLC_HAVE_SIM=1)
 endif()
+# dlc_demo --server asks a running dlc_server through the robot client library.
+target_link_libraries(dlc_demo PRIVATE dlc_client_core)

@@ -83,20 +83,24 @@ def load_plan(path):
     t = np.empty(n)
     pos = np.empty((n, 3))
     rpy = np.empty((n, 3))
-    grf = np.empty((n, 4, 3))
+    # Plan files written by dlc_client (received from dlc_server) carry no forces: the wire does
+    # not send them. Then panel (b) says so instead of failing.
+    has_grf = all(isinstance(s, dict) and "grf" in s for s in samples)
+    grf = np.empty((n, 4, 3)) if has_grf else None
     q = np.empty((n, 12))
     tau = np.empty((n, 12))
     for i, s in enumerate(samples):
         where = "samples[{}]".format(i)
         if not isinstance(s, dict):
             fail(path, where + " is not an object")
-        for key in ("t", "com_pos", "com_rpy", "grf", "q", "tau"):
+        for key in ("t", "com_pos", "com_rpy", "q", "tau"):
             if key not in s:
                 fail(path, "{} has no '{}'".format(where, key))
         t[i] = _number(path, s["t"], where + ".t")
         pos[i] = _array(path, s["com_pos"], (3,), where + ".com_pos")
         rpy[i] = _array(path, s["com_rpy"], (3,), where + ".com_rpy")
-        grf[i] = _array(path, s["grf"], (4, 3), where + ".grf")
+        if has_grf:
+            grf[i] = _array(path, s["grf"], (4, 3), where + ".grf")
         q[i] = _array(path, s["q"], (12,), where + ".q")
         tau[i] = _array(path, s["tau"], (12,), where + ".tau")
     if np.any(np.diff(t) <= 0):
@@ -245,6 +249,12 @@ def plot_pitch(ax, plan):
 def plot_grf(ax, plan):
     shade_phases(ax, plan["phases"])
     t, grf = plan["t"], plan["grf"]
+    if grf is None:
+        ax.text(0.5, 0.5, "no ground reaction forces in this plan file\n"
+                "(received from dlc_server: the wire does not carry them)",
+                ha="center", va="center", transform=ax.transAxes, fontsize=9, color="#555555")
+        ax.set_title("(b) ground reaction force", fontsize=10)
+        return
     for leg, pair in ((FR, "front (FR)"), (HR, "rear (HR)")):
         ax.plot(t, grf[:, leg, 2], color=LEG_COLORS[leg], lw=1.5, label=pair + " $f_z$")
         ax.plot(t, grf[:, leg, 0], color=LEG_COLORS[leg], lw=1.2, ls="--", label=pair + " $f_x$")
