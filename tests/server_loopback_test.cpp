@@ -571,9 +571,13 @@ TEST_CASE("loopback: the planner stops at the request's deadline", "[server][udp
   dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
   dlc::v1::PlanRequest req;
   req.set_motion("backflip");
-  req.set_deadline_ms(3);
+  // A cold back-flip needs ~70 generations (>100 ms); 20 ms stops it early, yet leaves a loaded
+  // machine (ctest -j2 beside other builds) the time to start the solve: with 3 ms the deadline
+  // sometimes passed in the queue (answered without planning, no stop_reason).
+  req.set_deadline_ms(20);
   const auto ex = client.plan(req);
   REQUIRE(ex.complete);
+  INFO(ex.response.error());
   CHECK(ex.response.summary().stop_reason() == "deadline");
   CHECK(ex.response.summary().generations() < 30);
   if (!ex.response.summary().feasible())
