@@ -304,11 +304,13 @@ int main(int argc, char** argv) {
               r.target().pitch(),
               r.target().has_apex() ? std::to_string(r.target().apex()).c_str() : "-");
   if (r.has_terrain() && (r.terrain().ground_land() != r.terrain().ground_start() ||
-                          r.terrain().obstacles_size() > 0 || r.terrain().heading() != 0))
+                          r.terrain().obstacles_size() > 0 || r.terrain().heading() != 0)) {
+    const auto& g = r.terrain();
+    char edge_text[32] = "-";
+    if (g.has_edge()) std::snprintf(edge_text, sizeof edge_text, "%.3f", g.edge());
     std::printf("terrain         ground %.3f -> %.3f m, edge %s, heading %.4f rad, %d obstacles\n",
-                r.terrain().ground_start(), r.terrain().ground_land(),
-                r.terrain().has_edge() ? std::to_string(r.terrain().edge()).c_str() : "-",
-                r.terrain().heading(), r.terrain().obstacles_size());
+                g.ground_start(), g.ground_land(), edge_text, g.heading(), g.obstacles_size());
+  }
   std::printf("feasible        %s\n", s.feasible() ? "yes" : "NO");
   std::printf("fitness         %.6g\n", s.fitness());
   std::printf("violated group  %s\n",
