@@ -14,15 +14,20 @@ namespace dlc {
 struct RequestFields {
   std::optional<double> x, y, z, roll, pitch, yaw, apex;  // world target fields
   std::optional<double> heading;                          // jump plane yaw
-  std::optional<double> ground_land, edge;  // landing ground relative to the start ground
+  double ground_start = 0;                                // world z of the start ground
+  std::optional<double> ground_land, edge;  // world z of the landing ground; u of its edge
   std::vector<Obstacle> obstacles;
   bool beyond_range = false;                   // plan targets outside the documented range
   std::optional<std::uint64_t> random_target;  // draw unset fields from the motion's range
 };
 
-// Defaults: the motion's default target, on its own terrain (platform motions) unless a ground
-// height or an edge is given; the default height is above the landing ground; explicit fields
-// override. Returns an empty string on success, else what is wrong (the field and why).
+// Defaults: the motion's default target, on its own terrain (platform motions: their landing
+// height above the start ground and their edge) unless a landing height or an edge is given, and
+// with its own obstacles (a window motion) unless obstacles are given; the default height is above
+// the landing ground; explicit fields override. Nothing is checked (random_target is ignored).
+JumpRequest resolve_request(const MotionSpec& motion, const RequestFields& fields);
+// resolve_request with random_target applied, then checked against the motion and the robot
+// (make_jump_setup). Returns an empty string on success, else what is wrong (field and why).
 std::string build_request(const RobotModel& model, const MotionSpec& motion,
                           const RequestFields& fields, JumpRequest* out);
 
