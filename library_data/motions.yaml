@@ -97,7 +97,11 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    t_space: {T1: [0.10, 0.80], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    search_window:  # where the library's feasible solutions lie, with a margin
+      - {u: [-0.06, 0.05], z: [0.16, 0.35], theta: [-0.9, 0.8]}
+      - {u: [-0.12, 0.04], z: [0.12, 0.33], theta: [-0.9, 0.7]}
+      - {u: [-0.12, 0.10], z: [0.17, 0.42], theta: [-1.1, 0.8]}
     range: {u: [0.0, 0.4], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
@@ -109,11 +113,11 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.75]}
+    t_space: {T1: [0.10, 0.80], T2: [0.05, 0.50], T3: [0.20, 0.75]}
     search_window:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.5]}
       - {u: [-0.20, 0.10], z: [0.15, 0.35], theta: [-0.6, 0.6]}
-      - {u: [-0.25, 0.05], z: [0.30, 0.45], theta: [-1.9, -0.3]}
+      - {u: [-0.25, 0.05], z: [0.25, 0.45], theta: [-1.4, 0.1]}
     range: {u: [-0.3, 0.3], z: [0.2, 0.3], theta: [-6.283185307179586, -6.283185307179586]}
     default: {y: 0.0, z: 0.26, roll: -6.283185307179586}
     energy_ref: 80
