@@ -151,3 +151,13 @@ motions:
     terrain: {ground_land: -0.3, edge: -0.23, range_ground_land: [-0.34, -0.2]}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0
+  yaw_spin:
+    description: a jump in place turning about the vertical (the paper's yaw spin of π); tangential foot forces make the yaw torque
+    plane: yaw
+    schedule: four_then_four
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, four_feet]
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.15, 0.60]}
+    range: {u: [0.0, 0.0], z: [0.24, 0.32], theta: [-3.141592653589793, 3.141592653589793]}
+    default: {z: 0.28, yaw: 3.141592653589793}
+    energy_ref: 60

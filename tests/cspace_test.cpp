@@ -25,7 +25,7 @@ const ContactMode kModes[] = {ContactMode::four_feet, ContactMode::rear_pair,
                               ContactMode::front_pair};
 
 using dlc::PlaneKind;
-const PlaneKind kPlanes[] = {PlaneKind::sagittal, PlaneKind::coronal};
+const PlaneKind kPlanes[] = {PlaneKind::sagittal, PlaneKind::coronal, PlaneKind::yaw};
 
 std::string table_path(ContactMode mode, PlaneKind plane = PlaneKind::sagittal) {
   const dlc::RobotModel& m = dlc_test::context().model;
@@ -34,7 +34,7 @@ std::string table_path(ContactMode mode, PlaneKind plane = PlaneKind::sagittal) 
 
 // The pair at larger u: the front legs (sagittal plane, u = x) or the left legs (coronal, u = y).
 bool in_contact(ContactMode mode, PlaneKind plane, int leg) {
-  const bool leading = plane == PlaneKind::sagittal ? dlc::is_front(leg) : dlc::side_sign(leg) > 0;
+  const bool leading = plane == PlaneKind::coronal ? dlc::side_sign(leg) > 0 : dlc::is_front(leg);
   switch (mode) {
     case ContactMode::four_feet:
       return true;
@@ -54,9 +54,11 @@ bool my_pose_feasible(const dlc::RobotModel& m, ContactMode mode, double x, doub
   const double c = std::cos(theta), s = std::sin(theta);
   if (plane == PlaneKind::sagittal)  // pitch about +y, positive nose-down
     R << c, 0, s, 0, 1, 0, -s, 0, c;
-  else  // e_u = +y, axis e_z × e_y = −x: roll by −θ
+  else if (plane == PlaneKind::coronal)  // e_u = +y, axis e_z × e_y = −x: roll by −θ
     R << 1, 0, 0, 0, c, s, 0, -s, c;
-  const Vector3d com = plane == PlaneKind::sagittal ? Vector3d(x, 0.0, z) : Vector3d(0.0, x, z);
+  else  // yaw: a turn about the vertical over the standing feet
+    R << c, -s, 0, s, c, 0, 0, 0, 1;
+  const Vector3d com = plane == PlaneKind::coronal ? Vector3d(0.0, x, z) : Vector3d(x, 0.0, z);
   const double floor = m.min_joint_height;
   for (int leg = 0; leg < dlc::kLegs; ++leg) {
     if (!in_contact(mode, plane, leg)) continue;
@@ -150,7 +152,7 @@ TEST_CASE("Every C-space cell agrees with an independent limit check at its cent
   for (PlaneKind plane : kPlanes)
     for (ContactMode mode : kModes) {
       INFO(dlc::to_string(plane) << " " << dlc::to_string(mode));
-      const dlc::JumpSetup stand = dlc::stand_setup(m, dlc::JumpPlane{dlc::base_heading(plane)});
+      const dlc::JumpSetup stand = dlc::stand_setup(m, dlc::base_plane(plane));
       const dlc::CSpaceGrid g = dlc::CSpaceGrid::load(table_path(mode, plane), m.hash());
       std::size_t feasible_bad = 0, infeasible_bad = 0, infeasible = 0;
       std::vector<std::size_t> infeasible_cells;

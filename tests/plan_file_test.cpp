@@ -159,10 +159,10 @@ AxisMomentum axis_momentum_3d(const json& links, const Vector3d& a,
   };
   std::vector<P> pts;
   pts.push_back({lk("body", "mass"), Vector3d::Zero(), Vector3d::Zero()});
-  const double ax2 = a.x() * a.x(), ay2 = a.y() * a.y();
+  const double ax2 = a.x() * a.x(), ay2 = a.y() * a.y(), az2 = a.z() * a.z();
   const char* names[3] = {"abad", "hip", "knee"};
   AxisMomentum out;
-  out.A = lk("body", "ixx") * ax2 + lk("body", "iyy") * ay2;
+  out.A = lk("body", "ixx") * ax2 + lk("body", "iyy") * ay2 + lk("body", "izz") * az2;
   constexpr double h = 1e-6;  // s: velocities by central differences of the kinematics
   for (int leg = 0; leg < 4; ++leg) {
     const auto now = coms(leg, q[leg]);
@@ -174,9 +174,10 @@ AxisMomentum axis_momentum_3d(const json& links, const Vector3d& a,
                                qd[leg][0] * x_axis + (qd[leg][1] + qd[leg][2]) * pitch_axis};
     for (int k = 0; k < 3; ++k) {
       pts.push_back({lk(names[k], "mass"), now[k], (fwd[k] - bwd[k]) / (2 * h)});
-      const double ixx = lk(names[k], "ixx"), iyy = lk(names[k], "iyy");
-      out.A += ixx * ax2 + iyy * ay2;
-      out.spin += ixx * w_rel[k].x() * a.x() + iyy * w_rel[k].y() * a.y();
+      const double ixx = lk(names[k], "ixx"), iyy = lk(names[k], "iyy"), izz = lk(names[k], "izz");
+      out.A += ixx * ax2 + iyy * ay2 + izz * az2;
+      out.spin +=
+          ixx * w_rel[k].x() * a.x() + iyy * w_rel[k].y() * a.y() + izz * w_rel[k].z() * a.z();
     }
   }
   double M = 0;
@@ -237,7 +238,9 @@ Plane parse_plane(const json& d) {
     const double h = t["heading"].get<double>();
     p.eu = Vector3d(std::cos(h), std::sin(h), 0);
   }
-  p.a = Vector3d::UnitZ().cross(p.eu);
+  // A "3d" plane turns the body about the vertical (a yaw spin); otherwise a = e_z × e_u.
+  const bool vertical = t.contains("plane") && t["plane"] == "3d";
+  p.a = vertical ? Vector3d::UnitZ() : Vector3d::UnitZ().cross(p.eu);
   if (t.contains("ground_start")) p.ground_start = t["ground_start"].get<double>();
   if (t.contains("ground_land")) p.ground_land = t["ground_land"].get<double>();
   if (t.contains("edge") && !t["edge"].is_null()) {
@@ -589,7 +592,9 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   }
   std::array<int, 4> push{};
   for (int l = 0; l < kLegCount; ++l)
-    push[l] = motion == "vertical_jump" ? 1 : (motion == "rear_jump" ? !rear[l] : rear[l]);
+    push[l] = (motion == "vertical_jump" || motion == "yaw_spin")
+                  ? 1
+                  : (motion == "rear_jump" ? !rear[l] : rear[l]);
   CHECK(f.phases[0].contact == (std::array<int, 4>{1, 1, 1, 1}));
   {
     INFO("push pair " << push[0] << push[1] << push[2] << push[3]);
@@ -995,4 +1000,9 @@ TEST_CASE("Exported front_jump plan in a plane turned by 0.3 rad re-integrates a
           "[planfile]") {
   // The target on the plane of heading 0.3: (0.45, 0.45 tan 0.3).
   verify_plan_file("front_jump", "--heading 0.3 --x 0.45 --y 0.139201");
+}
+
+TEST_CASE("Exported yaw_spin plan re-integrates about the vertical and turns by its target",
+          "[planfile]") {
+  verify_plan_file("yaw_spin");
 }

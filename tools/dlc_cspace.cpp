@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     const dlc::RobotModel model = dlc::load_robot_model(robot_path);
     if (out_dir.empty()) out_dir = dlc::CSpaceSet::default_dir(model);
     std::filesystem::create_directories(out_dir);
-    for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal})
+    for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal, dlc::PlaneKind::yaw})
       for (auto mode : {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair,
                         dlc::ContactMode::front_pair}) {
         const auto t0 = std::chrono::steady_clock::now();

@@ -27,9 +27,9 @@
 
 namespace {
 
-const char* kDemoMotions[] = {"front_jump", "rear_jump",    "vertical_jump",
-                              "backflip",   "two_leg_jump", "side_jump",
-                              "side_flip",  "desk_jump",    "platform_backflip"};
+const char* kDemoMotions[] = {"front_jump",        "rear_jump", "vertical_jump", "backflip",
+                              "two_leg_jump",      "side_jump", "side_flip",     "desk_jump",
+                              "platform_backflip", "yaw_spin"};
 
 std::string describe_target(const dlc::Target& t) {
   char buf[96];

@@ -63,13 +63,17 @@ CSpaceBox default_cspace_box(PlaneKind plane) {
   CSpaceBox b;
   if (plane == PlaneKind::sagittal)
     b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-2.0, 1.0}};
+  else if (plane == PlaneKind::yaw)  // θ is the body's turn over the standing feet
+    b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-1.0, 1.0}};
   else  // the feet are closer across the body, so the roll workspace is narrower
     b.axis = {Interval{-0.35, 0.35}, Interval{0.0, 0.6}, Interval{-2.0, 2.0}};
   return b;
 }
 
 std::string cspace_table_name(PlaneKind plane, ContactMode mode) {
-  return std::string(plane == PlaneKind::sagittal ? "" : "coronal_") + to_string(mode) + ".yaml";
+  const std::string prefix =
+      plane == PlaneKind::sagittal ? "" : std::string(to_string(plane)) + "_";
+  return prefix + to_string(mode) + ".yaml";
 }
 
 bool pose_in_cspace(const RobotModel& model, const JumpSetup& stance, ContactMode mode, double x,
@@ -103,7 +107,7 @@ CSpaceGrid CSpaceGrid::generate(const RobotModel& model, PlaneKind plane, Contac
   g.plane_ = plane;
   g.box_ = box;
   g.model_hash_ = model.hash();
-  const JumpSetup stance = stand_setup(model, JumpPlane{base_heading(plane)});
+  const JumpSetup stance = stand_setup(model, base_plane(plane));
   g.bits_.assign(static_cast<std::size_t>(box.cells[0]) * box.cells[1] * box.cells[2], false);
   for (std::size_t c = 0; c < g.bits_.size(); ++c) {
     const auto p = g.cell_center(c);
@@ -230,9 +234,10 @@ CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected
       fail(path, std::string("format is not ") + kFormat);
     g.mode_ = contact_mode_from_string(root["mode"].as<std::string>());
     const std::string plane = root["plane"] ? root["plane"].as<std::string>() : "sagittal";
-    if (plane != "sagittal" && plane != "coronal")
-      fail(path, "'plane' must be sagittal or coronal");
-    g.plane_ = plane == "sagittal" ? PlaneKind::sagittal : PlaneKind::coronal;
+    if (plane != "sagittal" && plane != "coronal" && plane != "yaw")
+      fail(path, "'plane' must be sagittal, coronal or yaw");
+    g.plane_ = plane == "sagittal" ? PlaneKind::sagittal
+                                   : (plane == "coronal" ? PlaneKind::coronal : PlaneKind::yaw);
     g.model_hash_ = root["robot_hash"].as<std::string>();
     if (g.model_hash_ != expected_hash)
       fail(path, "robot-model hash " + g.model_hash_ + " does not match the loaded robot model (" +
@@ -271,7 +276,7 @@ CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected
 CSpaceSet CSpaceSet::load(const std::string& dir, const RobotModel& model) {
   CSpaceSet set;
   const std::string hash = model.hash();
-  for (PlaneKind p : {PlaneKind::sagittal, PlaneKind::coronal})
+  for (PlaneKind p : {PlaneKind::sagittal, PlaneKind::coronal, PlaneKind::yaw})
     for (ContactMode m :
          {ContactMode::four_feet, ContactMode::rear_pair, ContactMode::front_pair}) {
       const std::string path = dir + "/" + cspace_table_name(p, m);

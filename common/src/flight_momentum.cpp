@@ -91,27 +91,29 @@ SagittalMomentum axis_momentum(const RobotModel& m, const Eigen::Vector3d& axis,
   pts.reserve(1 + 3 * kLegs);
   pts.push_back({m.mass_body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
   // Roll and pitch inertias of the links about their CoMs, projected on the axis.
-  const double ax2 = axis.x() * axis.x(), ay2 = axis.y() * axis.y();
-  double rotational = m.body_ixx * ax2 + m.body_iyy * ay2;
+  const double ax2 = axis.x() * axis.x(), ay2 = axis.y() * axis.y(), az2 = axis.z() * axis.z();
+  double rotational = m.body_ixx * ax2 + m.body_iyy * ay2 + m.body_izz * az2;
   const double link_masses[3] = {m.mass_abad, m.mass_hip, m.mass_knee};
   double spin = 0;  // the links' own spin relative to the trunk, about the axis
   for (int leg = 0; leg < kLegs; ++leg) {
     const auto now = leg_link_coms(m, leg, q[leg]);
     const auto next = leg_link_coms(m, leg, q[leg] + kEps * qd[leg]);
     for (int k = 0; k < 3; ++k) pts.push_back({link_masses[k], now[k], (next[k] - now[k]) / kEps});
-    rotational +=
-        (m.abad_ixx + m.hip_ixx + m.knee_ixx) * ax2 + (m.abad_iyy + m.hip_iyy + m.knee_iyy) * ay2;
+    rotational += (m.abad_ixx + m.hip_ixx + m.knee_ixx) * ax2 +
+                  (m.abad_iyy + m.hip_iyy + m.knee_iyy) * ay2 +
+                  (m.abad_izz + m.hip_izz + m.knee_izz) * az2;
     // Relative angular velocities: the abad link about x at q̇0; thigh and shank also about the
     // hip axis −y turned by the abad angle, at q̇1 and q̇1 + q̇2. Link inertias about their x and y.
     const Eigen::Vector3d w_abad(qd[leg][0], 0.0, 0.0);
     const Eigen::Vector3d hinge(0.0, -std::cos(q[leg][0]), -std::sin(q[leg][0]));
     const Eigen::Vector3d w_thigh = w_abad + qd[leg][1] * hinge;
     const Eigen::Vector3d w_shank = w_abad + (qd[leg][1] + qd[leg][2]) * hinge;
-    auto link_spin = [&](const Eigen::Vector3d& w, double ixx, double iyy) {
-      return ixx * w.x() * axis.x() + iyy * w.y() * axis.y();
+    auto link_spin = [&](const Eigen::Vector3d& w, double ixx, double iyy, double izz) {
+      return ixx * w.x() * axis.x() + iyy * w.y() * axis.y() + izz * w.z() * axis.z();
     };
-    spin += link_spin(w_abad, m.abad_ixx, m.abad_iyy) + link_spin(w_thigh, m.hip_ixx, m.hip_iyy) +
-            link_spin(w_shank, m.knee_ixx, m.knee_iyy);
+    spin += link_spin(w_abad, m.abad_ixx, m.abad_iyy, m.abad_izz) +
+            link_spin(w_thigh, m.hip_ixx, m.hip_iyy, m.hip_izz) +
+            link_spin(w_shank, m.knee_ixx, m.knee_iyy, m.knee_izz);
   }
   double M = 0;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();

@@ -7,7 +7,6 @@
 namespace dlc {
 namespace {
 
-
 // Quintic from (q0, v0, 0) to (q1, 0, 0) over T, evaluated at s ∈ [0, T].
 void quintic(const Eigen::Vector3d& q0, const Eigen::Vector3d& v0, const Eigen::Vector3d& q1,
              double T, double s, Eigen::Vector3d* q, Eigen::Vector3d* qd) {
@@ -60,7 +59,8 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
     }
     // The foot where it stands under its hip (level body), led by the touchdown speed.
     const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
-    const Eigen::Vector3d under = foot_position(model, leg, model.stand_joints);
+    Eigen::Vector3d under = foot_position(model, leg, model.stand_joints);
+    if (setup.plane.vertical_axis) under = R * under;  // the body has turned about the vertical
     const Eigen::Vector3d foot(hip_world.x() + under.x() + lead.x(),
                                hip_world.y() + under.y() + lead.y(), ground);
     const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
@@ -94,6 +94,11 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
                                const JumpProfile& profile, const LandingPose& landing,
                                std::array<bool, kLegs> mask)
     : model_(model), setup_(setup), profile_(profile), mask_(mask) {
+  feet_centroid_.setZero();
+  for (const Eigen::Vector3d& f : setup_.feet) feet_centroid_ += f / kLegs;
+  feet_spread_ = 0;
+  for (const Eigen::Vector3d& f : setup_.feet)
+    feet_spread_ += (f - feet_centroid_).head<2>().squaredNorm();
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     const bool pushes_in_phase2 =
@@ -174,8 +179,14 @@ RobotState JumpKinematics::at(double t, int phase) const {
       // planes (assumption 2), shares that keep the resultant in a turned plane.
       const Polynomial& fx = front ? ph->fx_front : ph->fx_rear;
       const Polynomial& fz = front ? ph->fz_front : ph->fz_rear;
-      const Eigen::Vector3d f = fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau));
-      stance_leg(s.com, s.R, leg, setup_.share[leg] * f, &ls);
+      Eigen::Vector3d f =
+          setup_.share[leg] * (fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau)));
+      if (setup_.plane.vertical_axis) {
+        // Yaw spin: tangential forces about the feet's centroid make the yaw torque.
+        const Eigen::Vector3d r = setup_.feet[leg] - feet_centroid_;
+        f += ph->yaw_torque(tau) / feet_spread_ * Eigen::Vector3d(-r.y(), r.x(), 0.0);
+      }
+      stance_leg(s.com, s.R, leg, f, &ls);
       continue;
     }
     ls.contact = false;

@@ -31,8 +31,14 @@ std::string range_error(const std::string& field, double v, const Interval& r) {
 }  // namespace
 
 double base_heading(PlaneKind plane, bool mirrored) {
-  const double base = plane == PlaneKind::sagittal ? 0.0 : kPi / 2;
+  const double base = plane == PlaneKind::coronal ? kPi / 2 : 0.0;
   return mirrored ? wrap(base + kPi) : base;
+}
+
+JumpPlane base_plane(PlaneKind plane, bool mirrored) {
+  JumpPlane p{base_heading(plane, mirrored)};
+  p.vertical_axis = plane == PlaneKind::yaw;
+  return p;
 }
 
 namespace {
@@ -40,6 +46,7 @@ namespace {
 // θ is read from the target field of the base plane: pitch (sagittal) or roll (coronal, where
 // e_u = +y makes a = −x, so θ = −roll); mirroring the plane flips the axis and so the sign.
 double theta_of(const MotionSpec& m, const Target& t, bool mirrored) {
+  if (m.plane == PlaneKind::yaw) return t.yaw;  // the vertical axis does not flip with the plane
   const double theta = m.plane == PlaneKind::sagittal ? t.pitch : -t.roll;
   return mirrored ? -theta : theta;
 }
@@ -51,6 +58,7 @@ Eigen::Vector3d JumpPlane::e_u() const {
 }
 
 Eigen::Vector3d JumpPlane::axis() const {
+  if (vertical_axis) return {0.0, 0.0, 1.0};
   return {-std::sin(heading), std::cos(heading), 0.0};
 }
 
@@ -76,10 +84,13 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
     if (!std::isfinite(v)) return "the target has a non-finite field";
   if (heading && !std::isfinite(*heading)) return "the heading is not a finite number";
   // Fields the plane does not move must be 0.
-  const bool sagittal = m.plane == PlaneKind::sagittal;
-  if (t.yaw != 0) return "yaw = " + fmt(t.yaw) + " must be 0 (" + m.name + " does not turn)";
+  const bool sagittal = m.plane != PlaneKind::coronal;
+  const bool spins = m.plane == PlaneKind::yaw;
+  if (!spins && t.yaw != 0)
+    return "yaw = " + fmt(t.yaw) + " must be 0 (" + m.name + " does not turn)";
   if (sagittal && t.roll != 0) return "roll = " + fmt(t.roll) + " must be 0 (sagittal motion)";
-  if (!sagittal && t.pitch != 0) return "pitch = " + fmt(t.pitch) + " must be 0 (coronal motion)";
+  if ((!sagittal || spins) && t.pitch != 0)
+    return "pitch = " + fmt(t.pitch) + " must be 0 (" + m.name + " lands level)";
   if (m.uses_apex() && !t.apex) return "apex is required for " + m.name;
   if (!m.uses_apex() && t.apex) return "apex is not a parameter of " + m.name;
   if (t.apex && enforce_ranges) {
@@ -111,6 +122,7 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
       const double turn = std::abs(wrap(psi - base));
       if (turn >= kPi / 2 - 1e-9) continue;  // that is the other (mirrored) plane
       JumpPlane plane{wrap(psi)};
+      plane.vertical_axis = spins;
       const Eigen::Vector3d p(t.x, t.y, 0.0);
       const double u = plane.u_of(p), n = plane.n_of(p);
       const double theta = theta_of(m, t, mirrored);
@@ -119,7 +131,8 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
           turned ? "distance along the jump plane"
                  : (sagittal ? (mirrored ? "-x" : "x") : (mirrored ? "-y" : "y"));
       const std::string th_name =
-          sagittal ? (mirrored ? "-pitch" : "pitch") : (mirrored ? "roll" : "-roll");
+          spins ? "yaw"
+                : (sagittal ? (mirrored ? "-pitch" : "pitch") : (mirrored ? "roll" : "-roll"));
       std::string e;
       if (std::abs(n) > kOnPlane)
         e = "the target is " + fmt(n) + " m off the jump plane of heading " + fmt(plane.heading) +
@@ -161,7 +174,9 @@ Target world_target(const MotionSpec& m, const JumpPlane& plane, bool mirrored, 
   t.y = std::abs(p.y()) < 1e-12 ? 0.0 : p.y();
   t.z = z;
   const double field = mirrored ? -theta : theta;
-  if (m.plane == PlaneKind::sagittal)
+  if (m.plane == PlaneKind::yaw)
+    t.yaw = theta;
+  else if (m.plane == PlaneKind::sagittal)
     t.pitch = field;
   else
     t.roll = -field;

@@ -159,6 +159,8 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
 }
 
 std::array<bool, kLegs> JumpSetup::mirror_mask() const {
+  // A yaw spin pushes each foot tangentially: no two legs move alike.
+  if (plane.vertical_axis) return {true, true, true, true};
   const double c = std::cos(plane.heading), s = std::sin(plane.heading);
   if (std::abs(s) < 1e-9) return {true, false, true, false};  // FR stands for FL, HR for HL
   if (std::abs(c) < 1e-9) return {true, true, false, false};  // FR for HR, FL for HL
@@ -250,6 +252,94 @@ CoMState JumpProfile::state(double t) const {
   return s;
 }
 
+namespace {
+
+// Yaw spin (plane with a vertical axis, four feet throughout): θ is the body's yaw.
+//   Translation as the sagittal four-leg jump: Fx and Fz from the waypoints (phase 1 linear, phase
+//   2 quadratic of minimum norm), equal on the left and right feet.
+//   Yaw: Izz ψ̈ = τ_z, τ_z made by tangential foot forces κ (e_z × (p_i − c̄)), c̄ the centroid of
+//   the feet, so they sum to zero force and, the feet being level, to no roll or pitch moment;
+//   τ_z = κ Σ|p_i − c̄|². Phase 1: τ_z linear from ψ(T1/2), ψ(T1) (the 2×2 system of fit_linear);
+//   phase 2: τ_z linear from ψ(T2) and the take-off rate ψ̇(T2) (fit_quadratic_particular).
+//   Pitch held level: the front/rear split of Fz cancels the pitch moment of Fx and Fz,
+//   Fz_front = ((g0 − z) Fx + (x − x_rear) Fz) / (x_front − x_rear).
+std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
+                               const JumpWaypoints& w, double T3, double takeoff_omega,
+                               JumpProfile* out) {
+  const double m = model.mass, g = model.gravity, I = setup.inertia;
+  const double T1 = w.T1, T2 = w.T2;
+  const PlanarState& target = setup.target_plane;
+  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
+  JumpProfile& p = *out;
+  auto level_split = [&](const Polynomial& x, const Polynomial& z, const Polynomial& fx,
+                         const Polynomial& fz) {
+    return ((Polynomial::constant(g0) - z) * fx + (x - Polynomial::constant(xr)) * fz) *
+           (1.0 / (xf - xr));
+  };
+  // ---- Phase 1.
+  StancePhase& a = p.phase1;
+  a.t0 = 0;
+  a.T = T1;
+  a.front_contact = a.rear_contact = true;
+  const PlanarState& s0 = setup.start;
+  Polynomial fx, fz, tau;
+  if (!fit_linear(Polynomial::constant(s0.x), 1.0 / m, T1, w.mid.x, w.s1.x, &fx))
+    return "phase-1 x system singular";
+  if (!fit_linear(Polynomial{s0.z, 0.0, -0.5 * g}, 1.0 / m, T1, w.mid.z, w.s1.z, &fz))
+    return "phase-1 z system singular";
+  if (!fit_linear(Polynomial::constant(s0.theta), 1.0 / I, T1, w.mid.theta, w.s1.theta, &tau))
+    return "phase-1 yaw system singular";
+  a.x = integrate_motion(fx * (1.0 / m), s0.x, 0.0);
+  a.z = integrate_motion(fz * (1.0 / m) - Polynomial::constant(g), s0.z, 0.0);
+  a.theta = integrate_motion(tau * (1.0 / I), s0.theta, 0.0);
+  a.fx_front = fx * 0.5;
+  a.fx_rear = fx * 0.5;
+  a.fz_front = level_split(a.x, a.z, fx, fz);
+  a.fz_rear = fz - a.fz_front;
+  a.yaw_torque = tau;
+  a.vx = a.x.derivative();
+  a.vz = a.z.derivative();
+  a.omega = a.theta.derivative();
+  const double x1 = a.x(T1), z1 = a.z(T1), th1 = a.theta(T1);
+  const double vx1 = a.vx(T1), vz1 = a.vz(T1), w1 = a.omega(T1);
+  // ---- Flight.
+  CoMState& to = p.takeoff;
+  to.pos = w.s2;
+  to.vx = (target.x - w.s2.x) / T3;
+  to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
+  to.omega = std::isnan(takeoff_omega) ? (target.theta - w.s2.theta) / T3 : takeoff_omega;
+  // ---- Phase 2: four feet, minimum-norm translation forces.
+  StancePhase& b = p.phase2;
+  b.t0 = T1;
+  b.T = T2;
+  b.front_contact = b.rear_contact = true;
+  Polynomial px, pz, tau2;
+  if (!fit_quadratic_particular(m, T2, x1, vx1, 0.0, w.s2.x, to.vx, &px) ||
+      !fit_quadratic_particular(m, T2, z1, vz1, -g, w.s2.z, to.vz, &pz))
+    return "phase-2 translation system singular";
+  if (!fit_quadratic_particular(I, T2, th1, w1, 0.0, w.s2.theta, to.omega, &tau2))
+    return "phase-2 yaw system singular";
+  const Polynomial N{T2 * T2 / 6, -T2, 1.0};
+  const Polynomial M = N.integral().integral();
+  const double nn = inner_product(N, N, T2);
+  const double lambda = -inner_product(px, N, T2) / nn, mu = -inner_product(pz, N, T2) / nn;
+  const Polynomial fx2 = px + N * lambda, fz2 = pz + N * mu;
+  b.x = integrate_motion(px * (1.0 / m), x1, vx1) + M * (lambda / m);
+  b.z = integrate_motion(pz * (1.0 / m) - Polynomial::constant(g), z1, vz1) + M * (mu / m);
+  b.theta = integrate_motion(tau2 * (1.0 / I), th1, w1);
+  b.fx_front = fx2 * 0.5;
+  b.fx_rear = fx2 * 0.5;
+  b.fz_front = level_split(b.x, b.z, fx2, fz2);
+  b.fz_rear = fz2 - b.fz_front;
+  b.yaw_torque = tau2;
+  b.vx = b.x.derivative();
+  b.vz = b.z.derivative();
+  b.omega = b.theta.derivative();
+  return {};
+}
+
+}  // namespace
+
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
                                const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out,
                                double takeoff_omega) {
@@ -275,6 +365,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   p.t1 = T1;
   p.t2 = T1 + T2;
   p.t3 = T1 + T2 + T3;
+  if (setup.plane.vertical_axis) return build_spin_profile(model, setup, w, T3, takeoff_omega, out);
 
   const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
   // ---- Phase 1: four feet, start at rest.

@@ -21,12 +21,14 @@ std::vector<GridField> library_grid_fields(const MotionSpec& motion, double leng
   // Every target field with a catalogue range, in id order. New target fields go here.
   // The grid is laid in the motion's base plane (not mirrored): u is x (sagittal) or y
   // (coronal), θ is pitch, or −roll in the coronal plane.
-  const bool sagittal = motion.plane == PlaneKind::sagittal;
+  // A yaw motion's θ is the yaw itself.
+  const bool coronal = motion.plane == PlaneKind::coronal;
   const Interval theta_range =
-      sagittal ? motion.range_theta : Interval{-motion.range_theta.max, -motion.range_theta.min};
-  std::vector<GridField> candidates{{sagittal ? "x" : "y", motion.range_u, length_step},
+      coronal ? Interval{-motion.range_theta.max, -motion.range_theta.min} : motion.range_theta;
+  const char* theta_field = motion.plane == PlaneKind::yaw ? "yaw" : (coronal ? "roll" : "pitch");
+  std::vector<GridField> candidates{{coronal ? "y" : "x", motion.range_u, length_step},
                                     {"z", motion.range_z, length_step},
-                                    {sagittal ? "pitch" : "roll", theta_range, angle_step}};
+                                    {theta_field, theta_range, angle_step}};
   if (motion.range_apex) candidates.push_back({"apex", *motion.range_apex, length_step});
   std::vector<GridField> fields;
   for (GridField f : candidates) {

@@ -52,7 +52,15 @@ ContactMode contact_mode_from_string(const std::string& s) {
 }
 
 const char* to_string(PlaneKind kind) {
-  return kind == PlaneKind::sagittal ? "sagittal" : "coronal";
+  switch (kind) {
+    case PlaneKind::sagittal:
+      return "sagittal";
+    case PlaneKind::coronal:
+      return "coronal";
+    case PlaneKind::yaw:
+      return "yaw";
+  }
+  return "?";
 }
 
 MotionCatalogue MotionCatalogue::load(const std::string& path) {
@@ -71,8 +79,10 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         m.plane = PlaneKind::sagittal;
       else if (plane == "coronal")
         m.plane = PlaneKind::coronal;
+      else if (plane == "yaw")
+        m.plane = PlaneKind::yaw;
       else
-        fail(path, "'" + where + "plane' must be sagittal or coronal");
+        fail(path, "'" + where + "plane' must be sagittal, coronal or yaw");
       m.mirror = n["mirror"] ? n["mirror"].as<bool>() : false;
       const std::string schedule = n["schedule"] ? n["schedule"].as<std::string>() : "";
       if (schedule == "four_then_rear")

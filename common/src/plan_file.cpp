@@ -19,6 +19,7 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
 // back-flip ends at pitch −2π, not 0); in a turned plane the angles come from the rotation.
 Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta) {
   const Eigen::Vector3d a = plane.axis();
+  if (plane.vertical_axis) return {0.0, 0.0, theta};
   if (std::abs(a.y()) > 1 - 1e-9) return {0.0, a.y() * theta, 0.0};
   if (std::abs(a.x()) > 1 - 1e-9) return {a.x() * theta, 0.0, 0.0};
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
@@ -84,14 +85,15 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   for (const Obstacle& o : terrain.obstacles)
     obstacles.push_back({{"u", {o.u.min, o.u.max}}, {"z", {o.z.min, o.z.max}}});
   const Eigen::Vector3d e_u = setup.plane.e_u();
-  j["terrain"] = {{"plane", to_string(setup.base_plane)},
-                  {"direction", {e_u.x(), e_u.y()}},
-                  {"heading", setup.plane.heading},
-                  {"ground_start", terrain.ground_start},
-                  {"ground_land", terrain.ground_land},
-                  {"edge", terrain.edge ? json(*terrain.edge) : json(nullptr)},
-                  {"land_side", terrain.land_side},
-                  {"obstacles", obstacles}};
+  j["terrain"] = {
+      {"plane", setup.base_plane == PlaneKind::yaw ? "3d" : to_string(setup.base_plane)},
+      {"direction", {e_u.x(), e_u.y()}},
+      {"heading", setup.plane.heading},
+      {"ground_start", terrain.ground_start},
+      {"ground_land", terrain.ground_land},
+      {"edge", terrain.edge ? json(*terrain.edge) : json(nullptr)},
+      {"land_side", terrain.land_side},
+      {"obstacles", obstacles}};
   // The pre-motion library entry that seeded the search, null on a cold start.
   j["stats"]["library_entry"] =
       plan.stats.warm_start ? json(plan.stats.library_entry) : json(nullptr);
@@ -115,37 +117,46 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
     phase(push, p.t1, p.t2, p.phase2.front_contact, p.phase2.rear_contact);
     phase("flight", p.t2, p.t3, false, false);
   }
-  j["robot"] = {
-      {"mass", model.mass},
-      {"inertia", vec(model.inertia)},
-      {"mu", model.mu},
-      {"torque_limits", vec(model.torque_limit)},
-      {"velocity_limit", model.joint_speed_limit},
-      {"joint_min", vec(model.joint_min)},
-      {"joint_max", vec(model.joint_max)},
-      {"gravity", model.gravity},
-      // The multibody details behind the flight model: in flight the whole robot's
-      // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
-      // Roll inertias and the leg's lateral geometry are there for the planes whose
-      // axis is not the pitch axis (coronal, turned).
-      {"links",
-       {{"hip_offset", vec(model.hip_offset)},
-        {"abad_link", model.l1},
-        {"knee_offset_y", model.l4},
-        {"thigh", model.l2},
-        {"shank", model.l3},
-        {"body", {{"mass", model.mass_body}, {"iyy", model.body_iyy}, {"ixx", model.body_ixx}}},
-        {"abad", {{"mass", model.mass_abad}, {"iyy", model.abad_iyy}, {"ixx", model.abad_ixx}}},
-        {"hip",
-         {{"mass", model.mass_hip},
-          {"iyy", model.hip_iyy},
-          {"ixx", model.hip_ixx},
-          {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
-        {"knee",
-         {{"mass", model.mass_knee},
-          {"iyy", model.knee_iyy},
-          {"ixx", model.knee_ixx},
-          {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
+  j["robot"] = {{"mass", model.mass},
+                {"inertia", vec(model.inertia)},
+                {"mu", model.mu},
+                {"torque_limits", vec(model.torque_limit)},
+                {"velocity_limit", model.joint_speed_limit},
+                {"joint_min", vec(model.joint_min)},
+                {"joint_max", vec(model.joint_max)},
+                {"gravity", model.gravity},
+                // The multibody details behind the flight model: in flight the whole robot's
+                // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
+                // Roll inertias and the leg's lateral geometry are there for the planes whose
+                // axis is not the pitch axis (coronal, turned).
+                {"links",
+                 {{"hip_offset", vec(model.hip_offset)},
+                  {"abad_link", model.l1},
+                  {"knee_offset_y", model.l4},
+                  {"thigh", model.l2},
+                  {"shank", model.l3},
+                  {"body",
+                   {{"mass", model.mass_body},
+                    {"iyy", model.body_iyy},
+                    {"ixx", model.body_ixx},
+                    {"izz", model.body_izz}}},
+                  {"abad",
+                   {{"mass", model.mass_abad},
+                    {"iyy", model.abad_iyy},
+                    {"ixx", model.abad_ixx},
+                    {"izz", model.abad_izz}}},
+                  {"hip",
+                   {{"mass", model.mass_hip},
+                    {"iyy", model.hip_iyy},
+                    {"ixx", model.hip_ixx},
+                    {"izz", model.hip_izz},
+                    {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
+                  {"knee",
+                   {{"mass", model.mass_knee},
+                    {"iyy", model.knee_iyy},
+                    {"ixx", model.knee_ixx},
+                    {"izz", model.knee_izz},
+                    {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
   // The inertia the stance dynamics turn the trunk with about the plane axis (JumpSetup::inertia).
   j["plane_inertia"] = setup.inertia;
   j["dt"] = dt;

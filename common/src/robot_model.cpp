@@ -94,6 +94,10 @@ std::string RobotModel::hash() const {
   put(abad_ixx);
   put(hip_ixx);
   put(knee_ixx);
+  put(body_izz);
+  put(abad_izz);
+  put(hip_izz);
+  put(knee_izz);
   put(hip_com.x());
   put(hip_com.y());
   put(knee_com.x());
@@ -142,6 +146,10 @@ RobotModel load_robot_model(const std::string& path) {
   m.abad_ixx = number(links, "abad_ixx", path, "links.");
   m.hip_ixx = number(links, "hip_ixx", path, "links.");
   m.knee_ixx = number(links, "knee_ixx", path, "links.");
+  m.body_izz = number(links, "body_izz", path, "links.");
+  m.abad_izz = number(links, "abad_izz", path, "links.");
+  m.hip_izz = number(links, "hip_izz", path, "links.");
+  m.knee_izz = number(links, "knee_izz", path, "links.");
   for (auto [key, out] : {std::pair<const char*, Eigen::Vector2d*>{"hip_com", &m.hip_com},
                           {"knee_com", &m.knee_com}}) {
     YAML::Node v = child(links, key, path, "links.");

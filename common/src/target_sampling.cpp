@@ -19,7 +19,7 @@ JumpRequest draw_request(const MotionSpec& spec, optim::Rng& rng) {
     request.terrain.ground_land =
         rng.uniform(spec.range_ground_land->min, spec.range_ground_land->max);
   const double ground = request.terrain.ground_land;
-  const JumpPlane plane{base_heading(spec.plane, mirrored)};
+  const JumpPlane plane = base_plane(spec.plane, mirrored);
   request.target = world_target(spec, plane, mirrored, u, z + ground, theta,
                                 apex ? std::optional<double>(*apex + ground) : std::nullopt);
   PlaneResolution resolved;

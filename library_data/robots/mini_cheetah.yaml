@@ -32,6 +32,10 @@ links:                           # multibody details used by the planner's fligh
   abad_ixx: 0.000381             # kg·m², roll inertias of the links about their CoMs
   hip_ixx: 0.001983              #        (MiniCheetah.h abad/hip/knee RotationalInertia)
   knee_ixx: 0.000006
+  body_izz: 0.042673             # kg·m², trunk yaw inertia (MiniCheetah.h bodyRotationalInertia)
+  abad_izz: 0.000444             # kg·m², yaw inertias of the links about their CoMs
+  hip_izz: 0.000408              #        (MiniCheetah.h abad/hip/knee RotationalInertia)
+  knee_izz: 0.000245
 limits:
   torque: [17.0, 17.0, 26.0]     # N·m abad, hip, knee (Cheetah-Software rt_spi hardware clamp)
   joint_speed: 27.0              # rad/s, every joint (CUHK Mini Cheetah fork)

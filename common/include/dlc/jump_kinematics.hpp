@@ -70,6 +70,8 @@ class JumpKinematics {
   const JumpProfile& profile_;
   std::array<bool, kLegs> mask_;
   std::array<LegSwing, kLegs> swing_;
+  Eigen::Vector3d feet_centroid_;  // yaw spin: tangential forces turn about it
+  double feet_spread_ = 1;         // Σ |p_i − c̄|² over the stance feet (horizontal)
 };
 
 }  // namespace dlc

@@ -15,6 +15,8 @@ namespace dlc {
 
 struct JumpPlane {
   double heading = 0;  // ψ: yaw of e_u in the world (the robot starts facing +x)
+  // θ is a turn about the vertical (yaw spin) instead of a rotation about e_z × e_u.
+  bool vertical_axis = false;
 
   Eigen::Vector3d e_u() const;   // horizontal direction of the jump
   Eigen::Vector3d axis() const;  // a = e_z × e_u, the rotation axis of θ
@@ -27,6 +29,8 @@ struct JumpPlane {
 
 // The heading of a base plane: 0 (sagittal) or π/2 (coronal); mirrored adds π.
 double base_heading(PlaneKind plane, bool mirrored = false);
+// The base plane of a motion kind (heading, and the vertical axis of a yaw motion).
+JumpPlane base_plane(PlaneKind plane, bool mirrored = false);
 
 // The plane and plane-coordinate target of a request. The motion's template (its ranges in plane
 // coordinates) applies in the motion's base plane (0 for sagittal, +π/2 for coronal), turned by

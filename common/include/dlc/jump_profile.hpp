@@ -95,6 +95,7 @@ struct StancePhase {
   double t0 = 0, T = 0;
   bool front_contact = false, rear_contact = false;
   Polynomial fx_front, fz_front, fx_rear, fz_rear;
+  Polynomial yaw_torque;     // yaw spin: the feet's tangential forces' moment about the vertical
   Polynomial x, z, theta;    // CoM trajectory
   Polynomial vx, vz, omega;  // their derivatives, kept because the evaluator needs them per sample
   CoMState state(double tau) const {  // tau: local time in [0, T]

@@ -35,6 +35,8 @@ struct RobotModel {
   double body_iyy = 0, abad_iyy = 0, hip_iyy = 0, knee_iyy = 0;
   // Roll inertias about the link CoMs (coronal plane: composite roll inertia of the robot).
   double body_ixx = 0, abad_ixx = 0, hip_ixx = 0, knee_ixx = 0;
+  // Yaw inertias about the link CoMs (yaw spin).
+  double body_izz = 0, abad_izz = 0, hip_izz = 0, knee_izz = 0;
   Eigen::Vector2d hip_com = Eigen::Vector2d::Zero(), knee_com = Eigen::Vector2d::Zero();
   Eigen::Vector3d torque_limit = Eigen::Vector3d::Zero();
   double joint_speed_limit = 0;
