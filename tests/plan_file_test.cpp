@@ -398,15 +398,20 @@ struct PhaseForces {
   double start = 0, end = 0;
   std::array<bool, kLegCount> contact{};
   std::array<Vector3d, kLegCount> foot;
-  std::array<Matrix3d, kLegCount> coef;  // row = component, column = power of s
+  std::array<Eigen::MatrixXd, kLegCount> coef;  // row = component, column = power of s
   double max_residual = 0;
   Vector3d force(int leg, double t) const {
     const double s = (t - start) / (end - start);
-    return coef[leg] * Vector3d(1.0, s, s * s);
+    Eigen::VectorXd powers(coef[leg].cols());
+    double v = 1.0;
+    for (int k = 0; k < powers.size(); ++k, v *= s) powers[k] = v;
+    return coef[leg] * powers;
   }
 };
 
-PhaseForces fit_phase(const PlanFile& f, const PhaseInfo& ph) {
+// degree 2: the paper's force parametrisation (per foot). A yaw spin's level-keeping split of the
+// vertical force multiplies the CoM path by the forces, so its per-foot forces are of degree 5.
+PhaseForces fit_phase(const PlanFile& f, const PhaseInfo& ph, int degree = 2) {
   PhaseForces pf;
   pf.start = ph.start;
   pf.end = ph.end;
@@ -414,21 +419,22 @@ PhaseForces fit_phase(const PlanFile& f, const PhaseInfo& ph) {
   for (const Sample& s : f.samples)
     if (s.t >= ph.start - 1e-12 && s.t < ph.end - 1e-12) in.push_back(&s);
   REQUIRE(in.size() >= 5u);
-  Eigen::MatrixXd A(in.size(), 3);
+  Eigen::MatrixXd A(in.size(), degree + 1);
   for (std::size_t i = 0; i < in.size(); ++i) {
     const double s = (in[i]->t - ph.start) / (ph.end - ph.start);
-    A.row(i) << 1.0, s, s * s;
+    double v = 1.0;
+    for (int k = 0; k <= degree; ++k, v *= s) A(i, k) = v;
   }
   const auto qr = A.colPivHouseholderQr();
   for (int l = 0; l < kLegCount; ++l) {
     pf.contact[l] = ph.contact[l] != 0;
     pf.foot[l] = in.front()->foot[l];
-    pf.coef[l].setZero();
+    pf.coef[l] = Eigen::MatrixXd::Zero(3, degree + 1);
     if (!pf.contact[l]) continue;
     for (int c = 0; c < 3; ++c) {
       Eigen::VectorXd b(in.size());
       for (std::size_t i = 0; i < in.size(); ++i) b[i] = in[i]->grf[l][c];
-      const Eigen::Vector3d x = qr.solve(b);
+      const Eigen::VectorXd x = qr.solve(b);
       pf.coef[l].row(c) = x.transpose();
       pf.max_residual = std::max(pf.max_residual, (A * x - b).cwiseAbs().maxCoeff());
     }
@@ -634,19 +640,24 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     }
     // The body turns about a only, the CoM stays on the plane and moves along it.
     rotation_axis.add((R * a - a).norm() < 1e-9, (R * a - a).norm(), where);
-    const double off = std::max({std::abs((s.com - s0.com).dot(a)), std::abs(s.vel.dot(a)),
-                                 (s.omega - s.omega.dot(a) * a).norm()});
+    // (A vertical axis: the CoM stays on the vertical plane along e_u.)
+    const Vector3d normal = a.z() > 1 - 1e-9 ? Vector3d(Vector3d::UnitZ().cross(plane.eu)) : a;
+    const double off =
+        std::max({std::abs((s.com - s0.com).dot(normal)), std::abs(s.vel.dot(normal)),
+                  (s.omega - s.omega.dot(a) * a).norm()});
     planar.add(off < 1e-9, off, where);
     // In the base planes the exported angle is θ itself, unwrapped (a back-flip ends at −2π).
     if (pitch_plane || roll_plane) {
       const double exported = pitch_plane ? a.y() * s.rpy.y() : a.x() * s.rpy.x();
       unwrapped.add(std::abs(exported - theta[i]) < 1e-9, std::abs(exported - theta[i]), where);
     }
-    // Each pair's resultant lies in the plane: its moment about the CoM is along a.
+    // Each pair's resultant lies in the plane: its moment about the CoM is along a. (A yaw
+    // spin's tangential forces pair up across the body: there the total moment is along a.)
     for (int pair = 0; pair < 2; ++pair) {
       Vector3d moment = Vector3d::Zero();
       for (int l = 0; l < kLegCount; ++l)
-        if (rear[l] == (pair == 0)) moment += (s.foot[l] - s.com).cross(s.grf[l]);
+        if (a.z() > 1 - 1e-9 || rear[l] == (pair == 0))
+          moment += (s.foot[l] - s.com).cross(s.grf[l]);
       const double m_off = (moment - moment.dot(a) * a).norm();
       pair_moment.add(m_off < 1e-6, m_off, where);
     }
@@ -682,7 +693,9 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   }
 
   // ---- Re-integrate the SRB dynamics from the first sample with the exported forces and feet.
-  const PhaseForces p1 = fit_phase(f, f.phases[0]), p2 = fit_phase(f, f.phases[1]);
+  const bool vertical_axis = a.z() > 1 - 1e-9;
+  const int degree = vertical_axis ? 5 : 2;
+  const PhaseForces p1 = fit_phase(f, f.phases[0], degree), p2 = fit_phase(f, f.phases[1], degree);
   INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
   CHECK(p1.max_residual < 1e-6);  // the forces are piecewise quadratic in time
   CHECK(p2.max_residual < 1e-6);
