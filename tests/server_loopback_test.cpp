@@ -430,6 +430,21 @@ TEST_CASE("dlc_client and dlc_replay binaries against an in-process server", "[s
   CHECK(run.exit_code == 0);
   CHECK_THAT(run.out, Catch::Contains("1 ok"));
   CHECK(std::filesystem::exists(dir.file("replay/replay.csv")));
+
+  // --repeat: the log's one request three times, each with a fresh id (three solves, no cache hit).
+  const auto solves_before = s.server.metrics().solves.load();
+  run = dlc_test::run_tool(dir, "dlc_replay",
+                           server + " --key-file '" + key + "' --log '" + log +
+                               "' --rate max --repeat 3 --no-plot --out '" + dir.file("replay3") +
+                               "'");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("requests        3 (1 in the log x 3"));
+  CHECK_THAT(run.out, Catch::Contains("3: 3 ok"));
+  CHECK_THAT(run.out, Catch::Contains("transport ms    p50"));
+  CHECK(s.server.metrics().solves.load() == solves_before + 3);
+  CHECK(dlc_test::read_text(dir.file("replay3/replay.csv")).find("\n2,vertical_jump,") !=
+        std::string::npos);
 }
 
 TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server still serving",

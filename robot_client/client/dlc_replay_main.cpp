@@ -1,6 +1,8 @@
 // dlc_replay: re-sends the requests of a dlc_client --record log to a server and measures.
-//   dlc_replay --server HOST:PORT --log FILE [--rate recorded|max|N] [--concurrency K] [--out DIR]
-// Every request gets a fresh request id (the server would otherwise answer from its cache).
+//   dlc_replay --server HOST:PORT --log FILE [--rate recorded|max|N] [--concurrency K] [--repeat N]
+//              [--out DIR]
+// Every request gets a fresh request id (the server would otherwise answer from its cache), also
+// on every pass of --repeat, so each replayed request is solved again.
 // Writes DIR/replay.csv (one row per request), DIR/summary.txt and DIR/latency_histogram.png.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -33,6 +35,12 @@ struct Row {
   int attempts = 0, ack_requests = 0, busy_answers = 0;
   std::size_t chunks_requested = 0, chunks = 0;
   double solve_ms = 0, queue_ms = 0, server_ms = 0, encode_ms = 0, network_ms = 0;
+  // Split of network_ms: first_chunk_ms - server_ms (protobuf serialization, chunking and the first
+  // datagram on the server, its trip and verification on the client) and latency_ms -
+  // first_chunk_ms (the remaining chunks); outside latency_ms: the client's protobuf decoding
+  // (decode_ms) and verify_response (verify_ms).
+  double first_chunk_ms = 0, to_first_chunk_ms = 0, rest_chunks_ms = 0, decode_ms = 0,
+         verify_ms = 0;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -63,7 +71,7 @@ bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a recorded request log against dlc_server and measure latency"};
   std::string server, key_file, log, rate = "recorded", out_dir = "out/replay", plot_script;
-  std::size_t concurrency = 1;
+  std::size_t concurrency = 1, repeat = 1;
   std::uint32_t timeout_ms = 0;
   bool no_plot = false;
   dlc::client::ClientOptions options;
@@ -75,6 +83,10 @@ int main(int argc, char** argv) {
                  "N requests per second");
   app.add_option("--concurrency", concurrency, "requests in flight at once (clients)")
       ->check(CLI::Range(1, 256));
+  app.add_option("--repeat", repeat,
+                 "replay the log N times in a row (pass p keeps the log's order; with --rate "
+                 "recorded it starts one recorded span plus one mean gap after pass p-1)")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--out", out_dir, "output directory");
   app.add_option("--max-datagram", options.max_datagram,
                  "largest datagram sent and accepted (bytes, default 1400; as the server's)")
@@ -116,17 +128,26 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_replay: " << log << " holds no requests\n";
     return 2;
   }
-  std::vector<double> offset_ms(records.size(), 0.0);
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    if (rate == "recorded")
-      offset_ms[i] = std::max(0.0, (static_cast<double>(records[i].send_time_us()) -
+  const std::size_t n_log = records.size(), total = n_log * repeat;
+  std::vector<double> offset_ms(total, 0.0);
+  std::vector<double> recorded_ms(n_log, 0.0);
+  for (std::size_t i = 0; i < n_log; ++i)
+    recorded_ms[i] = std::max(0.0, (static_cast<double>(records[i].send_time_us()) -
                                     static_cast<double>(records[0].send_time_us())) /
                                        1000.0);
+  // One pass of a recorded log lasts its span plus one mean gap, so pass p+1 does not start with
+  // two requests at once.
+  const double pass_ms =
+      n_log > 1 ? recorded_ms.back() * static_cast<double>(n_log) / static_cast<double>(n_log - 1)
+                : 0.0;
+  for (std::size_t k = 0; k < total; ++k) {
+    if (rate == "recorded")
+      offset_ms[k] = static_cast<double>(k / n_log) * pass_ms + recorded_ms[k % n_log];
     else if (per_second > 0)
-      offset_ms[i] = 1000.0 * static_cast<double>(i) / per_second;
+      offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }
 
-  std::vector<Row> rows(records.size());
+  std::vector<Row> rows(total);
   std::atomic<std::size_t> next{0};
   const auto start = Clock::now();
   std::mutex error_mutex;
@@ -135,8 +156,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<dlc::client::PlanClient> client;
     for (;;) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= records.size()) return;
-      dlc::v1::PlanRequest req = records[i].request();
+      if (i >= total) return;
+      dlc::v1::PlanRequest req = records[i % n_log].request();
       req.set_request_id(dlc::protocol::random_request_id());
       dlc::client::ClientOptions o = options;
       o.timeout = std::chrono::milliseconds(
@@ -156,8 +177,12 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_until(
           start + std::chrono::microseconds(static_cast<long long>(offset_ms[i] * 1000)));
       row.sent_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      const auto call_start = Clock::now();
       const auto ex = client->plan(req);
+      const double call_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - call_start).count();
       row.latency_ms = ex.latency_ms;
+      row.first_chunk_ms = ex.first_chunk_ms;
       row.complete = ex.complete;
       row.attempts = ex.attempts;
       row.ack_requests = ex.ack_requests;
@@ -172,14 +197,20 @@ int main(int argc, char** argv) {
         row.server_ms = r.summary().server_ms();
         row.encode_ms = std::max(0.0, row.server_ms - row.solve_ms - row.queue_ms);
         row.network_ms = std::max(0.0, row.latency_ms - row.server_ms);
+        row.to_first_chunk_ms = std::max(0.0, row.first_chunk_ms - row.server_ms);
+        row.rest_chunks_ms = std::max(0.0, row.latency_ms - row.first_chunk_ms);
+        row.decode_ms = std::max(0.0, call_ms - row.latency_ms);
+        const auto verify_start = Clock::now();
         row.verified = dlc::client::verify_response(r, nullptr).empty();
+        row.verify_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - verify_start).count();
       } else if (ex.busy_answers > 0) {
         row.status = "busy_timeout";
       }
     }
   };
   std::vector<std::thread> threads;
-  for (std::size_t k = 0; k < std::min(concurrency, records.size()); ++k)
+  for (std::size_t k = 0; k < std::min(concurrency, total); ++k)
     threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   const double wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -194,19 +225,21 @@ int main(int argc, char** argv) {
     std::ofstream f(csv);
     f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
          "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
-         "network_ms\n";
-    char buf[512];
+         "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms\n";
+    char buf[640];
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf,
-                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
+                    "%.3f,%.3f,%.3f,%.3f\n",
                     r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
                     r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
                     r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
-                    r.server_ms, r.encode_ms, r.network_ms);
+                    r.server_ms, r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
+                    r.rest_chunks_ms, r.decode_ms, r.verify_ms);
       f << buf;
     }
   }
-  std::vector<double> lat, solve, queue, encode, network;
+  std::vector<double> lat, solve, queue, encode, network, to_first, rest, decode, verify;
   std::size_t ok = 0, best_effort = 0, bad = 0, timeouts = 0, retries = 0, acks = 0, chunks_req = 0,
               busy = 0;
   for (const Row& r : rows) {
@@ -223,6 +256,10 @@ int main(int argc, char** argv) {
     queue.push_back(r.queue_ms);
     encode.push_back(r.encode_ms);
     network.push_back(r.network_ms);
+    to_first.push_back(r.to_first_chunk_ms);
+    rest.push_back(r.rest_chunks_ms);
+    decode.push_back(r.decode_ms);
+    verify.push_back(r.verify_ms);
     if (r.status == "STATUS_OK" && r.verified)
       ++ok;
     else if (r.status == "STATUS_BAD_REQUEST")
@@ -232,8 +269,9 @@ int main(int argc, char** argv) {
   }
   std::ostringstream s;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "requests        %zu (rate %s, concurrency %zu) in %.1f s\n",
-                rows.size(), rate.c_str(), concurrency, wall_ms / 1000.0);
+  std::snprintf(buf, sizeof buf,
+                "requests        %zu (%zu in the log x %zu, rate %s, concurrency %zu) in %.1f s\n",
+                rows.size(), n_log, repeat, rate.c_str(), concurrency, wall_ms / 1000.0);
   s << buf;
   std::snprintf(
       buf, sizeof buf,
@@ -255,6 +293,29 @@ int main(int argc, char** argv) {
                 "%.2f (round trip - server time)\n",
                 percentile(solve, 0.5), percentile(queue, 0.5), percentile(encode, 0.5),
                 percentile(network, 0.5));
+  s << buf;
+  auto max_of = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  std::snprintf(buf, sizeof buf, "solve ms        p50 %.1f  p90 %.1f  p99 %.1f  max %.1f\n",
+                percentile(solve, 0.5), percentile(solve, 0.9), percentile(solve, 0.99),
+                max_of(solve));
+  s << buf;
+  std::snprintf(buf, sizeof buf,
+                "transport ms    p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - server time)\n",
+                percentile(network, 0.5), percentile(network, 0.9), percentile(network, 0.99),
+                max_of(network));
+  s << buf;
+  std::snprintf(buf, sizeof buf,
+                "  split p50/p99 first chunk %.2f/%.2f (server serialization + first datagram), "
+                "other chunks %.2f/%.2f\n",
+                percentile(to_first, 0.5), percentile(to_first, 0.99), percentile(rest, 0.5),
+                percentile(rest, 0.99));
+  s << buf;
+  std::snprintf(buf, sizeof buf,
+                "client ms       p50/p99 decode %.2f/%.2f  verify %.2f/%.2f (after the round trip)\n",
+                percentile(decode, 0.5), percentile(decode, 0.99), percentile(verify, 0.5),
+                percentile(verify, 0.99));
   s << buf;
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
   s << buf;

@@ -112,6 +112,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
       server_sender = d->header.sender_id;
       partial = true;
       last_chunk = Clock::now();
+      if (stats->first_chunk_ms == 0) stats->first_chunk_ms = ms_between(start, last_chunk);
       acks_without_progress = 0;
       stats->chunks = d->header.chunk_count;
       auto m = reassembler.add(*d, last_chunk, drops_);
@@ -120,6 +121,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
         dlc::v1::PlanResponse peek;
         if (peek.ParseFromString(m->bytes) && peek.status() == dlc::v1::STATUS_BUSY) {
           ++stats->busy_answers;
+          stats->first_chunk_ms = 0;  // time the real answer
           partial = false;
           next_retry = Clock::now() + retry;
           retry = std::min(retry * 2, options_.max_retry);

@@ -31,6 +31,7 @@ struct Exchange {
   bool timed_out = false;
   std::string error;      // why not complete
   double latency_ms = 0;  // first send -> response complete
+  double first_chunk_ms = 0;  // first send -> first chunk of the answer received and verified
   int attempts = 0;       // request datagrams sent (1 + retries)
   int busy_answers = 0;   // STATUS_BUSY answers retried
   int ack_requests = 0;   // ChunkAcks sent for missing chunks
