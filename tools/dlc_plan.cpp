@@ -217,8 +217,9 @@ int main(int argc, char** argv) {
   const dlc::Plan plan = dlc::plan_jump(ctx, motion, request, params, &pool);
 
   std::printf("motion          %s\n", motion.c_str());
-  std::printf("target          x=%.3f y=%.3f z=%.3f roll=%.4f pitch=%.4f apex=%s\n", target.x,
-              target.y, target.z, target.roll, target.pitch, fmt_opt(target.apex).c_str());
+  std::printf("target          x=%.3f y=%.3f z=%.3f roll=%.4f pitch=%.4f yaw=%.4f apex=%s\n",
+              target.x, target.y, target.z, target.roll, target.pitch, target.yaw,
+              fmt_opt(target.apex).c_str());
   const dlc::Terrain& terrain = plan.setup.terrain;
   std::printf("plane           %s, heading %.4f rad%s\n", dlc::to_string(plan.setup.base_plane),
               plan.setup.plane.heading, plan.setup.mirrored ? " (mirrored)" : "");
