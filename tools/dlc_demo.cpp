@@ -35,6 +35,8 @@ std::string describe_target(const dlc::Target& t) {
   char buf[96];
   if (t.apex)
     std::snprintf(buf, sizeof buf, "x %.2f, z %.2f, apex %.2f", t.x, t.z, *t.apex);
+  else if (t.yaw != 0)
+    std::snprintf(buf, sizeof buf, "x %.2f, z %.2f, yaw %.2f", t.x, t.z, t.yaw);
   else if (t.roll != 0 || t.y != 0)
     std::snprintf(buf, sizeof buf, "y %.2f, z %.2f, roll %.2f", t.y, t.z, t.roll);
   else
