@@ -91,6 +91,26 @@ double inner_product(const Polynomial& a, const Polynomial& b, double T) {
   return p(T);
 }
 
+// The weight of N that gives P + λN the least L2 norm on [0, T] (phase 2 with four feet).
+double min_norm_weight(const Polynomial& P, const Polynomial& N, double T) {
+  return -inner_product(P, N, T) / inner_product(N, N, T);
+}
+
+// Phase 1 translation, shared by every schedule: from rest at s0, linear total forces Fx, Fz
+// through the waypoints x, z at T1/2 and T1. Empty string on success.
+std::string fit_phase1_translation(double m, double g, double T1, const PlanarState& s0,
+                                   const JumpWaypoints& w, Polynomial* fx, Polynomial* fz,
+                                   Polynomial* x, Polynomial* z) {
+  if (!fit_linear(Polynomial::constant(s0.x), 1.0 / m, T1, w.mid.x, w.s1.x, fx))
+    return "phase-1 x system singular";
+  // z(τ) = z0 − g τ²/2 + (∫∫Fz)/m
+  if (!fit_linear(Polynomial{s0.z, 0.0, -0.5 * g}, 1.0 / m, T1, w.mid.z, w.s1.z, fz))
+    return "phase-1 z system singular";
+  *x = integrate_motion(*fx * (1.0 / m), s0.x, 0.0);
+  *z = integrate_motion(*fz * (1.0 / m) - Polynomial::constant(g), s0.z, 0.0);
+  return {};
+}
+
 }  // namespace
 
 std::array<double, 12> JumpWaypoints::to_array() const {
@@ -283,14 +303,10 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
   a.front_contact = a.rear_contact = true;
   const PlanarState& s0 = setup.start;
   Polynomial fx, fz, tau;
-  if (!fit_linear(Polynomial::constant(s0.x), 1.0 / m, T1, w.mid.x, w.s1.x, &fx))
-    return "phase-1 x system singular";
-  if (!fit_linear(Polynomial{s0.z, 0.0, -0.5 * g}, 1.0 / m, T1, w.mid.z, w.s1.z, &fz))
-    return "phase-1 z system singular";
+  if (std::string e = fit_phase1_translation(m, g, T1, s0, w, &fx, &fz, &a.x, &a.z); !e.empty())
+    return e;
   if (!fit_linear(Polynomial::constant(s0.theta), 1.0 / I, T1, w.mid.theta, w.s1.theta, &tau))
     return "phase-1 yaw system singular";
-  a.x = integrate_motion(fx * (1.0 / m), s0.x, 0.0);
-  a.z = integrate_motion(fz * (1.0 / m) - Polynomial::constant(g), s0.z, 0.0);
   a.theta = integrate_motion(tau * (1.0 / I), s0.theta, 0.0);
   a.fx_front = fx * 0.5;
   a.fx_rear = fx * 0.5;
@@ -321,8 +337,7 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
     return "phase-2 yaw system singular";
   const Polynomial N{T2 * T2 / 6, -T2, 1.0};
   const Polynomial M = N.integral().integral();
-  const double nn = inner_product(N, N, T2);
-  const double lambda = -inner_product(px, N, T2) / nn, mu = -inner_product(pz, N, T2) / nn;
+  const double lambda = min_norm_weight(px, N, T2), mu = min_norm_weight(pz, N, T2);
   const Polynomial fx2 = px + N * lambda, fz2 = pz + N * mu;
   b.x = integrate_motion(px * (1.0 / m), x1, vx1) + M * (lambda / m);
   b.z = integrate_motion(pz * (1.0 / m) - Polynomial::constant(g), z1, vz1) + M * (mu / m);
@@ -375,13 +390,8 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   a.front_contact = a.rear_contact = true;
   const PlanarState& s0 = setup.start;
   Polynomial fx, fz, fz_front;
-  if (!fit_linear(Polynomial::constant(s0.x), 1.0 / m, T1, w.mid.x, w.s1.x, &fx))
-    return "phase-1 x system singular";
-  // z(τ) = z0 − g τ²/2 + (∫∫Fz)/m
-  const Polynomial z_free{s0.z, 0.0, -0.5 * g};
-  if (!fit_linear(z_free, 1.0 / m, T1, w.mid.z, w.s1.z, &fz)) return "phase-1 z system singular";
-  a.x = integrate_motion(fx * (1.0 / m), s0.x, 0.0);
-  a.z = integrate_motion(fz * (1.0 / m) - Polynomial::constant(g), s0.z, 0.0);
+  if (std::string e = fit_phase1_translation(m, g, T1, s0, w, &fx, &fz, &a.x, &a.z); !e.empty())
+    return e;
   {
     // Iyy θ̈ = (g0 − z) Fx − (xr − x) Fz − (xf − xr) Fz_front
     const Polynomial known =
@@ -447,9 +457,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
     b.theta = thA + thB * lambda + thC * mu;
   } else {
     b.front_contact = b.rear_contact = true;
-    const double nn = inner_product(N, N, T2);
-    const double lambda = -inner_product(px, N, T2) / nn;
-    const double mu = -inner_product(pz, N, T2) / nn;
+    const double lambda = min_norm_weight(px, N, T2), mu = min_norm_weight(pz, N, T2);
     const Polynomial fx2 = px + N * lambda, fz2 = pz + N * mu;
     b.x = xP + M * (lambda / m);
     b.z = zP + M * (mu / m);
