@@ -91,6 +91,18 @@ double inner_product(const Polynomial& a, const Polynomial& b, double T) {
   return p(T);
 }
 
+// The take-off state that flies from s(t2) to the target in T3 (every schedule): ballistic CoM;
+// θ rate rigid ((θ3 − θ2)/T3) unless the flight-momentum model gives it.
+CoMState ballistic_takeoff(const PlanarState& s2, const PlanarState& target, double T3, double g,
+                           double takeoff_omega) {
+  CoMState to;
+  to.pos = s2;
+  to.vx = (target.x - s2.x) / T3;
+  to.vz = (target.z - s2.z + 0.5 * g * T3 * T3) / T3;
+  to.omega = std::isnan(takeoff_omega) ? (target.theta - s2.theta) / T3 : takeoff_omega;
+  return to;
+}
+
 // The weight of N that gives P + λN the least L2 norm on [0, T] (phase 2 with four feet).
 double min_norm_weight(const Polynomial& P, const Polynomial& N, double T) {
   return -inner_product(P, N, T) / inner_product(N, N, T);
@@ -320,10 +332,7 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
   const double vx1 = a.vx(T1), vz1 = a.vz(T1), w1 = a.omega(T1);
   // ---- Flight.
   CoMState& to = p.takeoff;
-  to.pos = w.s2;
-  to.vx = (target.x - w.s2.x) / T3;
-  to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
-  to.omega = std::isnan(takeoff_omega) ? (target.theta - w.s2.theta) / T3 : takeoff_omega;
+  to = ballistic_takeoff(w.s2, target, T3, g, takeoff_omega);
   // ---- Phase 2: four feet, minimum-norm translation forces.
   StancePhase& b = p.phase2;
   b.t0 = T1;
@@ -414,10 +423,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
 
   // ---- Flight: take-off velocity from the ballistic arc to the target.
   CoMState& to = p.takeoff;
-  to.pos = w.s2;
-  to.vx = (target.x - w.s2.x) / T3;
-  to.vz = (target.z - w.s2.z + 0.5 * g * T3 * T3) / T3;
-  to.omega = std::isnan(takeoff_omega) ? (target.theta - w.s2.theta) / T3 : takeoff_omega;
+  to = ballistic_takeoff(w.s2, target, T3, g, takeoff_omega);
 
   // ---- Phase 2.
   StancePhase& b = p.phase2;
