@@ -141,13 +141,13 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.50], T3: [0.20, 0.75]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.30], T3: [0.20, 0.75]}
     search_window:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
       - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}
       - {u: [-0.35, -0.05], z: [0.35, 0.58], theta: [-1.8, -0.8]}
-    range: {u: [-0.55, -0.45], z: [0.22, 0.3], theta: [-6.283185307179586, -6.283185307179586]}
-    default: {x: -0.5, z: 0.26, pitch: -6.283185307179586}
+    range: {u: [-0.58, -0.48], z: [0.22, 0.3], theta: [-6.283185307179586, -6.283185307179586]}  # clear of the edge: the front feet land 0.1 m past it or more
+    default: {x: -0.53, z: 0.26, pitch: -6.283185307179586}
     terrain: {ground_land: -0.3, edge: -0.23, range_ground_land: [-0.34, -0.2]}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0
