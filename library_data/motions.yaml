@@ -23,6 +23,13 @@
 # default:    world-frame target (x, y, z, roll, pitch, yaw, apex; missing fields are 0)
 # energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
 # max_touchdown_pitch_rate: rad/s, the θ rate at touchdown the landing can absorb (optional)
+# terrain:    a platform motion's default terrain: ground_land (landing ground height), edge (u
+#             where it begins), range_ground_land (documented heights) (optional)
+# obstacles:  a window motion's default rectangles {u, z} in the plane (optional; a request's own
+#             obstacles replace them)
+# swing:      leg swing in the air as shares of each leg's time in the air: tuck, hold, extend
+#             (the rest held at the landing pose) (optional; default 0.4, 0, 0.4)
+# landing_foot_lead: s, landing feet touch down speed·lead ahead of their hips (optional)
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -36,6 +43,28 @@ motions:
       - {u: [-0.10, 0.20], z: [0.28, 0.50], theta: [-1.2, 0.2]}
     range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
+    energy_ref: 50
+  window_jump:
+    description: forward jump through a window in a wall 0.44 m ahead (opening 0.12-0.52 m; the paper's 0.3 m is not reached)
+    schedule: four_then_four  # both pairs push to the end: the body leaves level, not nose-up
+    landing: four_feet
+    waypoint_modes: [four_feet, four_feet, four_feet]
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.20, 0.55]}
+    search_window:
+      - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.4]}
+      - {u: [-0.20, 0.15], z: [0.10, 0.32], theta: [-0.5, 0.3]}
+      - {u: [-0.10, 0.20], z: [0.22, 0.38], theta: [-0.3, 0.3]}
+    # The whole robot must cross the wall in flight: front feet rising after take-off, hind knees
+    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long.
+    range: {u: [0.88, 0.95], z: [0.25, 0.30], theta: [0.0, 0.0]}
+    default: {x: 0.9, z: 0.28, pitch: 0.0}
+    obstacles:  # a wall 5 cm thick: below the sill and above the lintel
+      - {u: [0.44, 0.49], z: [-0.1, 0.12]}
+      - {u: [0.44, 0.49], z: [0.52, 1.50]}
+    swing:  # hold the fold while the wall passes under the legs (with the default shares: 50 %)
+      tuck: 0.25
+      hold: 0.5
+      extend: 0.25
     energy_ref: 50
   rear_jump:
     description: backward jump, front legs push last (the front jump mirrored)
@@ -141,7 +170,7 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.30], T3: [0.20, 0.75]}
+    t_space: {T1: [0.10, 0.60], T2: [0.05, 0.30], T3: [0.20, 0.75]}  # a longer rear-pair stance loses the backward speed in the simulator
     search_window:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
       - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}

@@ -126,6 +126,27 @@ TEST_CASE("A window too small to pass is infeasible with the clearance group nam
   CHECK(p.evaluation.violation[4] > 0);
 }
 
+TEST_CASE("The window jump passes its window, and not a slot too small for the body",
+          "[plane][planner]") {
+  const dlc::MotionSpec& window = dlc_test::context().catalogue.get("window_jump");
+  REQUIRE(window.swing_hold > 0);
+  REQUIRE(window.default_obstacles.size() == 2);
+  const dlc::JumpRequest request = dlc::default_request(window);
+  dlc::PlannerParameters params;
+  params.seed = 1;
+  const dlc::Plan p =
+      dlc::plan_jump(dlc_test::context(), "window_jump", request, params, &dlc_test::pool());
+  CHECK(p.feasible);
+  CHECK(p.evaluation.violation[4] == 0.0);
+  // The same jump through a 0.1 m slot in that wall: the 0.1 m body with its legs cannot fit.
+  dlc::JumpRequest slot = request;
+  slot.terrain.obstacles = {{{0.44, 0.49}, {-0.1, 0.35}}, {{0.44, 0.49}, {0.45, 1.5}}};
+  const dlc::Plan q =
+      dlc::plan_jump(dlc_test::context(), "window_jump", slot, params, &dlc_test::pool());
+  CHECK_FALSE(q.feasible);
+  CHECK(q.violated_group == static_cast<int>(dlc::ConstraintGroup::flight));
+}
+
 TEST_CASE("A desk jump lands on the desk, feet past its edge", "[plane][planner]") {
   const dlc::MotionSpec& desk = dlc_test::context().catalogue.get("desk_jump");
   const dlc::JumpRequest request = dlc::default_request(desk);

@@ -598,7 +598,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   }
   std::array<int, 4> push{};
   for (int l = 0; l < kLegCount; ++l)
-    push[l] = (motion == "vertical_jump" || motion == "yaw_spin")
+    push[l] = (motion == "vertical_jump" || motion == "yaw_spin" || motion == "window_jump")
                   ? 1
                   : (motion == "rear_jump" ? !rear[l] : rear[l]);
   CHECK(f.phases[0].contact == (std::array<int, 4>{1, 1, 1, 1}));
@@ -1018,4 +1018,8 @@ TEST_CASE("Exported front_jump plan in a plane turned by 0.3 rad re-integrates a
 TEST_CASE("Exported yaw_spin plan re-integrates about the vertical and turns by its target",
           "[planfile]") {
   verify_plan_file("yaw_spin");
+}
+
+TEST_CASE("Exported window_jump plan keeps its feet out of the window's wall", "[planfile]") {
+  verify_plan_file("window_jump");
 }

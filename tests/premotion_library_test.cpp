@@ -86,8 +86,8 @@ TEST_CASE("The shipped library loads and covers every motion of the catalogue", 
   const auto per_motion = lib.count_per_motion();
   for (const std::string& m : ctx.catalogue.names()) {
     INFO(m);
-    // Entries are planned on flat ground; motions with their own terrain are left out.
-    if (ctx.catalogue.get(m).default_ground_land) {
+    // Entries are planned on flat ground; motions with their own terrain or obstacles are left out.
+    if (ctx.catalogue.get(m).has_own_terrain()) {
       CHECK(per_motion.count(m) == 0);
       continue;
     }

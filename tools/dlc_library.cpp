@@ -75,10 +75,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 std::vector<std::string> resolve_motions(const dlc::MotionCatalogue& catalogue,
                                          const std::vector<std::string>& requested) {
   if (requested.empty() || (requested.size() == 1 && requested[0] == "all")) {
-    // Entries record no terrain, so platform motions (their own terrain) are not in "all".
+    // Entries record no terrain, so platform and window motions are not in "all".
     std::vector<std::string> flat;
     for (const std::string& n : catalogue.names())
-      if (!catalogue.get(n).default_ground_land) flat.push_back(n);
+      if (!catalogue.get(n).has_own_terrain()) flat.push_back(n);
     return flat;
   }
   std::vector<std::string> out;
@@ -88,8 +88,9 @@ std::vector<std::string> resolve_motions(const dlc::MotionCatalogue& catalogue,
       for (const std::string& n : catalogue.names()) known += " " + n;
       throw UsageError("unknown motion '" + m + "' (known:" + known + ")");
     }
-    if (catalogue.get(m).default_ground_land)
-      throw UsageError("motion '" + m + "' has its own terrain; library entries are flat-ground");
+    if (catalogue.get(m).has_own_terrain())
+      throw UsageError("motion '" + m +
+                       "' has its own terrain or obstacles; library entries are flat-ground");
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
   }
   return out;

@@ -73,6 +73,11 @@ struct MotionSpec {
   std::optional<double> landing_foot_lead;
 
   bool uses_apex() const { return range_apex.has_value(); }
+  // A platform or window motion: planned for its own terrain or obstacles, so it has no entries in
+  // the flat-ground pre-motion library.
+  bool has_own_terrain() const {
+    return default_ground_land.has_value() || !default_obstacles.empty();
+  }
   // Empty when the target fits the motion on flat ground with an automatic plane; otherwise a
   // message naming the field and the range (resolve_jump_plane in jump_plane.hpp).
   std::string validate(const Target& t) const;
