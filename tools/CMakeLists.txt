@@ -11,3 +11,6 @@ if(TARGET dlc_sim_core)
 endif()
 # dlc_demo --server asks a running dlc_server through the robot client library.
 target_link_libraries(dlc_demo PRIVATE dlc_client_core)
+# The UDP fault proxy and fault-injection campaign, and the security probe (own CMakeLists).
+add_subdirectory(fault_proxy)
+add_subdirectory(security_probe)

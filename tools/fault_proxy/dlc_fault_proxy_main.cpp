@@ -1,0 +1,113 @@
+// dlc_fault_proxy: a UDP proxy between robot clients and dlc_server that loses, duplicates,
+// reorders, delays and corrupts datagrams in both directions (seeded), and reports what it did.
+//   dlc_fault_proxy --listen PORT --server HOST:PORT [--loss P] [--duplicate P] [--reorder P]
+//                   [--delay-ms D] [--jitter-ms J] [--corrupt P] [--seed S]
+// Runs until SIGINT/SIGTERM, then prints its counters. Exit 0, or 2 for bad flags, 1 when it
+// cannot bind or resolve.
+#include <CLI/CLI.hpp>
+#include <boost/asio.hpp>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "dlc_fault/fault_proxy.hpp"
+
+namespace {
+
+bool parse_host_port(const std::string& s, std::string* host, std::uint16_t* port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  *host = s.substr(0, colon);
+  try {
+    const long p = std::stol(s.substr(colon + 1));
+    if (p < 1 || p > 65535) return false;
+    *port = static_cast<std::uint16_t>(p);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+void print_counts(const dlc::fault::ProxyCounts& c) {
+  std::fprintf(stderr, "dlc_fault_proxy: client -> server: %s\n",
+               dlc::fault::describe(c.to_server).c_str());
+  std::fprintf(stderr, "dlc_fault_proxy: server -> client: %s\n",
+               dlc::fault::describe(c.to_client).c_str());
+  std::fprintf(stderr, "dlc_fault_proxy: %llu clients, %llu datagrams refused (client limit)\n",
+               (unsigned long long)c.clients, (unsigned long long)c.refused_clients);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"UDP fault proxy: loss, duplication, reordering, delay and corruption, seeded"};
+  dlc::fault::ProxyOptions options;
+  dlc::fault::FaultSettings faults;
+  std::string server;
+  unsigned stats_interval_s = 0;
+  app.add_option("--listen", options.listen_port, "UDP port to listen on (0 = any free port)")
+      ->required();
+  app.add_option("--bind", options.listen_address, "address to listen on (default 127.0.0.1)");
+  app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
+  app.add_option("--loss", faults.loss, "probability that a datagram is dropped");
+  app.add_option("--duplicate", faults.duplicate, "probability that a datagram is sent twice");
+  app.add_option("--reorder", faults.reorder,
+                 "probability that a datagram is held back --reorder-ms, so later ones overtake "
+                 "it");
+  app.add_option("--reorder-ms", faults.reorder_ms, "hold-back of a reordered datagram (ms)");
+  app.add_option("--delay-ms", faults.delay_ms, "delay of every datagram (ms)");
+  app.add_option("--jitter-ms", faults.jitter_ms, "extra uniform delay in [0, J] ms");
+  app.add_option("--corrupt", faults.corrupt,
+                 "probability that one bit at a random position is flipped");
+  app.add_option("--seed", options.seed, "seed of the decision stream (default 1)");
+  app.add_option("--stats-interval", stats_interval_s,
+                 "print the counters every S seconds (0 = only at exit)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (!parse_host_port(server, &options.server_host, &options.server_port)) {
+    std::cerr << "dlc_fault_proxy: --server must be HOST:PORT, got '" << server << "'\n";
+    return 2;
+  }
+  if (const std::string err = dlc::fault::validate(faults); !err.empty()) {
+    std::cerr << "dlc_fault_proxy: " << err << "\n";
+    return 2;
+  }
+  options.to_server = faults;
+  options.to_client = faults;
+  std::unique_ptr<dlc::fault::FaultProxy> proxy;
+  try {
+    proxy = std::make_unique<dlc::fault::FaultProxy>(options);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_fault_proxy: " << e.what() << "\n";
+    return 1;
+  }
+  std::fprintf(stderr,
+               "dlc_fault_proxy: listening on %s:%u -> %s (%s, both directions, seed %llu)\n",
+               options.listen_address.c_str(), proxy->port(), server.c_str(),
+               dlc::fault::describe(faults).c_str(), (unsigned long long)options.seed);
+  proxy->start();
+
+  boost::asio::io_context signal_io;
+  boost::asio::signal_set signals(signal_io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { signal_io.stop(); });
+  boost::asio::steady_timer stats_timer(signal_io);
+  std::function<void()> schedule_stats = [&] {
+    if (stats_interval_s == 0) return;
+    stats_timer.expires_after(std::chrono::seconds(stats_interval_s));
+    stats_timer.async_wait([&](const boost::system::error_code& ec) {
+      if (ec) return;
+      print_counts(proxy->counts());
+      schedule_stats();
+    });
+  };
+  schedule_stats();
+  signal_io.run();
+  proxy->stop();
+  print_counts(proxy->counts());
+  return 0;
+}
