@@ -60,6 +60,9 @@ void Metrics::to_proto(dlc::v1::StatusResponse* out) const {
   out->set_bad_requests(bad_requests);
   out->set_deadline_exceeded(deadline_exceeded);
   out->set_retransmitted_chunks(retransmitted_chunks);
+  out->set_bytes_received(bytes_received);
+  out->set_bytes_sent(bytes_sent);
+  out->set_bytes_dropped(bytes_dropped);
   auto& m = *out->mutable_drops();
   for (std::size_t r = 0; r < dlc::protocol::kDropReasons; ++r) {
     const auto reason = static_cast<dlc::protocol::DropReason>(r);
@@ -82,6 +85,11 @@ std::string Metrics::report() const {
                 (unsigned long long)busy, (unsigned long long)bad_requests,
                 (unsigned long long)deadline_exceeded, (unsigned long long)retransmitted_chunks,
                 (unsigned long long)status_requests);
+  s += buf;
+  std::snprintf(buf, sizeof buf,
+                "bytes received %llu, sent %llu, dropped before reassembly %llu\n",
+                (unsigned long long)bytes_received, (unsigned long long)bytes_sent,
+                (unsigned long long)bytes_dropped);
   s += buf;
   s += "drops:";
   for (std::size_t r = 0; r < dlc::protocol::kDropReasons; ++r) {

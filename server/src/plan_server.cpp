@@ -120,8 +120,12 @@ void PlanServer::tick() {
 
 void PlanServer::on_datagram(std::size_t n) {
   ++metrics_.datagrams_received;
+  metrics_.bytes_received += n;
   const auto d = opener_.open(buffer_.data(), n, metrics_.drops);
-  if (!d) return;  // counted; never answered
+  if (!d) {  // counted; never answered
+    metrics_.bytes_dropped += n;
+    return;
+  }
   const auto t = d->header.type;
   if (t != MessageType::plan_request && t != MessageType::chunk_ack &&
       t != MessageType::status_request) {
@@ -308,7 +312,9 @@ void PlanServer::send_chunk(const udp::endpoint& to, MessageType type, std::uint
   const auto dg = sealer_.seal(type, id, index, count, payload);
   boost::system::error_code ec;
   socket_.send_to(asio::buffer(dg), to, 0, ec);
-  if (!ec) ++metrics_.datagrams_sent;
+  if (ec) return;
+  ++metrics_.datagrams_sent;
+  metrics_.bytes_sent += dg.size();
 }
 
 }  // namespace dlc::server

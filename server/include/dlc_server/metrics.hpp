@@ -32,6 +32,9 @@ struct Metrics {
   std::atomic<std::uint64_t> datagrams_received{0}, datagrams_sent{0}, requests{0}, solves{0},
       cache_hits{0}, in_progress_retries{0}, busy{0}, bad_requests{0}, deadline_exceeded{0},
       retransmitted_chunks{0}, acks_complete{0}, status_requests{0};
+  // UDP payload bytes received, sent, and received in datagrams the Opener refused (size,
+  // framing, tag, replay, chunk index), i.e. everything an unauthenticated sender got in.
+  std::atomic<std::uint64_t> bytes_received{0}, bytes_sent{0}, bytes_dropped{0};
   dlc::protocol::DropCounters drops;
   LatencyHistogram solve_ms, service_ms;
 
