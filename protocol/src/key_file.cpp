@@ -4,13 +4,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace dlc::protocol {
 namespace {
@@ -54,10 +54,17 @@ std::string key_to_hex(const Key& key) {
 }
 
 Key read_key_file(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
+  // Open first, then check the file that was opened (fstat), so the checked file is the one read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0)
     fail(path, std::string(std::strerror(errno)) +
                    " (the server creates it on first start; copy it to the client)");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail(path, std::string("cannot stat: ") + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) fail(path, "is not a regular file");
   if (st.st_mode & (S_IRWXG | S_IRWXO)) {
     char mode[8];
@@ -65,30 +72,48 @@ Key read_key_file(const std::string& path) {
     fail(path, std::string("mode ") + mode +
                    " lets group or others access the key; run: chmod 600 " + path);
   }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(path, "cannot be opened for reading");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  const std::string content = ss.str();
+  if (st.st_size > 4096) fail(path, "is " + std::to_string(st.st_size) + " bytes, not a key");
+  std::string content;
+  char buf[4097];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail(path, std::string("cannot be read: ") + std::strerror(errno));
+    if (n == 0) break;
+    content.append(buf, static_cast<std::size_t>(n));
+    if (content.size() > 4096) fail(path, "grew while it was read; not a key file");
+  }
   if (content.empty()) fail(path, "is empty (expected 64 hex digits or 32 raw bytes)");
   Key key{};
   if (content.size() == kKeySize) {
-    // Exactly 32 bytes: raw, unless it happens to be only half a hex key (never valid).
+    // 32 bytes of hex digits and whitespace are half a hex key (a truncated copy), not a raw key:
+    // a random raw key looks like that with probability (22/256)^32.
+    const bool looks_like_text = std::all_of(content.begin(), content.end(), [](char c) {
+      return hex_value(c) >= 0 || std::isspace(static_cast<unsigned char>(c));
+    });
+    if (looks_like_text)
+      fail(path,
+           "holds 32 characters of hex text: half of a 64-digit key (truncated copy?); "
+           "copy the server's key file again");
     for (std::size_t i = 0; i < kKeySize; ++i) key[i] = static_cast<std::uint8_t>(content[i]);
-    return key;
+  } else {
+    const std::string hex = trim(content);
+    if (hex.size() != 2 * kKeySize)
+      fail(path, "has " + std::to_string(content.size()) +
+                     " bytes; expected 64 hex digits (optionally with a trailing newline) or 32 "
+                     "raw bytes");
+    for (std::size_t i = 0; i < kKeySize; ++i) {
+      const int hi = hex_value(hex[2 * i]), lo = hex_value(hex[2 * i + 1]);
+      if (hi < 0 || lo < 0)
+        fail(path, "is neither 32 raw bytes nor 64 hex digits (bad character at offset " +
+                       std::to_string(2 * i) + ")");
+      key[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+    }
   }
-  const std::string hex = trim(content);
-  if (hex.size() != 2 * kKeySize)
-    fail(path, "has " + std::to_string(content.size()) +
-                   " bytes; expected 64 hex digits (optionally with a trailing newline) or 32 raw "
-                   "bytes");
-  for (std::size_t i = 0; i < kKeySize; ++i) {
-    const int hi = hex_value(hex[2 * i]), lo = hex_value(hex[2 * i + 1]);
-    if (hi < 0 || lo < 0)
-      fail(path, "is neither 32 raw bytes nor 64 hex digits (bad character at offset " +
-                     std::to_string(2 * i) + ")");
-    key[i] = static_cast<std::uint8_t>(hi * 16 + lo);
-  }
+  if (std::all_of(key.begin(), key.end(), [](std::uint8_t b) { return b == 0; }))
+    fail(path,
+         "holds an all-zero key (a placeholder, not a secret); delete it and let the server "
+         "create a new one");
   return key;
 }
 

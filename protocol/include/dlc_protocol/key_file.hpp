@@ -1,7 +1,9 @@
 #pragma once
 // The pre-shared key file. Format: 64 hexadecimal digits (upper or lower case; surrounding
-// whitespace and one trailing newline allowed), or exactly 32 raw bytes. The file must not be
-// readable or writable by group or others (mode 0600 or 0400).
+// whitespace and one trailing newline allowed), or exactly 32 raw bytes. The file must be a regular
+// file that group and others cannot access at all (mode 0600 or 0400). Refused as well: an empty
+// file, any other length, 32 bytes of hex text (half a hex key, a truncated copy) and an all-zero
+// key (a placeholder).
 #include <stdexcept>
 #include <string>
 
