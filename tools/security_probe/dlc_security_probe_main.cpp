@@ -1,0 +1,233 @@
+// dlc_security_probe: attacks a running dlc_server the way a sender without the key can (wrong
+// key, flipped bits, replays, spoofed sender ids, truncated, oversized and random datagrams) and
+// measures what came back: on the attacker's socket, and from the server's own counters.
+//   dlc_security_probe --server HOST:PORT [--key-file F] [--garbage N] [--seed S] [--out DIR]
+// The key is used only to make the "captured" authentic datagrams an eavesdropper would see, and
+// to read the server's status between attacks. Exit 0 when no attack got a single byte back and
+// the server still serves, 6 when one did, 1 on setup errors.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "dlc_client/plan_client.hpp"
+#include "dlc_protocol/chunker.hpp"
+#include "dlc_protocol/key_file.hpp"
+#include "dlc_security/attack_datagrams.hpp"
+#include "dlc_security/attack_socket.hpp"
+
+namespace {
+
+using dlc::protocol::MessageType;
+
+bool parse_host_port(const std::string& s, std::string* host, std::uint16_t* port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  *host = s.substr(0, colon);
+  try {
+    const long p = std::stol(s.substr(colon + 1));
+    if (p < 1 || p > 65535) return false;
+    *port = static_cast<std::uint16_t>(p);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+// Bytes the server sent for one status response of this size (payload plus header and tag per
+// chunk).
+std::uint64_t status_response_bytes(const dlc::v1::StatusResponse& s) {
+  const std::size_t n = s.ByteSizeLong();
+  const std::size_t per_chunk =
+      dlc::protocol::max_chunk_payload(dlc::protocol::kDefaultMaxDatagram);
+  const std::size_t chunks = n == 0 ? 1 : (n + per_chunk - 1) / per_chunk;
+  return n + chunks * dlc::protocol::kOverhead;
+}
+
+std::uint64_t status_response_datagrams(const dlc::v1::StatusResponse& s) {
+  const std::size_t n = s.ByteSizeLong();
+  const std::size_t per_chunk =
+      dlc::protocol::max_chunk_payload(dlc::protocol::kDefaultMaxDatagram);
+  return n == 0 ? 1 : (n + per_chunk - 1) / per_chunk;
+}
+
+struct Row {
+  std::string name, description;
+  dlc::security::SniffCounts sniff;
+  std::int64_t server_received = 0, server_bytes_received = 0, server_bytes_dropped = 0;
+  std::int64_t server_datagrams_sent = 0, server_bytes_sent = 0;  // beyond the status answers
+  std::map<std::string, std::uint64_t> drops;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Security probe: unauthenticated datagrams against dlc_server"};
+  std::string server, key_file, out_dir = "out/security_probe";
+  std::size_t garbage = 20000;
+  std::uint64_t seed = 1;
+  app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
+  app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
+  app.add_option("--garbage", garbage, "random datagrams of the flood (default 20000)");
+  app.add_option("--seed", seed, "seed of the attack datagrams");
+  app.add_option("--out", out_dir, "output directory");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  dlc::client::ClientOptions options;
+  if (!parse_host_port(server, &options.host, &options.port)) {
+    std::cerr << "dlc_security_probe: --server must be HOST:PORT, got '" << server << "'\n";
+    return 2;
+  }
+  options.timeout = std::chrono::milliseconds(3000);
+  try {
+    options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
+                                                                : key_file);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_security_probe: " << e.what() << "\n";
+    return 1;
+  }
+  dlc::client::PlanClient observer(options);
+  auto status = [&]() {
+    const auto st = observer.status();
+    if (!st.complete) throw std::runtime_error("status request failed: " + st.error);
+    return st.response;
+  };
+
+  // What an eavesdropper captured: a victim's status and plan requests, accepted by the server.
+  dlc::protocol::Sealer victim(options.key, dlc::protocol::random_sender_id());
+  dlc::v1::PlanRequest plan;
+  plan.set_motion("vertical_jump");
+  plan.set_use_library(true);
+  plan.set_request_id(dlc::protocol::random_request_id());
+  dlc::v1::StatusRequest st_req;
+  st_req.set_request_id(dlc::protocol::random_request_id());
+  const std::string plan_bytes = plan.SerializeAsString();
+  const std::vector<dlc::protocol::Bytes> captured = {
+      victim.seal(MessageType::status_request, st_req.request_id(), 0, 1,
+                  st_req.SerializeAsString()),
+      victim.seal(MessageType::plan_request, plan.request_id(), 0, 1, plan_bytes)};
+  std::vector<Row> rows;
+  try {
+    status();
+    dlc::security::AttackSocket victim_socket(options.host, options.port);
+    for (const auto& d : captured) victim_socket.send(d);
+    victim_socket.sniff(std::chrono::milliseconds(1500));
+    if (victim_socket.counts().responses == 0)
+      throw std::runtime_error("the victim's authentic requests got no answer; wrong key?");
+    std::fprintf(stderr, "captured: victim's requests answered with %llu datagrams\n",
+                 (unsigned long long)victim_socket.counts().responses);
+
+    const dlc::protocol::Bytes plan_payload(plan_bytes.begin(), plan_bytes.end());
+    std::vector<dlc::security::Attack> attacks = {
+        dlc::security::wrong_key(plan_payload, seed),
+        dlc::security::flipped_bits(captured),
+        dlc::security::replayed(captured, 50),
+        dlc::security::spoofed_sender(captured, victim.sender_id(), seed + 1),
+        dlc::security::truncated(captured),
+        dlc::security::oversized(captured, dlc::protocol::kDefaultMaxDatagram, seed + 2),
+        dlc::security::garbage(garbage, seed + 3)};
+    for (const auto& attack : attacks) {
+      const auto before = status();
+      dlc::security::AttackSocket attacker(options.host, options.port);
+      attacker.send(attack);
+      attacker.sniff(std::chrono::milliseconds(500));
+      const auto after = status();
+      Row row;
+      row.name = attack.name;
+      row.description = attack.description;
+      row.sniff = attacker.counts();
+      // Between the two snapshots the server also received the second status request and sent
+      // the first status answer; those are taken off.
+      const auto status_request_bytes =
+          static_cast<std::int64_t>(st_req.ByteSizeLong() + dlc::protocol::kOverhead);
+      row.server_received = static_cast<std::int64_t>(after.datagrams_received()) -
+                            static_cast<std::int64_t>(before.datagrams_received()) - 1;
+      row.server_bytes_received = static_cast<std::int64_t>(after.bytes_received()) -
+                                  static_cast<std::int64_t>(before.bytes_received()) -
+                                  status_request_bytes;
+      row.server_bytes_dropped = static_cast<std::int64_t>(after.bytes_dropped()) -
+                                 static_cast<std::int64_t>(before.bytes_dropped());
+      row.server_datagrams_sent = static_cast<std::int64_t>(after.datagrams_sent()) -
+                                  static_cast<std::int64_t>(before.datagrams_sent()) -
+                                  static_cast<std::int64_t>(status_response_datagrams(before));
+      row.server_bytes_sent = static_cast<std::int64_t>(after.bytes_sent()) -
+                              static_cast<std::int64_t>(before.bytes_sent()) -
+                              static_cast<std::int64_t>(status_response_bytes(before));
+      for (const auto& [reason, n] : after.drops()) {
+        const auto it = before.drops().find(reason);
+        const std::uint64_t was = it == before.drops().end() ? 0 : it->second;
+        if (n > was) row.drops[reason] = n - was;
+      }
+      rows.push_back(row);
+      std::fprintf(stderr, "%-18s %7llu datagrams sent, %llu came back\n", row.name.c_str(),
+                   (unsigned long long)row.sniff.datagrams_sent,
+                   (unsigned long long)row.sniff.responses);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_security_probe: " << e.what() << "\n";
+    return 1;
+  }
+  // Still serving: an authentic plan request after all of it.
+  dlc::client::ClientOptions plan_options = options;
+  plan_options.timeout = std::chrono::milliseconds(7000);
+  dlc::client::PlanClient friendly(plan_options);
+  dlc::v1::PlanRequest after_attacks = plan;
+  after_attacks.set_request_id(0);
+  const auto served = friendly.plan(after_attacks);
+
+  std::string table =
+      "| attack | datagrams | bytes sent | came back to the attacker (datagrams / bytes) | "
+      "server: received | server: bytes received | server: bytes dropped | server: bytes sent "
+      "| bytes sent per byte received | drop reasons |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  bool leaked = false;
+  std::uint64_t total_in = 0, total_back = 0;
+  std::int64_t total_server_sent = 0;
+  char buf[768];
+  for (const Row& r : rows) {
+    std::string reasons;
+    for (const auto& [k, v] : r.drops)
+      reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(v);
+    const double ratio = r.server_bytes_received > 0
+                             ? static_cast<double>(r.server_bytes_sent) /
+                                   static_cast<double>(r.server_bytes_received)
+                             : 0.0;
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %llu | %llu | %llu / %llu | %lld | %lld | %lld | %lld | %g | %s |\n",
+                  r.name.c_str(), (unsigned long long)r.sniff.datagrams_sent,
+                  (unsigned long long)r.sniff.bytes_sent, (unsigned long long)r.sniff.responses,
+                  (unsigned long long)r.sniff.response_bytes, (long long)r.server_received,
+                  (long long)r.server_bytes_received, (long long)r.server_bytes_dropped,
+                  (long long)r.server_bytes_sent, ratio, reasons.c_str());
+    table += buf;
+    leaked = leaked || r.sniff.responses > 0 || r.server_bytes_sent != 0;
+    total_in += r.sniff.bytes_sent;
+    total_back += r.sniff.response_bytes;
+    total_server_sent += r.server_bytes_sent;
+  }
+  std::snprintf(buf, sizeof buf,
+                "\n%llu attack bytes sent; %llu bytes came back to the attackers; the server's "
+                "counters: %lld bytes sent beyond the observer's status answers. Afterwards an "
+                "authentic plan request was %s.\n",
+                (unsigned long long)total_in, (unsigned long long)total_back,
+                (long long)total_server_sent,
+                served.complete ? "answered" : ("NOT answered (" + served.error + ")").c_str());
+  table += buf;
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(out_dir + "/security_probe.md") << table;
+  std::printf("%s\nresults in %s/security_probe.md\n", table.c_str(), out_dir.c_str());
+  if (leaked || !served.complete) {
+    std::fprintf(
+        stderr, "dlc_security_probe: %s\n",
+        leaked ? "an unauthenticated sender got bytes back" : "the server stopped serving");
+    return 6;
+  }
+  return 0;
+}
