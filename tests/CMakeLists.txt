@@ -3,10 +3,11 @@ file(GLOB DLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 add_executable(dlc_tests ${DLC_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_protocol.cpp)
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
                                         dlc_server_core dlc_client_core
+                                        dlc_fault_campaign_core dlc_security_attacks
                                         Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 # The loopback tests run the server and client binaries.
-add_dependencies(dlc_tests dlc_client dlc_replay dlc_server)
+add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program)
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)

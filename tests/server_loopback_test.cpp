@@ -15,108 +15,19 @@
 #include "dlc_client/request_log.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_robot/trajectory.hpp"
+#include "dlc_fault/fault_proxy.hpp"
 #include "dlc_server/plan_server.hpp"
+#include "loopback_support.hpp"
 #include "test_support.hpp"
 
 namespace {
 
 using dlc::protocol::DropReason;
-
-dlc::protocol::Key key_a() {
-  dlc::protocol::Key k;
-  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(3 * i + 1);
-  return k;
-}
-
-dlc::server::ServerConfig loopback_config() {
-  dlc::server::ServerConfig c;
-  c.bind = "127.0.0.1";
-  c.port = 0;
-  c.solver_threads = 1;
-  c.planner_threads = 2;
-  return c;
-}
-
-dlc::client::ClientOptions client_options(std::uint16_t port, const dlc::protocol::Key& key) {
-  dlc::client::ClientOptions o;
-  o.host = "127.0.0.1";
-  o.port = port;
-  o.key = key;
-  o.timeout = std::chrono::milliseconds(8000);
-  return o;
-}
-
-dlc::v1::PlanRequest vertical_jump_request() {
-  dlc::v1::PlanRequest r;
-  r.set_motion("vertical_jump");
-  r.mutable_target()->set_apex(0.6);
-  r.set_seed(1);
-  return r;
-}
-
-struct Server {
-  explicit Server(dlc::server::ServerConfig config = loopback_config(),
-                  dlc::server::SolveFn solve = {})
-      : server(config, key_a(),
-               solve
-                   ? solve
-                   : dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
-               dlc::server::make_planner_checker(dlc_test::context())) {
-    server.start();
-  }
-  dlc::server::PlanServer server;
-};
-
-// Forwards datagrams between a client and the server, dropping every n-th server -> client one.
-class LossyProxy {
- public:
-  LossyProxy(std::uint16_t server_port, int drop_every)
-      : socket_(io_, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0)),
-        server_(boost::asio::ip::make_address("127.0.0.1"), server_port),
-        drop_every_(drop_every) {
-    socket_.non_blocking(true);
-    thread_ = std::thread([this] { loop(); });
-  }
-  ~LossyProxy() {
-    stop_ = true;
-    thread_.join();
-  }
-  std::uint16_t port() const { return socket_.local_endpoint().port(); }
-  int dropped() const { return dropped_; }
-
- private:
-  using udp = boost::asio::ip::udp;
-  void loop() {
-    std::vector<std::uint8_t> buf(65536);
-    int from_server = 0;
-    while (!stop_) {
-      udp::endpoint from;
-      boost::system::error_code ec;
-      const std::size_t n = socket_.receive_from(boost::asio::buffer(buf), from, 0, ec);
-      if (ec) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        continue;
-      }
-      if (from == server_) {
-        if (++from_server % drop_every_ == 0) {
-          ++dropped_;
-          continue;
-        }
-        socket_.send_to(boost::asio::buffer(buf.data(), n), client_, 0, ec);
-      } else {
-        client_ = from;
-        socket_.send_to(boost::asio::buffer(buf.data(), n), server_, 0, ec);
-      }
-    }
-  }
-  boost::asio::io_context io_;
-  udp::socket socket_;
-  udp::endpoint server_, client_;
-  int drop_every_;
-  std::atomic<bool> stop_{false};
-  std::atomic<int> dropped_{0};
-  std::thread thread_;
-};
+using dlc_test::client_options;
+using dlc_test::key_a;
+using dlc_test::loopback_config;
+using dlc_test::vertical_jump_request;
+using Server = dlc_test::LoopbackServer;
 
 }  // namespace
 
@@ -383,11 +294,15 @@ TEST_CASE("loopback: use_library warm-starts from the server's library and names
 
 TEST_CASE("loopback: lost chunks are re-requested and the plan still arrives", "[server][udp]") {
   Server s;
-  LossyProxy proxy(s.server.port(), 5);  // every 5th server datagram lost
+  dlc::fault::ProxyOptions po;
+  po.server_port = s.server.port();
+  po.to_client.loss = 0.2;  // a fifth of the server's datagrams lost (seeded)
+  dlc::fault::FaultProxy proxy(po);
+  proxy.start();
   dlc::client::PlanClient client(client_options(proxy.port(), key_a()));
   const auto ex = client.plan(vertical_jump_request());
   REQUIRE(ex.complete);
-  CHECK(proxy.dropped() > 0);
+  CHECK(proxy.counts().to_client.dropped > 0);
   CHECK(ex.ack_requests >= 1);
   CHECK(ex.chunks_requested >= 1);
   CHECK(s.server.metrics().retransmitted_chunks >= ex.chunks_requested);
