@@ -57,7 +57,9 @@ std::uint64_t status_response_datagrams(const dlc::v1::StatusResponse& s) {
 struct Row {
   std::string name, description;
   dlc::security::SniffCounts sniff;
-  std::int64_t server_received = 0, server_bytes_received = 0, server_bytes_dropped = 0;
+  // Datagrams the server read beyond the observer's status request; bytes it dropped before
+  // reassembly; authentic bytes it read (the observer's status request alone).
+  std::int64_t server_received = 0, server_bytes_dropped = 0, server_authentic_bytes = 0;
   std::int64_t server_datagrams_sent = 0, server_bytes_sent = 0;  // beyond the status answers
   std::map<std::string, std::uint64_t> drops;
 };
@@ -143,17 +145,15 @@ int main(int argc, char** argv) {
       row.name = attack.name;
       row.description = attack.description;
       row.sniff = attacker.counts();
-      // Between the two snapshots the server also received the second status request and sent
-      // the first status answer; those are taken off.
-      const auto status_request_bytes =
-          static_cast<std::int64_t>(st_req.ByteSizeLong() + dlc::protocol::kOverhead);
+      // Between the two snapshots the server also received the observer's second status request
+      // and sent its first status answer; those are taken off.
       row.server_received = static_cast<std::int64_t>(after.datagrams_received()) -
                             static_cast<std::int64_t>(before.datagrams_received()) - 1;
-      row.server_bytes_received = static_cast<std::int64_t>(after.bytes_received()) -
-                                  static_cast<std::int64_t>(before.bytes_received()) -
-                                  status_request_bytes;
       row.server_bytes_dropped = static_cast<std::int64_t>(after.bytes_dropped()) -
                                  static_cast<std::int64_t>(before.bytes_dropped());
+      row.server_authentic_bytes = static_cast<std::int64_t>(after.bytes_received()) -
+                                   static_cast<std::int64_t>(before.bytes_received()) -
+                                   row.server_bytes_dropped;
       row.server_datagrams_sent = static_cast<std::int64_t>(after.datagrams_sent()) -
                                   static_cast<std::int64_t>(before.datagrams_sent()) -
                                   static_cast<std::int64_t>(status_response_datagrams(before));
@@ -184,8 +184,8 @@ int main(int argc, char** argv) {
 
   std::string table =
       "| attack | datagrams | bytes sent | came back to the attacker (datagrams / bytes) | "
-      "server: received | server: bytes received | server: bytes dropped | server: bytes sent "
-      "| bytes sent per byte received | drop reasons |\n"
+      "server: datagrams read | server: bytes dropped | server: authentic bytes read (observer) "
+      "| server: bytes sent | bytes sent per byte dropped | drop reasons |\n"
       "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   bool leaked = false;
   std::uint64_t total_in = 0, total_back = 0;
@@ -195,16 +195,16 @@ int main(int argc, char** argv) {
     std::string reasons;
     for (const auto& [k, v] : r.drops)
       reasons += (reasons.empty() ? "" : ", ") + k + " " + std::to_string(v);
-    const double ratio = r.server_bytes_received > 0
-                             ? static_cast<double>(r.server_bytes_sent) /
-                                   static_cast<double>(r.server_bytes_received)
-                             : 0.0;
+    const double ratio =
+        r.server_bytes_dropped > 0
+            ? static_cast<double>(r.server_bytes_sent) / static_cast<double>(r.server_bytes_dropped)
+            : 0.0;
     std::snprintf(buf, sizeof buf,
                   "| %s | %llu | %llu | %llu / %llu | %lld | %lld | %lld | %lld | %g | %s |\n",
                   r.name.c_str(), (unsigned long long)r.sniff.datagrams_sent,
                   (unsigned long long)r.sniff.bytes_sent, (unsigned long long)r.sniff.responses,
                   (unsigned long long)r.sniff.response_bytes, (long long)r.server_received,
-                  (long long)r.server_bytes_received, (long long)r.server_bytes_dropped,
+                  (long long)r.server_bytes_dropped, (long long)r.server_authentic_bytes,
                   (long long)r.server_bytes_sent, ratio, reasons.c_str());
     table += buf;
     leaked = leaked || r.sniff.responses > 0 || r.server_bytes_sent != 0;
