@@ -113,9 +113,12 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
       partial = true;
       last_chunk = Clock::now();
       if (stats->first_chunk_ms == 0) stats->first_chunk_ms = ms_between(start, last_chunk);
-      acks_without_progress = 0;
       stats->chunks = d->header.chunk_count;
+      const std::size_t held = reassembler.received(server_sender, reply_type, id);
       auto m = reassembler.add(*d, last_chunk, drops_);
+      // Progress is a chunk not held before; a chunk sent again that was already here is none.
+      if (m || reassembler.received(server_sender, reply_type, id) > held)
+        acks_without_progress = 0;
       if (!m) continue;
       if (reply_type == MessageType::plan_response && retry_busy) {
         dlc::v1::PlanResponse peek;
@@ -142,9 +145,13 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
     if (partial && t >= last_chunk + options_.chunk_gap) {
       const auto missing = reassembler.missing(server_sender, reply_type, id);
       if (missing.empty() || acks_without_progress >= kAcksWithoutProgress) {
-        // Lost track (evicted) or the server no longer answers acks: start over.
+        // Lost track (evicted) or the acks bring nothing: ask for the whole response again, now.
+        // The server has answered, so it holds the response in its cache and is not solving:
+        // the backoff starts over (a lost re-request is sent again after first_retry, not after
+        // the backoff reached while waiting for the solve).
         partial = false;
         next_retry = t;
+        retry = options_.first_retry;
         acks_without_progress = 0;
         continue;
       }
