@@ -1,7 +1,7 @@
 // dlc_fault_campaign: how many plans reach the robot complete and correct through a lossy,
 // duplicating, reordering and corrupting network, and that no damaged plan is ever accepted.
 //   dlc_fault_campaign --server HOST:PORT [--key-file F] [--requests N] [--concurrency K]
-//                      [--timeout-ms MS] [--motions a,b] [--seed S] [--out DIR]
+//                      [--timeout-ms MS] [--motions a,b] [--only TEXT] [--seed S] [--out DIR]
 // Fetches the reference plan of every request directly, then for each fault mix sends N requests
 // (fresh ids, so each is solved again) through an in-process dlc_fault_proxy and compares every
 // accepted plan with its reference byte for byte. Writes DIR/fault_campaign.md, .csv and
@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   dlc::fault::CampaignOptions options;
   options.concurrency = 2;
   bool cold = false;
+  std::string only;
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
   app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
   app.add_option("--requests", options.requests_per_mix, "requests per fault mix (default 20)")
@@ -60,8 +61,12 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-ms", timeout_ms,
                  "the client's retry budget per request (default 7000 ms, dlc_client's default "
                  "for the server's default deadline)");
+  std::uint32_t max_retry_ms = 0;
+  app.add_option("--max-retry-ms", max_retry_ms,
+                 "cap of the client's request backoff (default: the client's, 2000 ms)");
   app.add_option("--motions", motions, "motions of the request set, at their default targets");
   app.add_flag("--no-library", cold, "ask for cold plans (default: warm start from the library)");
+  app.add_option("--only", only, "run only the mixes whose name contains this text");
   app.add_option("--seed", options.seed, "proxy seed of the first mix (mix i: seed + i)");
   app.add_option("--out", out_dir, "output directory");
   try {
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.client.timeout = std::chrono::milliseconds(timeout_ms);
+  if (max_retry_ms > 0) options.client.max_retry = std::chrono::milliseconds(max_retry_ms);
   try {
     options.client.key = dlc::protocol::read_key_file(
         key_file.empty() ? dlc::protocol::default_key_path() : key_file);
@@ -111,6 +117,7 @@ int main(int argc, char** argv) {
   const auto mixes = dlc::fault::standard_mixes();
   std::size_t wrong = 0;
   for (std::size_t m = 0; m < mixes.size(); ++m) {
+    if (!only.empty() && mixes[m].name.find(only) == std::string::npos) continue;
     try {
       results.push_back(dlc::fault::run_mix(mixes[m], options.seed + m, options, set, references));
     } catch (const std::exception& e) {
@@ -128,9 +135,10 @@ int main(int argc, char** argv) {
   char header[512];
   std::snprintf(header, sizeof header,
                 "%zu requests per mix (motions %s, %s), %zu clients at once, retry budget %u ms "
-                "per request, proxy seed %llu + mix index\n\n",
+                "per request, request backoff capped at %lld ms, proxy seed %llu + mix index\n\n",
                 options.requests_per_mix, motions.c_str(), cold ? "cold" : "warm start",
-                options.concurrency, timeout_ms, (unsigned long long)options.seed);
+                options.concurrency, timeout_ms, (long long)options.client.max_retry.count(),
+                (unsigned long long)options.seed);
   const std::string table = dlc::fault::results_markdown(results);
   std::ofstream(out_dir + "/fault_campaign.md") << header << table;
   std::ofstream(out_dir + "/fault_campaign.csv") << dlc::fault::results_csv(results);
