@@ -101,13 +101,14 @@ void print_histogram(const char* name, const dlc::v1::Histogram& h) {
 
 void print_status(const dlc::v1::StatusResponse& s) {
   std::printf("server           %s, up %.1f s\n", s.server_version().c_str(), s.uptime_s());
-  std::printf("datagrams        %llu received (%llu B), %llu sent (%llu B); %llu B refused before "
-              "reassembly\n",
-              static_cast<unsigned long long>(s.datagrams_received()),
-              static_cast<unsigned long long>(s.bytes_received()),
-              static_cast<unsigned long long>(s.datagrams_sent()),
-              static_cast<unsigned long long>(s.bytes_sent()),
-              static_cast<unsigned long long>(s.bytes_dropped()));
+  std::printf(
+      "datagrams        %llu received (%llu B), %llu sent (%llu B); %llu B refused before "
+      "reassembly\n",
+      static_cast<unsigned long long>(s.datagrams_received()),
+      static_cast<unsigned long long>(s.bytes_received()),
+      static_cast<unsigned long long>(s.datagrams_sent()),
+      static_cast<unsigned long long>(s.bytes_sent()),
+      static_cast<unsigned long long>(s.bytes_dropped()));
   std::printf(
       "requests         %llu: %llu solves, %llu cache hits, %llu retries in progress, %llu "
       "busy, %llu bad, %llu deadline exceeded; %llu chunks re-sent\n",

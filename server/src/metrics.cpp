@@ -86,8 +86,7 @@ std::string Metrics::report() const {
                 (unsigned long long)deadline_exceeded, (unsigned long long)retransmitted_chunks,
                 (unsigned long long)status_requests);
   s += buf;
-  std::snprintf(buf, sizeof buf,
-                "bytes received %llu, sent %llu, dropped before reassembly %llu\n",
+  std::snprintf(buf, sizeof buf, "bytes received %llu, sent %llu, dropped before reassembly %llu\n",
                 (unsigned long long)bytes_received, (unsigned long long)bytes_sent,
                 (unsigned long long)bytes_dropped);
   s += buf;

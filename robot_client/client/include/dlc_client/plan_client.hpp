@@ -25,8 +25,8 @@ struct ClientOptions {
   // the same (250, 750, 1750 ms), and after it a lost request is sent again sooner (at 40 %
   // loss, 6 attempts in a 7 s budget lost 0.4-1 % of requests, 9 attempts none of 200).
   std::chrono::milliseconds max_retry{1000};
-  std::chrono::milliseconds chunk_gap{50};     // silence that triggers a ChunkAck for missing ones
-  std::chrono::milliseconds timeout{10000};    // overall, per request
+  std::chrono::milliseconds chunk_gap{50};   // silence that triggers a ChunkAck for missing ones
+  std::chrono::milliseconds timeout{10000};  // overall, per request
 };
 
 struct Exchange {
