@@ -6,7 +6,8 @@
 # dlc_replay --concurrency K --rate max, sampling the server's VmRSS from /proc every 0.2 s, and
 # writes a table of throughput, latency percentiles, busy answers and deadlines kept.
 # Usage: scripts/load_benchmark.sh [REQUESTS_PER_K] [OUT]   (default 64, out/load_benchmark)
-# Environment: DLC_LOAD_K (default "1 2 4 8 16"), DLC_LOAD_QUEUE (default 4),
+# Environment: DLC_LOAD_K (default "1 2 4 8 16"; a K may repeat, e.g. "16 16 16" to watch the
+# memory once the response cache is full), DLC_LOAD_QUEUE (default 4),
 # DLC_LOAD_DEADLINE_MS (default 1000).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -38,9 +39,15 @@ done
 records=4
 repeat=$(( (per_k + records - 1) / records ))
 echo "load_benchmark: queue $queue, 1 solver thread, deadline $deadline ms, $((records * repeat)) requests per K"
+echo "load_benchmark: machine load average at start $(cut -d' ' -f1-3 /proc/loadavg)"
 
+runs=()
+index=0
 for k in $ks; do
-  dir="$out/k$k"
+  index=$((index + 1))
+  run="$(printf '%02d' "$index")_k$k"
+  runs+=("$run")
+  dir="$out/$run"
   mkdir -p "$dir"
   rss="$dir/rss.csv"
   echo "t_s,vmrss_kb" >"$rss"
@@ -70,7 +77,8 @@ for k in $ks; do
     >"$dir/status_after.txt"
   echo "K=$k: dlc_replay exit $rc; $(sed -n 's/^answered *//p' "$dir/summary.txt")"
 done
-/usr/bin/python3 scripts/load_report.py "$out" "$deadline" "$queue" $ks | tee "$out/load.md"
+echo "load_benchmark: machine load average at end $(cut -d' ' -f1-3 /proc/loadavg)"
+/usr/bin/python3 scripts/load_report.py "$out" "$deadline" "$queue" "${runs[@]}" | tee "$out/load.md"
 stop_loopback_server
 echo "load_benchmark: dlc_server exited with status $server_rc"
 [ "$server_rc" -eq 0 ]

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Table of scripts/load_benchmark.sh: one row per K from OUT/kK/replay.csv, summary.txt, rss.csv
-and the server's status before and after. Writes OUT/load.csv; prints the markdown table.
-Usage: load_report.py OUT DEADLINE_MS QUEUE K..."""
+"""Table of scripts/load_benchmark.sh: one row per run (in order) from OUT/RUN/replay.csv,
+summary.txt, rss.csv and the server's status before and after, RUN named NN_kK. Writes
+OUT/load.csv; prints the markdown table.
+Usage: load_report.py OUT DEADLINE_MS QUEUE RUN..."""
 import csv
 import re
 import sys
@@ -25,10 +26,11 @@ def status_counter(path, name):
 
 def main():
     out, deadline_ms, queue = sys.argv[1], float(sys.argv[2]), sys.argv[3]
-    ks = sys.argv[4:]
+    runs = sys.argv[4:]
     rows = []
-    for k in ks:
-        d = f"{out}/k{k}"
+    for run in runs:
+        k = run.split("_k")[-1]
+        d = f"{out}/{run}"
         reqs = list(csv.DictReader(open(f"{d}/replay.csv")))
         summary = open(f"{d}/summary.txt").read()
         wall_s = float(re.search(r"in ([0-9.]+) s", summary).group(1))
@@ -43,11 +45,15 @@ def main():
         busy_before = status_counter(f"{d}/status_before.txt", "busy")
         busy_after = status_counter(f"{d}/status_after.txt", "busy")
         rows.append({
+            "run": run.split("_")[0],
             "K": k,
             "requests": len(reqs),
             "answered": len(answered),
             "ok": sum(r["status"] == "STATUS_OK" for r in answered),
             "deadline_exceeded": sum(r["status"] == "STATUS_DEADLINE_EXCEEDED" for r in answered),
+            # answered deadline exceeded without a solve: the deadline ran out in the queue
+            "expired_in_queue": sum(r["status"] == "STATUS_DEADLINE_EXCEEDED" and
+                                    float(r["solve_ms"]) == 0 for r in answered),
             "not_answered": len(reqs) - len(answered),
             "wall_s": wall_s,
             "throughput_per_s": len(answered) / wall_s if wall_s > 0 else 0.0,
@@ -77,13 +83,13 @@ def main():
           "latency = client round trip of the answered requests (busy retries included); "
           "server ms = request arrival (last busy retry) -> response handed to the socket; "
           "solver busy = planner time / wall time\n")
-    print("| K | requests | answered | ok | deadline exceeded | not answered | throughput /s | "
+    print("| run | K | requests | answered | ok | deadline exceeded (in queue) | not answered | throughput /s | "
           "p50 ms | p90 ms | p99 ms | max ms | busy answers | solver busy | queue p99 ms | "
           "server max ms | over deadline (max by ms) | RSS first / max MB |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
-        print(f"| {r['K']} | {r['requests']} | {r['answered']} | {r['ok']} | "
-              f"{r['deadline_exceeded']} | {r['not_answered']} | {r['throughput_per_s']:.1f} | "
+        print(f"| {r['run']} | {r['K']} | {r['requests']} | {r['answered']} | {r['ok']} | "
+              f"{r['deadline_exceeded']} ({r['expired_in_queue']}) | {r['not_answered']} | {r['throughput_per_s']:.1f} | "
               f"{r['p50_ms']:.0f} | {r['p90_ms']:.0f} | {r['p99_ms']:.0f} | {r['max_ms']:.0f} | "
               f"{r['busy_answers']} | {r['solver_busy_pct']:.0f} % | {r['queue_p99_ms']:.0f} | "
               f"{r['server_max_ms']:.0f} | {r['over_deadline']} ({r['max_overshoot_ms']:.0f}) | "
