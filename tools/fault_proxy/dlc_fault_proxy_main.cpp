@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <boost/asio.hpp>
 #include <csignal>
+#include <functional>
+#include <memory>
 #include <cstdio>
 #include <iostream>
 #include <thread>
