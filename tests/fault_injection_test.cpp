@@ -4,6 +4,7 @@
 #include <boost/asio.hpp>
 #include <catch2/catch.hpp>
 #include <set>
+#include <thread>
 
 #include "dlc_fault/fault_campaign.hpp"
 #include "dlc_fault/fault_decider.hpp"
@@ -112,7 +113,13 @@ TEST_CASE("fault proxy: forwards both ways and counts what it did", "[fault]") {
       flipped_bits_total += __builtin_popcount(static_cast<unsigned>(got[k] ^ sent[k]));
   }
   CHECK(flipped_bits_total == 4);  // exactly one bit per echoed datagram
-  const auto c = proxy.counts();
+  // The proxy counts a datagram after handing it to the socket, so the last count may land just
+  // after the datagram arrived here.
+  auto c = proxy.counts();
+  for (int i = 0; i < 200 && c.to_client.forwarded < 4; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    c = proxy.counts();
+  }
   CHECK(c.to_server.received == 2);
   CHECK(c.to_server.duplicated == 2);
   CHECK(c.to_server.forwarded == 4);

@@ -87,7 +87,7 @@ TEST_CASE("key file: dlc_server creates a missing key 0600 in a 0700 directory",
   const std::string cmd = std::string("'") + DLC_BIN_DIR + "/dlc_server' --port 0 --no-library " +
                           "--key-file '" + key + "' 2>'" + err + "' </dev/null & pid=$!; " +
                           "for i in $(seq 100); do [ -e '" + key + "' ] && break; sleep 0.05; " +
-                          "done; sleep 0.1; kill -TERM $pid; wait $pid";
+                          "done; sleep 0.1; kill -TERM $pid; { wait $pid; } 2>/dev/null";
   REQUIRE(std::system(cmd.c_str()) != -1);
   INFO(dlc_test::read_text(err));
   CHECK_THAT(dlc_test::read_text(err), Catch::Contains("created new key file " + key));
