@@ -15,37 +15,46 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-// Roll, pitch, yaw of the body. In the sagittal and coronal planes θ is written unwrapped (a
-// back-flip ends at pitch −2π, not 0); in a turned plane the angles come from the rotation.
-Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta) {
-  const Eigen::Vector3d a = plane.axis();
-  if (plane.vertical_axis) return {0.0, 0.0, theta};
-  if (std::abs(a.y()) > 1 - 1e-9) return {0.0, a.y() * theta, 0.0};
-  if (std::abs(a.x()) > 1 - 1e-9) return {a.x() * theta, 0.0, 0.0};
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+PlanSample make_sample(const JumpPlane& plane, const RobotState& s) {
+  PlanSample out;
+  out.t = s.t;
+  out.com_pos = plane.to_world(s.com.pos.x, s.com.pos.z);
+  out.com_rpy = body_rpy(plane, s.R, s.com.pos.theta);
+  out.com_vel = s.com.vx * plane.e_u() + Eigen::Vector3d(0, 0, s.com.vz);
+  out.com_omega = s.com.omega * plane.axis();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const LegState& l = s.legs[leg];
+    out.contact[leg] = l.contact;
+    out.foot_pos[leg] = l.foot;
+    out.grf[leg] = l.contact ? l.force : Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      out.q[3 * leg + k] = l.q[k];
+      out.qd[3 * leg + k] = l.qd[k];
+      out.tau[3 * leg + k] = l.contact ? l.tau[k] : 0.0;
+    }
+  }
+  return out;
 }
 
-nlohmann::ordered_json sample_json(const JumpPlane& plane, const RobotState& s) {
-  nlohmann::ordered_json j;
+nlohmann::ordered_json sample_json(const PlanSample& s) {
+  using json = nlohmann::ordered_json;
+  json j;
   j["t"] = s.t;
-  j["com_pos"] = vec(plane.to_world(s.com.pos.x, s.com.pos.z));
-  j["com_rpy"] = vec(body_rpy(plane, s.R, s.com.pos.theta));
-  j["com_vel"] = vec(s.com.vx * plane.e_u() + Eigen::Vector3d(0, 0, s.com.vz));
-  j["com_omega"] = vec(s.com.omega * plane.axis());
-  auto contact = nlohmann::ordered_json::array();
-  auto feet = nlohmann::ordered_json::array(), grf = nlohmann::ordered_json::array();
-  auto q = nlohmann::ordered_json::array(), qd = nlohmann::ordered_json::array(),
-       tau = nlohmann::ordered_json::array();
-  for (const LegState& leg : s.legs) {
-    contact.push_back(leg.contact ? 1 : 0);
-    feet.push_back(vec(leg.foot));
-    grf.push_back(vec(leg.contact ? leg.force : Eigen::Vector3d::Zero()));
-    for (int k = 0; k < 3; ++k) {
-      q.push_back(leg.q[k]);
-      qd.push_back(leg.qd[k]);
-      tau.push_back(leg.contact ? leg.tau[k] : 0.0);
-    }
+  j["com_pos"] = vec(s.com_pos);
+  j["com_rpy"] = vec(s.com_rpy);
+  j["com_vel"] = vec(s.com_vel);
+  j["com_omega"] = vec(s.com_omega);
+  auto contact = json::array(), feet = json::array(), grf = json::array();
+  auto q = json::array(), qd = json::array(), tau = json::array();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    contact.push_back(s.contact[leg] ? 1 : 0);
+    feet.push_back(vec(s.foot_pos[leg]));
+    grf.push_back(vec(s.grf[leg]));
+  }
+  for (int i = 0; i < 3 * kLegs; ++i) {
+    q.push_back(s.q[i]);
+    qd.push_back(s.qd[i]);
+    tau.push_back(s.tau[i]);
   }
   j["contact"] = contact;
   j["foot_pos"] = feet;
@@ -57,6 +66,48 @@ nlohmann::ordered_json sample_json(const JumpPlane& plane, const RobotState& s) 
 }
 
 }  // namespace
+
+Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta) {
+  const Eigen::Vector3d a = plane.axis();
+  if (plane.vertical_axis) return {0.0, 0.0, theta};
+  if (std::abs(a.y()) > 1 - 1e-9) return {0.0, a.y() * theta, 0.0};
+  if (std::abs(a.x()) > 1 - 1e-9) return {a.x() * theta, 0.0, 0.0};
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, double dt) {
+  std::vector<PlanSample> out;
+  if (!plan.evaluation.transformed) return out;
+  const JumpProfile& p = plan.profile;
+  const JumpKinematics kin(model, plan.setup, p, plan.landing);
+  const int n = static_cast<int>(std::floor(p.t3 / dt + 1e-9));
+  out.reserve(static_cast<std::size_t>(n) + 2);
+  for (int k = 0; k <= n; ++k) out.push_back(make_sample(plan.setup.plane, kin.at(k * dt)));
+  if (p.t3 - n * dt > 1e-9) out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
+  return out;
+}
+
+std::vector<PlanPhase> plan_phases(const Plan& plan) {
+  std::vector<PlanPhase> out;
+  if (!plan.evaluation.transformed) return out;
+  const JumpProfile& p = plan.profile;
+  auto phase = [&](const char* name, double a, double b, bool front, bool rear) {
+    PlanPhase ph;
+    ph.name = name;
+    ph.start = a;
+    ph.end = b;
+    for (int leg = 0; leg < kLegs; ++leg) ph.contact[leg] = plan.setup.leading[leg] ? front : rear;
+    out.push_back(ph);
+  };
+  phase("four_contact", 0.0, p.t1, true, true);
+  const char* push = p.phase2.front_contact && p.phase2.rear_contact
+                         ? "four_contact_push"
+                         : (p.phase2.front_contact ? "front_contact" : "rear_contact");
+  phase(push, p.t1, p.t2, p.phase2.front_contact, p.phase2.rear_contact);
+  phase("flight", p.t2, p.t3, false, false);
+  return out;
+}
 
 nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, double dt) {
   using json = nlohmann::ordered_json;
@@ -101,21 +152,12 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   j["d_res"] = json(std::vector<double>(d.begin(), d.end()));
   j["energy"] = plan.evaluation.energy;
   j["robot_hash"] = model.hash();
-  const JumpProfile& p = plan.profile;
   j["phases"] = json::array();
-  if (plan.evaluation.transformed) {
-    auto phase = [&](const char* name, double a, double b, bool front, bool rear) {
-      json contact = json::array();
-      for (int leg = 0; leg < kLegs; ++leg)
-        contact.push_back((setup.leading[leg] ? front : rear) ? 1 : 0);
-      j["phases"].push_back({{"name", name}, {"start", a}, {"end", b}, {"contact", contact}});
-    };
-    phase("four_contact", 0.0, p.t1, true, true);
-    const char* push = p.phase2.front_contact && p.phase2.rear_contact
-                           ? "four_contact_push"
-                           : (p.phase2.front_contact ? "front_contact" : "rear_contact");
-    phase(push, p.t1, p.t2, p.phase2.front_contact, p.phase2.rear_contact);
-    phase("flight", p.t2, p.t3, false, false);
+  for (const PlanPhase& ph : plan_phases(plan)) {
+    json contact = json::array();
+    for (const bool c : ph.contact) contact.push_back(c ? 1 : 0);
+    j["phases"].push_back(
+        {{"name", ph.name}, {"start", ph.start}, {"end", ph.end}, {"contact", contact}});
   }
   j["robot"] = {{"mass", model.mass},
                 {"inertia", vec(model.inertia)},
@@ -161,12 +203,8 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   j["plane_inertia"] = setup.inertia;
   j["dt"] = dt;
   j["samples"] = json::array();
-  if (plan.evaluation.transformed) {
-    const JumpKinematics kin(model, plan.setup, p, plan.landing);
-    const int n = static_cast<int>(std::floor(p.t3 / dt + 1e-9));
-    for (int k = 0; k <= n; ++k) j["samples"].push_back(sample_json(setup.plane, kin.at(k * dt)));
-    if (p.t3 - n * dt > 1e-9) j["samples"].push_back(sample_json(setup.plane, kin.at(p.t3)));
-  }
+  for (const PlanSample& sample : plan_samples(model, plan, dt))
+    j["samples"].push_back(sample_json(sample));
   return j;
 }
 
