@@ -1,110 +1,124 @@
 #include "dlc_server/plan_encoding.hpp"
 
+#include "dlc/constraints.hpp"
+#include "dlc/plan_file.hpp"
+
 namespace dlc::server {
 namespace {
 
-using json = nlohmann::ordered_json;
+using FloatField = google::protobuf::RepeatedField<float>;
 
-template <typename Field>
-void add_all(const json& arr, Field* out) {
-  for (const auto& v : arr) out->Add(v.get<double>());
+void add_doubles(const Eigen::Vector3d& v, google::protobuf::RepeatedField<double>* out) {
+  for (int i = 0; i < 3; ++i) out->Add(v[i]);
 }
 
-void add_floats(const json& arr, google::protobuf::RepeatedField<float>* out) {
-  for (const auto& v : arr) out->Add(static_cast<float>(v.get<double>()));
+void add_floats(const Eigen::Vector3d& v, FloatField* out) {
+  for (int i = 0; i < 3; ++i) out->Add(static_cast<float>(v[i]));
 }
 
-std::uint32_t mask(const json& contact) {
-  std::uint32_t m = 0;
-  for (std::size_t i = 0; i < contact.size(); ++i)
-    if (contact[i].get<int>() != 0) m |= 1u << i;
-  return m;
+template <std::size_t N>
+void set_floats(const std::array<double, N>& a, FloatField* out) {
+  out->Resize(static_cast<int>(N), 0.0f);
+  float* dst = out->mutable_data();
+  for (std::size_t i = 0; i < N; ++i) dst[i] = static_cast<float>(a[i]);
+}
+
+std::uint32_t contact_mask(const std::array<bool, kLegs>& contact) {
+  std::uint32_t mask = 0;
+  for (int leg = 0; leg < kLegs; ++leg)
+    if (contact[leg]) mask |= 1u << leg;
+  return mask;
+}
+
+void encode_summary(const dlc::RobotModel& model, const dlc::Plan& plan, dlc::v1::PlanSummary* s) {
+  s->set_feasible(plan.feasible);
+  s->set_fitness(plan.fitness);
+  if (plan.violated_group != 0)
+    s->set_violated_group(to_string(static_cast<ConstraintGroup>(plan.violated_group)));
+  s->set_solve_ms(plan.stats.solve_ms);
+  s->set_generations(static_cast<std::uint32_t>(plan.stats.generations));
+  s->set_evaluations(static_cast<std::uint32_t>(plan.stats.evaluations));
+  s->set_seed(plan.stats.seed);
+  s->set_threads(static_cast<std::uint32_t>(plan.stats.threads));
+  s->set_warm_start(plan.stats.warm_start);
+  if (plan.stats.warm_start) s->set_library_entry_id(plan.stats.library_entry);
+  s->set_energy(plan.evaluation.energy);
+  for (const double d : plan.d_res.to_array()) s->add_d_res(d);
+  s->set_robot_hash(model.hash());
+}
+
+void encode_terrain(const dlc::JumpSetup& setup, dlc::v1::Terrain* out) {
+  const Terrain& terrain = setup.terrain;
+  out->set_plane(setup.base_plane == PlaneKind::yaw ? "3d" : to_string(setup.base_plane));
+  out->set_heading(setup.plane.heading);
+  out->set_ground_start(terrain.ground_start);
+  out->set_ground_land(terrain.ground_land);
+  if (terrain.edge) out->set_edge(*terrain.edge);
+  out->set_land_side(terrain.land_side);
+  for (const Obstacle& o : terrain.obstacles) {
+    auto* r = out->add_obstacles();
+    r->set_u_min(o.u.min);
+    r->set_u_max(o.u.max);
+    r->set_z_min(o.z.min);
+    r->set_z_max(o.z.max);
+  }
+}
+
+void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
+  add_doubles(model.torque_limit, out->mutable_torque_limits());
+  out->set_velocity_limit(model.joint_speed_limit);
+  add_doubles(model.joint_min, out->mutable_joint_min());
+  add_doubles(model.joint_max, out->mutable_joint_max());
+  out->set_mass(model.mass);
+  add_doubles(model.inertia, out->mutable_inertia());
+  out->set_mu(model.mu);
+  out->set_gravity(model.gravity);
+}
+
+void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
+  out->set_t(in.t);
+  set_floats(in.q, out->mutable_q());
+  set_floats(in.qd, out->mutable_qd());
+  set_floats(in.tau, out->mutable_tau_ff());
+  out->set_contact_mask(contact_mask(in.contact));
+  add_floats(in.com_pos, out->mutable_com_pos());
+  add_floats(in.com_vel, out->mutable_com_vel());
+  add_floats(in.com_rpy, out->mutable_com_rpy());
+  add_floats(in.com_omega, out->mutable_com_omega());
+  FloatField* feet = out->mutable_foot_pos();
+  feet->Reserve(3 * kLegs);
+  for (const Eigen::Vector3d& foot : in.foot_pos) add_floats(foot, feet);
 }
 
 }  // namespace
 
-void plan_json_to_response(const json& j, dlc::v1::PlanResponse* out) {
-  out->set_motion(j.at("motion").get<std::string>());
-  const json& t = j.at("target");
+void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
+                 dlc::v1::PlanResponse* out) {
+  out->set_motion(plan.motion);
+  const Target& t = plan.target;
   auto* target = out->mutable_target();
-  target->set_x(t.at("x").get<double>());
-  target->set_y(t.at("y").get<double>());
-  target->set_z(t.at("z").get<double>());
-  target->set_roll(t.at("roll").get<double>());
-  target->set_pitch(t.at("pitch").get<double>());
-  target->set_yaw(t.at("yaw").get<double>());
-  if (!t.at("apex").is_null()) target->set_apex(t.at("apex").get<double>());
-
-  auto* s = out->mutable_summary();
-  s->set_feasible(j.at("feasible").get<bool>());
-  s->set_fitness(j.at("fitness").get<double>());
-  if (!j.at("violated_group").is_null())
-    s->set_violated_group(j.at("violated_group").get<std::string>());
-  const json& st = j.at("stats");
-  s->set_solve_ms(st.at("solve_ms").get<double>());
-  s->set_generations(st.at("generations").get<std::uint32_t>());
-  s->set_evaluations(st.at("evaluations").get<std::uint32_t>());
-  s->set_seed(st.at("seed").get<std::uint64_t>());
-  s->set_threads(st.at("threads").get<std::uint32_t>());
-  s->set_warm_start(st.at("warm_start").get<bool>());
-  if (st.contains("library_entry") && !st.at("library_entry").is_null())
-    s->set_library_entry_id(st.at("library_entry").get<std::string>());
-  s->set_energy(j.at("energy").get<double>());
-  add_all(j.at("d_res"), s->mutable_d_res());
-  s->set_robot_hash(j.at("robot_hash").get<std::string>());
-
-  if (j.contains("terrain") && !j.at("terrain").is_null()) {
-    const json& g = j.at("terrain");
-    auto* terrain = out->mutable_terrain();
-    terrain->set_plane(g.at("plane").get<std::string>());
-    terrain->set_heading(g.at("heading").get<double>());
-    terrain->set_ground_start(g.at("ground_start").get<double>());
-    terrain->set_ground_land(g.at("ground_land").get<double>());
-    if (!g.at("edge").is_null()) terrain->set_edge(g.at("edge").get<double>());
-    terrain->set_land_side(g.at("land_side").get<int>());
-    for (const json& o : g.at("obstacles")) {
-      auto* r = terrain->add_obstacles();
-      r->set_u_min(o.at("u").at(0).get<double>());
-      r->set_u_max(o.at("u").at(1).get<double>());
-      r->set_z_min(o.at("z").at(0).get<double>());
-      r->set_z_max(o.at("z").at(1).get<double>());
-    }
-  }
-
-  for (const json& ph : j.at("phases")) {
+  target->set_x(t.x);
+  target->set_y(t.y);
+  target->set_z(t.z);
+  target->set_roll(t.roll);
+  target->set_pitch(t.pitch);
+  target->set_yaw(t.yaw);
+  if (t.apex) target->set_apex(*t.apex);
+  encode_summary(model, plan, out->mutable_summary());
+  encode_terrain(plan.setup, out->mutable_terrain());
+  for (const PlanPhase& ph : plan_phases(plan)) {
     auto* p = out->add_phases();
-    p->set_name(ph.at("name").get<std::string>());
-    p->set_start(ph.at("start").get<double>());
-    p->set_end(ph.at("end").get<double>());
-    p->set_contact_mask(mask(ph.at("contact")));
+    p->set_name(ph.name);
+    p->set_start(ph.start);
+    p->set_end(ph.end);
+    p->set_contact_mask(contact_mask(ph.contact));
   }
-
-  const json& r = j.at("robot");
-  auto* robot = out->mutable_robot();
-  add_all(r.at("torque_limits"), robot->mutable_torque_limits());
-  robot->set_velocity_limit(r.at("velocity_limit").get<double>());
-  add_all(r.at("joint_min"), robot->mutable_joint_min());
-  add_all(r.at("joint_max"), robot->mutable_joint_max());
-  robot->set_mass(r.at("mass").get<double>());
-  add_all(r.at("inertia"), robot->mutable_inertia());
-  robot->set_mu(r.at("mu").get<double>());
-  robot->set_gravity(r.at("gravity").get<double>());
-
-  auto* tr = out->mutable_trajectory();
-  tr->set_dt(j.at("dt").get<double>());
-  for (const json& js : j.at("samples")) {
-    auto* x = tr->add_samples();
-    x->set_t(js.at("t").get<double>());
-    add_floats(js.at("q"), x->mutable_q());
-    add_floats(js.at("qd"), x->mutable_qd());
-    add_floats(js.at("tau"), x->mutable_tau_ff());
-    x->set_contact_mask(mask(js.at("contact")));
-    add_floats(js.at("com_pos"), x->mutable_com_pos());
-    add_floats(js.at("com_vel"), x->mutable_com_vel());
-    add_floats(js.at("com_rpy"), x->mutable_com_rpy());
-    add_floats(js.at("com_omega"), x->mutable_com_omega());
-    for (const json& foot : js.at("foot_pos")) add_floats(foot, x->mutable_foot_pos());
-  }
+  encode_robot(model, out->mutable_robot());
+  auto* trajectory = out->mutable_trajectory();
+  trajectory->set_dt(dt);
+  const std::vector<PlanSample> samples = plan_samples(model, plan, dt);
+  trajectory->mutable_samples()->Reserve(static_cast<int>(samples.size()));
+  for (const PlanSample& s : samples) encode_sample(s, trajectory->add_samples());
 }
 
 }  // namespace dlc::server

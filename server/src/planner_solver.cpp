@@ -1,6 +1,5 @@
 #include "dlc_server/planner_solver.hpp"
 
-#include "dlc/plan_file.hpp"
 #include "dlc/premotion_library.hpp"
 #include "dlc_server/plan_encoding.hpp"
 #include "dlc_server/request_mapping.hpp"
@@ -40,8 +39,7 @@ SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_
       return bad_request(e.what());
     }
     dlc::v1::PlanResponse response;
-    const auto doc = dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz);
-    plan_json_to_response(doc, &response);
+    encode_plan(ctx.model, plan, 1.0 / ctx.model.control_rate_hz, &response);
     response.mutable_summary()->set_stop_reason(plan.stats.stop_reason);
     if (plan.feasible) {
       response.set_status(dlc::v1::STATUS_OK);

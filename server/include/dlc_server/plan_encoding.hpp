@@ -1,13 +1,15 @@
 #pragma once
-// A dlc.plan/1 document (as written by dlc::plan_to_json) -> the PlanResponse fields that carry it.
-#include <nlohmann/json.hpp>
-
+// The planner's result -> the PlanResponse fields that carry it, without going through the plan
+// file's JSON: the samples and phases come from dlc::plan_samples / dlc::plan_phases, the same
+// numbers dlc_plan writes to its plan file, rounded to float32 where the schema says so.
 #include "dlc.pb.h"
+#include "dlc/planner.hpp"
 
 namespace dlc::server {
 
-// Fills motion, target, summary, terrain, phases, robot and trajectory of out. Throws
-// nlohmann::json::exception when the document lacks a key.
-void plan_json_to_response(const nlohmann::ordered_json& plan, dlc::v1::PlanResponse* out);
+// Fills motion, target, summary (all but stop_reason, queue_ms and server_ms), terrain, phases,
+// robot and trajectory (samples every dt from 0 to touchdown) of out.
+void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
+                 dlc::v1::PlanResponse* out);
 
 }  // namespace dlc::server

@@ -1,0 +1,219 @@
+// The server's direct encoder (planner result -> PlanResponse) against the path it replaced: the
+// dlc.plan/1 document of dlc::plan_to_json converted field by field to protobuf. Both must give the
+// same message, byte for byte, for plans of every kind of plane, terrain and outcome.
+#include "dlc_server/plan_encoding.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "dlc/plan_file.hpp"
+#include "dlc/premotion_library.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// The server's former encoding, kept here as the reference: the plan file's JSON, then protobuf
+// (doubles rounded to float32 where the schema has float).
+void add_doubles(const json& arr, google::protobuf::RepeatedField<double>* out) {
+  for (const auto& v : arr) out->Add(v.get<double>());
+}
+
+void add_floats(const json& arr, google::protobuf::RepeatedField<float>* out) {
+  for (const auto& v : arr) out->Add(static_cast<float>(v.get<double>()));
+}
+
+std::uint32_t mask_of(const json& contact) {
+  std::uint32_t m = 0;
+  for (std::size_t i = 0; i < contact.size(); ++i)
+    if (contact[i].get<int>() != 0) m |= 1u << i;
+  return m;
+}
+
+dlc::v1::PlanResponse response_via_plan_file(const json& j) {
+  dlc::v1::PlanResponse out;
+  out.set_motion(j.at("motion").get<std::string>());
+  const json& t = j.at("target");
+  auto* target = out.mutable_target();
+  target->set_x(t.at("x").get<double>());
+  target->set_y(t.at("y").get<double>());
+  target->set_z(t.at("z").get<double>());
+  target->set_roll(t.at("roll").get<double>());
+  target->set_pitch(t.at("pitch").get<double>());
+  target->set_yaw(t.at("yaw").get<double>());
+  if (!t.at("apex").is_null()) target->set_apex(t.at("apex").get<double>());
+
+  auto* s = out.mutable_summary();
+  s->set_feasible(j.at("feasible").get<bool>());
+  s->set_fitness(j.at("fitness").get<double>());
+  if (!j.at("violated_group").is_null())
+    s->set_violated_group(j.at("violated_group").get<std::string>());
+  const json& st = j.at("stats");
+  s->set_solve_ms(st.at("solve_ms").get<double>());
+  s->set_generations(st.at("generations").get<std::uint32_t>());
+  s->set_evaluations(st.at("evaluations").get<std::uint32_t>());
+  s->set_seed(st.at("seed").get<std::uint64_t>());
+  s->set_threads(st.at("threads").get<std::uint32_t>());
+  s->set_warm_start(st.at("warm_start").get<bool>());
+  if (!st.at("library_entry").is_null())
+    s->set_library_entry_id(st.at("library_entry").get<std::string>());
+  s->set_energy(j.at("energy").get<double>());
+  add_doubles(j.at("d_res"), s->mutable_d_res());
+  s->set_robot_hash(j.at("robot_hash").get<std::string>());
+
+  const json& g = j.at("terrain");
+  auto* terrain = out.mutable_terrain();
+  terrain->set_plane(g.at("plane").get<std::string>());
+  terrain->set_heading(g.at("heading").get<double>());
+  terrain->set_ground_start(g.at("ground_start").get<double>());
+  terrain->set_ground_land(g.at("ground_land").get<double>());
+  if (!g.at("edge").is_null()) terrain->set_edge(g.at("edge").get<double>());
+  terrain->set_land_side(g.at("land_side").get<int>());
+  for (const json& o : g.at("obstacles")) {
+    auto* r = terrain->add_obstacles();
+    r->set_u_min(o.at("u").at(0).get<double>());
+    r->set_u_max(o.at("u").at(1).get<double>());
+    r->set_z_min(o.at("z").at(0).get<double>());
+    r->set_z_max(o.at("z").at(1).get<double>());
+  }
+  for (const json& ph : j.at("phases")) {
+    auto* p = out.add_phases();
+    p->set_name(ph.at("name").get<std::string>());
+    p->set_start(ph.at("start").get<double>());
+    p->set_end(ph.at("end").get<double>());
+    p->set_contact_mask(mask_of(ph.at("contact")));
+  }
+  const json& r = j.at("robot");
+  auto* robot = out.mutable_robot();
+  add_doubles(r.at("torque_limits"), robot->mutable_torque_limits());
+  robot->set_velocity_limit(r.at("velocity_limit").get<double>());
+  add_doubles(r.at("joint_min"), robot->mutable_joint_min());
+  add_doubles(r.at("joint_max"), robot->mutable_joint_max());
+  robot->set_mass(r.at("mass").get<double>());
+  add_doubles(r.at("inertia"), robot->mutable_inertia());
+  robot->set_mu(r.at("mu").get<double>());
+  robot->set_gravity(r.at("gravity").get<double>());
+
+  auto* tr = out.mutable_trajectory();
+  tr->set_dt(j.at("dt").get<double>());
+  for (const json& js : j.at("samples")) {
+    auto* x = tr->add_samples();
+    x->set_t(js.at("t").get<double>());
+    add_floats(js.at("q"), x->mutable_q());
+    add_floats(js.at("qd"), x->mutable_qd());
+    add_floats(js.at("tau"), x->mutable_tau_ff());
+    x->set_contact_mask(mask_of(js.at("contact")));
+    add_floats(js.at("com_pos"), x->mutable_com_pos());
+    add_floats(js.at("com_vel"), x->mutable_com_vel());
+    add_floats(js.at("com_rpy"), x->mutable_com_rpy());
+    add_floats(js.at("com_omega"), x->mutable_com_omega());
+    for (const json& foot : js.at("foot_pos")) add_floats(foot, x->mutable_foot_pos());
+  }
+  return out;
+}
+
+// Every float of a sample within float32 rounding of the plan file's double.
+void check_sample_within_float32(const dlc::v1::Sample& s, const json& js, int index) {
+  INFO("sample " << index);
+  REQUIRE(s.t() == js.at("t").get<double>());
+  auto near = [](const google::protobuf::RepeatedField<float>& got, const json& want,
+                 const char* what) {
+    INFO(what);
+    REQUIRE(static_cast<std::size_t>(got.size()) == want.size());
+    for (int i = 0; i < got.size(); ++i) {
+      const double w = want.at(static_cast<std::size_t>(i)).get<double>();
+      CHECK(std::abs(got.Get(i) - w) <= 6e-8 * std::abs(w) + 1e-30);
+    }
+  };
+  near(s.q(), js.at("q"), "q");
+  near(s.qd(), js.at("qd"), "qd");
+  near(s.tau_ff(), js.at("tau"), "tau_ff");
+  near(s.com_pos(), js.at("com_pos"), "com_pos");
+  near(s.com_vel(), js.at("com_vel"), "com_vel");
+  json feet = json::array();
+  for (const json& foot : js.at("foot_pos"))
+    for (const json& v : foot) feet.push_back(v);
+  near(s.foot_pos(), feet, "foot_pos");
+  CHECK(s.contact_mask() == mask_of(js.at("contact")));
+}
+
+void check_same_encoding(const dlc::Plan& plan) {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const double dt = 1.0 / ctx.model.control_rate_hz;
+  const json doc = dlc::plan_to_json(ctx.model, plan, dt);
+  const dlc::v1::PlanResponse reference = response_via_plan_file(doc);
+  dlc::v1::PlanResponse direct;
+  dlc::server::encode_plan(ctx.model, plan, dt, &direct);
+
+  INFO(plan.motion << ", feasible " << plan.feasible << ", " << doc.at("samples").size()
+                   << " samples");
+  REQUIRE(direct.trajectory().samples_size() == static_cast<int>(doc.at("samples").size()));
+  for (int i = 0; i < direct.trajectory().samples_size(); ++i)
+    check_sample_within_float32(direct.trajectory().samples(i), doc.at("samples").at(i), i);
+  CHECK(direct.summary().DebugString() == reference.summary().DebugString());
+  CHECK(direct.terrain().DebugString() == reference.terrain().DebugString());
+  CHECK(direct.target().DebugString() == reference.target().DebugString());
+  CHECK(direct.phases_size() == reference.phases_size());
+  // The whole message, byte for byte.
+  CHECK(direct.SerializeAsString() == reference.SerializeAsString());
+}
+
+dlc::Plan plan_for(const std::string& motion, const dlc::JumpRequest& request,
+                   std::size_t max_generations = 300,
+                   const dlc::PremotionLibrary* library = nullptr) {
+  dlc::PlannerParameters params;
+  params.seed = 1;
+  params.de.max_generations = max_generations;
+  params.warm_start.library = library;
+  return dlc::plan_jump(dlc_test::context(), motion, request, params, &dlc_test::pool());
+}
+
+}  // namespace
+
+TEST_CASE("Direct encoding equals the plan file's: sagittal, apex and back-flip motions",
+          "[server][encoding]") {
+  check_same_encoding(dlc_test::default_plan("vertical_jump"));
+  check_same_encoding(dlc_test::default_plan("backflip"));
+}
+
+TEST_CASE("Direct encoding equals the plan file's: coronal, turned plane, platform, obstacles",
+          "[server][encoding]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  check_same_encoding(dlc_test::default_plan("side_jump"));
+
+  dlc::JumpRequest turned = dlc::default_request(ctx.catalogue.get("front_jump"));
+  turned.heading = 0.4;
+  turned.target.x = 0.5 * std::cos(0.4);
+  turned.target.y = 0.5 * std::sin(0.4);
+  const dlc::Plan turned_plan = plan_for("front_jump", turned);
+  CHECK(turned_plan.setup.plane.heading == Approx(0.4));
+  check_same_encoding(turned_plan);
+
+  dlc::JumpRequest desk = dlc::default_request(ctx.catalogue.get("desk_jump"));
+  desk.terrain.obstacles.push_back({{-1.5, -1.4}, {0.0, 1.0}});
+  const dlc::Plan desk_plan = plan_for("desk_jump", desk);
+  REQUIRE(desk_plan.setup.terrain.edge.has_value());
+  check_same_encoding(desk_plan);
+}
+
+TEST_CASE("Direct encoding equals the plan file's: infeasible best effort and a warm start",
+          "[server][encoding]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  dlc::JumpRequest far = dlc::default_request(ctx.catalogue.get("front_jump"));
+  far.target.x = 3.0;
+  far.enforce_ranges = false;
+  const dlc::Plan infeasible = plan_for("front_jump", far, 20);
+  REQUIRE_FALSE(infeasible.feasible);
+  REQUIRE(infeasible.violated_group != 0);
+  check_same_encoding(infeasible);
+
+  static const dlc::PremotionLibrary library =
+      dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
+  const dlc::Plan warm =
+      plan_for("front_jump", dlc::default_request(ctx.catalogue.get("front_jump")), 300, &library);
+  REQUIRE(warm.stats.warm_start);
+  check_same_encoding(warm);
+}
