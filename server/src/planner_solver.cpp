@@ -1,5 +1,7 @@
 #include "dlc_server/planner_solver.hpp"
 
+#include <memory>
+
 #include "dlc/premotion_library.hpp"
 #include "dlc_server/plan_encoding.hpp"
 #include "dlc_server/request_mapping.hpp"
@@ -31,10 +33,14 @@ SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_
     params.seed = m.seed;
     params.de.deadline = deadline;
     if (m.use_library) params.warm_start.library = library;
-    dlc::optim::ThreadPool pool(planner_threads);
+    // One fitness pool per solver thread, kept from solve to solve: a solve does not pay for
+    // starting and joining its planner threads.
+    thread_local std::unique_ptr<dlc::optim::ThreadPool> pool;
+    if (!pool || pool->size() != planner_threads)
+      pool = std::make_unique<dlc::optim::ThreadPool>(planner_threads);
     dlc::Plan plan;
     try {
-      plan = dlc::plan_jump(ctx, m.motion, m.request, params, &pool);
+      plan = dlc::plan_jump(ctx, m.motion, m.request, params, pool.get());
     } catch (const dlc::BadRequest& e) {
       return bad_request(e.what());
     }
