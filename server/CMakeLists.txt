@@ -1,7 +1,8 @@
 # The UDP plan server: dlc_server_core (everything but main, also used by the tests) and dlc_server.
 add_library(dlc_server_core STATIC
   src/server_config.cpp src/metrics.cpp src/response_cache.cpp src/solver_pool.cpp
-  src/request_mapping.cpp src/plan_encoding.cpp src/planner_solver.cpp src/plan_server.cpp)
+  src/request_mapping.cpp src/plan_encoding.cpp src/planner_solver.cpp src/datagram_sender.cpp
+  src/plan_server.cpp)
 target_include_directories(dlc_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dlc_server_core PUBLIC dlc_common dlc_protocol dlc_proto Boost::headers
                                              Threads::Threads yaml-cpp)

@@ -10,8 +10,9 @@ namespace dlc::protocol {
 Sealer::Sealer(const Key& key, std::uint32_t sender_id, std::uint64_t first_sequence)
     : key_(key), sender_id_(sender_id), next_sequence_(first_sequence == 0 ? 1 : first_sequence) {}
 
-Bytes Sealer::seal(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
-                   std::uint16_t chunk_count, const std::uint8_t* payload, std::size_t size) {
+std::size_t Sealer::seal_into(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
+                              std::uint16_t chunk_count, const std::uint8_t* payload,
+                              std::size_t size, std::uint8_t* out) {
   if (size > 0xFFFF) throw std::invalid_argument("datagram payload longer than 65535 bytes");
   Header h;
   h.type = type;
@@ -24,10 +25,17 @@ Bytes Sealer::seal(MessageType type, std::uint64_t request_id, std::uint16_t chu
     std::lock_guard<std::mutex> lock(mutex_);
     h.sequence = next_sequence_++;
   }
-  Bytes out(kHeaderSize + size + kTagSize);
-  encode_header(h, out.data());
-  if (size > 0) std::memcpy(out.data() + kHeaderSize, payload, size);
-  compute_tag(key_, out.data(), kHeaderSize + size, out.data() + kHeaderSize + size);
+  encode_header(h, out);
+  if (size > 0) std::memcpy(out + kHeaderSize, payload, size);
+  compute_tag(key_, out, kHeaderSize + size, out + kHeaderSize + size);
+  return kOverhead + size;
+}
+
+Bytes Sealer::seal(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
+                   std::uint16_t chunk_count, const std::uint8_t* payload, std::size_t size) {
+  if (size > 0xFFFF) throw std::invalid_argument("datagram payload longer than 65535 bytes");
+  Bytes out(kOverhead + size);
+  seal_into(type, request_id, chunk_index, chunk_count, payload, size, out.data());
   return out;
 }
 

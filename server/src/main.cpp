@@ -120,6 +120,14 @@ int main(int argc, char** argv) {
                  "%zu, deadline default %u ms, max %u ms)\n",
                  config.bind.c_str(), server.port(), config.solver_threads, config.planner_threads,
                  config.queue, config.default_deadline_ms, config.max_deadline_ms);
+    const auto buffers = server.socket_buffers();
+    std::fprintf(
+        stderr, "dlc_server: socket buffers %zu kB receive, %zu kB send (asked %d kB each)%s\n",
+        buffers.receive / 1024, buffers.send / 1024, dlc::server::kSocketBufferBytes / 1024,
+        buffers.send < std::size_t{dlc::server::kSocketBufferBytes}
+            ? "; the kernel capped them: raise net.core.wmem_max and net.core.rmem_max "
+              "so that bursts of chunks are not dropped"
+            : "");
     server.run(true);
     std::fprintf(stderr, "dlc_server: shutting down\n");
     server.stop();

@@ -51,6 +51,7 @@ PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::Key& key
       reassembler_(reassembly_options(config)),
       cache_(config.cache_entries, config.cache_bytes, config.cache_ttl),
       pool_(config.solver_threads, config.queue),
+      sender_(config.max_datagram),
       buffer_(config.max_datagram + 1),
       started_(Clock::now()) {
   boost::system::error_code ec;
@@ -62,8 +63,8 @@ PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::Key& key
   if (ec)
     throw std::runtime_error("cannot bind UDP " + config.bind + ":" + std::to_string(config.port) +
                              ": " + ec.message());
-  socket_.set_option(asio::socket_base::receive_buffer_size(4 << 20), ec);
-  socket_.set_option(asio::socket_base::send_buffer_size(4 << 20), ec);
+  socket_.set_option(asio::socket_base::receive_buffer_size(kSocketBufferBytes), ec);
+  socket_.set_option(asio::socket_base::send_buffer_size(kSocketBufferBytes), ec);
   receive();
   tick();
 }
@@ -74,6 +75,15 @@ PlanServer::~PlanServer() {
 
 std::uint16_t PlanServer::port() const {
   return socket_.local_endpoint().port();
+}
+
+PlanServer::SocketBuffers PlanServer::socket_buffers() const {
+  asio::socket_base::receive_buffer_size receive;
+  asio::socket_base::send_buffer_size send;
+  boost::system::error_code ec;
+  socket_.get_option(receive, ec);
+  socket_.get_option(send, ec);
+  return {static_cast<std::size_t>(receive.value()), static_cast<std::size_t>(send.value())};
 }
 
 void PlanServer::run(bool handle_signals) {
@@ -175,9 +185,7 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
       return;
     }
     ++metrics_.cache_hits;
-    const auto count = static_cast<std::uint16_t>(c->chunks.size());
-    for (std::uint16_t i = 0; i < count; ++i)
-      send_chunk(from, MessageType::plan_response, id, i, count, c->chunks[i]);
+    send_chunks(from, MessageType::plan_response, id, c->chunks);
     metrics_.service_ms.add(ms_since(arrival));
     return;
   }
@@ -247,9 +255,7 @@ void PlanServer::reply(const udp::endpoint& to, std::uint64_t id, dlc::v1::PlanR
   CachedResponse entry;
   entry.request_hash = request_hash;
   entry.chunks = dlc::protocol::split_message(bytes, config_.max_datagram);
-  const auto count = static_cast<std::uint16_t>(entry.chunks.size());
-  for (std::uint16_t i = 0; i < count; ++i)
-    send_chunk(to, MessageType::plan_response, id, i, count, entry.chunks[i]);
+  send_chunks(to, MessageType::plan_response, id, entry.chunks);
   metrics_.service_ms.add(ms_since(arrival));
   if (cache) cache_.put(id, std::move(entry), Clock::now());
 }
@@ -266,13 +272,11 @@ void PlanServer::on_chunk_ack(const dlc::protocol::Message& m, const udp::endpoi
   }
   const CachedResponse* c = cache_.find(m.request_id, Clock::now());
   if (!c) return;
-  const auto count = static_cast<std::uint16_t>(c->chunks.size());
-  for (const std::uint32_t i : ack.missing()) {
-    if (i >= count) continue;
-    ++metrics_.retransmitted_chunks;
-    send_chunk(from, MessageType::plan_response, m.request_id, static_cast<std::uint16_t>(i), count,
-               c->chunks[i]);
-  }
+  std::vector<std::uint16_t> missing;
+  for (const std::uint32_t i : ack.missing())
+    if (i < c->chunks.size()) missing.push_back(static_cast<std::uint16_t>(i));
+  metrics_.retransmitted_chunks += missing.size();
+  send_chunks(from, MessageType::plan_response, m.request_id, c->chunks, &missing);
 }
 
 dlc::v1::StatusResponse PlanServer::status() const {
@@ -297,18 +301,17 @@ void PlanServer::on_status_request(const dlc::protocol::Message& m, const udp::e
   ++metrics_.status_requests;
   dlc::v1::StatusResponse s = status();
   s.set_request_id(m.request_id);
-  const auto chunks = dlc::protocol::split_message(s.SerializeAsString(), config_.max_datagram);
-  const auto count = static_cast<std::uint16_t>(chunks.size());
-  for (std::uint16_t i = 0; i < count; ++i)
-    send_chunk(from, MessageType::status_response, m.request_id, i, count, chunks[i]);
+  send_chunks(from, MessageType::status_response, m.request_id,
+              dlc::protocol::split_message(s.SerializeAsString(), config_.max_datagram));
 }
 
-void PlanServer::send_chunk(const udp::endpoint& to, MessageType type, std::uint64_t id,
-                            std::uint16_t index, std::uint16_t count, const std::string& payload) {
-  const auto dg = sealer_.seal(type, id, index, count, payload);
-  boost::system::error_code ec;
-  socket_.send_to(asio::buffer(dg), to, 0, ec);
-  if (!ec) ++metrics_.datagrams_sent;
+void PlanServer::send_chunks(const udp::endpoint& to, MessageType type, std::uint64_t id,
+                             const std::vector<std::string>& chunks,
+                             const std::vector<std::uint16_t>* indices) {
+  const SendResult r =
+      sender_.send(socket_.native_handle(), to.data(), static_cast<socklen_t>(to.size()), sealer_,
+                   type, id, chunks, indices);
+  metrics_.datagrams_sent += r.sent;
 }
 
 }  // namespace dlc::server

@@ -28,6 +28,11 @@ class Sealer {
     return seal(type, request_id, chunk_index, chunk_count,
                 reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
   }
+  // Seals into out, which must hold kOverhead + size bytes; returns the datagram's length. For
+  // senders that keep their datagrams in a buffer of their own (no allocation per datagram).
+  std::size_t seal_into(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
+                        std::uint16_t chunk_count, const std::uint8_t* payload, std::size_t size,
+                        std::uint8_t* out);
   std::uint32_t sender_id() const { return sender_id_; }
 
  private:

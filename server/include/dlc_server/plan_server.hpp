@@ -13,6 +13,7 @@
 #include "dlc.pb.h"
 #include "dlc_protocol/framing.hpp"
 #include "dlc_protocol/reassembler.hpp"
+#include "dlc_server/datagram_sender.hpp"
 #include "dlc_server/metrics.hpp"
 #include "dlc_server/planner_solver.hpp"
 #include "dlc_server/response_cache.hpp"
@@ -22,6 +23,9 @@
 namespace dlc::server {
 
 constexpr const char* kServerVersion = "dlc_server 0.1.0 (protocol dlc.v1)";
+// Asked for the socket's send and receive buffers: room for a burst of several whole plans
+// (a plan is ~100-160 datagrams of 1400 bytes).
+constexpr int kSocketBufferBytes = 4 << 20;
 
 class PlanServer {
  public:
@@ -35,6 +39,13 @@ class PlanServer {
   PlanServer& operator=(const PlanServer&) = delete;
 
   std::uint16_t port() const;
+  // The socket buffer sizes the kernel granted (bytes, as getsockopt reports them: on Linux twice
+  // the usable payload room) for the kSocketBufferBytes asked for; the kernel caps them at
+  // net.core.rmem_max / net.core.wmem_max.
+  struct SocketBuffers {
+    std::size_t receive = 0, send = 0;
+  };
+  SocketBuffers socket_buffers() const;
   // Serves on the calling thread until stop() or SIGINT/SIGTERM (when handle_signals).
   void run(bool handle_signals);
   // Serves on a background I/O thread.
@@ -62,9 +73,10 @@ class PlanServer {
   void finish(std::uint64_t request_id, dlc::v1::PlanResponse response);
   void reply(const udp::endpoint& to, std::uint64_t request_id, dlc::v1::PlanResponse response,
              Clock::time_point arrival, bool cache, std::uint64_t request_hash);
-  void send_chunk(const udp::endpoint& to, dlc::protocol::MessageType type,
-                  std::uint64_t request_id, std::uint16_t index, std::uint16_t count,
-                  const std::string& payload);
+  // Seals and sends chunks (those of indices, or all), counting the datagrams sent.
+  void send_chunks(const udp::endpoint& to, dlc::protocol::MessageType type,
+                   std::uint64_t request_id, const std::vector<std::string>& chunks,
+                   const std::vector<std::uint16_t>* indices = nullptr);
   void tick();
 
   ServerConfig config_;
@@ -81,6 +93,7 @@ class PlanServer {
   std::unordered_map<std::uint64_t, InFlight> in_flight_;
   Metrics metrics_;
   SolverPool pool_;
+  DatagramSender sender_;
   std::vector<std::uint8_t> buffer_;
   udp::endpoint from_;
   std::thread io_thread_;
