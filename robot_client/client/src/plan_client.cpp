@@ -1,6 +1,10 @@
 #include "dlc_client/plan_client.hpp"
 
+#include <poll.h>
+#include <sys/socket.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <stdexcept>
 
 #include "dlc_protocol/chunker.hpp"
@@ -33,7 +37,9 @@ PlanClient::PlanClient(const ClientOptions& options)
       socket_(io_),
       sealer_(options.key, dlc::protocol::random_sender_id()),
       opener_(options.key, opener_options(options)),
-      buffer_(options.max_datagram + 1) {
+      slot_(options.max_datagram + 1),  // one byte more: longer datagrams are seen as oversize
+      batch_(kReceiveBatch * slot_),
+      batch_lengths_(kReceiveBatch, 0) {
   udp::resolver resolver(io_);
   boost::system::error_code ec;
   const auto results = resolver.resolve(options.host, std::to_string(options.port), ec);
@@ -48,7 +54,14 @@ PlanClient::PlanClient(const ClientOptions& options)
     }
   socket_.open(server_.protocol());
   socket_.bind(udp::endpoint(server_.protocol(), 0));
-  socket_.set_option(asio::socket_base::receive_buffer_size(4 << 20), ec);
+  socket_.set_option(asio::socket_base::receive_buffer_size(kReceiveBufferBytes), ec);
+}
+
+std::size_t PlanClient::receive_buffer_bytes() const {
+  asio::socket_base::receive_buffer_size size;
+  boost::system::error_code ec;
+  socket_.get_option(size, ec);
+  return ec ? 0 : static_cast<std::size_t>(size.value());
 }
 
 void PlanClient::send(MessageType type, std::uint64_t id, const std::string& message) {
@@ -59,23 +72,48 @@ void PlanClient::send(MessageType type, std::uint64_t id, const std::string& mes
   }
 }
 
-std::optional<std::size_t> PlanClient::receive_until(Clock::time_point until) {
-  if (!pending_) {
-    pending_ = true;
-    done_ = false;
-    socket_.async_receive_from(asio::buffer(buffer_), from_,
-                               [this](const boost::system::error_code& ec, std::size_t n) {
-                                 done_ = true;
-                                 ec_ = ec;
-                                 n_ = n;
-                               });
+bool PlanClient::drain_socket() {
+  const int fd = socket_.native_handle();
+  batch_count_ = batch_next_ = 0;
+#ifdef __linux__
+  iovec iov[kReceiveBatch];
+  mmsghdr msgs[kReceiveBatch] = {};
+  for (std::size_t k = 0; k < kReceiveBatch; ++k) {
+    iov[k].iov_base = batch_.data() + k * slot_;
+    iov[k].iov_len = slot_;
+    msgs[k].msg_hdr.msg_iov = &iov[k];
+    msgs[k].msg_hdr.msg_iovlen = 1;
   }
-  io_.restart();
-  io_.run_until(until);
-  if (!done_) return std::nullopt;
-  pending_ = false;
-  if (ec_) return std::nullopt;
-  return n_;
+  int rc;
+  do {
+    rc = ::recvmmsg(fd, msgs, kReceiveBatch, MSG_DONTWAIT, nullptr);
+  } while (rc < 0 && errno == EINTR);
+  if (rc <= 0) return false;
+  for (int k = 0; k < rc; ++k) batch_lengths_[k] = msgs[k].msg_len;
+  batch_count_ = static_cast<std::size_t>(rc);
+#else
+  while (batch_count_ < kReceiveBatch) {
+    const ssize_t n = ::recv(fd, batch_.data() + batch_count_ * slot_, slot_, MSG_DONTWAIT);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    batch_lengths_[batch_count_++] = static_cast<std::size_t>(n);
+  }
+#endif
+  return batch_count_ > 0;
+}
+
+std::optional<std::pair<const std::uint8_t*, std::size_t>> PlanClient::next_datagram(
+    Clock::time_point until) {
+  while (batch_next_ >= batch_count_) {
+    if (drain_socket()) break;
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    pollfd p{socket_.native_handle(), POLLIN, 0};
+    const int rc = ::poll(&p, 1, static_cast<int>(left.count()));
+    if (rc < 0 && errno != EINTR) return std::nullopt;
+  }
+  const std::size_t k = batch_next_++;
+  return std::make_pair(batch_.data() + k * slot_, batch_lengths_[k]);
 }
 
 std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t id,
@@ -102,8 +140,8 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
     const auto now = Clock::now();
     if (now >= end) break;
     const auto wake = std::min(end, partial ? last_chunk + options_.chunk_gap : next_retry);
-    if (const auto n = receive_until(wake)) {
-      const auto d = opener_.open(buffer_.data(), *n, drops_);
+    if (const auto datagram = next_datagram(wake)) {
+      const auto d = opener_.open(datagram->first, datagram->second, drops_);
       if (!d) continue;
       if (d->header.type != reply_type || d->header.request_id != id) {
         drops_.count(dlc::protocol::DropReason::unexpected_type);  // e.g. a late older answer

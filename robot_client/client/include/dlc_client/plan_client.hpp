@@ -15,6 +15,11 @@
 
 namespace dlc::client {
 
+// Datagrams taken from the socket per system call.
+constexpr std::size_t kReceiveBatch = 64;
+// Asked for the socket's receive buffer: room for several whole plans (~100-160 datagrams each).
+constexpr int kReceiveBufferBytes = 4 << 20;
+
 struct ClientOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 7600;
@@ -29,12 +34,12 @@ struct ClientOptions {
 struct Exchange {
   bool complete = false;  // an authentic, complete response arrived
   bool timed_out = false;
-  std::string error;      // why not complete
-  double latency_ms = 0;  // first send -> response complete
+  std::string error;          // why not complete
+  double latency_ms = 0;      // first send -> response complete
   double first_chunk_ms = 0;  // first send -> first chunk of the answer received and verified
-  int attempts = 0;       // request datagrams sent (1 + retries)
-  int busy_answers = 0;   // STATUS_BUSY answers retried
-  int ack_requests = 0;   // ChunkAcks sent for missing chunks
+  int attempts = 0;           // request datagrams sent (1 + retries)
+  int busy_answers = 0;       // STATUS_BUSY answers retried
+  int ack_requests = 0;       // ChunkAcks sent for missing chunks
   std::size_t chunks_requested = 0;
   std::size_t chunks = 0;  // chunk count of the response
 };
@@ -56,6 +61,9 @@ class PlanClient {
   PlanExchange plan(dlc::v1::PlanRequest request);
   StatusExchange status();
   const dlc::protocol::DropCounters& drops() const { return drops_; }
+  // The socket receive buffer the kernel granted (bytes, as getsockopt reports it) for the
+  // kReceiveBufferBytes asked; capped by net.core.rmem_max. A whole plan arrives as one burst.
+  std::size_t receive_buffer_bytes() const;
   std::uint32_t sender_id() const { return sealer_.sender_id(); }
 
  private:
@@ -67,7 +75,12 @@ class PlanClient {
                                       dlc::protocol::MessageType reply_type, Exchange* stats,
                                       bool retry_busy);
   void send(dlc::protocol::MessageType type, std::uint64_t id, const std::string& message);
-  std::optional<std::size_t> receive_until(Clock::time_point until);
+  // The next datagram (pointer into the batch buffer, valid until the next call) or nothing when
+  // none arrived before until. Drains the socket kReceiveBatch datagrams per system call
+  // (recvmmsg on Linux) and sleeps in poll() only when it is empty.
+  std::optional<std::pair<const std::uint8_t*, std::size_t>> next_datagram(Clock::time_point until);
+  // Moves what the socket holds into the batch buffer without waiting; false when it was empty.
+  bool drain_socket();
 
   ClientOptions options_;
   boost::asio::io_context io_;
@@ -76,11 +89,10 @@ class PlanClient {
   dlc::protocol::Sealer sealer_;
   dlc::protocol::Opener opener_;
   dlc::protocol::DropCounters drops_;
-  std::vector<std::uint8_t> buffer_;
-  udp::endpoint from_;
-  bool pending_ = false, done_ = false;
-  boost::system::error_code ec_;
-  std::size_t n_ = 0;
+  std::size_t slot_;                 // bytes per datagram in batch_
+  std::vector<std::uint8_t> batch_;  // kReceiveBatch datagrams received in one call
+  std::vector<std::size_t> batch_lengths_;
+  std::size_t batch_count_ = 0, batch_next_ = 0;
 };
 
 }  // namespace dlc::client
