@@ -102,18 +102,19 @@ std::string JointTrajectory::validate() const {
              " s after the previous one";
     }
     for (int j = 0; j < kJoints; ++j) {
-      const std::string jn = ", joint " + std::to_string(j) + " (" + joint_name(j) + ")";
-      if (!std::isfinite(s.q[j])) return where(i, s.t) + jn + ": q is not a finite number";
-      if (!std::isfinite(s.qd[j])) return where(i, s.t) + jn + ": qd is not a finite number";
-      if (!std::isfinite(s.tau[j])) return where(i, s.t) + jn + ": tau is not a finite number";
+      // Built only for a failure: the checks of a whole plan then allocate nothing.
+      auto jn = [&] { return ", joint " + std::to_string(j) + " (" + joint_name(j) + ")"; };
+      if (!std::isfinite(s.q[j])) return where(i, s.t) + jn() + ": q is not a finite number";
+      if (!std::isfinite(s.qd[j])) return where(i, s.t) + jn() + ": qd is not a finite number";
+      if (!std::isfinite(s.tau[j])) return where(i, s.t) + jn() + ": tau is not a finite number";
       if (std::abs(s.tau[j]) > torque_limit[j] * (1.0 + kRelTol))
-        return where(i, s.t) + jn + ": tau = " + num(s.tau[j]) + " N·m exceeds the torque limit " +
-               num(torque_limit[j]);
+        return where(i, s.t) + jn() + ": tau = " + num(s.tau[j]) +
+               " N·m exceeds the torque limit " + num(torque_limit[j]);
       if (std::abs(s.qd[j]) > velocity_limit * (1.0 + kRelTol))
-        return where(i, s.t) + jn + ": qd = " + num(s.qd[j]) +
+        return where(i, s.t) + jn() + ": qd = " + num(s.qd[j]) +
                " rad/s exceeds the velocity limit " + num(velocity_limit);
       if (s.q[j] < joint_min[j] - kAbsTol || s.q[j] > joint_max[j] + kAbsTol)
-        return where(i, s.t) + jn + ": q = " + num(s.q[j]) + " rad is outside the joint range [" +
+        return where(i, s.t) + jn() + ": q = " + num(s.q[j]) + " rad is outside the joint range [" +
                num(joint_min[j]) + ", " + num(joint_max[j]) + "]";
     }
     for (int leg = 0; leg < kLegs; ++leg)

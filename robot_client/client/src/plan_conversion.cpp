@@ -38,12 +38,36 @@ json contact_array(std::uint32_t mask) {
   return a;
 }
 
+// Empty when r has n finite values, else what is wrong; the message (prefix + what) is only built
+// for a failure, so checking a few thousand arrays of a plan costs no allocation.
 template <typename Repeated>
-std::string check(const Repeated& r, int n, const std::string& what) {
+std::string check(const Repeated& r, int n, const char* what, const std::string& prefix = "") {
   if (r.size() != n)
-    return what + " has " + std::to_string(r.size()) + " values, expected " + std::to_string(n);
+    return prefix + what + " has " + std::to_string(r.size()) + " values, expected " +
+           std::to_string(n);
   for (int i = 0; i < n; ++i)
-    if (!std::isfinite(r.Get(i))) return what + "[" + std::to_string(i) + "] is not finite";
+    if (!std::isfinite(r.Get(i)))
+      return prefix + what + "[" + std::to_string(i) + "] is not finite";
+  return "";
+}
+
+// check() of every array of sample i.
+std::string check_sample(const dlc::v1::Sample& s, int i) {
+  const struct {
+    const google::protobuf::RepeatedField<float>& values;
+    int n;
+    const char* what;
+  } arrays[] = {{s.q(), kJoints, "q"},           {s.qd(), kJoints, "qd"},
+                {s.tau_ff(), kJoints, "tau_ff"}, {s.com_pos(), 3, "com_pos"},
+                {s.com_vel(), 3, "com_vel"},     {s.com_rpy(), 3, "com_rpy"},
+                {s.com_omega(), 3, "com_omega"}, {s.foot_pos(), 12, "foot_pos"}};
+  for (const auto& a : arrays) {
+    bool ok = a.values.size() == a.n;
+    for (int k = 0; ok && k < a.n; ++k) ok = std::isfinite(a.values.Get(k));
+    if (!ok) return check(a.values, a.n, a.what, "sample " + std::to_string(i) + ": ");
+  }
+  if (s.contact_mask() >> kLegs)
+    return "sample " + std::to_string(i) + ": contact_mask has bits above leg 3";
   return "";
 }
 
@@ -95,14 +119,7 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   tr.samples.reserve(samples.size());
   for (int i = 0; i < samples.size(); ++i) {
     const auto& s = samples.Get(i);
-    const std::string at = "sample " + std::to_string(i) + ": ";
-    for (const auto& e :
-         {check(s.q(), kJoints, at + "q"), check(s.qd(), kJoints, at + "qd"),
-          check(s.tau_ff(), kJoints, at + "tau_ff"), check(s.com_pos(), 3, at + "com_pos"),
-          check(s.com_vel(), 3, at + "com_vel"), check(s.com_rpy(), 3, at + "com_rpy"),
-          check(s.com_omega(), 3, at + "com_omega"), check(s.foot_pos(), 12, at + "foot_pos")})
-      if (!e.empty()) return e;
-    if (s.contact_mask() >> kLegs) return at + "contact_mask has bits above leg 3";
+    if (std::string e = check_sample(s, i); !e.empty()) return e;
     dlc::robot::TrajectorySample x;
     x.t = s.t();
     for (int j = 0; j < kJoints; ++j) {
