@@ -34,7 +34,9 @@ struct Row {
   bool complete = false, verified = false;
   int attempts = 0, ack_requests = 0, busy_answers = 0;
   std::size_t chunks_requested = 0, chunks = 0;
-  double solve_ms = 0, queue_ms = 0, server_ms = 0, encode_ms = 0, network_ms = 0;
+  // network_ms ("transport"): latency_ms - server_ms. overhead_ms: latency_ms - solve_ms -
+  // queue_ms, everything but planning and waiting for a solver (encoding + transport).
+  double solve_ms = 0, queue_ms = 0, server_ms = 0, encode_ms = 0, network_ms = 0, overhead_ms = 0;
   // Split of network_ms: first_chunk_ms - server_ms (protobuf serialization, chunking and the first
   // datagram on the server, its trip and verification on the client) and latency_ms -
   // first_chunk_ms (the remaining chunks); outside latency_ms: the client's protobuf decoding
@@ -50,6 +52,14 @@ double percentile(std::vector<double> v, double p) {
   const auto lo = static_cast<std::size_t>(std::floor(rank));
   const auto hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// The first three fields of /proc/loadavg ("-" where there is none).
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  if (!(f >> a >> b >> c)) return "-";
+  return a + " " + b + " " + c;
 }
 
 bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
@@ -147,6 +157,7 @@ int main(int argc, char** argv) {
       offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }
 
+  const std::string load_before = load_average();
   std::vector<Row> rows(total);
   std::atomic<std::size_t> next{0};
   const auto start = Clock::now();
@@ -197,6 +208,7 @@ int main(int argc, char** argv) {
         row.server_ms = r.summary().server_ms();
         row.encode_ms = std::max(0.0, row.server_ms - row.solve_ms - row.queue_ms);
         row.network_ms = std::max(0.0, row.latency_ms - row.server_ms);
+        row.overhead_ms = std::max(0.0, row.latency_ms - row.solve_ms - row.queue_ms);
         row.to_first_chunk_ms = std::max(0.0, row.first_chunk_ms - row.server_ms);
         row.rest_chunks_ms = std::max(0.0, row.latency_ms - row.first_chunk_ms);
         row.decode_ms = std::max(0.0, call_ms - row.latency_ms);
@@ -210,8 +222,7 @@ int main(int argc, char** argv) {
     }
   };
   std::vector<std::thread> threads;
-  for (std::size_t k = 0; k < std::min(concurrency, total); ++k)
-    threads.emplace_back(worker);
+  for (std::size_t k = 0; k < std::min(concurrency, total); ++k) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   const double wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!setup_error.empty()) {
@@ -225,21 +236,22 @@ int main(int argc, char** argv) {
     std::ofstream f(csv);
     f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
          "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
-         "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms\n";
+         "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms,overhead_"
+         "ms\n";
     char buf[640];
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf,
                     "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                    "%.3f,%.3f,%.3f,%.3f\n",
+                    "%.3f,%.3f,%.3f,%.3f,%.3f\n",
                     r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
                     r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
                     r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
                     r.server_ms, r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
-                    r.rest_chunks_ms, r.decode_ms, r.verify_ms);
+                    r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms);
       f << buf;
     }
   }
-  std::vector<double> lat, solve, queue, encode, network, to_first, rest, decode, verify;
+  std::vector<double> lat, solve, queue, encode, network, overhead, to_first, rest, decode, verify;
   std::size_t ok = 0, best_effort = 0, bad = 0, timeouts = 0, retries = 0, acks = 0, chunks_req = 0,
               busy = 0;
   for (const Row& r : rows) {
@@ -256,6 +268,7 @@ int main(int argc, char** argv) {
     queue.push_back(r.queue_ms);
     encode.push_back(r.encode_ms);
     network.push_back(r.network_ms);
+    overhead.push_back(r.overhead_ms);
     to_first.push_back(r.to_first_chunk_ms);
     rest.push_back(r.rest_chunks_ms);
     decode.push_back(r.decode_ms);
@@ -301,10 +314,18 @@ int main(int argc, char** argv) {
                 percentile(solve, 0.5), percentile(solve, 0.9), percentile(solve, 0.99),
                 max_of(solve));
   s << buf;
-  std::snprintf(buf, sizeof buf,
-                "transport ms    p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - server time)\n",
-                percentile(network, 0.5), percentile(network, 0.9), percentile(network, 0.99),
-                max_of(network));
+  std::snprintf(
+      buf, sizeof buf,
+      "transport ms    p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - server time)\n",
+      percentile(network, 0.5), percentile(network, 0.9), percentile(network, 0.99),
+      max_of(network));
+  s << buf;
+  std::snprintf(
+      buf, sizeof buf,
+      "overhead ms     p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - solve - queue: "
+      "encoding + transport)\n",
+      percentile(overhead, 0.5), percentile(overhead, 0.9), percentile(overhead, 0.99),
+      max_of(overhead));
   s << buf;
   std::snprintf(buf, sizeof buf,
                 "  split p50/p99 first chunk %.2f/%.2f (server serialization + first datagram), "
@@ -312,11 +333,14 @@ int main(int argc, char** argv) {
                 percentile(to_first, 0.5), percentile(to_first, 0.99), percentile(rest, 0.5),
                 percentile(rest, 0.99));
   s << buf;
-  std::snprintf(buf, sizeof buf,
-                "client ms       p50/p99 decode %.2f/%.2f  verify %.2f/%.2f (after the round trip)\n",
-                percentile(decode, 0.5), percentile(decode, 0.99), percentile(verify, 0.5),
-                percentile(verify, 0.99));
+  std::snprintf(
+      buf, sizeof buf,
+      "client ms       p50/p99 decode %.2f/%.2f  verify %.2f/%.2f (after the round trip)\n",
+      percentile(decode, 0.5), percentile(decode, 0.99), percentile(verify, 0.5),
+      percentile(verify, 0.99));
   s << buf;
+  s << "machine load    " << load_before << " before, " << load_average() << " after ("
+    << std::thread::hardware_concurrency() << " cores; 1, 5, 15 min load averages)\n";
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
   s << buf;
   if (!no_plot) {
