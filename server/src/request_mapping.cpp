@@ -4,6 +4,7 @@
 #include "dlc_server/request_mapping.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "dlc/request_fields.hpp"
 
@@ -58,6 +59,66 @@ std::string read_fields(const dlc::v1::PlanRequest& r, dlc::RequestFields* f) {
   return "";
 }
 
+std::string number(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+const char* joint_label(int j) {
+  static const char* kLabels[12] = {"FR abad", "FR hip", "FR knee", "FL abad", "FL hip", "FL knee",
+                                    "HR abad", "HR hip", "HR knee", "HL abad", "HL hip", "HL knee"};
+  return kLabels[j];
+}
+
+// The planner plans from its standing start only (dlc::stand_setup: at rest in the stand pose,
+// CoM at x = y = 0 above the start ground, level, yaw 0). A start state is accepted when it is
+// that standing start within the tolerances; otherwise the reason names the first field that
+// differs.
+std::string check_standing_start(const dlc::v1::StartState& start, const dlc::JumpSetup& setup,
+                                 const dlc::RobotModel& model) {
+  const double ground = setup.terrain.ground_start;
+  const double stand_z = setup.start.z;
+  const std::pair<const char*, double> values[] = {{"x", start.x()},         {"y", start.y()},
+                                                   {"z", start.z()},         {"roll", start.roll()},
+                                                   {"pitch", start.pitch()}, {"yaw", start.yaw()}};
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v)) return not_finite(std::string("start.") + name);
+  for (int i = 0; i < start.q_size(); ++i)
+    if (!std::isfinite(start.q(i))) return not_finite("start.q[" + std::to_string(i) + "]");
+  const std::string only =
+      ": the planner plans from a standing start only (at rest in the stand pose, CoM at x = y = "
+      "0, level, yaw 0; leave start out for it)";
+  for (const auto& [name, v] : {std::pair<const char*, double>{"x", start.x()}, {"y", start.y()}})
+    if (std::abs(v) > kStartPositionTolerance)
+      return std::string("start.") + name + " = " + number(v, 3) + " m is not 0 (tolerance " +
+             number(kStartPositionTolerance, 3) +
+             " m; target and terrain are relative to the start CoM above the origin)" + only;
+  if (std::abs(start.z() - stand_z) > kStartPositionTolerance)
+    return "start.z = " + number(start.z(), 3) + " m is not the standing CoM height " +
+           number(stand_z, 3) + " m (terrain.ground_start " + number(ground, 3) + " + " +
+           number(stand_z - ground, 3) + ", tolerance " + number(kStartPositionTolerance, 3) +
+           " m)" + only;
+  for (const auto& [name, v] : {std::pair<const char*, double>{"roll", start.roll()},
+                                {"pitch", start.pitch()},
+                                {"yaw", start.yaw()}})
+    if (std::abs(v) > kStartAngleTolerance)
+      return std::string("start.") + name + " = " + number(v, 3) + " rad is not 0 (tolerance " +
+             number(kStartAngleTolerance, 3) + " rad)" + only;
+  if (start.q_size() == 0) return "";
+  if (start.q_size() != 3 * dlc::kLegs)
+    return "start.q has " + std::to_string(start.q_size()) +
+           " values, expected 12 (FR, FL, HR, HL x abad, hip, knee) or none (the stand pose)";
+  for (int j = 0; j < start.q_size(); ++j) {
+    const double stand = model.stand_joints[j % 3];
+    if (std::abs(start.q(j) - stand) > kStartAngleTolerance)
+      return "start.q[" + std::to_string(j) + "] (" + joint_label(j) +
+             ") = " + number(start.q(j), 3) + " rad is not the stand pose's " + number(stand, 3) +
+             " rad (tolerance " + number(kStartAngleTolerance, 3) + " rad)" + only;
+  }
+  return "";
+}
+
 }  // namespace
 
 MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerContext& ctx) {
@@ -76,10 +137,6 @@ MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerConte
     }
     return m;
   }
-  if (r.has_start()) {
-    m.error = "start is not supported yet (the robot starts standing at the origin)";
-    return m;
-  }
   dlc::RequestFields fields;
   if (m.error = read_fields(r, &fields); !m.error.empty()) return m;
   const dlc::MotionSpec& spec = ctx.catalogue.get(m.motion);
@@ -89,6 +146,12 @@ MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerConte
       !err.empty()) {
     m.error = "invalid request for " + m.motion + ": " + err;
     return m;
+  }
+  if (r.has_start()) {
+    if (const std::string err = check_standing_start(r.start(), probe, ctx.model); !err.empty()) {
+      m.error = "invalid request for " + m.motion + ": " + err;
+      return m;
+    }
   }
   m.seed = r.has_seed() ? r.seed() : 1;
   m.use_library = r.use_library();

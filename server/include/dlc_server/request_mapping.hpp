@@ -1,14 +1,22 @@
 #pragma once
 // PlanRequest -> the planner's motion and JumpRequest. The one place that knows which request
-// fields the planner honours: target, terrain (ground heights, edge, heading, obstacles), seed and
-// use_library; start states are not supported yet. Defaults are dlc_plan's
-// (dlc/request_fields.hpp): a platform motion without ground_land and edge gets its own terrain.
+// fields the planner honours: target, terrain (ground heights, edge, heading, obstacles),
+// seed and use_library. The planner plans from a standing start only, so a start
+// state is accepted when it is the standing start within the tolerances below and refused
+// otherwise. Defaults are dlc_plan's (dlc/request_fields.hpp): a platform motion without
+// ground_land and edge gets its own terrain.
 #include <string>
 
 #include "dlc.pb.h"
 #include "dlc/planner.hpp"
 
 namespace dlc::server {
+
+// How far a request's start state may be from the standing start (CoM at x = y = 0 and the stand
+// height above terrain.ground_start, roll = pitch = yaw = 0, the stand joint angles): what a robot
+// standing still measures of itself, not a different start.
+constexpr double kStartPositionTolerance = 0.02;  // m, x, y and z
+constexpr double kStartAngleTolerance = 0.05;     // rad, roll, pitch, yaw and each joint
 
 struct MappedRequest {
   std::string motion;
