@@ -1,8 +1,9 @@
 // Request fields over real UDP on loopback (an in-process server on an ephemeral port and the
-// client library): start states (the planner plans from a standing start only).
+// client library): start states (the planner plans from a standing start only) and beyond_range.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "dlc/jump_profile.hpp"
 #include "dlc_client/plan_client.hpp"
@@ -168,4 +169,39 @@ TEST_CASE("loopback: a start state that is not standing is refused, naming the f
   }
   CHECK(s.server.metrics().solves == 0);  // refused before taking a queue slot
   CHECK(s.server.metrics().bad_requests == 9);
+}
+
+TEST_CASE(
+    "loopback: beyond_range plans a too-far target and answers it infeasible, naming the "
+    "violated group",
+    "[server][udp]") {
+  LoopbackServer s;
+  auto client = s.client();
+  dlc::v1::PlanRequest req;
+  req.set_motion("front_jump");
+  req.mutable_target()->set_x(3.0);
+  req.set_deadline_ms(10000);
+  // Without the flag: refused, naming the range.
+  auto ex = client.plan(req);
+  REQUIRE(ex.complete);
+  CHECK(ex.response.status() == dlc::v1::STATUS_BAD_REQUEST);
+  CHECK_THAT(ex.response.error(), Catch::Contains("x = 3 is outside the range"));
+  CHECK(s.server.metrics().solves == 0);
+
+  req.set_beyond_range(true);
+  ex = client.plan(req);
+  REQUIRE(ex.complete);
+  const auto& r = ex.response;
+  INFO(r.error());
+  // Planned to the end of its budget (or, on a very slow machine, to the deadline): best effort.
+  CHECK((r.status() == dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT ||
+         r.status() == dlc::v1::STATUS_DEADLINE_EXCEEDED));
+  CHECK_FALSE(r.summary().feasible());
+  const std::set<std::string> groups = {"kinematic_reach", "configuration_space", "contact_force",
+                                        "actuator_limits", "flight_clearance"};
+  CHECK(groups.count(r.summary().violated_group()) == 1);
+  CHECK_THAT(r.error(), Catch::Contains(r.summary().violated_group() + " violated"));
+  CHECK(r.target().x() == 3.0);
+  CHECK(r.trajectory().samples_size() > 0);  // the best effort is attached
+  CHECK(s.server.metrics().solves == 1);
 }

@@ -1,11 +1,11 @@
 // dlc_client: asks a dlc_server for a jump plan over UDP, verifies it and writes the plan file.
 //   dlc_client plan --server HOST:PORT --motion NAME [target flags] [--heading H]
-//                   [--ground-land Z --edge U] [--obstacles FILE] [--no-library]
+//                   [--ground-land Z --edge U] [--obstacles FILE] [--no-library] [--beyond-range]
 //                   [--out plan.json] [--record FILE] [--execute sim|dry-run]
 //   dlc_client status --server HOST:PORT
 // Exit codes: 0 feasible plan (or status answered), 3 best-effort plan only (infeasible or
-// deadline; still written), 2 invalid input or bad request, 4 no complete answer (timeout or busy),
-// 1 verification, key, file or simulator error.
+// deadline; written when it passes the robot's checks), 2 invalid input or bad request, 4 no
+// complete answer (timeout or busy), 1 verification, key, file or simulator error.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   std::uint32_t deadline_ms = 0;
   std::uint32_t timeout_ms = 0;
-  bool use_library = false, no_library = false;
+  bool use_library = false, no_library = false, beyond_range = false;
   std::optional<double> heading, ground_land, edge;
   std::string obstacles_file;
   dlc::client::ClientOptions options;
@@ -179,6 +179,10 @@ int main(int argc, char** argv) {
                                     "pre-motion library when it has one)");
   plan_cmd->add_flag("--use-library", use_library, "the default; kept for old scripts")
       ->excludes(no_lib);
+  plan_cmd->add_flag("--beyond-range", beyond_range,
+                     "plan a target outside the motion's documented range (answered infeasible, "
+                     "with the violated group, when the robot cannot do it) instead of having it "
+                     "refused");
   plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/1 JSON)");
   plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
   plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
@@ -264,6 +268,7 @@ int main(int argc, char** argv) {
   if (seed) request.set_seed(*seed);
   request.set_deadline_ms(deadline_ms);
   request.set_use_library(!no_library);
+  request.set_beyond_range(beyond_range);
   if (!record.empty()) {
     dlc::v1::RecordedRequest rec;
     rec.set_send_time_us(dlc::client::unix_time_us());
@@ -293,12 +298,6 @@ int main(int argc, char** argv) {
       ex.latency_ms, ex.chunks, ex.attempts, ex.ack_requests, ex.chunks_requested, ex.busy_answers);
   if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
   if (r.status() == dlc::v1::STATUS_BUSY) return 4;
-  auto traj = std::make_shared<dlc::robot::JointTrajectory>();
-  if (const std::string err = dlc::client::verify_response(r, traj.get()); !err.empty()) {
-    std::printf("verification    FAILED: %s\n", err.c_str());
-    std::cerr << "dlc_client: plan refused: " << err << "\n";
-    return 1;
-  }
   std::printf("motion          %s\n", r.motion().c_str());
   std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", r.target().x(), r.target().z(),
               r.target().pitch(),
@@ -324,6 +323,17 @@ int main(int argc, char** argv) {
   else
     std::printf("warm start      none (%s)\n",
                 no_library ? "--no-library" : "no library entry within reach, or no library");
+  auto traj = std::make_shared<dlc::robot::JointTrajectory>();
+  if (const std::string err = dlc::client::verify_response(r, traj.get()); !err.empty()) {
+    if (!s.feasible()) {
+      // A best-effort plan may break the very limits the robot checks: not played, not written.
+      std::printf("verification    refused for the robot (best-effort plan): %s\n", err.c_str());
+      return 3;
+    }
+    std::printf("verification    FAILED: %s\n", err.c_str());
+    std::cerr << "dlc_client: plan refused: " << err << "\n";
+    return 1;
+  }
   std::printf(
       "trajectory      %zu samples, dt %.3f s, touchdown at %.3f s; verified (limits, "
       "finite, time grid)\n",

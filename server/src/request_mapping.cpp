@@ -139,6 +139,7 @@ MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerConte
   }
   dlc::RequestFields fields;
   if (m.error = read_fields(r, &fields); !m.error.empty()) return m;
+  fields.beyond_range = r.beyond_range();
   const dlc::MotionSpec& spec = ctx.catalogue.get(m.motion);
   m.request = dlc::resolve_request(spec, fields);
   dlc::JumpSetup probe;

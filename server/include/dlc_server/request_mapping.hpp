@@ -1,7 +1,7 @@
 #pragma once
 // PlanRequest -> the planner's motion and JumpRequest. The one place that knows which request
 // fields the planner honours: target, terrain (ground heights, edge, heading, obstacles),
-// seed and use_library. The planner plans from a standing start only, so a start
+// beyond_range, seed and use_library. The planner plans from a standing start only, so a start
 // state is accepted when it is the standing start within the tolerances below and refused
 // otherwise. Defaults are dlc_plan's (dlc/request_fields.hpp): a platform motion without
 // ground_land and edge gets its own terrain.
