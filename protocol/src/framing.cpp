@@ -27,7 +27,7 @@ std::size_t Sealer::seal_into(MessageType type, std::uint64_t request_id, std::u
   }
   encode_header(h, out);
   if (size > 0) std::memcpy(out + kHeaderSize, payload, size);
-  compute_tag(key_, out, kHeaderSize + size, out + kHeaderSize + size);
+  key_.tag(out, kHeaderSize + size, out + kHeaderSize + size);
   return kOverhead + size;
 }
 
@@ -81,8 +81,7 @@ std::optional<Datagram> Opener::open(const std::uint8_t* data, std::size_t size,
     drops.count(DropReason::oversize);
     return std::nullopt;
   }
-  if (!verify_tag(key_, data, kHeaderSize + h.payload_length,
-                  data + kHeaderSize + h.payload_length)) {
+  if (!key_.verify(data, kHeaderSize + h.payload_length, data + kHeaderSize + h.payload_length)) {
     drops.count(DropReason::bad_tag);
     return std::nullopt;
   }

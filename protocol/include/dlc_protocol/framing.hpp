@@ -36,7 +36,7 @@ class Sealer {
   std::uint32_t sender_id() const { return sender_id_; }
 
  private:
-  Key key_;
+  TagKey key_;
   std::uint32_t sender_id_;
   std::mutex mutex_;
   std::uint64_t next_sequence_;
@@ -62,7 +62,7 @@ class Opener {
   const OpenerOptions& options() const { return options_; }
 
  private:
-  Key key_;
+  TagKey key_;
   OpenerOptions options_;
   ReplayGuard replay_;
 };
