@@ -11,3 +11,5 @@ if(TARGET dlc_sim_core)
 endif()
 # dlc_demo --server asks a running dlc_server through the robot client library.
 target_link_libraries(dlc_demo PRIVATE dlc_client_core)
+# The transport benchmark times the server's encoding and sending and the client's side.
+target_link_libraries(dlc_transport_bench PRIVATE dlc_server_core dlc_client_core)

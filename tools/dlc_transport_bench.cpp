@@ -1,0 +1,278 @@
+// dlc_transport_bench: where the time of a plan's way from the planner to the robot goes, part by
+// part, without the planner and without the server's threads: each request of a recorded log is
+// planned once, then each part is timed --runs times per plan.
+//   dlc_transport_bench [--log FILE] [--runs N] [--max-datagram N] [--out DIR]
+// Parts: the server's encoding (planner result -> PlanResponse), for comparison the plan file's
+// JSON (the first half of the former encoding path), protobuf serialization, chunking, sealing
+// every chunk, the burst of sealed datagrams on loopback to a receiving thread that opens and
+// reassembles them (send start -> message complete), opening and reassembling alone, the client's
+// protobuf parsing and verify_response.
+// Prints p50/p90/p99/max per part and writes DIR/transport_bench.csv and DIR/summary.txt.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "dlc/plan_file.hpp"
+#include "dlc/premotion_library.hpp"
+#include "dlc_client/plan_conversion.hpp"
+#include "dlc_client/request_log.hpp"
+#include "dlc_protocol/chunker.hpp"
+#include "dlc_protocol/reassembler.hpp"
+#include "dlc_server/datagram_sender.hpp"
+#include "dlc_server/plan_encoding.hpp"
+#include "dlc_server/request_mapping.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using udp = boost::asio::ip::udp;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double rank = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(rank));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  if (!(f >> a >> b >> c)) return "-";
+  return a + " " + b + " " + c;
+}
+
+// Receives datagrams on its own thread like the robot client does (poll, then drain), opens and
+// reassembles them, and stamps the moment a message is complete.
+class Receiver {
+ public:
+  Receiver(const dlc::protocol::Key& key, std::size_t max_datagram)
+      : socket_(io_, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0)),
+        key_(key),
+        max_datagram_(max_datagram) {
+    socket_.set_option(boost::asio::socket_base::receive_buffer_size(4 << 20));
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Receiver() {
+    stop_ = true;
+    thread_.join();
+  }
+  udp::endpoint endpoint() const { return socket_.local_endpoint(); }
+  // Waits for the next complete message; returns its completion time.
+  Clock::time_point wait_complete() {
+    while (completed_.load() == taken_) std::this_thread::yield();
+    ++taken_;
+    return Clock::time_point(Clock::duration(last_complete_.load()));
+  }
+
+ private:
+  void loop() {
+    dlc::protocol::OpenerOptions oo;
+    oo.max_datagram = max_datagram_;
+    dlc::protocol::Opener opener(key_, oo);
+    dlc::protocol::ReassemblerOptions ro;
+    ro.max_chunk_payload = max_datagram_ - dlc::protocol::kOverhead;
+    dlc::protocol::Reassembler reassembler(ro);
+    dlc::protocol::DropCounters drops;
+    std::vector<std::uint8_t> buf(max_datagram_ + 1);
+    socket_.non_blocking(true);
+    while (!stop_) {
+      boost::system::error_code ec;
+      const std::size_t n = socket_.receive(boost::asio::buffer(buf), 0, ec);
+      if (ec == boost::asio::error::would_block) {
+        socket_.wait(udp::socket::wait_read, ec);  // blocks; the sender's next burst wakes it
+        continue;
+      }
+      if (ec) continue;
+      const auto d = opener.open(buf.data(), n, drops);
+      if (!d) continue;
+      if (const auto m = reassembler.add(*d, Clock::now(), drops)) {
+        last_complete_ = Clock::now().time_since_epoch().count();
+        ++completed_;
+      }
+    }
+  }
+  boost::asio::io_context io_;
+  udp::socket socket_;
+  dlc::protocol::Key key_;
+  std::size_t max_datagram_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> completed_{0};
+  std::uint64_t taken_ = 0;
+  std::atomic<Clock::rep> last_complete_{0};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Time the parts of a plan's way from the planner to the robot"};
+  std::string log = dlc::default_data_dir() + "/recordings/sample.dlcrec",
+              out_dir = "out/transport_bench";
+  std::size_t runs = 50, max_datagram = dlc::protocol::kDefaultMaxDatagram;
+  app.add_option("--log", log, "request log (dlc_client --record); default the sample recording");
+  app.add_option("--runs", runs, "timed runs of each part per plan")->check(CLI::Range(1, 100000));
+  app.add_option("--max-datagram", max_datagram, "largest datagram (bytes, default 1400)")
+      ->check(CLI::Range(132, 65507));
+  app.add_option("--out", out_dir, "output directory");
+  CLI11_PARSE(app, argc, argv);
+
+  const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
+  const dlc::PremotionLibrary library =
+      dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
+  std::vector<dlc::v1::RecordedRequest> records;
+  try {
+    records = dlc::client::read_records(log);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_transport_bench: " << e.what() << "\n";
+    return 1;
+  }
+  const double dt = 1.0 / ctx.model.control_rate_hz;
+  dlc::optim::ThreadPool pool(2);
+  std::vector<dlc::Plan> plans;
+  for (const auto& rec : records) {
+    const dlc::server::MappedRequest m = dlc::server::map_request(rec.request(), ctx);
+    if (!m.error.empty()) {
+      std::cerr << "dlc_transport_bench: skipping a request: " << m.error << "\n";
+      continue;
+    }
+    dlc::PlannerParameters params;
+    params.seed = m.seed;
+    if (m.use_library) params.warm_start.library = &library;
+    plans.push_back(dlc::plan_jump(ctx, m.motion, m.request, params, &pool));
+  }
+  std::fprintf(stderr, "dlc_transport_bench: %zu plans, %zu runs each\n", plans.size(), runs);
+
+  dlc::protocol::Key key{};
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(i * 13 + 1);
+  dlc::protocol::Sealer sealer(key, 7);
+  dlc::server::DatagramSender sender(max_datagram);
+  Receiver receiver(key, max_datagram);
+  const udp::endpoint to = receiver.endpoint();
+  boost::asio::io_context io;
+  udp::socket send_socket(io, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
+  send_socket.set_option(boost::asio::socket_base::send_buffer_size(4 << 20));
+
+  const char* parts[] = {"encode",          "plan_file_json", "serialize", "split", "seal_all",
+                         "open_reassemble", "burst_loopback", "parse",     "verify"};
+  std::map<std::string, std::vector<double>> times;
+  std::vector<std::size_t> chunk_counts, byte_counts;
+  const std::string load_before = load_average();
+  std::ofstream csv_rows;
+  std::filesystem::create_directories(out_dir);
+  csv_rows.open(out_dir + "/transport_bench.csv");
+  csv_rows << "plan,motion,samples,bytes,chunks,run";
+  for (const char* p : parts) csv_rows << "," << p << "_ms";
+  csv_rows << "\n";
+  std::vector<std::uint8_t> sealed(max_datagram);
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const dlc::Plan& plan = plans[k];
+    for (std::size_t run = 0; run < runs; ++run) {
+      std::map<std::string, double> t;
+      auto t0 = Clock::now();
+      dlc::v1::PlanResponse response;
+      dlc::server::encode_plan(ctx.model, plan, dt, &response);
+      t["encode"] = ms_since(t0);
+      t0 = Clock::now();
+      const auto doc = dlc::plan_to_json(ctx.model, plan, dt);
+      t["plan_file_json"] = ms_since(t0);
+      response.set_request_id(k + 1);
+      response.set_schema_version(1);
+      response.set_status(plan.feasible ? dlc::v1::STATUS_OK
+                                        : dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+      t0 = Clock::now();
+      const std::string bytes = response.SerializeAsString();
+      t["serialize"] = ms_since(t0);
+      t0 = Clock::now();
+      const auto chunks = dlc::protocol::split_message(bytes, max_datagram);
+      t["split"] = ms_since(t0);
+      const auto count = static_cast<std::uint16_t>(chunks.size());
+      std::vector<dlc::protocol::Bytes> datagrams;
+      t0 = Clock::now();
+      for (std::uint16_t i = 0; i < count; ++i)
+        sealer.seal_into(dlc::protocol::MessageType::plan_response, k + 1, i, count,
+                         reinterpret_cast<const std::uint8_t*>(chunks[i].data()), chunks[i].size(),
+                         sealed.data());
+      t["seal_all"] = ms_since(t0);
+      for (std::uint16_t i = 0; i < count; ++i)
+        datagrams.push_back(
+            sealer.seal(dlc::protocol::MessageType::plan_response, k + 1, i, count, chunks[i]));
+      {
+        dlc::protocol::Opener opener(key, {max_datagram, 1024, 16});
+        dlc::protocol::ReassemblerOptions ro;
+        ro.max_chunk_payload = max_datagram - dlc::protocol::kOverhead;
+        dlc::protocol::Reassembler reassembler(ro);
+        dlc::protocol::DropCounters drops;
+        t0 = Clock::now();
+        for (const auto& dg : datagrams)
+          if (const auto d = opener.open(dg.data(), dg.size(), drops))
+            reassembler.add(*d, t0, drops);
+        t["open_reassemble"] = ms_since(t0);
+      }
+      t0 = Clock::now();
+      sender.send(send_socket.native_handle(), to.data(), static_cast<socklen_t>(to.size()), sealer,
+                  dlc::protocol::MessageType::plan_response, k + 1, chunks);
+      const auto done = receiver.wait_complete();
+      t["burst_loopback"] = std::chrono::duration<double, std::milli>(done - t0).count();
+      dlc::v1::PlanResponse parsed;
+      t0 = Clock::now();
+      parsed.ParseFromString(bytes);
+      t["parse"] = ms_since(t0);
+      t0 = Clock::now();
+      const std::string err = dlc::client::verify_response(parsed, nullptr);
+      t["verify"] = ms_since(t0);
+      if (run == 0 && !err.empty() && plan.feasible)
+        std::fprintf(stderr, "dlc_transport_bench: plan %zu does not verify: %s\n", k, err.c_str());
+      csv_rows << k << "," << plan.motion << "," << response.trajectory().samples_size() << ","
+               << bytes.size() << "," << count << "," << run;
+      for (const char* p : parts) {
+        times[p].push_back(t[p]);
+        csv_rows << "," << t[p];
+      }
+      csv_rows << "\n";
+      if (run == 0) {
+        chunk_counts.push_back(count);
+        byte_counts.push_back(bytes.size());
+      }
+    }
+  }
+  std::ostringstream s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "plans           %zu (%s), %zu runs each, max datagram %zu B, chunks %zu..%zu, "
+                "%zu..%zu bytes\n",
+                plans.size(), log.c_str(), runs, max_datagram,
+                *std::min_element(chunk_counts.begin(), chunk_counts.end()),
+                *std::max_element(chunk_counts.begin(), chunk_counts.end()),
+                *std::min_element(byte_counts.begin(), byte_counts.end()),
+                *std::max_element(byte_counts.begin(), byte_counts.end()));
+  s << buf;
+  s << "part (ms)              p50      p90      p99      max\n";
+  for (const char* p : parts) {
+    const auto& v = times[p];
+    std::snprintf(buf, sizeof buf, "%-18s %8.3f %8.3f %8.3f %8.3f\n", p, percentile(v, 0.5),
+                  percentile(v, 0.9), percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+    s << buf;
+  }
+  s << "machine load    " << load_before << " before, " << load_average() << " after ("
+    << std::thread::hardware_concurrency() << " cores)\n";
+  s << "results         " << out_dir << "/transport_bench.csv\n";
+  std::ofstream(out_dir + "/summary.txt") << s.str();
+  std::printf("%s", s.str().c_str());
+  return 0;
+}
