@@ -64,7 +64,8 @@ varied() {
     side_jump)         printf '%s\n' "--y 0.2" "--y -0.3 --z 0.3" "--y 0.35 --z 0.25" ;;
     side_flip)         printf '%s\n' "--y 0.2" "--y -0.1" "--y 0.0 --z 0.28" ;;
     desk_jump)         printf '%s\n' "--x 0.6 --z 0.56" "--x 0.7 --z 0.6" "--x 0.65 --z 0.58" ;;
-    platform_backflip) printf '%s\n' "--x -0.47 --z -0.05" "--x -0.53 --z -0.04" "--x -0.5 --z -0.02" ;;
+    platform_backflip) printf '%s\n' "--x -0.5 --z -0.05" "--x -0.56 --z -0.04" "--x -0.52 --z -0.02" ;;
+    window_jump)       printf '%s\n' "--x 0.89 --z 0.27" "--x 0.92" "--x 0.94 --z 0.29" ;;
     *) ;;  # a motion added to the catalogue later: its default target only
   esac
 }
