@@ -27,9 +27,20 @@
 
 namespace {
 
-const char* kDemoMotions[] = {"front_jump",        "rear_jump", "vertical_jump", "backflip",
-                              "two_leg_jump",      "side_jump", "side_flip",     "desk_jump",
-                              "platform_backflip", "yaw_spin"};
+// Every catalogue motion at its default target, the sagittal ones first, in this order; a motion
+// added to the catalogue later joins at the end.
+const char* kDemoOrder[] = {"front_jump",        "rear_jump",   "vertical_jump", "backflip",
+                            "two_leg_jump",      "side_jump",   "side_flip",     "desk_jump",
+                            "platform_backflip", "window_jump", "yaw_spin"};
+
+std::vector<std::string> demo_motions(const dlc::MotionCatalogue& catalogue) {
+  std::vector<std::string> out;
+  for (const char* m : kDemoOrder)
+    if (catalogue.contains(m)) out.push_back(m);
+  for (const std::string& m : catalogue.names())
+    if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  return out;
+}
 
 std::string describe_target(const dlc::Target& t) {
   char buf[96];
@@ -167,7 +178,7 @@ int main(int argc, char** argv) {
         "| motion | target | feasible | solve ms | round trip ms | landed | landing error m | "
         "peak torque N·m | simulator verdict |\n|---|---|---|---|---|---|---|---|---|\n");
     int feasible = 0, landed = 0, total = 0, warm = 0;
-    for (const char* motion : kDemoMotions) {
+    for (const std::string& motion : demo_motions(ctx.catalogue)) {
       const std::string plan_path = out_dir + "/plans/" + motion + ".json";
       Row row;
       if (remote) {
@@ -216,7 +227,7 @@ int main(int argc, char** argv) {
       }
       const SimColumns sim =
           simulate(plan_path, out_dir + "/sim/" + motion, !no_sim && row.planned);
-      std::printf("| %s | %s | %s | %.1f | %s | %s | %s | %s | %s |\n", motion,
+      std::printf("| %s | %s | %s | %.1f | %s | %s | %s | %s | %s |\n", motion.c_str(),
                   describe_target(row.target).c_str(), row.verdict.c_str(), row.solve_ms,
                   fmt_ms(row.round_trip_ms).c_str(), sim.landed.c_str(), sim.error.c_str(),
                   sim.peak.c_str(), sim.verdict.c_str());
