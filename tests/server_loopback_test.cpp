@@ -452,6 +452,44 @@ TEST_CASE("loopback: a request whose deadline passes in the queue is answered de
   CHECK(s.server.metrics().deadline_exceeded == 1);
 }
 
+TEST_CASE(
+    "loopback: a request whose deadline the queue ahead would outlast is answered busy at once",
+    "[server][udp]") {
+  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    dlc::v1::PlanResponse r;
+    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+    return r;
+  };
+  Server s(loopback_config(), slow);  // one solver thread, a queue of 8
+  {
+    dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+    REQUIRE(c.plan(vertical_jump_request()).complete);  // the server now knows a solve is ~300 ms
+  }
+  // Three long-deadline requests: one solving, two queued (about 600 ms of work ahead).
+  std::vector<dlc::client::PlanExchange> queued(3);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 3; ++i)
+    threads.emplace_back([&, i] {
+      dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+      queued[i] = c.plan(vertical_jump_request());
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
+  auto req = vertical_jump_request();
+  req.set_deadline_ms(400);
+  const dlc::client::PlanExchange urgent = c.plan(req);
+  for (auto& t : threads) t.join();
+  for (const auto& q : queued) {
+    CHECK(q.complete);
+    CHECK(q.response.status() == dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+  }
+  // Admitted, it would have waited ~600 ms for a 400 ms deadline; it was told busy instead (and its
+  // retries were served or refused once the queue had drained).
+  CHECK(urgent.busy_answers >= 1);
+  CHECK(s.server.metrics().busy >= 1);
+}
+
 TEST_CASE("dlc_server refuses bad start-up input with a clear message", "[server][cli]") {
   dlc_test::TempDir dir("server_cli");
   const std::string key = dir.file("psk.key");

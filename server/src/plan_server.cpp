@@ -1,5 +1,6 @@
 #include "dlc_server/plan_server.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
@@ -217,6 +218,7 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
       response.set_error("the deadline passed while the request waited for a solver");
     } else {
       ++metrics_.solves;
+      const auto solve_start = Clock::now();
       try {
         response = solve_(request, deadline);
       } catch (const std::exception& e) {
@@ -225,17 +227,36 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
         response.set_error(std::string("planner error: ") + e.what());
       }
       if (response.has_summary()) metrics_.solve_ms.add(response.summary().solve_ms());
+      const double took = ms_since(solve_start);
+      const double before = recent_solve_ms_.load();
+      recent_solve_ms_.store(before == 0.0 ? took : before + (took - before) / 8.0);
     }
     response.mutable_summary()->set_queue_ms(queue_ms);
     asio::post(io_, [this, id, r = std::move(response)]() mutable { finish(id, std::move(r)); });
   };
-  if (!pool_.try_submit(std::move(job))) {
+  // The queue ahead, at the recent solve time per request and solver thread: when the deadline
+  // would pass before a solver is free, busy now is more use to the client than a late refusal.
+  const double expected_wait_ms = static_cast<double>(pool_.queue_depth()) *
+                                  recent_solve_ms_.load() /
+                                  static_cast<double>(std::max<std::size_t>(pool_.threads(), 1));
+  const bool queue_too_long = expected_wait_ms > static_cast<double>(deadline_ms);
+  if (queue_too_long || !pool_.try_submit(std::move(job))) {
     in_flight_.erase(id);
     ++metrics_.busy;
     dlc::v1::PlanResponse r;
     r.set_status(dlc::v1::STATUS_BUSY);
-    r.set_error("server busy: " + std::to_string(pool_.capacity()) +
-                " requests already queued; retry later with the same request id");
+    char why[160];
+    if (queue_too_long)
+      std::snprintf(why, sizeof why,
+                    "server busy: the %zu queued requests would take about %.0f ms, more than the "
+                    "deadline of %u ms; retry later with the same request id",
+                    pool_.queue_depth(), expected_wait_ms, deadline_ms);
+    else
+      std::snprintf(why, sizeof why,
+                    "server busy: %zu requests already queued; retry later with the same "
+                    "request id",
+                    pool_.capacity());
+    r.set_error(why);
     reply(from, id, std::move(r), arrival, false, hash);
   }
 }

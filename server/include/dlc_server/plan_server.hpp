@@ -2,6 +2,7 @@
 // The UDP plan server: one I/O thread (Asio) receives, authenticates, reassembles and answers;
 // plan requests go to a SolverPool; responses are cached by request id and chunks re-sent on
 // request. Nothing is ever sent to a datagram that failed authentication.
+#include <atomic>
 #include <boost/asio.hpp>
 #include <chrono>
 #include <cstdint>
@@ -92,6 +93,9 @@ class PlanServer {
   ResponseCache cache_;
   std::unordered_map<std::uint64_t, InFlight> in_flight_;
   Metrics metrics_;
+  // Recent solve time (ms, exponentially weighted over the last ~8 solves; 0 before the first):
+  // a request whose deadline would pass in the queue ahead of it is answered busy at once.
+  std::atomic<double> recent_solve_ms_{0.0};
   SolverPool pool_;
   DatagramSender sender_;
   std::vector<std::uint8_t> buffer_;
