@@ -22,6 +22,18 @@ find_package(Boost 1.74 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
+# libFuzzer builds (fuzz/README.md, scripts/fuzz.sh): every target is compiled with coverage
+# instrumentation and the address and undefined-behaviour sanitizers; only fuzz/ links libFuzzer.
+option(DLC_FUZZ "Build the libFuzzer binaries of fuzz/ (needs clang: CXX=clang++)" OFF)
+if(DLC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DLC_FUZZ=ON needs clang (configure with CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(protocol)
@@ -36,3 +48,4 @@ if(BUILD_TESTING)
   find_package(Catch2 REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
