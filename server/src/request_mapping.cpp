@@ -10,6 +10,26 @@
 namespace dlc::server {
 namespace {
 
+// A client's string as it may be quoted in an error message: control bytes (NUL included, which
+// would cut the message short) written as \xNN, and at most 64 bytes of it.
+std::string quoted_for_error(const std::string& s) {
+  constexpr std::size_t kMax = 64;
+  std::string out;
+  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) {
+      static const char* digits = "0123456789abcdef";
+      out += "\\x";
+      out += digits[c >> 4];
+      out += digits[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (s.size() > kMax) out += "... (" + std::to_string(s.size()) + " bytes)";
+  return "'" + out + "'";
+}
+
 std::string not_finite(const std::string& field) {
   return field + " is not a finite number";
 }
@@ -68,12 +88,10 @@ MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerConte
     return m;
   }
   if (!ctx.catalogue.contains(m.motion)) {
-    try {
-      ctx.catalogue.get(m.motion);  // its message lists the known motions
-      m.error = "unknown motion '" + m.motion + "'";
-    } catch (const std::exception& e) {
-      m.error = e.what();
-    }
+    std::string known;
+    for (const std::string& name : ctx.catalogue.names())
+      known += (known.empty() ? "" : ", ") + name;
+    m.error = "unknown motion " + quoted_for_error(m.motion) + " (known: " + known + ")";
     return m;
   }
   if (r.has_start()) {
