@@ -420,8 +420,13 @@ PremotionLibrary PremotionLibrary::load(const std::string& dir,
   h.robot_model_hash = get<std::string>(root, "robot_model_hash", path, "header");
   h.generator = get<std::string>(root, "generator", path, "header");
   h.created = get<std::string>(root, "created", path, "header");
-  for (const std::string& s : get<std::vector<std::string>>(root, "seeds", path, "header"))
-    h.seeds.push_back(std::stoull(s));
+  for (const std::string& s : get<std::vector<std::string>>(root, "seeds", path, "header")) {
+    std::uint64_t seed = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), seed);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+      fail(path, "header: key 'seeds': '" + s + "' is not an unsigned 64-bit integer");
+    h.seeds.push_back(seed);
+  }
   h.step = get<double>(root, "step", path, "header");
   h.motions = get<std::vector<std::string>>(root, "motions", path, "header");
   h.grid_entries = get<std::size_t>(root, "grid_entries", path, "header");

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <boost/asio/ip/address.hpp>
 #include <filesystem>
+#include <set>
 
 namespace dlc::server {
 namespace {
@@ -30,8 +32,12 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError("config " + path + ": expected a mapping of keys");
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
+    // YAML readers disagree on which of two equal keys wins: refuse the ambiguity.
+    if (!seen.insert(key).second)
+      throw ConfigError("config " + path + ": key '" + key + "' appears more than once");
     const YAML::Node& v = kv.second;
     if (key == "bind")
       c->bind = get<std::string>(v, path, key);
@@ -76,6 +82,9 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
 
 std::string validate(const ServerConfig& c) {
   namespace fs = std::filesystem;
+  boost::system::error_code address_error;
+  boost::asio::ip::make_address(c.bind, address_error);
+  if (address_error) return "bind address '" + c.bind + "' is not an IP address";
   if (c.solver_threads < 1 || c.solver_threads > 256) return "threads must be within [1, 256]";
   if (c.planner_threads > 256) return "planner_threads must be within [0, 256]";
   if (c.queue > 100000) return "queue must be at most 100000";

@@ -33,13 +33,13 @@ struct ServerConfig {
   std::size_t max_partial_bytes = 16u << 20;
 };
 
-// Applies a YAML file's keys onto config (unknown keys and bad values: ConfigError naming the
-// file and the key). Keys: bind, port, data_dir, library_dir, use_library, key_file,
+// Applies a YAML file's keys onto config (unknown keys, a key given twice and bad values:
+// ConfigError naming the file and the key). Keys: bind, port, data_dir, library_dir, use_library, key_file,
 // solver_threads, planner_threads, queue, default_deadline_ms, max_deadline_ms, max_datagram,
 // cache_entries, cache_megabytes, cache_ttl_s, reassembly_timeout_ms, max_partial_messages,
 // max_partial_megabytes.
 void apply_config_file(const std::string& path, ServerConfig* config);
-// Empty when the config is usable, otherwise what is wrong (ranges, directories).
+// Empty when the config is usable, otherwise what is wrong (bind address, ranges, directories).
 std::string validate(const ServerConfig& config);
 
 }  // namespace dlc::server
