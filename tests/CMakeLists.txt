@@ -13,3 +13,10 @@ if(TARGET dlc_sim_core)
   target_link_libraries(dlc_tests PRIVATE dlc_sim_core)
   target_compile_definitions(dlc_tests PRIVATE DLC_HAVE_SIM=1)
 endif()
+# A library build killed with SIGKILL at seeded random moments keeps every finished entry
+# (scripts/library_kill_test.sh; the long run: more --kills, RELIABILITY.md "Data safety").
+add_test(NAME library_sigkill
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/library_kill_test.sh --kills 3 --seed 1
+                 --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/library_sigkill)
+set_tests_properties(library_sigkill PROPERTIES PROCESSORS 2 TIMEOUT 600)
