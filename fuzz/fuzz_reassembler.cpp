@@ -7,8 +7,8 @@
 //    holds each valid message's chunk indices: it completes a message exactly when its last
 //    missing chunk arrives, reports duplicates, and lists the same missing chunks;
 //  * memory stays bounded: at most max_partial_messages partial messages holding at most
-//    max_partial_bytes (the reassembler's own accounting), and the heap it really holds, measured
-//    independently of that accounting, stays within 2 x max_partial_bytes plus 2 KiB per partial
+//    max_partial_bytes (the reassembler's own accounting, held_bytes()), and the heap it really
+//    holds, measured by the allocator, stays within 2 x max_partial_bytes plus 2 KiB per partial
 //    message.
 #include <chrono>
 #include <vector>
@@ -164,8 +164,12 @@ class Run {
   void check_bounds() {
     DLC_FUZZ_CHECK(reassembler_.partial_messages() <= options_.max_partial_messages,
                    "more partial messages than max_partial_messages");
-    DLC_FUZZ_CHECK(reassembler_.partial_bytes() <= options_.max_partial_bytes,
+    DLC_FUZZ_CHECK(reassembler_.held_bytes() <= options_.max_partial_bytes,
                    "partial messages hold more than max_partial_bytes");
+    DLC_FUZZ_CHECK(reassembler_.partial_bytes() <= reassembler_.held_bytes(),
+                   "the payload held exceeds what is accounted");
+    DLC_FUZZ_CHECK(reassembler_.partial_messages() > 0 || reassembler_.held_bytes() == 0,
+                   "bytes accounted without partial messages");
     const std::size_t now = heap_in_use();
     const std::size_t held = now > baseline_ ? now - baseline_ : 0;
     const std::size_t bound =

@@ -2,10 +2,15 @@
 
 namespace dlc::protocol {
 
+std::size_t Reassembler::slot_bytes(std::size_t chunk_count) {
+  return chunk_count * sizeof(std::string) + (chunk_count + 7) / 8;
+}
+
 Reassembler::Reassembler(ReassemblerOptions options) : options_(options) {}
 
 void Reassembler::erase(std::map<Key, Partial>::iterator it) {
   bytes_ -= it->second.bytes;
+  held_ -= it->second.bytes + slot_bytes(it->second.chunk_count);
   partials_.erase(it);
 }
 
@@ -40,14 +45,17 @@ std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now
   }
   auto it = partials_.find(key);
   if (it == partials_.end()) {
+    // A new partial message holds a slot per chunk at once, whatever its chunks' payload.
+    const std::size_t cost = slot_bytes(h.chunk_count) + d.payload.size();
     if (partials_.size() >= options_.max_partial_messages ||
-        bytes_ + d.payload.size() > options_.max_partial_bytes)
+        held_ + cost > options_.max_partial_bytes)
       expire(now, drops);
     if (partials_.size() >= options_.max_partial_messages ||
-        bytes_ + d.payload.size() > options_.max_partial_bytes) {
+        held_ + cost > options_.max_partial_bytes) {
       drops.count(DropReason::memory_bound);
       return std::nullopt;
     }
+    held_ += slot_bytes(h.chunk_count);
     Partial p;
     p.chunk_count = h.chunk_count;
     p.chunks.resize(h.chunk_count);
@@ -62,7 +70,7 @@ std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now
       drops.count(DropReason::duplicate_chunk);
       return std::nullopt;
     }
-    if (bytes_ + d.payload.size() > options_.max_partial_bytes) {
+    if (held_ + d.payload.size() > options_.max_partial_bytes) {
       drops.count(DropReason::memory_bound);
       return std::nullopt;
     }
@@ -72,6 +80,7 @@ std::optional<Message> Reassembler::add(const Datagram& d, Clock::time_point now
   p.have[h.chunk_index] = true;
   p.bytes += d.payload.size();
   bytes_ += d.payload.size();
+  held_ += d.payload.size();
   p.last = now;
   if (++p.received < p.chunk_count) return std::nullopt;
 

@@ -1,10 +1,11 @@
 #pragma once
 // Reassembles messages from chunks that arrive in any order, with bounded memory: at most
-// max_partial_messages incomplete messages holding at most max_partial_bytes, each evicted when
-// no chunk of it arrived for timeout. Messages are keyed by (sender id, type, request id).
-// Completed messages are forgotten at once: a retry of a whole message (same key) is reassembled
-// again, and a late duplicate chunk of a completed message opens a partial message that is evicted.
-// Not thread-safe.
+// max_partial_messages incomplete messages holding at most max_partial_bytes (their payload and
+// their bookkeeping: a slot of slot_bytes() per chunk of the message, taken when its first chunk
+// arrives), each evicted when no chunk of it arrived for timeout. Messages are keyed by (sender id,
+// type, request id). Completed messages are forgotten at once: a retry of a whole message (same
+// key) is reassembled again, and a late duplicate chunk of a completed message opens a partial
+// message that is evicted. Not thread-safe.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -21,7 +22,7 @@ namespace dlc::protocol {
 
 struct ReassemblerOptions {
   std::size_t max_partial_messages = 64;
-  std::size_t max_partial_bytes = 16u << 20;  // payload bytes held by incomplete messages
+  std::size_t max_partial_bytes = 16u << 20;  // held by incomplete messages: payload + slots
   std::size_t max_message_bytes = 8u << 20;   // chunk_count * largest chunk payload
   std::size_t max_chunk_payload = kDefaultMaxDatagram - kOverhead;
   std::chrono::milliseconds timeout{2000};
@@ -49,7 +50,12 @@ class Reassembler {
   // Number of chunks of a partial message seen so far, and its chunk count (0 when unknown).
   std::size_t received(std::uint32_t sender, MessageType type, std::uint64_t request_id) const;
   std::size_t partial_messages() const { return partials_.size(); }
+  // Payload bytes of the partial messages.
   std::size_t partial_bytes() const { return bytes_; }
+  // What max_partial_bytes bounds: the payload and the chunk slots of the partial messages.
+  std::size_t held_bytes() const { return held_; }
+  // Bookkeeping of a partial message of chunk_count chunks (a string and a flag per chunk).
+  static std::size_t slot_bytes(std::size_t chunk_count);
   const ReassemblerOptions& options() const { return options_; }
 
  private:
@@ -66,7 +72,8 @@ class Reassembler {
 
   ReassemblerOptions options_;
   std::map<Key, Partial> partials_;
-  std::size_t bytes_ = 0;
+  std::size_t bytes_ = 0;  // payload
+  std::size_t held_ = 0;   // payload + slot_bytes() of every partial message
 };
 
 }  // namespace dlc::protocol
