@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -34,12 +35,15 @@ std::string base64_encode(const std::vector<unsigned char>& in) {
 }
 
 bool base64_decode(const std::string& in, std::vector<unsigned char>* out) {
-  int val = 0, bits = -8;
+  // Unsigned: only the low bits are read, the older ones may be shifted out (for an int that
+  // shift is undefined once a bit reaches the sign).
+  std::uint32_t val = 0;
+  int bits = -8;
   for (char c : in) {
     if (c == '=' || c == '\n' || c == ' ' || c == '\r') continue;
     const char* p = std::strchr(kB64, c);
     if (!p || !*p) return false;
-    val = (val << 6) | static_cast<int>(p - kB64);
+    val = (val << 6) | static_cast<std::uint32_t>(p - kB64);
     bits += 6;
     if (bits >= 0) {
       out->push_back(static_cast<unsigned char>((val >> bits) & 0xFF));
