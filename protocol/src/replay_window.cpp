@@ -33,7 +33,8 @@ bool ReplayWindow::accept(std::uint64_t seq) {
     if (shift >= size()) {
       std::fill(bits_.begin(), bits_.end(), 0);
     } else {
-      for (std::uint64_t s = highest_ + 1; s <= seq; ++s) clear(s);
+      // Counted by the shift: "s <= seq" never ends when seq is the largest sequence.
+      for (std::uint64_t k = 1; k <= shift; ++k) clear(highest_ + k);
     }
     highest_ = seq;
   }

@@ -1,11 +1,21 @@
-// The reassembler's memory bound covers its bookkeeping, not only the payload: a partial message
-// takes a slot per chunk as soon as its first chunk arrives, so one empty chunk announcing 65535
-// chunks costs about 2 MiB. (Found by fuzz/fuzz_reassembler: 64 such 68-byte datagrams held
-// 134 MB while the payload bound of 16 MiB counted 0 bytes.)
+// Protocol bugs found by the fuzz targets (fuzz/), each kept fixed by a test (and by its input in
+// fuzz/regressions/, replayed by ctest):
+//  * the reassembler's memory bound covers its bookkeeping, not only the payload: a partial
+//    message takes a slot per chunk as soon as its first chunk arrives, so one empty chunk
+//    announcing 65535 chunks costs about 2 MiB (fuzz_reassembler: two such partial messages held
+//    917 kB under a 4000-byte bound);
+//  * the replay window slides to the largest sequence number without looping forever
+//    (fuzz_datagram: a timeout; the I/O thread of the server hung on such a datagram).
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <future>
+#include <limits>
+#include <memory>
+#include <thread>
 
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/reassembler.hpp"
+#include "dlc_protocol/replay_window.hpp"
 
 using namespace dlc::protocol;
 
@@ -54,4 +64,21 @@ TEST_CASE("reassembler: chunk slots count against the byte bound", "[protocol]")
   REQUIRE(done);
   CHECK(done->bytes == message);
   CHECK(r.held_bytes() == 0);
+}
+
+TEST_CASE("replay window: the largest sequence numbers slide the window and end", "[protocol]") {
+  // In a detached thread with a time limit: the bug was an endless loop.
+  auto result = std::make_shared<std::promise<bool>>();
+  auto done = result->get_future();
+  std::thread([result] {
+    constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+    ReplayWindow w(1024);
+    bool ok = w.accept(kMax - 10) && w.accept(kMax) && !w.accept(kMax) && w.accept(kMax - 5) &&
+              !w.accept(kMax - 10) && !w.accept(kMax - 1024) && w.accept(kMax - 1023);
+    ReplayGuard guard(64, 2);
+    ok = ok && guard.accept(1, kMax - 1) && guard.accept(1, kMax) && !guard.accept(1, kMax - 1);
+    result->set_value(ok);
+  }).detach();
+  REQUIRE(done.wait_for(std::chrono::seconds(10)) == std::future_status::ready);
+  CHECK(done.get());
 }
