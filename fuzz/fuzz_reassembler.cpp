@@ -67,7 +67,8 @@ class Run {
 
   void start() { baseline_ = heap_in_use(); }
 
-  void deliver_valid(std::size_t k, std::size_t index) {
+  // check_missing: compare missing() with the model afterwards (O(chunk count)).
+  void deliver_valid(std::size_t k, std::size_t index, bool check_missing_after = true) {
     ValidMessage& m = messages_[k];
     dlc::protocol::Datagram d;
     d.header.type = kValidType;
@@ -115,7 +116,7 @@ class Run {
     d.payload.clear();
     d.payload.shrink_to_fit();
     check_bounds();
-    if (strict_) check_missing(m);
+    if (strict_ && check_missing_after) check_missing(m);
   }
 
   void deliver_junk(dlc_fuzz::FuzzInput& in) {
@@ -252,7 +253,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           std::size_t i = j;
           if (order == 1) i = n - 1 - j;
           if (order == 2) i = j < n / 2 ? 2 * j + 1 : 2 * (j - n / 2);
-          run.deliver_valid(k, i);
+          run.deliver_valid(k, i, j == n / 2 || j + 1 == n);  // missing() half way and at the end
         }
       }
     }
