@@ -281,8 +281,7 @@ void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
   const dlc::Plan plan =
       dlc::plan_jump(ctx, motion, ctx.catalogue.get(motion).default_target, params, nullptr);
   dlc::v1::PlanResponse full;
-  dlc::server::plan_json_to_response(
-      dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz), &full);
+  dlc::server::encode_plan(ctx.model, plan, 1.0 / ctx.model.control_rate_hz, &full);
   full.set_request_id(7);
   full.set_schema_version(1);
   full.set_status(plan.feasible ? dlc::v1::STATUS_OK : dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
