@@ -314,7 +314,7 @@ void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
+  if (argc != 2 || argv[1][0] == '-') {  // -h, --help: not a directory to write into
     std::cerr << "usage: dlc_fuzz_seeds OUT_DIR   (the committed corpus: dlc_fuzz_seeds "
                  "fuzz/corpus)\n";
     return 2;
