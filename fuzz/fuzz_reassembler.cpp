@@ -27,7 +27,8 @@
 #define DLC_FUZZ_ASAN 1
 #endif
 #ifdef DLC_FUZZ_ASAN
-#include <sanitizer/allocator_interface.h>
+// From the sanitizer runtime (declared here: g++ does not install its sanitizer headers).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #else
 #include <malloc.h>
 #endif
