@@ -182,11 +182,11 @@ TEST_CASE("data safety: a bad server.yaml names the file and the key", "[server]
   dlc_test::TempDir dir("data_safety_config");
   const std::string path = dir.file("server.yaml");
   const std::pair<std::string, std::string> cases[] = {
-      {"port:\n", "key 'port'"},          // a key without a value
-      {"port: seventy\n", "key 'port'"},  // not a number
-      {"port: 70000\n", "key 'port'"},    // out of a port's range
-      {"port: -1\n", "key 'port'"},       // negative
-      {"queue: -1\n", "key 'queue'"},     // negative for an unsigned size
+      {"port:\n", "key 'port' has no value"},  // a key without a value
+      {"port: seventy\n", "key 'port'"},       // not a number
+      {"port: 70000\n", "key 'port'"},         // out of a port's range
+      {"port: -1\n", "key 'port'"},            // negative
+      {"queue: -1\n", "key 'queue'"},          // negative for an unsigned size
       {"solver_threads: 1.5\n", "key 'solver_threads'"},
       {"use_library: maybe\n", "key 'use_library'"},
       {"cache_ttl_s: [1, 2]\n", "key 'cache_ttl_s'"},

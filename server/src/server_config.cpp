@@ -11,6 +11,7 @@ namespace {
 
 template <typename T>
 T get(const YAML::Node& node, const std::string& path, const std::string& key) {
+  if (node.IsNull()) throw ConfigError("config " + path + ": key '" + key + "' has no value");
   try {
     return node.as<T>();
   } catch (const YAML::Exception&) {
