@@ -20,6 +20,7 @@
 #include "dlc/planner.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
+#include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 #ifdef DLC_HAVE_SIM
 #include "dlc_sim/jump_run.hpp"
@@ -92,20 +93,6 @@ SimColumns simulate(const std::string& plan_path, const std::string& dir, bool e
   return c;
 }
 
-bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == s.size()) return false;
-  *host = s.substr(0, colon);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
-
 // One row of the table: what the planner (local or the server) said about a motion.
 struct Row {
   dlc::Target target;
@@ -152,7 +139,7 @@ int main(int argc, char** argv) {
   const bool remote = !server.empty();
   dlc::client::ClientOptions options;
   if (remote) {
-    if (!parse_server(server, &options.host, &options.port)) {
+    if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
       std::cerr << "dlc_demo: --server must be HOST:PORT, got '" << server << "'\n";
       return 2;
     }

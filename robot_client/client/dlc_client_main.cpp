@@ -19,6 +19,7 @@
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
+#include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_robot/controller.hpp"
 #ifdef DLC_HAVE_SIM
@@ -26,22 +27,6 @@
 #endif
 
 namespace {
-
-bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == s.size()) return false;
-  *host = s.substr(0, colon);
-  if (host->size() > 2 && host->front() == '[' && host->back() == ']')
-    *host = host->substr(1, host->size() - 2);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
 
 void write_text_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -198,7 +183,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  if (!parse_server(server, &options.host, &options.port)) {
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
     std::cerr << "dlc_client: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;
   }

@@ -20,6 +20,7 @@
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
+#include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 
 namespace {
@@ -62,20 +63,6 @@ std::string load_average() {
   return a + " " + b + " " + c;
 }
 
-bool parse_server(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0) return false;
-  *host = s.substr(0, colon);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,7 +97,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  if (!parse_server(server, &options.host, &options.port)) {
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
     std::cerr << "dlc_replay: --server must be HOST:PORT\n";
     return 2;
   }

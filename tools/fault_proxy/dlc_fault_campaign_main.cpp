@@ -14,23 +14,10 @@
 #include <sstream>
 
 #include "dlc_fault/fault_campaign.hpp"
+#include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 
 namespace {
-
-bool parse_host_port(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0) return false;
-  *host = s.substr(0, colon);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
 
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;
@@ -75,7 +62,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  if (!parse_host_port(server, &options.client.host, &options.client.port)) {
+  if (!dlc::protocol::parse_host_port(server, &options.client.host, &options.client.port)) {
     std::cerr << "dlc_fault_campaign: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;
   }

@@ -7,29 +7,16 @@
 #include <CLI/CLI.hpp>
 #include <boost/asio.hpp>
 #include <csignal>
-#include <functional>
-#include <memory>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "dlc_fault/fault_proxy.hpp"
+#include "dlc_protocol/host_port.hpp"
 
 namespace {
-
-bool parse_host_port(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0) return false;
-  *host = s.substr(0, colon);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
 
 void print_counts(const dlc::fault::ProxyCounts& c) {
   std::fprintf(stderr, "dlc_fault_proxy: client -> server: %s\n",
@@ -71,7 +58,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  if (!parse_host_port(server, &options.server_host, &options.server_port)) {
+  if (!dlc::protocol::parse_host_port(server, &options.server_host, &options.server_port)) {
     std::cerr << "dlc_fault_proxy: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;
   }

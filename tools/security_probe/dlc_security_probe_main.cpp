@@ -15,6 +15,7 @@
 
 #include "dlc_client/plan_client.hpp"
 #include "dlc_protocol/chunker.hpp"
+#include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_security/attack_datagrams.hpp"
 #include "dlc_security/attack_socket.hpp"
@@ -22,20 +23,6 @@
 namespace {
 
 using dlc::protocol::MessageType;
-
-bool parse_host_port(const std::string& s, std::string* host, std::uint16_t* port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0) return false;
-  *host = s.substr(0, colon);
-  try {
-    const long p = std::stol(s.substr(colon + 1));
-    if (p < 1 || p > 65535) return false;
-    *port = static_cast<std::uint16_t>(p);
-  } catch (...) {
-    return false;
-  }
-  return true;
-}
 
 // Bytes the server sent for one status response of this size (payload plus header and tag per
 // chunk).
@@ -83,7 +70,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   dlc::client::ClientOptions options;
-  if (!parse_host_port(server, &options.host, &options.port)) {
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
     std::cerr << "dlc_security_probe: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;
   }
