@@ -26,6 +26,7 @@
 #include "dlc/premotion_library.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
+#include "dlc_client/run_stats.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/reassembler.hpp"
 #include "dlc_server/datagram_sender.hpp"
@@ -39,22 +40,6 @@ using udp = boost::asio::ip::udp;
 
 double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double rank = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(rank));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  if (!(f >> a >> b >> c)) return "-";
-  return a + " " + b + " " + c;
 }
 
 // Receives datagrams on its own thread like the robot client does (poll, then drain), opens and
@@ -172,7 +157,7 @@ int main(int argc, char** argv) {
                          "open_reassemble", "burst_loopback", "parse",     "verify"};
   std::map<std::string, std::vector<double>> times;
   std::vector<std::size_t> chunk_counts, byte_counts;
-  const std::string load_before = load_average();
+  const std::string load_before = dlc::client::load_average();
   std::ofstream csv_rows;
   std::filesystem::create_directories(out_dir);
   csv_rows.open(out_dir + "/transport_bench.csv");
@@ -265,11 +250,12 @@ int main(int argc, char** argv) {
   s << "part (ms)              p50      p90      p99      max\n";
   for (const char* p : parts) {
     const auto& v = times[p];
-    std::snprintf(buf, sizeof buf, "%-18s %8.3f %8.3f %8.3f %8.3f\n", p, percentile(v, 0.5),
-                  percentile(v, 0.9), percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+    std::snprintf(buf, sizeof buf, "%-18s %8.3f %8.3f %8.3f %8.3f\n", p,
+                  dlc::client::percentile(v, 0.5), dlc::client::percentile(v, 0.9),
+                  dlc::client::percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
     s << buf;
   }
-  s << "machine load    " << load_before << " before, " << load_average() << " after ("
+  s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores)\n";
   s << "results         " << out_dir << "/transport_bench.csv\n";
   std::ofstream(out_dir + "/summary.txt") << s.str();

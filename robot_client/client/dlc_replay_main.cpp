@@ -20,6 +20,7 @@
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
+#include "dlc_client/run_stats.hpp"
 #include "dlc_protocol/host_port.hpp"
 #include "dlc_protocol/key_file.hpp"
 
@@ -45,23 +46,6 @@ struct Row {
   double first_chunk_ms = 0, to_first_chunk_ms = 0, rest_chunks_ms = 0, decode_ms = 0,
          verify_ms = 0;
 };
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double rank = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(rank));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-// The first three fields of /proc/loadavg ("-" where there is none).
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  if (!(f >> a >> b >> c)) return "-";
-  return a + " " + b + " " + c;
-}
 
 }  // namespace
 
@@ -144,7 +128,7 @@ int main(int argc, char** argv) {
       offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }
 
-  const std::string load_before = load_average();
+  const std::string load_before = dlc::client::load_average();
   std::vector<Row> rows(total);
   std::atomic<std::size_t> next{0};
   const auto start = Clock::now();
@@ -285,48 +269,49 @@ int main(int argc, char** argv) {
                 retries, acks, chunks_req, busy);
   s << buf;
   std::snprintf(buf, sizeof buf, "latency ms      p50 %.1f  p90 %.1f  p99 %.1f  max %.1f\n",
-                percentile(lat, 0.5), percentile(lat, 0.9), percentile(lat, 0.99),
+                dlc::client::percentile(lat, 0.5), dlc::client::percentile(lat, 0.9),
+                dlc::client::percentile(lat, 0.99),
                 lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end()));
   s << buf;
   std::snprintf(buf, sizeof buf,
                 "median ms       solve %.1f  queue %.1f  server encoding %.2f  transport+client "
                 "%.2f (round trip - server time)\n",
-                percentile(solve, 0.5), percentile(queue, 0.5), percentile(encode, 0.5),
-                percentile(network, 0.5));
+                dlc::client::percentile(solve, 0.5), dlc::client::percentile(queue, 0.5),
+                dlc::client::percentile(encode, 0.5), dlc::client::percentile(network, 0.5));
   s << buf;
   auto max_of = [](const std::vector<double>& v) {
     return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
   };
   std::snprintf(buf, sizeof buf, "solve ms        p50 %.1f  p90 %.1f  p99 %.1f  max %.1f\n",
-                percentile(solve, 0.5), percentile(solve, 0.9), percentile(solve, 0.99),
-                max_of(solve));
+                dlc::client::percentile(solve, 0.5), dlc::client::percentile(solve, 0.9),
+                dlc::client::percentile(solve, 0.99), max_of(solve));
   s << buf;
   std::snprintf(
       buf, sizeof buf,
       "transport ms    p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - server time)\n",
-      percentile(network, 0.5), percentile(network, 0.9), percentile(network, 0.99),
-      max_of(network));
+      dlc::client::percentile(network, 0.5), dlc::client::percentile(network, 0.9),
+      dlc::client::percentile(network, 0.99), max_of(network));
   s << buf;
   std::snprintf(
       buf, sizeof buf,
       "overhead ms     p50 %.2f  p90 %.2f  p99 %.2f  max %.2f (round trip - solve - queue: "
       "encoding + transport)\n",
-      percentile(overhead, 0.5), percentile(overhead, 0.9), percentile(overhead, 0.99),
-      max_of(overhead));
+      dlc::client::percentile(overhead, 0.5), dlc::client::percentile(overhead, 0.9),
+      dlc::client::percentile(overhead, 0.99), max_of(overhead));
   s << buf;
   std::snprintf(buf, sizeof buf,
                 "  split p50/p99 first chunk %.2f/%.2f (server serialization + first datagram), "
                 "other chunks %.2f/%.2f\n",
-                percentile(to_first, 0.5), percentile(to_first, 0.99), percentile(rest, 0.5),
-                percentile(rest, 0.99));
+                dlc::client::percentile(to_first, 0.5), dlc::client::percentile(to_first, 0.99),
+                dlc::client::percentile(rest, 0.5), dlc::client::percentile(rest, 0.99));
   s << buf;
   std::snprintf(
       buf, sizeof buf,
       "client ms       p50/p99 decode %.2f/%.2f  verify %.2f/%.2f (after the round trip)\n",
-      percentile(decode, 0.5), percentile(decode, 0.99), percentile(verify, 0.5),
-      percentile(verify, 0.99));
+      dlc::client::percentile(decode, 0.5), dlc::client::percentile(decode, 0.99),
+      dlc::client::percentile(verify, 0.5), dlc::client::percentile(verify, 0.99));
   s << buf;
-  s << "machine load    " << load_before << " before, " << load_average() << " after ("
+  s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores; 1, 5, 15 min load averages)\n";
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
   s << buf;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "dlc_client/plan_conversion.hpp"
+#include "dlc_client/run_stats.hpp"
 #include "dlc_fault/fault_proxy.hpp"
 #include "dlc_fault/plan_identity.hpp"
 #include "dlc_protocol/framing.hpp"
@@ -39,15 +40,6 @@ std::uint64_t rejected_datagrams(const dlc::protocol::DropCounters& d) {
         DropReason::oversize, DropReason::bad_tag, DropReason::replay, DropReason::bad_chunk_index})
     n += d.get(r);
   return n;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double rank = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(rank));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 }  // namespace
@@ -91,7 +83,7 @@ double MixResult::latency_percentile(double p) const {
   std::vector<double> v;
   for (const auto& r : requests)
     if (r.equal) v.push_back(r.latency_ms);
-  return percentile(v, p);
+  return dlc::client::percentile(v, p);
 }
 
 std::vector<dlc::v1::PlanResponse> fetch_references(const dlc::client::ClientOptions& client,
