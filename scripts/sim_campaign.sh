@@ -4,6 +4,7 @@
 # the simulator; prints one line per jump and a landed-rate summary per motion.
 #   scripts/sim_campaign.sh [N=10] [OUT_DIR=build/sim_campaign] [extra dlc_plan flags...]
 #   MOTIONS="side_jump side_flip" scripts/sim_campaign.sh 20    # a subset
+#   SIM_FLAGS="--landing-hold 0.05" scripts/sim_campaign.sh 20  # extra dlc_sim run flags
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
@@ -18,7 +19,7 @@ for motion in $motions; do
     plan="$out/${motion}_$i.json"
     target="$(build/bin/dlc_plan --motion "$motion" --random-target "$i" --seed "$i" \
       ${extra[@]+"${extra[@]}"} --out "$plan" | grep '^target' | sed 's/^target *//' || true)"
-    result="$(build/bin/dlc_sim run "$plan" --frames 0 --out "$out/${motion}_$i" || true)"
+    result="$(build/bin/dlc_sim run "$plan" --frames 0 ${SIM_FLAGS:-} --out "$out/${motion}_$i" || true)"
     verdict="$(grep '^landed' <<<"$result" | sed 's/^landed *//')"
     err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"
     case "$verdict" in yes*) landed=$((landed + 1)) ;; esac

@@ -262,7 +262,10 @@ JointCommand JumpController::update(const SensorData& s) {
     }
 
     if (mode_ == ControllerMode::landing) {
-      const double aq = lowpass_gain(params_.landing_q_cutoff_hz, h);
+      const double since_touchdown = s.time - st.t0 - st.playing->duration();
+      const double aq = since_touchdown < params_.landing_hold_s
+                            ? 0.0
+                            : lowpass_gain(params_.landing_q_cutoff_hz, h);
       const double at = lowpass_gain(params_.landing_tau_cutoff_hz, h);
       for (int j = 0; j < kJoints; ++j) {
         const int k = j % 3;

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   run->add_option("--kd-track", options.kd_track, "tracking damping, N·m·s/rad");
   run->add_option("--kp-land", options.kp_land, "landing stiffness, N·m/rad");
   run->add_option("--kd-land", options.kd_land, "landing damping, N·m·s/rad");
+  run->add_option("--landing-hold", options.landing_hold,
+                  "s the legs hold the touchdown pose before folding to the stand");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
   try {

@@ -179,6 +179,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   override_gain(params.kd_track, opt.kd_track);
   override_gain(params.kp_land, opt.kp_land);
   override_gain(params.kd_land, opt.kd_land);
+  if (opt.landing_hold >= 0) params.landing_hold_s = opt.landing_hold;
   robot::JumpController controller(params);
   controller.publish(plan);
 

@@ -37,7 +37,11 @@ struct ControllerParameters {
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};
   std::array<double, 3> kd_land{3.0, 3.0, 3.0};
-  double landing_q_cutoff_hz = 4.0;     // low-pass on the landing joint targets
+  double landing_q_cutoff_hz = 4.0;  // low-pass on the landing joint targets
+  // The landing targets stay at the plan's touchdown pose this long before the filter moves them
+  // to landing_pose: a robot that flies a little higher than planned touches down late, and legs
+  // already folding towards the stand pose would meet the ground with the knees (two-leg jump).
+  double landing_hold_s = 0.0;
   double landing_tau_cutoff_hz = 10.0;  // low-pass on the commanded torque after touchdown
                                         // (a cutoff <= 0 disables that filter)
   // Where the landing controller settles (stand pose), within the plan's joint range (checked at

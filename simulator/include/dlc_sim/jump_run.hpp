@@ -28,6 +28,7 @@ struct RunOptions {
   // Controller gains (the rest of the controller parameters keep their defaults); negative =
   // keep the controller's default.
   double kp_track = -1, kd_track = -1, kp_land = -1, kd_land = -1;
+  double landing_hold = -1;  // s; negative: the controller's default
 };
 
 struct TrajectoryPoint {
