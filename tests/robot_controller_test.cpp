@@ -860,6 +860,36 @@ TEST_CASE("JumpController: landing starts without a torque step and settles at l
       CHECK(cmds.back().second.tau[j] ==
             Approx(p.kp_land[j % 3] * (q_last[j] - q_hold[j])).margin(1e-6));
   }
+  SECTION("landing_hold_s keeps the target at the touchdown pose, then the filter runs") {
+    ControllerParameters p = test_params();
+    p.landing_tau_cutoff_hz = 0;
+    p.landing_hold_s = 0.05;
+    const Joints q_hold = per_joint(kStand);
+    double tl = 0;
+    std::vector<std::pair<double, JointCommand>> cmds;
+    land(p, kDt, q_hold, 0.3, &tl, &cmds);
+    int held = 0, moved = 0;
+    for (const auto& [t, cmd] : cmds) {
+      const double since = t - plan->duration();
+      for (int j = 0; j < kJoints; ++j) {
+        const double at_touchdown = p.kp_land[j % 3] * (q_last[j] - q_hold[j]);
+        INFO("t " << t << " joint " << j);
+        if (since < p.landing_hold_s - 1e-9)
+          REQUIRE(cmd.tau[j] == Approx(at_touchdown).margin(1e-9));
+      }
+      if (since < p.landing_hold_s - 1e-9) ++held;
+      if (since > p.landing_hold_s + 0.1) {
+        ++moved;
+        // The target has moved most of the way to landing_pose by then.
+        for (int j = 0; j < kJoints; ++j)
+          if (std::abs(q_last[j] - p.landing_pose[j]) > 0.05)
+            CHECK(std::abs(cmd.tau[j] - p.kp_land[j % 3] * (p.landing_pose[j] - q_hold[j])) <
+                  0.2 * std::abs(p.kp_land[j % 3] * (q_last[j] - p.landing_pose[j])));
+      }
+    }
+    CHECK(held >= 20);
+    CHECK(moved > 0);
+  }
   SECTION("the target filter runs on the actual period") {
     ControllerParameters p = test_params();
     p.landing_tau_cutoff_hz = 0;  // no torque filter: the command shows the target directly
