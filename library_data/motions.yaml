@@ -30,6 +30,8 @@
 # swing:      leg swing in the air as shares of each leg's time in the air: tuck, hold, extend
 #             (the rest held at the landing pose) (optional; default 0.4, 0, 0.4)
 # landing_foot_lead: s, landing feet touch down speed·lead ahead of their hips (optional)
+# obstacle_clearance: m kept between the robot (body box, leg points) and the obstacles (optional,
+#             default 0): room for the difference between the planned and the flown trajectory
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -45,7 +47,7 @@ motions:
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
   window_jump:
-    description: forward jump through a window in a wall 0.44 m ahead (opening 0.12-0.52 m; the paper's 0.3 m is not reached)
+    description: forward jump through a window in a wall 0.44 m ahead (opening 0.09-0.55 m, planned with 2.5 cm clearance; the paper's 0.3 m is not reached)
     schedule: four_then_four  # both pairs push to the end: the body leaves level, not nose-up
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, four_feet]
@@ -59,13 +61,17 @@ motions:
     range: {u: [0.88, 0.95], z: [0.25, 0.30], theta: [0.0, 0.0]}
     default: {x: 0.9, z: 0.28, pitch: 0.0}
     obstacles:  # a wall 5 cm thick: below the sill and above the lintel
-      - {u: [0.44, 0.49], z: [-0.1, 0.12]}
-      - {u: [0.44, 0.49], z: [0.52, 1.50]}
+      - {u: [0.44, 0.49], z: [-0.1, 0.09]}
+      - {u: [0.44, 0.49], z: [0.55, 1.50]}
     swing:  # hold the fold while the wall passes under the legs (with the default shares: 50 %)
       tuck: 0.25
       hold: 0.5
       extend: 0.25
     energy_ref: 50
+    # The simulated robot flies 1-3 cm higher and lands 5-18 cm shorter than the rigid-body plan
+    # (its feet creep backwards in the push): with plans that only just clear the wall (0.12-0.52 m
+    # window, no clearance) 8 of 20 landed, with 2.5 cm clearance in this window 18 of 20.
+    obstacle_clearance: 0.025
   rear_jump:
     description: backward jump, front legs push last (the front jump mirrored)
     schedule: four_then_front

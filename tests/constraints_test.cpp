@@ -153,6 +153,36 @@ TEST_CASE("group 5: the terrain's desk and obstacles count as ground", "[constra
   CHECK(dlc::body_clearance_violation(g.ctx, s) == 0.0);
 }
 
+TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obstacles",
+          "[constraints]") {
+  Fixture f;
+  // A bar whose underside is 2 cm above the top of the level body box (half height 0.05 m).
+  f.setup.terrain.obstacles = {{{-0.05, 0.05}, {0.57, 0.7}}};
+  dlc::RobotState s;
+  s.com.pos = {0.0, 0.5, 0};
+  s.R = dlc::pitch_rotation(0);
+  CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
+  f.setup.obstacle_clearance = 0.015;
+  CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
+  f.setup.obstacle_clearance = 0.03;  // 1 cm short of it
+  CHECK(dlc::body_clearance_violation(f.ctx, s) == Approx(0.01 / 0.05).margin(1e-9));
+
+  // A swing foot 5 cm from a wall face: clear with the leg radius (2 cm) and up to 3 cm more.
+  Fixture g;
+  g.setup.terrain.obstacles = {{{0.35, 0.4}, {0.0, 0.5}}};
+  dlc::LegState leg;
+  leg.contact = false;
+  leg.q = g.model.tuck_joints;
+  leg.hip = {0.2, 0, 0.35};
+  leg.knee = {0.25, 0, 0.3};
+  leg.foot = {0.3, 0, 0.25};
+  CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
+  g.setup.obstacle_clearance = 0.025;
+  CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
+  g.setup.obstacle_clearance = 0.04;
+  CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
+}
+
 TEST_CASE("fitness: a higher group always outweighs every lower one; feasible is below 1",
           "[constraints]") {
   dlc::Evaluation feasible;

@@ -76,7 +76,7 @@ double swing_leg_violation(const ConstraintContext& c, const LegState& leg) {
   const Terrain& t = c.setup->terrain;
   const JumpPlane& plane = c.setup->plane;
   auto depth = [&](const Eigen::Vector3d& p) {
-    return terrain_penetration(t, plane.u_of(p), p.z(), kLegRadius);
+    return terrain_penetration(t, plane.u_of(p), p.z(), kLegRadius + c.setup->obstacle_clearance);
   };
   // Feet may touch the ground exactly at lift-off and touchdown: a 2 mm tolerance.
   v += (over(depth(leg.foot), 0.002) + depth(leg.knee)) / kLengthScale;
@@ -102,7 +102,8 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
     below = std::max(below, over(t.ground_height(u), p.z()));
     silhouette.emplace_back(u, p.z());
   }
-  return (below + polygon_obstacle_penetration(t, silhouette)) / kLengthScale;
+  return (below + polygon_obstacle_penetration(t, silhouette, c.setup->obstacle_clearance)) /
+         kLengthScale;
 }
 
 double leg_power(const LegState& leg) {

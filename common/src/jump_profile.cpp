@@ -215,6 +215,7 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
   out->base_plane = motion.plane;
   out->swing_tuck = motion.swing_tuck;
   out->swing_hold = motion.swing_hold;
+  out->obstacle_clearance = motion.obstacle_clearance;
   out->swing_extend = motion.swing_extend;
   out->mirrored = r.mirrored;
   out->target = request.target;

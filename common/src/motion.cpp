@@ -166,6 +166,11 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["landing_foot_lead"])
         m.landing_foot_lead = number(n["landing_foot_lead"], path, where + "landing_foot_lead");
+      if (n["obstacle_clearance"]) {
+        m.obstacle_clearance = number(n["obstacle_clearance"], path, where + "obstacle_clearance");
+        if (!(m.obstacle_clearance >= 0 && m.obstacle_clearance < 0.2))
+          fail(path, "'" + where + "obstacle_clearance' must be in [0, 0.2) m");
+      }
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");

@@ -109,7 +109,8 @@ double terrain_penetration(const Terrain& t, double u, double z, double r) {
   return depth;
 }
 
-double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::Vector2d>& pts) {
+double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::Vector2d>& pts,
+                                    double margin) {
   if (t.obstacles.empty() || pts.empty()) return 0.0;
   const std::vector<Eigen::Vector2d> hull = convex_hull(pts);
   std::vector<Eigen::Vector2d> axes = {{1, 0}, {0, 1}};
@@ -119,8 +120,9 @@ double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::V
   }
   double total = 0;
   for (const Obstacle& o : t.obstacles) {
-    const std::vector<Eigen::Vector2d> box = {
-        {o.u.min, o.z.min}, {o.u.max, o.z.min}, {o.u.max, o.z.max}, {o.u.min, o.z.max}};
+    const double u0 = o.u.min - margin, u1 = o.u.max + margin;
+    const double z0 = o.z.min - margin, z1 = o.z.max + margin;
+    const std::vector<Eigen::Vector2d> box = {{u0, z0}, {u1, z0}, {u1, z1}, {u0, z1}};
     double depth = 1e300;
     for (const auto& axis : axes) depth = std::min(depth, overlap(hull, box, axis));
     total += std::max(0.0, depth);

@@ -65,6 +65,7 @@ struct JumpSetup {
   PlanarState target_plane;  // the same in plane coordinates
   // Leg swing shares of the time in the air (MotionSpec::swing_*).
   double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
+  double obstacle_clearance = 0.0;  // MotionSpec::obstacle_clearance
 
   // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
   // mirror image; coronal plane: the same joint motion at the other end of the body); all four

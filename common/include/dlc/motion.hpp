@@ -71,6 +71,9 @@ struct MotionSpec {
   // s: how far ahead of the hips (per m/s of touchdown speed) the landing feet go, when the
   // motion needs other than the robot's default (a sideways landing has a narrow support base).
   std::optional<double> landing_foot_lead;
+  // m kept between the robot (body box, leg points) and the obstacles, beyond contact: room for
+  // the difference between the planned and the flown trajectory (constraint group 5).
+  double obstacle_clearance = 0.0;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // A platform or window motion: planned for its own terrain or obstacles, so it has no entries in

@@ -43,8 +43,9 @@ std::vector<Obstacle> load_obstacles_json(const std::string& path);
 // obstacle_margin inflates the obstacles (a point with a radius).
 double terrain_penetration(const Terrain& terrain, double u, double z, double obstacle_margin = 0);
 // Penetration depth of a convex polygon (plane coordinates, any vertex order) into the obstacle
-// rectangles: the smallest overlap over the separating axes, summed over obstacles.
-double polygon_obstacle_penetration(const Terrain& terrain,
-                                    const std::vector<Eigen::Vector2d>& pts);
+// rectangles (each grown by `obstacle_margin` on every side): the smallest overlap over the
+// separating axes, summed over obstacles.
+double polygon_obstacle_penetration(const Terrain& terrain, const std::vector<Eigen::Vector2d>& pts,
+                                    double obstacle_margin = 0);
 
 }  // namespace dlc
