@@ -142,6 +142,7 @@ motions:
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
     landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
+    max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base (simulator: 17 -> 18 of 20)
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal
