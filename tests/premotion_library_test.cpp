@@ -304,6 +304,29 @@ TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations tha
   CHECK(warm_generations < cold_generations);
 }
 
+TEST_CASE("Warm start: a mirrored request uses the entry of the same plane target",
+          "[library][planner]") {
+  const dlc::PremotionLibrary& lib = shipped();
+  // The library's side jumps go to the left (y >= 0); a jump to the right is the mirror image.
+  dlc::Target right = dlc_test::context().catalogue.get("side_jump").default_target;
+  right.y = -0.3;
+  right.z = 0.28;
+  REQUIRE_FALSE(lib.nearest("side_jump", right, 0.05));  // no entry near the world target
+  dlc::Target left = right;
+  left.y = 0.3;
+  const dlc::LibraryEntry* mirror = lib.nearest("side_jump", left, 0.05);
+  REQUIRE(mirror);
+  const dlc::Plan warm = plan("side_jump", right, &lib, &dlc_test::pool());
+  const dlc::Plan cold = plan("side_jump", right, nullptr, &dlc_test::pool());
+  CHECK(warm.setup.mirrored);
+  CHECK(warm.stats.warm_start);
+  CHECK(warm.stats.library_entry == mirror->id);
+  CHECK(warm.feasible);
+  CHECK(warm.target.y == Approx(-0.3));  // planned for the request, not for the entry
+  INFO("warm " << warm.stats.generations << " cold " << cold.stats.generations);
+  CHECK(warm.stats.generations < cold.stats.generations);
+}
+
 TEST_CASE("Warm start: beyond the threshold the planner starts cold; the plan file says which",
           "[library][planner]") {
   dlc::PremotionLibrary lib(shipped().header());

@@ -75,9 +75,27 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   };
   const LibraryEntry* entry = nullptr;
   double entry_distance = 0;
-  if (params.warm_start.library)
-    entry = params.warm_start.library->nearest(motion_name, target, params.warm_start.threshold,
-                                               &entry_distance);
+  if (params.warm_start.library) {
+    // D_res is in plane coordinates, so an entry serves every plane with the same plane target:
+    // the request's own target, and the same plane target in the base plane and in its mirror
+    // (a side jump to the right, y = −0.3, starts from the entry of the jump to the left,
+    // y = 0.3; a turned jump from the one along the body axis). The nearest of them is used.
+    const PlanarState& pt = setup.target_plane;
+    std::vector<Target> lookups{target};
+    for (bool mirrored : {false, true})
+      if (!mirrored || motion.mirror)
+        lookups.push_back(world_target(motion, base_plane(motion.plane, mirrored), mirrored, pt.x,
+                                       pt.z, pt.theta, target.apex));
+    for (const Target& lookup : lookups) {
+      double d = 0;
+      const LibraryEntry* e =
+          params.warm_start.library->nearest(motion_name, lookup, params.warm_start.threshold, &d);
+      if (e && (!entry || d < entry_distance)) {
+        entry = e;
+        entry_distance = d;
+      }
+    }
+  }
   optim::DeResult result;
   std::size_t generations = 0, evaluations = 0;
   std::vector<double> history;
