@@ -11,10 +11,12 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 
 #include "dlc.pb.h"
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/framing.hpp"
 #include "dlc_server/plan_encoding.hpp"
@@ -229,6 +231,9 @@ void request_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
   r.mutable_target()->set_pitch(0);
   r.set_deadline_ms(500);
   write(dir, "front_jump_target", r.SerializeAsString());
+  r.set_trajectory_encoding(dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
+  write(dir, "front_jump_target_compact", r.SerializeAsString());
+  r.set_trajectory_encoding(dlc::v1::TRAJECTORY_ENCODING_SAMPLES);
 
   r.Clear();
   r.set_request_id(id++);
@@ -274,6 +279,23 @@ void request_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
 
 // ---- fuzz_response -----------------------------------------------------------------------------
 
+// r with its samples as a compact trajectory (TRAJECTORY_ENCODING_COMPACT_V1), from their floats.
+dlc::v1::PlanResponse compact_of(dlc::v1::PlanResponse r) {
+  dlc::compact::Samples s;
+  for (const auto& x : r.trajectory().samples()) {
+    s.t.push_back(x.t());
+    s.contact_mask.push_back(x.contact_mask());
+    for (const auto* field : {&x.q(), &x.qd(), &x.tau_ff(), &x.com_pos(), &x.com_vel(),
+                              &x.com_rpy(), &x.com_omega(), &x.foot_pos()})
+      for (const float v : *field) s.values.push_back(v);
+  }
+  auto* tr = r.mutable_trajectory();
+  const std::string e = dlc::compact::encode(s, tr->dt(), tr->mutable_compact());
+  if (!e.empty()) throw std::runtime_error("compact seed: " + e);
+  tr->clear_samples();
+  return r;
+}
+
 void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
   const std::string motion = "vertical_jump";
   dlc::PlannerParameters params;
@@ -294,7 +316,10 @@ void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
     auto* samples = r.mutable_trajectory()->mutable_samples();
     samples->DeleteSubrange(keep, samples->size() - keep);
     write(dir, motion + "_first_" + std::to_string(keep) + "_samples", r.SerializeAsString());
+    write(dir, motion + "_first_" + std::to_string(keep) + "_samples_compact",
+          compact_of(r).SerializeAsString());
   }
+  write(dir, motion + "_compact", compact_of(full).SerializeAsString());
   dlc::v1::PlanResponse r = full;
   auto* samples = r.mutable_trajectory()->mutable_samples();
   samples->DeleteSubrange(0, samples->size() - 3);  // the last three: off the grid from t = 0

@@ -4,7 +4,7 @@ add_library(dlc_server_core STATIC
   src/request_mapping.cpp src/plan_encoding.cpp src/planner_solver.cpp src/datagram_sender.cpp
   src/plan_server.cpp)
 target_include_directories(dlc_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dlc_server_core PUBLIC dlc_common dlc_protocol dlc_proto Boost::headers
+target_link_libraries(dlc_server_core PUBLIC dlc_common dlc_protocol dlc_proto dlc_trajectory_codec Boost::headers
                                              Threads::Threads yaml-cpp)
 
 add_executable(dlc_server src/main.cpp)

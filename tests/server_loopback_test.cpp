@@ -31,32 +31,103 @@ using Server = dlc_test::LoopbackServer;
 
 }  // namespace
 
+// The largest |udp - offline| over the samples of two dlc.plan/1 documents, in units of the
+// allowed error of each key: half the compact encoding's step when compact (proto/README.md,
+// "Compact trajectory"), else 0, plus float32 rounding and the plan file's shortest decimal of it
+// (together at most 2^-23 relative) either way. <= 1 passes.
+double worst_error(const nlohmann::ordered_json& udp, const nlohmann::ordered_json& offline,
+                   bool compact, std::string* where) {
+  const std::pair<const char*, double> keys[] = {
+      {"q", 1e-5},       {"qd", 1e-4},      {"tau", 1e-4},       {"com_pos", 1e-5},
+      {"com_vel", 1e-4}, {"com_rpy", 1e-5}, {"com_omega", 1e-4}, {"foot_pos", 1e-5}};
+  double worst = 0;
+  if (udp.at("samples").size() != offline.at("samples").size()) {
+    *where = "sample counts differ";
+    return 1e30;
+  }
+  for (std::size_t i = 0; i < udp.at("samples").size(); ++i) {
+    const auto& a = udp.at("samples")[i];
+    const auto& b = offline.at("samples")[i];
+    if (a.at("t") != b.at("t") || a.at("contact") != b.at("contact")) {
+      *where = "sample " + std::to_string(i) + ": t or contact differ";
+      return 1e30;
+    }
+    for (const auto& [key, step] : keys) {
+      auto flat = [](const nlohmann::ordered_json& v) {
+        std::vector<double> out;
+        for (const auto& x : v) {
+          if (x.is_array())
+            for (const auto& y : x) out.push_back(y.get<double>());
+          else
+            out.push_back(x.get<double>());
+        }
+        return out;
+      };
+      const auto x = flat(a.at(key)), y = flat(b.at(key));
+      if (x.size() != y.size()) {
+        *where = "sample " + std::to_string(i) + ": " + key + " lengths differ";
+        return 1e30;
+      }
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        const double allowed = (compact ? step / 2 : 0.0) + 1.2e-7 * std::abs(y[j]) + 1e-15;
+        const double e = std::abs(x[j] - y[j]) / allowed;
+        if (e > worst) {
+          worst = e;
+          *where = "sample " + std::to_string(i) + " " + key + "[" + std::to_string(j) + "]: udp " +
+                   std::to_string(x[j]) + ", offline " + std::to_string(y[j]);
+        }
+      }
+    }
+  }
+  return worst;
+}
+
 TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader accepts",
           "[server][udp]") {
   Server s;
   dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
-  const auto ex = client.plan(vertical_jump_request());
-  REQUIRE(ex.complete);
-  const auto& r = ex.response;
-  CHECK(r.status() == dlc::v1::STATUS_OK);
-  CHECK(r.schema_version() == 1);
-  CHECK(r.motion() == "vertical_jump");
-  CHECK(r.target().apex() == Approx(0.6));
-  CHECK(r.summary().feasible());
-  CHECK(ex.chunks > 1);  // a real multi-chunk response
-  dlc::robot::JointTrajectory traj;
-  REQUIRE(dlc::client::verify_response(r, &traj) == "");
-  CHECK(traj.samples.size() == static_cast<std::size_t>(r.trajectory().samples_size()));
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const auto offline = dlc::plan_to_json(ctx.model, dlc_test::default_plan("vertical_jump"),
+                                         1.0 / ctx.model.control_rate_hz);
+  std::size_t chunks[2] = {0, 0};
+  for (const bool compact : {false, true}) {
+    INFO((compact ? "compact" : "samples"));
+    auto request = vertical_jump_request();
+    request.set_trajectory_encoding(compact ? dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1
+                                            : dlc::v1::TRAJECTORY_ENCODING_SAMPLES);
+    const auto ex = client.plan(request);
+    REQUIRE(ex.complete);
+    CHECK(ex.compact == compact);
+    const auto& r = ex.response;
+    CHECK(r.status() == dlc::v1::STATUS_OK);
+    CHECK(r.schema_version() == 1);
+    CHECK(r.motion() == "vertical_jump");
+    CHECK(r.target().apex() == Approx(0.6));
+    CHECK(r.summary().feasible());
+    CHECK(ex.chunks > 1);  // a real multi-chunk response
+    chunks[compact] = ex.chunks;
+    CHECK_FALSE(r.trajectory().has_compact());  // expanded on arrival
+    dlc::robot::JointTrajectory traj;
+    REQUIRE(dlc::client::verify_response(r, &traj) == "");
+    CHECK(traj.samples.size() == static_cast<std::size_t>(r.trajectory().samples_size()));
 
-  dlc_test::TempDir dir("loopback_plan");
-  const std::string path = dir.file("plan.json");
-  dlc_test::write_text(path, dlc::client::response_to_plan_json(r).dump(1));
-  dlc::robot::JointTrajectory loaded;
-  CHECK(dlc::robot::load_plan_file(path, &loaded) == "");
-  CHECK(loaded.samples.size() == traj.samples.size());
-  CHECK(s.server.metrics().solves == 1);
-  // Same seed, same plan as the planner called directly.
-  CHECK(r.summary().fitness() == Approx(dlc_test::default_plan("vertical_jump").fitness));
+    dlc_test::TempDir dir("loopback_plan");
+    const std::string path = dir.file("plan.json");
+    const auto doc = dlc::client::response_to_plan_json(r);
+    dlc_test::write_text(path, doc.dump(1));
+    dlc::robot::JointTrajectory loaded;
+    CHECK(dlc::robot::load_plan_file(path, &loaded) == "");
+    CHECK(loaded.samples.size() == traj.samples.size());
+    // Same seed, same plan as the planner called directly, and the samples the robot gets within
+    // the encoding's stated error of the offline plan file's (float32 only, or half a step).
+    CHECK(r.summary().fitness() == Approx(dlc_test::default_plan("vertical_jump").fitness));
+    std::string where;
+    const double worst = worst_error(doc, offline, compact, &where);
+    INFO("worst " << worst << " of the allowed error at " << where);
+    CHECK(worst <= 1.0);
+  }
+  CHECK(s.server.metrics().solves == 2);
+  CHECK(chunks[1] * 3 < chunks[0]);  // compact: under a third of the datagrams
 }
 
 TEST_CASE("loopback: a client with the wrong key gets no answer and the drop is counted",

@@ -3,7 +3,7 @@
 add_library(dlc_client_core STATIC src/plan_client.cpp src/plan_conversion.cpp
                                    src/request_log.cpp src/obstacle_file.cpp src/run_stats.cpp)
 target_include_directories(dlc_client_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dlc_client_core PUBLIC dlc_protocol dlc_proto dlc_robot Boost::headers
+target_link_libraries(dlc_client_core PUBLIC dlc_protocol dlc_proto dlc_trajectory_codec dlc_robot Boost::headers
                                              Threads::Threads)
 
 add_executable(dlc_client dlc_client_main.cpp)

@@ -119,7 +119,7 @@ void print_status(const dlc::v1::StatusResponse& s) {
 int main(int argc, char** argv) {
   CLI::App app{"DLC robot client: request a jump plan from dlc_server"};
   app.require_subcommand(1);
-  std::string server, key_file, motion, out, record, execute;
+  std::string server, key_file, motion, out, record, execute, encoding = "compact";
   std::optional<double> x, y, z, roll, pitch, yaw, apex;
   std::optional<std::uint64_t> seed;
   std::uint32_t deadline_ms = 0;
@@ -173,6 +173,11 @@ int main(int argc, char** argv) {
                      "plan a target outside the motion's documented range (answered infeasible, "
                      "with the violated group, when the robot cannot do it) instead of having it "
                      "refused");
+  plan_cmd
+      ->add_option("--encoding", encoding,
+                   "trajectory encoding asked for: compact (fixed-point, about 7 times fewer "
+                   "datagrams; the default) or samples (float32, as clients before it)")
+      ->check(CLI::IsMember({"compact", "samples"}));
   plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/1 JSON)");
   plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
   plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
@@ -259,6 +264,8 @@ int main(int argc, char** argv) {
   request.set_deadline_ms(deadline_ms);
   request.set_use_library(!no_library);
   request.set_beyond_range(beyond_range);
+  request.set_trajectory_encoding(encoding == "samples" ? dlc::v1::TRAJECTORY_ENCODING_SAMPLES
+                                                        : dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
   if (!record.empty()) {
     dlc::v1::RecordedRequest rec;
     rec.set_send_time_us(dlc::client::unix_time_us());
@@ -283,9 +290,10 @@ int main(int argc, char** argv) {
   std::printf("status          %s%s%s\n", dlc::client::status_name(r.status()),
               r.error().empty() ? "" : ": ", r.error().c_str());
   std::printf(
-      "transport       %.1f ms round trip, %zu chunks, %d request datagram(s), %d chunk "
-      "re-request(s) for %zu chunks, %d busy answer(s)\n",
-      ex.latency_ms, ex.chunks, ex.attempts, ex.ack_requests, ex.chunks_requested, ex.busy_answers);
+      "transport       %.1f ms round trip, %zu chunks (%zu bytes, %s), %d request datagram(s), %d "
+      "chunk re-request(s) for %zu chunks, %d busy answer(s)\n",
+      ex.latency_ms, ex.chunks, ex.bytes, ex.compact ? "compact" : "samples", ex.attempts,
+      ex.ack_requests, ex.chunks_requested, ex.busy_answers);
   if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
   if (r.status() == dlc::v1::STATUS_BUSY) return 4;
   std::printf("motion          %s\n", r.motion().c_str());

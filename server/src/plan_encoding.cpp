@@ -2,6 +2,7 @@
 
 #include "dlc/constraints.hpp"
 #include "dlc/plan_file.hpp"
+#include "dlc_proto/compact_trajectory.hpp"
 
 namespace dlc::server {
 namespace {
@@ -90,10 +91,35 @@ void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
   for (const Eigen::Vector3d& foot : in.foot_pos) add_floats(foot, feet);
 }
 
+// The samples' numbers as doubles, in the compact encoding's channel order.
+dlc::compact::Samples plain_samples(const std::vector<PlanSample>& samples) {
+  dlc::compact::Samples out;
+  out.t.reserve(samples.size());
+  out.contact_mask.reserve(samples.size());
+  out.values.resize(samples.size() * dlc::compact::kChannels);
+  double* v = out.values.data();
+  auto put = [&v](const auto& a, int n) {
+    for (int i = 0; i < n; ++i) *v++ = a[i];
+  };
+  for (const PlanSample& s : samples) {
+    out.t.push_back(s.t);
+    out.contact_mask.push_back(contact_mask(s.contact));
+    put(s.q, 3 * kLegs);
+    put(s.qd, 3 * kLegs);
+    put(s.tau, 3 * kLegs);
+    put(s.com_pos, 3);
+    put(s.com_vel, 3);
+    put(s.com_rpy, 3);
+    put(s.com_omega, 3);
+    for (const Eigen::Vector3d& foot : s.foot_pos) put(foot, 3);
+  }
+  return out;
+}
+
 }  // namespace
 
 void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
-                 dlc::v1::PlanResponse* out) {
+                 dlc::v1::PlanResponse* out, dlc::v1::TrajectoryEncoding encoding) {
   out->set_motion(plan.motion);
   const Target& t = plan.target;
   auto* target = out->mutable_target();
@@ -117,6 +143,12 @@ void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
   auto* trajectory = out->mutable_trajectory();
   trajectory->set_dt(dt);
   const std::vector<PlanSample> samples = plan_samples(model, plan, dt);
+  // Compact when asked for; a plan it cannot carry (a value not finite or out of its range) goes
+  // as samples, which the client's verification then refuses with the sample and the value.
+  if (encoding == dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1 && !samples.empty() &&
+      dlc::compact::encode(plain_samples(samples), dt, trajectory->mutable_compact()).empty())
+    return;
+  trajectory->clear_compact();
   trajectory->mutable_samples()->Reserve(static_cast<int>(samples.size()));
   for (const PlanSample& s : samples) encode_sample(s, trajectory->add_samples());
 }

@@ -45,7 +45,8 @@ SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_
       return bad_request(e.what());
     }
     dlc::v1::PlanResponse response;
-    encode_plan(ctx.model, plan, 1.0 / ctx.model.control_rate_hz, &response);
+    encode_plan(ctx.model, plan, 1.0 / ctx.model.control_rate_hz, &response,
+                request.trajectory_encoding());
     response.mutable_summary()->set_stop_reason(plan.stats.stop_reason);
     if (plan.feasible) {
       response.set_status(dlc::v1::STATUS_OK);

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <stdexcept>
 
+#include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
 
 namespace dlc::client {
@@ -171,6 +172,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
       }
       stats->complete = true;
       stats->latency_ms = ms_between(start, Clock::now());
+      stats->bytes = m->bytes.size();
       if (reply_type == MessageType::plan_response) {
         dlc::v1::ChunkAck ack;
         ack.set_request_id(id);
@@ -233,7 +235,12 @@ PlanExchange PlanClient::plan(dlc::v1::PlanRequest request) {
   if (!out.response.ParseFromString(*bytes)) {
     out.complete = false;
     out.error = "the response does not parse as a PlanResponse";
+    return out;
   }
+  // A compact trajectory becomes samples here, so every reader sees one form. One that does not
+  // decode stays compact and verify_response refuses it with the reason.
+  out.compact = out.response.trajectory().has_compact();
+  dlc::compact::expand_response(&out.response);
   return out;
 }
 

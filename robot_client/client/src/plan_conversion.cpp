@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "dlc_proto/compact_trajectory.hpp"
+
 namespace dlc::client {
 namespace {
 
@@ -98,6 +100,11 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   if (st != dlc::v1::STATUS_OK && st != dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT &&
       st != dlc::v1::STATUS_DEADLINE_EXCEEDED)
     return std::string("the response carries no plan (status ") + status_name(st) + ")";
+  if (r.has_trajectory() && r.trajectory().has_compact()) {  // not expanded yet (PlanClient does)
+    dlc::v1::PlanResponse expanded = r;
+    if (std::string e = dlc::compact::expand_response(&expanded); !e.empty()) return e;
+    return verify_response(expanded, out);
+  }
   if (!r.has_trajectory() || r.trajectory().samples_size() == 0)
     return "the response has no trajectory";
   const auto& lim = r.robot();
@@ -136,6 +143,10 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
 }
 
 json response_to_plan_json(const dlc::v1::PlanResponse& r) {
+  if (r.has_trajectory() && r.trajectory().has_compact()) {
+    dlc::v1::PlanResponse expanded = r;
+    if (dlc::compact::expand_response(&expanded).empty()) return response_to_plan_json(expanded);
+  }
   json j;
   j["schema"] = "dlc.plan/1";
   j["motion"] = r.motion();

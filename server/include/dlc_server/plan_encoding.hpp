@@ -8,8 +8,11 @@
 namespace dlc::server {
 
 // Fills motion, target, summary (all but stop_reason, queue_ms and server_ms), terrain, phases,
-// robot and trajectory (samples every dt from 0 to touchdown) of out.
+// robot and trajectory (samples every dt from 0 to touchdown) of out. With
+// TRAJECTORY_ENCODING_COMPACT_V1 the samples go as Trajectory.compact (dlc::compact::encode, from
+// the doubles), unless a value cannot be encoded (not finite, out of range): then as samples.
 void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
-                 dlc::v1::PlanResponse* out);
+                 dlc::v1::PlanResponse* out,
+                 dlc::v1::TrajectoryEncoding encoding = dlc::v1::TRAJECTORY_ENCODING_SAMPLES);
 
 }  // namespace dlc::server

@@ -45,10 +45,14 @@ struct Exchange {
   int ack_requests = 0;       // ChunkAcks sent for missing chunks
   std::size_t chunks_requested = 0;
   std::size_t chunks = 0;  // chunk count of the response
+  std::size_t bytes = 0;   // size of the reassembled response message
 };
 
 struct PlanExchange : Exchange {
+  // The trajectory as samples: a compact one (TRAJECTORY_ENCODING_COMPACT_V1) is expanded on
+  // arrival; one that does not decode is left compact, for verify_response to refuse.
   dlc::v1::PlanResponse response;
+  bool compact = false;  // the trajectory arrived compact
 };
 
 struct StatusExchange : Exchange {

@@ -11,7 +11,8 @@ namespace dlc::client {
 // Empty when the response carries a playable plan: schema version 1, a status with a plan
 // (OK, INFEASIBLE_BEST_EFFORT, DEADLINE_EXCEEDED), arrays of the right length, every number
 // finite, and JointTrajectory::validate() passes (time grid, torque, speed and joint limits).
-// out receives the trajectory when it is not null.
+// out receives the trajectory when it is not null. A compact trajectory (not yet expanded by
+// PlanClient) is decoded first; one that does not decode is refused with the reason.
 std::string verify_response(const dlc::v1::PlanResponse& response,
                             dlc::robot::JointTrajectory* out);
 // The dlc.plan/1 document of a verified response (docs/plan-format.md). Not carried over the wire,
