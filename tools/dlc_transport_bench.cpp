@@ -1,12 +1,14 @@
 // dlc_transport_bench: where the time of a plan's way from the planner to the robot goes, part by
 // part, without the planner and without the server's threads: each request of a recorded log is
 // planned once, then each part is timed --runs times per plan.
-//   dlc_transport_bench [--log FILE] [--runs N] [--max-datagram N] [--out DIR]
+//   dlc_transport_bench [--log FILE] [--runs N] [--max-datagram N] [--encoding E] [--out DIR]
 // Parts: the server's encoding (planner result -> PlanResponse), for comparison the plan file's
 // JSON (the first half of the former encoding path), protobuf serialization, chunking, sealing
 // every chunk, the burst of sealed datagrams on loopback to a receiving thread that opens and
 // reassembles them (send start -> message complete), opening and reassembling alone, the client's
-// protobuf parsing and verify_response.
+// protobuf parsing (with the expansion of a compact trajectory) and verify_response. Each part is
+// timed for both trajectory encodings (samples and compact, alternating), unless --encoding names
+// one.
 // Prints p50/p90/p99/max per part and writes DIR/transport_bench.csv and DIR/summary.txt.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -27,6 +29,7 @@
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
 #include "dlc_client/run_stats.hpp"
+#include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/reassembler.hpp"
 #include "dlc_server/datagram_sender.hpp"
@@ -115,6 +118,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-datagram", max_datagram, "largest datagram (bytes, default 1400)")
       ->check(CLI::Range(132, 65507));
   app.add_option("--out", out_dir, "output directory");
+  std::string encoding = "both";
+  app.add_option("--encoding", encoding,
+                 "trajectory encoding: samples (float32), compact (COMPACT_V1) or both, "
+                 "alternating run by run (default)")
+      ->check(CLI::IsMember({"samples", "compact", "both"}));
   CLI11_PARSE(app, argc, argv);
 
   const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
@@ -155,105 +163,147 @@ int main(int argc, char** argv) {
 
   const char* parts[] = {"encode",          "plan_file_json", "serialize", "split", "seal_all",
                          "open_reassemble", "burst_loopback", "parse",     "verify"};
-  std::map<std::string, std::vector<double>> times;
-  std::vector<std::size_t> chunk_counts, byte_counts;
+  // Per encoding: the times of each part, and chunk and byte counts per plan.
+  struct Results {
+    std::map<std::string, std::vector<double>> times;
+    std::vector<std::size_t> chunk_counts, byte_counts;
+  };
+  std::vector<std::pair<std::string, dlc::v1::TrajectoryEncoding>> encodings;
+  if (encoding != "compact")
+    encodings.emplace_back("samples", dlc::v1::TRAJECTORY_ENCODING_SAMPLES);
+  if (encoding != "samples")
+    encodings.emplace_back("compact", dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
+  std::map<std::string, Results> results;
   const std::string load_before = dlc::client::load_average();
   std::ofstream csv_rows;
   std::filesystem::create_directories(out_dir);
   csv_rows.open(out_dir + "/transport_bench.csv");
-  csv_rows << "plan,motion,samples,bytes,chunks,run";
+  csv_rows << "plan,motion,encoding,samples,bytes,chunks,run";
   for (const char* p : parts) csv_rows << "," << p << "_ms";
   csv_rows << "\n";
   std::vector<std::uint8_t> sealed(max_datagram);
+  std::uint64_t message_id = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const dlc::Plan& plan = plans[k];
+    // The encodings alternate run by run, so both see the same moments of the machine's load.
     for (std::size_t run = 0; run < runs; ++run) {
-      std::map<std::string, double> t;
-      auto t0 = Clock::now();
-      dlc::v1::PlanResponse response;
-      dlc::server::encode_plan(ctx.model, plan, dt, &response);
-      t["encode"] = ms_since(t0);
-      t0 = Clock::now();
-      const auto doc = dlc::plan_to_json(ctx.model, plan, dt);
-      t["plan_file_json"] = ms_since(t0);
-      response.set_request_id(k + 1);
-      response.set_schema_version(1);
-      response.set_status(plan.feasible ? dlc::v1::STATUS_OK
-                                        : dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
-      t0 = Clock::now();
-      const std::string bytes = response.SerializeAsString();
-      t["serialize"] = ms_since(t0);
-      t0 = Clock::now();
-      const auto chunks = dlc::protocol::split_message(bytes, max_datagram);
-      t["split"] = ms_since(t0);
-      const auto count = static_cast<std::uint16_t>(chunks.size());
-      std::vector<dlc::protocol::Bytes> datagrams;
-      t0 = Clock::now();
-      for (std::uint16_t i = 0; i < count; ++i)
-        sealer.seal_into(dlc::protocol::MessageType::plan_response, k + 1, i, count,
-                         reinterpret_cast<const std::uint8_t*>(chunks[i].data()), chunks[i].size(),
-                         sealed.data());
-      t["seal_all"] = ms_since(t0);
-      for (std::uint16_t i = 0; i < count; ++i)
-        datagrams.push_back(
-            sealer.seal(dlc::protocol::MessageType::plan_response, k + 1, i, count, chunks[i]));
-      {
-        dlc::protocol::Opener opener(key, {max_datagram, 1024, 16});
-        dlc::protocol::ReassemblerOptions ro;
-        ro.max_chunk_payload = max_datagram - dlc::protocol::kOverhead;
-        dlc::protocol::Reassembler reassembler(ro);
-        dlc::protocol::DropCounters drops;
+      for (const auto& [name, enc] : encodings) {
+        Results& res = results[name];
+        std::map<std::string, double> t;
+        auto t0 = Clock::now();
+        dlc::v1::PlanResponse response;
+        dlc::server::encode_plan(ctx.model, plan, dt, &response, enc);
+        t["encode"] = ms_since(t0);
         t0 = Clock::now();
-        for (const auto& dg : datagrams)
-          if (const auto d = opener.open(dg.data(), dg.size(), drops))
-            reassembler.add(*d, t0, drops);
-        t["open_reassemble"] = ms_since(t0);
-      }
-      t0 = Clock::now();
-      sender.send(send_socket.native_handle(), to.data(), static_cast<socklen_t>(to.size()), sealer,
-                  dlc::protocol::MessageType::plan_response, k + 1, chunks);
-      const auto done = receiver.wait_complete();
-      t["burst_loopback"] = std::chrono::duration<double, std::milli>(done - t0).count();
-      dlc::v1::PlanResponse parsed;
-      t0 = Clock::now();
-      parsed.ParseFromString(bytes);
-      t["parse"] = ms_since(t0);
-      t0 = Clock::now();
-      const std::string err = dlc::client::verify_response(parsed, nullptr);
-      t["verify"] = ms_since(t0);
-      if (run == 0 && !err.empty() && plan.feasible)
-        std::fprintf(stderr, "dlc_transport_bench: plan %zu does not verify: %s\n", k, err.c_str());
-      csv_rows << k << "," << plan.motion << "," << response.trajectory().samples_size() << ","
-               << bytes.size() << "," << count << "," << run;
-      for (const char* p : parts) {
-        times[p].push_back(t[p]);
-        csv_rows << "," << t[p];
-      }
-      csv_rows << "\n";
-      if (run == 0) {
-        chunk_counts.push_back(count);
-        byte_counts.push_back(bytes.size());
+        const auto doc = dlc::plan_to_json(ctx.model, plan, dt);
+        t["plan_file_json"] = ms_since(t0);
+        const std::uint64_t id = ++message_id;
+        response.set_request_id(id);
+        response.set_schema_version(1);
+        response.set_status(plan.feasible ? dlc::v1::STATUS_OK
+                                          : dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+        t0 = Clock::now();
+        const std::string bytes = response.SerializeAsString();
+        t["serialize"] = ms_since(t0);
+        t0 = Clock::now();
+        const auto chunks = dlc::protocol::split_message(bytes, max_datagram);
+        t["split"] = ms_since(t0);
+        const auto count = static_cast<std::uint16_t>(chunks.size());
+        std::vector<dlc::protocol::Bytes> datagrams;
+        t0 = Clock::now();
+        for (std::uint16_t i = 0; i < count; ++i)
+          sealer.seal_into(dlc::protocol::MessageType::plan_response, id, i, count,
+                           reinterpret_cast<const std::uint8_t*>(chunks[i].data()),
+                           chunks[i].size(), sealed.data());
+        t["seal_all"] = ms_since(t0);
+        for (std::uint16_t i = 0; i < count; ++i)
+          datagrams.push_back(
+              sealer.seal(dlc::protocol::MessageType::plan_response, id, i, count, chunks[i]));
+        {
+          dlc::protocol::Opener opener(key, {max_datagram, 1024, 16});
+          dlc::protocol::ReassemblerOptions ro;
+          ro.max_chunk_payload = max_datagram - dlc::protocol::kOverhead;
+          dlc::protocol::Reassembler reassembler(ro);
+          dlc::protocol::DropCounters drops;
+          t0 = Clock::now();
+          for (const auto& dg : datagrams)
+            if (const auto d = opener.open(dg.data(), dg.size(), drops))
+              reassembler.add(*d, t0, drops);
+          t["open_reassemble"] = ms_since(t0);
+        }
+        t0 = Clock::now();
+        sender.send(send_socket.native_handle(), to.data(), static_cast<socklen_t>(to.size()),
+                    sealer, dlc::protocol::MessageType::plan_response, id, chunks);
+        const auto done = receiver.wait_complete();
+        t["burst_loopback"] = std::chrono::duration<double, std::milli>(done - t0).count();
+        // Parsing as PlanClient::plan does it: protobuf, then a compact trajectory expanded.
+        dlc::v1::PlanResponse parsed;
+        t0 = Clock::now();
+        parsed.ParseFromString(bytes);
+        const std::string expand_error = dlc::compact::expand_response(&parsed);
+        t["parse"] = ms_since(t0);
+        t0 = Clock::now();
+        const std::string err = dlc::client::verify_response(parsed, nullptr);
+        t["verify"] = ms_since(t0);
+        if (run == 0 && (!err.empty() || !expand_error.empty()) && plan.feasible)
+          std::fprintf(stderr, "dlc_transport_bench: plan %zu (%s) does not verify: %s%s\n", k,
+                       name.c_str(), expand_error.c_str(), err.c_str());
+        csv_rows << k << "," << plan.motion << "," << name << ","
+                 << parsed.trajectory().samples_size() << "," << bytes.size() << "," << count << ","
+                 << run;
+        for (const char* p : parts) {
+          res.times[p].push_back(t[p]);
+          csv_rows << "," << t[p];
+        }
+        csv_rows << "\n";
+        if (run == 0) {
+          res.chunk_counts.push_back(count);
+          res.byte_counts.push_back(bytes.size());
+        }
       }
     }
   }
   std::ostringstream s;
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "plans           %zu (%s), %zu runs each, max datagram %zu B, chunks %zu..%zu, "
-                "%zu..%zu bytes\n",
-                plans.size(), log.c_str(), runs, max_datagram,
-                *std::min_element(chunk_counts.begin(), chunk_counts.end()),
-                *std::max_element(chunk_counts.begin(), chunk_counts.end()),
-                *std::min_element(byte_counts.begin(), byte_counts.end()),
-                *std::max_element(byte_counts.begin(), byte_counts.end()));
+  auto mean = [](const std::vector<std::size_t>& v) {
+    double sum = 0;
+    for (const std::size_t x : v) sum += static_cast<double>(x);
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
+  std::snprintf(buf, sizeof buf, "plans           %zu (%s), %zu runs each, max datagram %zu B\n",
+                plans.size(), log.c_str(), runs, max_datagram);
   s << buf;
-  s << "part (ms)              p50      p90      p99      max\n";
-  for (const char* p : parts) {
-    const auto& v = times[p];
-    std::snprintf(buf, sizeof buf, "%-18s %8.3f %8.3f %8.3f %8.3f\n", p,
-                  dlc::client::percentile(v, 0.5), dlc::client::percentile(v, 0.9),
-                  dlc::client::percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+  for (const auto& [name, enc] : encodings) {
+    const Results& res = results[name];
+    const auto& c = res.chunk_counts;
+    const auto& b = res.byte_counts;
+    std::snprintf(buf, sizeof buf,
+                  "%-8s        chunks per plan %zu..%zu (mean %.1f), bytes %zu..%zu (mean %.0f)\n",
+                  name.c_str(), *std::min_element(c.begin(), c.end()),
+                  *std::max_element(c.begin(), c.end()), mean(c),
+                  *std::min_element(b.begin(), b.end()), *std::max_element(b.begin(), b.end()),
+                  mean(b));
     s << buf;
+  }
+  if (encodings.size() == 2) {
+    const Results& a = results["samples"];
+    const Results& b = results["compact"];
+    std::snprintf(buf, sizeof buf,
+                  "ratio           samples / compact: %.2f x the chunks, %.2f x the bytes "
+                  "(means)\n",
+                  mean(a.chunk_counts) / mean(b.chunk_counts),
+                  mean(a.byte_counts) / mean(b.byte_counts));
+    s << buf;
+  }
+  s << "part (ms)          encoding      p50      p90      p99      max\n";
+  for (const char* p : parts) {
+    for (const auto& [name, enc] : encodings) {
+      const auto& v = results[name].times[p];
+      std::snprintf(buf, sizeof buf, "%-18s %-8s %8.3f %8.3f %8.3f %8.3f\n", p, name.c_str(),
+                    dlc::client::percentile(v, 0.5), dlc::client::percentile(v, 0.9),
+                    dlc::client::percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+      s << buf;
+    }
   }
   s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores)\n";

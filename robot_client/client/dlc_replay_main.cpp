@@ -1,8 +1,10 @@
 // dlc_replay: re-sends the requests of a dlc_client --record log to a server and measures.
 //   dlc_replay --server HOST:PORT --log FILE [--rate recorded|max|N] [--concurrency K] [--repeat N]
-//              [--out DIR]
+//              [--encoding compact|samples|both] [--out DIR]
 // Every request gets a fresh request id (the server would otherwise answer from its cache), also
 // on every pass of --repeat, so each replayed request is solved again.
+// --encoding both sends every request twice in a row, with each trajectory encoding, and prints
+// the chunks and transport of each and their ratio.
 // Writes DIR/replay.csv (one row per request), DIR/summary.txt and DIR/latency_histogram.png.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -30,12 +33,12 @@ using Clock = std::chrono::steady_clock;
 
 struct Row {
   std::size_t index = 0;
-  std::string motion;
+  std::string motion, encoding;
   double scheduled_ms = 0, sent_ms = 0, latency_ms = 0;
   std::string status = "timeout";
   bool complete = false, verified = false;
   int attempts = 0, ack_requests = 0, busy_answers = 0;
-  std::size_t chunks_requested = 0, chunks = 0;
+  std::size_t chunks_requested = 0, chunks = 0, bytes = 0;
   // network_ms ("transport"): latency_ms - server_ms. overhead_ms: latency_ms - solve_ms -
   // queue_ms, everything but planning and waiting for a solver (encoding + transport).
   double solve_ms = 0, queue_ms = 0, server_ms = 0, encode_ms = 0, network_ms = 0, overhead_ms = 0;
@@ -51,7 +54,8 @@ struct Row {
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a recorded request log against dlc_server and measure latency"};
-  std::string server, key_file, log, rate = "recorded", out_dir = "out/replay", plot_script;
+  std::string server, key_file, log, rate = "recorded", out_dir = "out/replay", plot_script,
+                                     encoding = "compact";
   std::size_t concurrency = 1, repeat = 1;
   std::uint32_t timeout_ms = 0;
   bool no_plot = false;
@@ -69,6 +73,10 @@ int main(int argc, char** argv) {
                  "recorded it starts one recorded span plus one mean gap after pass p-1)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--out", out_dir, "output directory");
+  app.add_option("--encoding", encoding,
+                 "trajectory encoding asked for: compact (default), samples (float32, as old "
+                 "clients) or both (every request twice in a row, once with each)")
+      ->check(CLI::IsMember({"compact", "samples", "both"}));
   app.add_option("--max-datagram", options.max_datagram,
                  "largest datagram sent and accepted (bytes, default 1400; as the server's)")
       ->check(CLI::Range(132, 65507));
@@ -109,7 +117,8 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_replay: " << log << " holds no requests\n";
     return 2;
   }
-  const std::size_t n_log = records.size(), total = n_log * repeat;
+  const std::size_t n_log = records.size(), per_request = encoding == "both" ? 2 : 1,
+                    total = n_log * repeat * per_request;
   std::vector<double> offset_ms(total, 0.0);
   std::vector<double> recorded_ms(n_log, 0.0);
   for (std::size_t i = 0; i < n_log; ++i)
@@ -121,9 +130,12 @@ int main(int argc, char** argv) {
   const double pass_ms =
       n_log > 1 ? recorded_ms.back() * static_cast<double>(n_log) / static_cast<double>(n_log - 1)
                 : 0.0;
+  // Request k replays record (k / per_request) % n_log; with --encoding both, k even asks for
+  // samples and k odd for compact.
   for (std::size_t k = 0; k < total; ++k) {
+    const std::size_t j = k / per_request;
     if (rate == "recorded")
-      offset_ms[k] = static_cast<double>(k / n_log) * pass_ms + recorded_ms[k % n_log];
+      offset_ms[k] = static_cast<double>(j / n_log) * pass_ms + recorded_ms[j % n_log];
     else if (per_second > 0)
       offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }
@@ -139,8 +151,11 @@ int main(int argc, char** argv) {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= total) return;
-      dlc::v1::PlanRequest req = records[i % n_log].request();
+      dlc::v1::PlanRequest req = records[(i / per_request) % n_log].request();
       req.set_request_id(dlc::protocol::random_request_id());
+      const bool samples = encoding == "samples" || (encoding == "both" && i % 2 == 0);
+      req.set_trajectory_encoding(samples ? dlc::v1::TRAJECTORY_ENCODING_SAMPLES
+                                          : dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
       dlc::client::ClientOptions o = options;
       o.timeout = std::chrono::milliseconds(
           timeout_ms ? timeout_ms : (req.deadline_ms() ? req.deadline_ms() : 2000) + 5000);
@@ -155,6 +170,7 @@ int main(int argc, char** argv) {
       Row& row = rows[i];
       row.index = i;
       row.motion = req.motion();
+      row.encoding = samples ? "samples" : "compact";
       row.scheduled_ms = offset_ms[i];
       std::this_thread::sleep_until(
           start + std::chrono::microseconds(static_cast<long long>(offset_ms[i] * 1000)));
@@ -171,6 +187,7 @@ int main(int argc, char** argv) {
       row.busy_answers = ex.busy_answers;
       row.chunks_requested = ex.chunks_requested;
       row.chunks = ex.chunks;
+      row.bytes = ex.bytes;
       if (ex.complete) {
         const auto& r = ex.response;
         row.status = dlc::v1::Status_Name(r.status());
@@ -208,17 +225,18 @@ int main(int argc, char** argv) {
     f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
          "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
          "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms,overhead_"
-         "ms\n";
+         "ms,encoding,bytes\n";
     char buf[640];
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf,
                     "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                    "%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                    "%.3f,%.3f,%.3f,%.3f,%.3f,%s,%zu\n",
                     r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
                     r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
                     r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
                     r.server_ms, r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
-                    r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms);
+                    r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms, r.encoding.c_str(),
+                    r.bytes);
       f << buf;
     }
   }
@@ -253,9 +271,11 @@ int main(int argc, char** argv) {
   }
   std::ostringstream s;
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "requests        %zu (%zu in the log x %zu, rate %s, concurrency %zu) in %.1f s\n",
-                rows.size(), n_log, repeat, rate.c_str(), concurrency, wall_ms / 1000.0);
+  std::snprintf(
+      buf, sizeof buf,
+      "requests        %zu (%zu in the log x %zu%s, rate %s, concurrency %zu) in %.1f s\n",
+      rows.size(), n_log, repeat, per_request == 2 ? " x 2 encodings" : "", rate.c_str(),
+      concurrency, wall_ms / 1000.0);
   s << buf;
   std::snprintf(
       buf, sizeof buf,
@@ -311,6 +331,45 @@ int main(int argc, char** argv) {
       dlc::client::percentile(decode, 0.5), dlc::client::percentile(decode, 0.99),
       dlc::client::percentile(verify, 0.5), dlc::client::percentile(verify, 0.99));
   s << buf;
+  // Per encoding: chunks and bytes per plan and the transport, and with both their ratios.
+  struct PerEncoding {
+    std::vector<double> chunks, bytes, network;
+  };
+  std::map<std::string, PerEncoding> by_encoding;
+  for (const Row& r : rows) {
+    if (!r.complete || r.status == "STATUS_BAD_REQUEST") continue;
+    PerEncoding& e = by_encoding[r.encoding];
+    e.chunks.push_back(static_cast<double>(r.chunks));
+    e.bytes.push_back(static_cast<double>(r.bytes));
+    e.network.push_back(r.network_ms);
+  }
+  auto mean_of = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0
+                     : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+  for (const auto& [name, e] : by_encoding) {
+    std::snprintf(buf, sizeof buf,
+                  "%-8s        %zu plans: chunks mean %.1f (max %.0f), bytes mean %.0f; transport "
+                  "ms p50 %.2f  p90 %.2f  p99 %.2f  max %.2f\n",
+                  name.c_str(), e.chunks.size(), mean_of(e.chunks), max_of(e.chunks),
+                  mean_of(e.bytes), dlc::client::percentile(e.network, 0.5),
+                  dlc::client::percentile(e.network, 0.9), dlc::client::percentile(e.network, 0.99),
+                  max_of(e.network));
+    s << buf;
+  }
+  if (by_encoding.count("samples") && by_encoding.count("compact")) {
+    const PerEncoding& a = by_encoding["samples"];
+    const PerEncoding& b = by_encoding["compact"];
+    std::snprintf(
+        buf, sizeof buf,
+        "ratio           samples / compact: chunks %.2f x, bytes %.2f x, transport p50 "
+        "%.2f x, p90 %.2f x, p99 %.2f x\n",
+        mean_of(a.chunks) / mean_of(b.chunks), mean_of(a.bytes) / mean_of(b.bytes),
+        dlc::client::percentile(a.network, 0.5) / dlc::client::percentile(b.network, 0.5),
+        dlc::client::percentile(a.network, 0.9) / dlc::client::percentile(b.network, 0.9),
+        dlc::client::percentile(a.network, 0.99) / dlc::client::percentile(b.network, 0.99));
+    s << buf;
+  }
   s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores; 1, 5, 15 min load averages)\n";
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
