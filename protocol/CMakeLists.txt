@@ -6,7 +6,7 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 add_library(dlc_protocol STATIC
   src/header.cpp src/auth.cpp src/drop_counters.cpp src/replay_window.cpp src/framing.cpp
-  src/chunker.cpp src/reassembler.cpp src/key_file.cpp src/host_port.cpp)
+  src/chunker.cpp src/reassembler.cpp src/key_file.cpp src/host_port.cpp src/realtime.cpp)
 target_include_directories(dlc_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dlc_protocol PUBLIC PkgConfig::SODIUM)
 set_target_properties(dlc_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)

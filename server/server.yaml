@@ -18,3 +18,4 @@ cache_ttl_s: 60
 reassembly_timeout_ms: 2000
 max_partial_messages: 64
 max_partial_megabytes: 16
+io_priority: 0             # SCHED_FIFO priority of the I/O thread (1-99; needs CAP_SYS_NICE); 0 = off

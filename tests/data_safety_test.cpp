@@ -198,6 +198,7 @@ TEST_CASE("data safety: a bad server.yaml names the file and the key", "[server]
       {"port: 7600\nport: 7601\n", "key 'port' appears more than once"},
       {"max_datagram: 10\n", "max_datagram must be within"},
       {"solver_threads: 0\n", "threads must be within"},
+      {"io_priority: 100\n", "io_priority must be within [0, 99]"},
   };
   for (const auto& [text, mention] : cases) {
     dlc_test::write_text(path, text);

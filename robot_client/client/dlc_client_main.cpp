@@ -140,6 +140,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(132, 65507));
     cmd->add_option("--timeout-ms", timeout_ms,
                     "give up after this long (default deadline + 5000 ms, status 3000 ms)");
+    cmd->add_option("--realtime-priority", options.realtime_priority,
+                    "SCHED_FIFO priority (1-99) while waiting for and receiving the answer "
+                    "(needs CAP_SYS_NICE; default 0 = normal scheduling)")
+        ->check(CLI::Range(0, 99));
   }
   plan_cmd->add_option("--motion", motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
       ->required();
@@ -278,6 +282,8 @@ int main(int argc, char** argv) {
     }
   }
   const auto ex = client->plan(request);
+  if (!client->realtime_error().empty())
+    std::cerr << "dlc_client: normal scheduling: " << client->realtime_error() << "\n";
   std::printf("server          %s:%u\n", options.host.c_str(), options.port);
   std::printf("request id      %016llx\n", static_cast<unsigned long long>(request.request_id()));
   if (!ex.complete) {

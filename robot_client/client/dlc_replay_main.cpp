@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
                  "recorded it starts one recorded span plus one mean gap after pass p-1)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--out", out_dir, "output directory");
+  app.add_option("--realtime-priority", options.realtime_priority,
+                 "SCHED_FIFO priority (1-99) of each client while it waits for and receives an "
+                 "answer (needs CAP_SYS_NICE; default 0 = normal scheduling)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--encoding", encoding,
                  "trajectory encoding asked for: compact (default), samples (float32, as old "
                  "clients) or both (every request twice in a row, once with each)")
@@ -145,7 +149,7 @@ int main(int argc, char** argv) {
   std::atomic<std::size_t> next{0};
   const auto start = Clock::now();
   std::mutex error_mutex;
-  std::string setup_error;
+  std::string setup_error, realtime_error;
   auto worker = [&] {
     std::unique_ptr<dlc::client::PlanClient> client;
     for (;;) {
@@ -177,6 +181,10 @@ int main(int argc, char** argv) {
       row.sent_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
       const auto call_start = Clock::now();
       const auto ex = client->plan(req);
+      if (!client->realtime_error().empty()) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        realtime_error = client->realtime_error();
+      }
       const double call_ms =
           std::chrono::duration<double, std::milli>(Clock::now() - call_start).count();
       row.latency_ms = ex.latency_ms;
@@ -370,6 +378,13 @@ int main(int argc, char** argv) {
         dlc::client::percentile(a.network, 0.99) / dlc::client::percentile(b.network, 0.99));
     s << buf;
   }
+  if (options.realtime_priority > 0)
+    s << "scheduling      "
+      << (realtime_error.empty()
+              ? "SCHED_FIFO priority " + std::to_string(options.realtime_priority) +
+                    " while waiting for and receiving each answer"
+              : "normal: " + realtime_error)
+      << "\n";
   s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores; 1, 5, 15 min load averages)\n";
   std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());

@@ -11,6 +11,7 @@
 #include "dlc/premotion_library.hpp"
 #include "dlc/robot_model.hpp"
 #include "dlc_protocol/key_file.hpp"
+#include "dlc_protocol/realtime.hpp"
 #include "dlc_server/plan_server.hpp"
 #include "dlc_server/planner_solver.hpp"
 #include "dlc_server/server_config.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   std::optional<std::string> bind, data_dir, library_dir, key_file;
   std::optional<std::uint16_t> port;
   std::optional<std::size_t> threads, queue;
+  std::optional<int> io_priority;
   app.add_option("--config", config_file, "YAML config file (server.yaml); flags override it");
   app.add_option("--bind", bind, "address to listen on (default 127.0.0.1)");
   app.add_option("--port", port, "UDP port (default 7600; 0 = any free port)");
@@ -35,6 +37,9 @@ int main(int argc, char** argv) {
                  "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
                  "created when missing)");
   app.add_option("--queue", queue, "requests that may wait for a solver (default 8)");
+  app.add_option("--io-priority", io_priority,
+                 "SCHED_FIFO priority (1-99) of the I/O thread, which receives, seals and sends "
+                 "the datagrams (needs CAP_SYS_NICE; default 0 = normal scheduling)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -56,6 +61,7 @@ int main(int argc, char** argv) {
   if (key_file) config.key_file = *key_file;
   if (threads) config.solver_threads = *threads;
   if (queue) config.queue = *queue;
+  if (io_priority) config.io_priority = *io_priority;
   if (config.data_dir.empty()) config.data_dir = dlc::default_data_dir();
   if (const std::string err = dlc::server::validate(config); !err.empty()) {
     std::cerr << "dlc_server: " << err << "\n";
@@ -128,6 +134,16 @@ int main(int argc, char** argv) {
             ? "; the kernel capped them: raise net.core.wmem_max and net.core.rmem_max "
               "so that bursts of chunks are not dropped"
             : "");
+    // The I/O thread is this one; the solver threads, started by the constructor, keep normal
+    // scheduling.
+    if (config.io_priority > 0) {
+      const std::string err = dlc::protocol::set_realtime_priority(config.io_priority);
+      if (err.empty())
+        std::fprintf(stderr, "dlc_server: I/O thread at SCHED_FIFO priority %d\n",
+                     config.io_priority);
+      else
+        std::fprintf(stderr, "dlc_server: I/O thread keeps normal scheduling: %s\n", err.c_str());
+    }
     server.run(true);
     std::fprintf(stderr, "dlc_server: shutting down\n");
     server.stop();

@@ -76,6 +76,8 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
       c->max_partial_messages = get<std::size_t>(v, path, key);
     else if (key == "max_partial_megabytes")
       c->max_partial_bytes = get<std::size_t>(v, path, key) << 20;
+    else if (key == "io_priority")
+      c->io_priority = get<int>(v, path, key);
     else
       throw ConfigError("config " + path + ": unknown key '" + key + "'");
   }
@@ -96,6 +98,7 @@ std::string validate(const ServerConfig& c) {
   if (c.default_deadline_ms > c.max_deadline_ms)
     return "default_deadline_ms exceeds max_deadline_ms";
   if (c.max_partial_messages < 1) return "max_partial_messages must be at least 1";
+  if (c.io_priority < 0 || c.io_priority > 99) return "io_priority must be within [0, 99]";
   if (!c.use_library && !c.library_dir.empty())
     return "--library (library_dir) and --no-library (use_library: false) exclude each other";
   std::error_code ec;

@@ -9,6 +9,7 @@
 
 #include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
+#include "dlc_protocol/realtime.hpp"
 
 namespace dlc::client {
 
@@ -125,6 +126,8 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
   ro.max_partial_messages = 4;
   ro.timeout = options_.timeout;
   dlc::protocol::Reassembler reassembler(ro);
+  const dlc::protocol::RealtimeScope realtime(options_.realtime_priority);
+  realtime_error_ = realtime.error();
 
   const auto start = Clock::now();
   const auto end = start + options_.timeout;

@@ -31,13 +31,17 @@ struct ServerConfig {
   std::chrono::milliseconds reassembly_timeout{2000};
   std::size_t max_partial_messages = 64;
   std::size_t max_partial_bytes = 16u << 20;
+  // SCHED_FIFO priority of the I/O thread (1..99; 0 = normal scheduling): it then runs as soon as
+  // a datagram arrives or a solve finishes, not when the machine's load gives it a time slice.
+  // The solver threads keep normal scheduling.
+  int io_priority = 0;
 };
 
 // Applies a YAML file's keys onto config (unknown keys, a key given twice and bad values:
-// ConfigError naming the file and the key). Keys: bind, port, data_dir, library_dir, use_library, key_file,
-// solver_threads, planner_threads, queue, default_deadline_ms, max_deadline_ms, max_datagram,
-// cache_entries, cache_megabytes, cache_ttl_s, reassembly_timeout_ms, max_partial_messages,
-// max_partial_megabytes.
+// ConfigError naming the file and the key). Keys: bind, port, data_dir, library_dir, use_library,
+// key_file, solver_threads, planner_threads, queue, default_deadline_ms, max_deadline_ms,
+// max_datagram, cache_entries, cache_megabytes, cache_ttl_s, reassembly_timeout_ms,
+// max_partial_messages, max_partial_megabytes, io_priority.
 void apply_config_file(const std::string& path, ServerConfig* config);
 // Empty when the config is usable, otherwise what is wrong (bind address, ranges, directories).
 std::string validate(const ServerConfig& config);

@@ -32,6 +32,10 @@ struct ClientOptions {
   std::chrono::milliseconds max_retry{1000};
   std::chrono::milliseconds chunk_gap{50};   // silence that triggers a ChunkAck for missing ones
   std::chrono::milliseconds timeout{10000};  // overall, per request
+  // SCHED_FIFO priority (1..99) of the calling thread while it waits for and receives an answer
+  // (restored after each exchange); 0 = normal scheduling. Refused without CAP_SYS_NICE or an
+  // rtprio limit: the exchange then runs at normal scheduling and realtime_error() says why.
+  int realtime_priority = 0;
 };
 
 struct Exchange {
@@ -72,6 +76,8 @@ class PlanClient {
   // kReceiveBufferBytes asked; capped by net.core.rmem_max. A whole plan arrives as one burst.
   std::size_t receive_buffer_bytes() const;
   std::uint32_t sender_id() const { return sealer_.sender_id(); }
+  // Why options.realtime_priority could not be had (empty when it could, or when it is 0).
+  const std::string& realtime_error() const { return realtime_error_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -100,6 +106,7 @@ class PlanClient {
   std::vector<std::uint8_t> batch_;  // kReceiveBatch datagrams received in one call
   std::vector<std::size_t> batch_lengths_;
   std::size_t batch_count_ = 0, batch_next_ = 0;
+  std::string realtime_error_;
 };
 
 }  // namespace dlc::client
