@@ -8,68 +8,34 @@ namespace {
 
 using Packed = google::protobuf::RepeatedField<std::uint64_t>;
 
-// Field f's packed integers in a CompactTrajectory, in kLayout order.
-const Packed& packed(const dlc::v1::CompactTrajectory& m, int f) {
-  switch (f) {
-    case 0:
-      return m.q();
-    case 1:
-      return m.qd();
-    case 2:
-      return m.tau_ff();
-    case 3:
-      return m.com_pos();
-    case 4:
-      return m.com_vel();
-    case 5:
-      return m.com_rpy();
-    case 6:
-      return m.com_omega();
-    default:
-      return m.foot_pos();
-  }
-}
+using Compact = dlc::v1::CompactTrajectory;
+using Sample = dlc::v1::Sample;
 
-Packed* mutable_packed(dlc::v1::CompactTrajectory* m, int f) {
-  switch (f) {
-    case 0:
-      return m->mutable_q();
-    case 1:
-      return m->mutable_qd();
-    case 2:
-      return m->mutable_tau_ff();
-    case 3:
-      return m->mutable_com_pos();
-    case 4:
-      return m->mutable_com_vel();
-    case 5:
-      return m->mutable_com_rpy();
-    case 6:
-      return m->mutable_com_omega();
-    default:
-      return m->mutable_foot_pos();
-  }
-}
+// The protobuf accessors of field f (kLayout order): its tokens in a CompactTrajectory and its
+// floats in a Sample.
+struct Access {
+  const Packed& (Compact::*tokens)() const;
+  Packed* (Compact::*mutable_tokens)();
+  google::protobuf::RepeatedField<float>* (Sample::*sample_values)();
+};
+const Access kAccess[kFields] = {
+    {&Compact::q, &Compact::mutable_q, &Sample::mutable_q},
+    {&Compact::qd, &Compact::mutable_qd, &Sample::mutable_qd},
+    {&Compact::tau_ff, &Compact::mutable_tau_ff, &Sample::mutable_tau_ff},
+    {&Compact::com_pos, &Compact::mutable_com_pos, &Sample::mutable_com_pos},
+    {&Compact::com_vel, &Compact::mutable_com_vel, &Sample::mutable_com_vel},
+    {&Compact::com_rpy, &Compact::mutable_com_rpy, &Sample::mutable_com_rpy},
+    {&Compact::com_omega, &Compact::mutable_com_omega, &Sample::mutable_com_omega},
+    {&Compact::foot_pos, &Compact::mutable_foot_pos, &Sample::mutable_foot_pos}};
 
-google::protobuf::RepeatedField<float>* sample_field(dlc::v1::Sample* s, int f) {
-  switch (f) {
-    case 0:
-      return s->mutable_q();
-    case 1:
-      return s->mutable_qd();
-    case 2:
-      return s->mutable_tau_ff();
-    case 3:
-      return s->mutable_com_pos();
-    case 4:
-      return s->mutable_com_vel();
-    case 5:
-      return s->mutable_com_rpy();
-    case 6:
-      return s->mutable_com_omega();
-    default:
-      return s->mutable_foot_pos();
-  }
+const Packed& packed(const Compact& m, int f) {
+  return (m.*kAccess[f].tokens)();
+}
+Packed* mutable_packed(Compact* m, int f) {
+  return (m->*kAccess[f].mutable_tokens)();
+}
+google::protobuf::RepeatedField<float>* sample_field(Sample* s, int f) {
+  return (s->*kAccess[f].sample_values)();
 }
 
 std::string num(double v) {
