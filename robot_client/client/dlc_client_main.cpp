@@ -296,10 +296,11 @@ int main(int argc, char** argv) {
   std::printf("status          %s%s%s\n", dlc::client::status_name(r.status()),
               r.error().empty() ? "" : ": ", r.error().c_str());
   std::printf(
-      "transport       %.1f ms round trip, %zu chunks (%zu bytes, %s), %d request datagram(s), %d "
+      "transport       %.1f ms round trip, %zu chunks (%zu bytes%s), %d request datagram(s), %d "
       "chunk re-request(s) for %zu chunks, %d busy answer(s)\n",
-      ex.latency_ms, ex.chunks, ex.bytes, ex.compact ? "compact" : "samples", ex.attempts,
-      ex.ack_requests, ex.chunks_requested, ex.busy_answers);
+      ex.latency_ms, ex.chunks, ex.bytes,
+      ex.compact ? ", compact" : (r.trajectory().samples_size() > 0 ? ", samples" : ""),
+      ex.attempts, ex.ack_requests, ex.chunks_requested, ex.busy_answers);
   if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
   if (r.status() == dlc::v1::STATUS_BUSY) return 4;
   std::printf("motion          %s\n", r.motion().c_str());
