@@ -378,6 +378,21 @@ TEST_CASE("loopback: lost chunks are re-requested and the plan still arrives", "
   CHECK(ex.chunks_requested >= 1);
   CHECK(s.server.metrics().retransmitted_chunks >= ex.chunks_requested);
   CHECK(dlc::client::verify_response(ex.response, nullptr) == "");
+
+  // The compact trajectory's dozen chunks, two fifths of them lost: re-requested the same way.
+  po.to_client.loss = 0.4;
+  dlc::fault::FaultProxy lossier(po);
+  lossier.start();
+  dlc::client::PlanClient compact_client(client_options(lossier.port(), key_a()));
+  auto request = vertical_jump_request();
+  request.set_trajectory_encoding(dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
+  const auto c = compact_client.plan(request);
+  REQUIRE(c.complete);
+  CHECK(c.compact);
+  CHECK(lossier.counts().to_client.dropped > 0);
+  CHECK(c.ack_requests >= 1);
+  CHECK(dlc::client::verify_response(c.response, nullptr) == "");
+  CHECK(c.response.trajectory().samples_size() == ex.response.trajectory().samples_size());
 }
 
 TEST_CASE("dlc_client and dlc_replay binaries against an in-process server", "[server][cli]") {
