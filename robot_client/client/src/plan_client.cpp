@@ -7,7 +7,9 @@
 #include <cerrno>
 #include <stdexcept>
 
+#include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
+#include "dlc_protocol/realtime.hpp"
 
 namespace dlc::client {
 
@@ -124,6 +126,8 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
   ro.max_partial_messages = 4;
   ro.timeout = options_.timeout;
   dlc::protocol::Reassembler reassembler(ro);
+  const dlc::protocol::RealtimeScope realtime(options_.realtime_priority);
+  realtime_error_ = realtime.error();
 
   const auto start = Clock::now();
   const auto end = start + options_.timeout;
@@ -171,6 +175,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
       }
       stats->complete = true;
       stats->latency_ms = ms_between(start, Clock::now());
+      stats->bytes = m->bytes.size();
       if (reply_type == MessageType::plan_response) {
         dlc::v1::ChunkAck ack;
         ack.set_request_id(id);
@@ -233,7 +238,12 @@ PlanExchange PlanClient::plan(dlc::v1::PlanRequest request) {
   if (!out.response.ParseFromString(*bytes)) {
     out.complete = false;
     out.error = "the response does not parse as a PlanResponse";
+    return out;
   }
+  // A compact trajectory becomes samples here, so every reader sees one form. One that does not
+  // decode stays compact and verify_response refuses it with the reason.
+  out.compact = out.response.trajectory().has_compact();
+  dlc::compact::expand_response(&out.response);
   return out;
 }
 
