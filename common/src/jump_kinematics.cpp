@@ -60,6 +60,7 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
     // The foot where it stands under its hip (level body), led by the touchdown speed.
     const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
     Eigen::Vector3d under = foot_position(model, leg, model.stand_joints);
+    under.y() += side_sign(leg) * motion.landing_foot_spread;  // a wider stance when asked
     if (setup.plane.vertical_axis) under = R * under;  // the body has turned about the vertical
     const Eigen::Vector3d foot(hip_world.x() + under.x() + lead.x(),
                                hip_world.y() + under.y() + lead.y(), ground);

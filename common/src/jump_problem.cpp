@@ -82,7 +82,9 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
   if (failure.empty() && options_.flight_leg_momentum) {
     // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
     const double T3 = profile.t3 - profile.t2;
-    const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200);
+    // A motion with a fast leg swing asks for a finer table (MotionSpec::flight_refine).
+    const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200) *
+                      motion_.flight_refine;
     // Screening (coarse grid) converges the take-off rate loosely; the fine check tightly.
     const double tolerance = options.dt > 0.005 ? 1e-2 : 1e-4;
     failure = apply_flight_momentum(model_, motion_, setup_, landing, &profile, steps, tolerance);

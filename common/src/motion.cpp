@@ -166,6 +166,17 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["landing_foot_lead"])
         m.landing_foot_lead = number(n["landing_foot_lead"], path, where + "landing_foot_lead");
+      if (n["landing_foot_spread"]) {
+        m.landing_foot_spread =
+            number(n["landing_foot_spread"], path, where + "landing_foot_spread");
+        if (m.landing_foot_spread < 0 || m.landing_foot_spread > 0.2)
+          fail(path, "'" + where + "landing_foot_spread' must be in [0, 0.2] m");
+      }
+      if (n["flight_refine"]) {
+        m.flight_refine = n["flight_refine"].as<int>();
+        if (m.flight_refine < 1 || m.flight_refine > 8)
+          fail(path, "'" + where + "flight_refine' must be an integer from 1 to 8");
+      }
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");

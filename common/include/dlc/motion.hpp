@@ -71,6 +71,13 @@ struct MotionSpec {
   // s: how far ahead of the hips (per m/s of touchdown speed) the landing feet go, when the
   // motion needs other than the robot's default (a sideways landing has a narrow support base).
   std::optional<double> landing_foot_lead;
+  // m: the landing feet touch down this much further out to the side than under their hips, in
+  // the body frame (a wider support for a landing that still rolls). 0 = under the hips.
+  double landing_foot_spread = 0.0;
+  // The flight's momentum table (JumpProblem::evaluate) is this many times finer than the
+  // default of two grid steps per point: a fast leg swing changes the trunk's rate faster than
+  // the default table resolves. 1 = the default.
+  int flight_refine = 1;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // A platform or window motion: planned for its own terrain or obstacles, so it has no entries in
