@@ -30,6 +30,10 @@
 # swing:      leg swing in the air as shares of each leg's time in the air: tuck, hold, extend
 #             (the rest held at the landing pose) (optional; default 0.4, 0, 0.4)
 # landing_foot_lead: s, landing feet touch down speed·lead ahead of their hips (optional)
+# landing_foot_spread: m, landing feet touch down this much further out to the side than under
+#             their hips (optional; default 0)
+# flight_refine: the flight's momentum table this many times finer than two grid steps per point
+#             (optional; default 1), for a fast leg swing
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -151,6 +155,20 @@ motions:
     default: {y: 0.0, z: 0.26, roll: -6.283185307179586}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0
+    # A flip lands still rolling at up to 10 rad/s, and the multibody robot's roll at touchdown
+    # is off the plan's by up to ±0.5 rad (more when under-rotating): under the hips (0.23 m apart)
+    # it tipped over (campaign without library 1/20); 0.15 m further out each side (0.53 m), 8/20.
+    landing_foot_spread: 0.15
+    # Fold fast and hold the fold: the last pair leaves with its abad turning at ~15 rad/s, and
+    # the default 40 % fold overshot the abad range; with these shares 100 % plan, 18/20 land.
+    swing:
+      tuck: 0.2
+      hold: 0.2
+      extend: 0.4
+    # The fast fold changes the roll rate quicker than the default flight table (4 ms) resolves:
+    # at 1 ms the exported roll agrees with an independent re-integration to 1.5 mrad (at 2 ms
+    # only to 5.6 mrad, over the 5 mrad tolerance).
+    flight_refine: 4
   desk_jump:
     description: front jump up onto a desk (the front jump with a landing ground up to 0.4 m higher)
     schedule: four_then_rear

@@ -177,3 +177,30 @@ TEST_CASE("The 3-D flight momentum about +y equals the sagittal model", "[plane]
   // puts them at the hip location, as does axis_momentum) — equal here.
   CHECK(b.inertia == Approx(a.inertia).epsilon(1e-3));
 }
+
+TEST_CASE("landing_foot_spread puts the landing feet further out to the side", "[plane]") {
+  const dlc::RobotModel& model = dlc_test::context().model;
+  dlc::MotionSpec flip = dlc_test::context().catalogue.get("side_flip");
+  const dlc::JumpRequest request = dlc::default_request(flip);
+  dlc::JumpSetup setup;
+  REQUIRE(dlc::make_jump_setup(model, flip, request, &setup).empty());
+  // Lateral distance of each landing foot from the touchdown CoM, body frame (the flip lands
+  // level).
+  auto lateral = [&](const dlc::MotionSpec& m) {
+    const dlc::LandingPose pose = dlc::compute_landing_pose(model, m, setup, 0.0);
+    REQUIRE(pose.reachable);
+    std::array<double, dlc::kLegs> y{};
+    for (int leg = 0; leg < dlc::kLegs; ++leg)
+      y[leg] = (model.hip_location(leg) + dlc::foot_position(model, leg, pose.q[leg])).y();
+    return y;
+  };
+  REQUIRE(flip.landing_foot_spread > 0.0);
+  const auto wide = lateral(flip);
+  flip.landing_foot_spread = 0.0;
+  const auto under = lateral(flip);
+  for (int leg = 0; leg < dlc::kLegs; ++leg) {
+    CHECK(std::abs(under[leg]) == Approx(0.115).margin(2e-3));  // under the hip
+    CHECK(dlc::side_sign(leg) * (wide[leg] - under[leg]) ==
+          Approx(dlc_test::context().catalogue.get("side_flip").landing_foot_spread).margin(1e-6));
+  }
+}

@@ -1000,6 +1000,12 @@ TEST_CASE("Exported side_flip plan (coronal plane, mirrored) re-integrates about
   verify_plan_file("side_flip");
 }
 
+TEST_CASE("Exported side_flip plans at the ends of the range re-integrate (fast fold in flight)",
+          "[planfile]") {
+  verify_plan_file("side_flip", "--y 0.3 --z 0.2 --roll 6.283185307179586");
+  verify_plan_file("side_flip", "--y -0.3 --z 0.3");
+}
+
 TEST_CASE("Exported desk_jump plan lands on the higher ground beyond the edge", "[planfile]") {
   verify_plan_file("desk_jump");
 }
