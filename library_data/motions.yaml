@@ -157,10 +157,13 @@ motions:
     max_touchdown_pitch_rate: 10.0
     # A flip lands still rolling at up to 10 rad/s, and the multibody robot's roll at touchdown
     # is off the plan's by up to ±0.5 rad (more when under-rotating): under the hips (0.23 m apart)
-    # it tipped over (campaign without library 1/20); 0.15 m further out each side (0.53 m), 8/20.
+    # it tipped over (campaign without the library 0/20); 0.15 m further out each side (0.53 m)
+    # 8/20. Measurements and what is left: docs/motions.md, "The side-flip".
     landing_foot_spread: 0.15
     # Fold fast and hold the fold: the last pair leaves with its abad turning at ~15 rad/s, and
-    # the default 40 % fold overshot the abad range; with these shares 100 % plan, 18/20 land.
+    # the default 40 % fold overshot the abad range; with these shares 100 % plan, 18/20 land
+    # (without the library, default flight table; with the shipped library and the table below
+    # 17/20, 30/40).
     swing:
       tuck: 0.2
       hold: 0.2
