@@ -129,7 +129,7 @@ motions:
     range: {u: [-0.2, 0.2], z: [0.4, 0.55], theta: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60
-    max_touchdown_pitch_rate: 2.0  # faster nose-up rates carry the robot over its hind feet onto its back (simulator)
+    max_touchdown_pitch_rate: 1.8  # faster nose-up rates carry the robot over its hind feet onto its back (simulator)
   side_jump:
     description: sideways jump in the coronal plane, the trailing pair (right pair for a jump to the left) pushes last
     plane: coronal
