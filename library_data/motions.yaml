@@ -129,7 +129,7 @@ motions:
     range: {u: [-0.2, 0.2], z: [0.4, 0.55], theta: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60
-    max_touchdown_pitch_rate: 1.8  # faster nose-up rates carry the robot over its hind feet onto its back (simulator)
+    max_touchdown_pitch_rate: 1.8  # faster nose-up rates carry the robot over its hind feet onto its back (simulator: 16 -> 18 of 20)
   side_jump:
     description: sideways jump in the coronal plane, the trailing pair (right pair for a jump to the left) pushes last
     plane: coronal
@@ -146,7 +146,7 @@ motions:
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
     landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
-    max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base (simulator: 17 -> 18 of 20)
+    max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base (simulator: 17 -> 18 of 20 with the earlier library, 16 with the current one)
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal
