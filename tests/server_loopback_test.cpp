@@ -29,6 +29,15 @@ using dlc_test::loopback_config;
 using dlc_test::vertical_jump_request;
 using Server = dlc_test::LoopbackServer;
 
+// A stand-in solver that takes 300 ms and answers best effort: enough to fill the queue.
+dlc::v1::PlanResponse slow_solve(const dlc::v1::PlanRequest&,
+                                 std::chrono::steady_clock::time_point) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  dlc::v1::PlanResponse r;
+  r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+  return r;
+}
+
 }  // namespace
 
 // The largest |udp - offline| over the samples of two dlc.plan/1 documents, in units of the
@@ -512,13 +521,7 @@ TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server stil
 
 TEST_CASE("loopback: a request whose deadline passes in the queue is answered deadline exceeded",
           "[server][udp]") {
-  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    dlc::v1::PlanResponse r;
-    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
-    return r;
-  };
-  Server s(loopback_config(), slow);
+  Server s(loopback_config(), slow_solve);
   dlc::client::PlanExchange first, late;
   std::thread a([&] {
     dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
@@ -541,13 +544,7 @@ TEST_CASE("loopback: a request whose deadline passes in the queue is answered de
 TEST_CASE(
     "loopback: a request whose deadline the queue ahead would outlast is answered busy at once",
     "[server][udp]") {
-  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    dlc::v1::PlanResponse r;
-    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
-    return r;
-  };
-  Server s(loopback_config(), slow);  // one solver thread, a queue of 8
+  Server s(loopback_config(), slow_solve);  // one solver thread, a queue of 8
   {
     dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
     REQUIRE(c.plan(vertical_jump_request()).complete);  // the server now knows a solve is ~300 ms
