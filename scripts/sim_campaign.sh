@@ -5,9 +5,11 @@
 #   scripts/sim_campaign.sh [N=10] [OUT_DIR=build/sim_campaign] [extra dlc_plan flags...]
 #   MOTIONS="side_jump side_flip" scripts/sim_campaign.sh 20    # a subset
 #   SIM_FLAGS="--landing-hold 0.05" scripts/sim_campaign.sh 20  # extra dlc_sim run flags
+#   FIRST=41 scripts/sim_campaign.sh 40   # targets 41-80: a held-out set after tuning on 1-40
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
+first="${FIRST:-1}"
 out="${2:-build/sim_campaign}"
 shift $(($# > 2 ? 2 : $#))
 extra=("$@")
@@ -15,7 +17,7 @@ mkdir -p "$out"
 motions="${MOTIONS:-$(build/bin/dlc_plan --list-motions)}"
 for motion in $motions; do
   landed=0
-  for i in $(seq 1 "$n"); do
+  for i in $(seq "$first" $((first + n - 1))); do
     plan="$out/${motion}_$i.json"
     target="$(build/bin/dlc_plan --motion "$motion" --random-target "$i" --seed "$i" \
       ${extra[@]+"${extra[@]}"} --out "$plan" | grep '^target' | sed 's/^target *//' || true)"
