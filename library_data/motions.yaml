@@ -137,7 +137,11 @@ motions:
     schedule: four_then_rear
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
-    t_space: {T1: [0.10, 0.80], T2: [0.05, 0.45], T3: [0.10, 0.55]}
+    # T2 at most 0.22 s: on the trailing pair alone the support is a line along the body, the roll
+    # about it is not held by the joint targets, and its error grows with the stance (simulator, 80
+    # targets, landing 0.03 m wider, library of the 0.45 s range: T2 up to 0.45 s 60 landed, 0.30 s 67,
+    # 0.24 s 73, 0.22 s 76; with the library rebuilt for 0.22 s: 72 of 80, 19 of the first 20).
+    t_space: {T1: [0.10, 0.80], T2: [0.05, 0.22], T3: [0.10, 0.55]}
     search_window:  # where the library's feasible solutions lie, with a margin
       - {u: [-0.06, 0.05], z: [0.16, 0.35], theta: [-0.9, 0.8]}
       - {u: [-0.12, 0.04], z: [0.12, 0.33], theta: [-0.9, 0.7]}
@@ -146,7 +150,8 @@ motions:
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
     landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
-    max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base (simulator: 17 -> 18 of 20 with the earlier library, 16 with the current one)
+    landing_foot_spread: 0.03  # a wider base for the roll error left at touchdown (80 targets, T2 <= 0.22 s: 0.03 m 76 landed, 0.05 m 72; T2 <= 0.45 s: none 50, 0.03 m 60)
+    max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal
