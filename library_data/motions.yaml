@@ -36,6 +36,8 @@
 #             their hips (optional; default 0)
 # flight_refine: the flight's momentum table this many times finer than two grid steps per point
 #             (optional; default 1), for a fast leg swing
+# min_population: DE population NP at least this for the motion (optional; default: the
+#             request's, 32), for a motion that plans cold over a wide range
 motions:
   front_jump:
     description: forward jump, rear legs push last
@@ -214,6 +216,10 @@ motions:
     terrain: {ground_land: -0.3, edge: -0.23, range_ground_land: [-0.34, -0.2]}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0
+    # Plans cold (no library entries for a terrain): with NP 32, 34 of 40 seeded targets planned
+    # (the misses, low platforms, were stuck at 300 generations and feasible with other seeds);
+    # NP 48: 79 of 80, in less total time.
+    min_population: 48
   yaw_spin:
     description: a jump in place turning about the vertical (the paper's yaw spin of π); tangential foot forces make the yaw torque
     plane: yaw

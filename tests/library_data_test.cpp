@@ -98,3 +98,18 @@ TEST_CASE("the robot-model hash changes with any parameter", "[library_data]") {
   model.l2 += 1e-6;
   CHECK(model.hash() != h);
 }
+
+TEST_CASE("motion catalogue: a bad min_population is refused naming the key", "[library_data]") {
+  const std::string original = read_file(dlc::MotionCatalogue::default_path());
+  const std::string key = "    min_population: 48";
+  REQUIRE(original.find(key) != std::string::npos);
+  for (const char* bad :
+       {"    min_population: 2", "    min_population: 40.5", "    min_population: many"}) {
+    std::string text = original;
+    text.replace(text.find(key), key.size(), bad);
+    const std::string path = temp_file("bad_np_catalogue.yaml", text);
+    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
+               Catch::Contains("platform_backflip") && Catch::Contains("min_population") &&
+                   Catch::Contains(path));
+  }
+}

@@ -126,3 +126,20 @@ TEST_CASE("The default vertical jump is feasible and flies through the requested
   }
   CHECK(top == Approx(*p.target.apex).margin(1e-5));
 }
+
+TEST_CASE("A motion's min_population raises a smaller requested NP", "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  REQUIRE(ctx.catalogue.get("platform_backflip").min_population == 48);
+  REQUIRE(ctx.catalogue.get("front_jump").min_population == 0);
+  dlc::PlannerParameters params;
+  params.population = 8;
+  params.de.max_generations = 1;
+  params.de.stop_fitness = -std::numeric_limits<double>::infinity();  // spend the budget
+  auto evaluations = [&](const std::string& motion) {
+    const dlc::Target target = ctx.catalogue.get(motion).default_target;
+    return dlc::plan_jump(ctx, motion, target, params, &dlc_test::pool()).stats.evaluations;
+  };
+  // One generation after the initial sample: NP evaluations each.
+  CHECK(evaluations("front_jump") == 2 * 8);
+  CHECK(evaluations("platform_backflip") == 2 * 48);
+}

@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "fitness threads (default: all cores)");
   app.add_option("--population", params.population, "DE population size NP");
   app.add_option("--max-generations", params.de.max_generations, "DE generation budget");
+  app.add_option("--restart-generations", params.restart_generations,
+                 "redraw the population (keeping the best) after this many generations without a "
+                 "feasible plan (0: never)");
   std::string strategy = "current_to_best1bin";
   app.add_option("--strategy", strategy, "DE strategy: rand1bin, best1bin, current_to_best1bin");
   app.add_option("--F", params.de.F, "DE differential weight (initial value with jDE)");

@@ -25,7 +25,12 @@ Interval interval(const YAML::Node& n, const std::string& path, const std::strin
 
 double number(const YAML::Node& n, const std::string& path, const std::string& key) {
   if (!n) fail(path, "missing key '" + key + "'");
-  double v = n.as<double>();
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(path, "'" + key + "' must be a number (line " + std::to_string(n.Mark().line + 1) + ")");
+  }
   if (!std::isfinite(v)) fail(path, "'" + key + "' is not finite");
   return v;
 }
@@ -185,6 +190,12 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");
+      if (n["min_population"]) {
+        const double np = number(n["min_population"], path, where + "min_population");
+        if (!(np >= 4 && np <= 1024 && np == std::floor(np)))
+          fail(path, "'" + where + "min_population' must be an integer from 4 to 1024");
+        m.min_population = static_cast<std::size_t>(np);
+      }
     } catch (const YAML::Exception& e) {
       fail(path, "'" + where + "': " + e.what());
     }

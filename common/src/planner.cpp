@@ -68,6 +68,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   const JumpProblem problem(ctx.model, motion, setup,
                             params.problem.use_cspace ? &ctx.cspace : nullptr, params.problem);
 
+  const std::size_t np = std::max(params.population, motion.min_population);
   optim::Rng rng(params.seed);
   auto draw = [&](std::size_t n) {
     return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
@@ -116,13 +117,12 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
       if (params.de.record_history) history.push_back(seed_fitness);
       done = true;
     } else {
-      population.members =
-          optim::latin_hypercube(neighbourhood(problem.bounds(), seed, params.warm_start.radius),
-                                 params.population - 1, rng);
+      population.members = optim::latin_hypercube(
+          neighbourhood(problem.bounds(), seed, params.warm_start.radius), np - 1, rng);
       population.members.push_back(seed);
     }
   } else {
-    population.members = draw(params.population);
+    population.members = draw(np);
   }
 
   // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
@@ -145,7 +145,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     if (run.stop_reason != optim::DeResult::StopReason::max_generations || generations >= budget)
       break;
     population = optim::Population{};
-    population.members = draw(params.population - 1);
+    population.members = draw(np - 1);
     population.members.push_back(result.best);  // evolve repairs and evaluates the new members
   }
   result.generations = generations;

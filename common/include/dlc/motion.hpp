@@ -81,6 +81,10 @@ struct MotionSpec {
   // default of two grid steps per point: a fast leg swing changes the trunk's rate faster than
   // the default table resolves. 1 = the default.
   int flight_refine = 1;
+  // DE population NP for this motion when the request asks for fewer (PlannerParameters::
+  // population): a motion that plans cold (platform, no library entries) over a wide range needs
+  // the wider first sample; 0 = the request's NP.
+  std::size_t min_population = 0;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // A platform or window motion: planned for its own terrain or obstacles, so it has no entries in
