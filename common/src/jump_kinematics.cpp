@@ -119,7 +119,7 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     sw.extend_duration = setup_.swing_extend * (profile_.t3 - t_lo);
     sw.q_liftoff = ls.q;
     sw.qd_liftoff = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
-    sw.q_tuck = model_.tuck_joints;
+    sw.q_tuck = setup_.swing_pose.value_or(model_.tuck_joints);  // the motion's fold if it has one
     sw.q_land = landing.q[leg];
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "dlc/flight_momentum.hpp"
@@ -199,6 +200,20 @@ std::array<bool, kLegs> JumpSetup::mirror_mask() const {
   return {true, true, true, true};
 }
 
+std::string check_motion_for_robot(const RobotModel& model, const MotionSpec& motion) {
+  if (!motion.swing_pose) return {};
+  const char* joints[3] = {"abad", "hip", "knee"};
+  for (int j = 0; j < 3; ++j) {
+    const double q = (*motion.swing_pose)[j];
+    if (q >= model.joint_min[j] && q <= model.joint_max[j]) continue;
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "%s %g rad is outside the joint range [%g, %g] of %s", joints[j],
+                  q, model.joint_min[j], model.joint_max[j], model.name.c_str());
+    return "'motions." + motion.name + ".swing.pose' " + msg;
+  }
+  return {};
+}
+
 std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
                             const JumpRequest& request, JumpSetup* out) {
   if (std::string e = request.terrain.validate(); !e.empty()) return e;
@@ -217,6 +232,9 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
   out->swing_hold = motion.swing_hold;
   out->obstacle_clearance = motion.obstacle_clearance;
   out->swing_extend = motion.swing_extend;
+  if (motion.swing_pose)
+    out->swing_pose =
+        Eigen::Vector3d((*motion.swing_pose)[0], (*motion.swing_pose)[1], (*motion.swing_pose)[2]);
   out->mirrored = r.mirrored;
   out->target = request.target;
   out->target_plane = {r.u, r.z, r.theta};

@@ -162,6 +162,14 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         if (!(m.swing_tuck > 0 && m.swing_hold >= 0 && m.swing_extend > 0 &&
               m.swing_tuck + m.swing_hold + m.swing_extend <= 1.0 + 1e-9))
           fail(path, "'" + where + "swing' shares must be positive and sum to at most 1");
+        if (const YAML::Node pose = swing["pose"]) {
+          if (!pose.IsSequence() || pose.size() != 3)
+            fail(path, "'" + where + "swing.pose' must be [abad, hip, knee] (3 numbers, rad)");
+          std::array<double, 3> q{};
+          for (int j = 0; j < 3; ++j)
+            q[j] = number(pose[j], path, where + "swing.pose[" + std::to_string(j) + "]");
+          m.swing_pose = q;
+        }
       }
       m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
       if (n["landing_foot_lead"])

@@ -10,7 +10,11 @@ namespace dlc {
 
 PlannerContext PlannerContext::load(const std::string& data_dir) {
   RobotModel model = load_robot_model(data_dir + "/robots/mini_cheetah.yaml");
-  MotionCatalogue cat = MotionCatalogue::load(data_dir + "/motions.yaml");
+  const std::string motions_path = data_dir + "/motions.yaml";
+  MotionCatalogue cat = MotionCatalogue::load(motions_path);
+  for (const std::string& name : cat.names())
+    if (std::string e = check_motion_for_robot(model, cat.get(name)); !e.empty())
+      throw std::runtime_error("motion catalogue " + motions_path + ": " + e);
   CSpaceSet cs = CSpaceSet::load(data_dir + "/cspace/" + model.name, model);
   return PlannerContext{std::move(model), std::move(cat), std::move(cs)};
 }

@@ -11,9 +11,10 @@ namespace dlc {
 
 // Joint-space swing of a leg in the air, in two quintic segments: from its lift-off state (q, qd,
 // zero acceleration) to the tuck pose (legs folded, so the feet clear the ground while the body is
-// still low), held there for a while when the motion asks (a window's lower bar), then to the
-// landing pose, reached before touchdown and held until it. Velocity- and
-// acceleration-continuous, so the plan has no joint-velocity step at lift-off.
+// still low; the motion's swing.pose, else the robot's tuck_joints), held there for a while when
+// the motion asks (a window's lower bar), then to the landing pose, reached before touchdown and
+// held until it. Velocity- and acceleration-continuous, so the plan has no joint-velocity step at
+// lift-off.
 struct LegSwing {
   double t_liftoff = 0, tuck_duration = 0, hold_duration = 0, extend_duration = 0;
   Eigen::Vector3d q_liftoff = Eigen::Vector3d::Zero(), qd_liftoff = Eigen::Vector3d::Zero();

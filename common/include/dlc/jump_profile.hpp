@@ -65,6 +65,8 @@ struct JumpSetup {
   PlanarState target_plane;  // the same in plane coordinates
   // Leg swing shares of the time in the air (MotionSpec::swing_*).
   double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
+  // The folded pose held in the air (MotionSpec::swing_pose); absent = the robot's tuck_joints.
+  std::optional<Eigen::Vector3d> swing_pose;
   double obstacle_clearance = 0.0;  // MotionSpec::obstacle_clearance
 
   // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
@@ -72,6 +74,9 @@ struct JumpSetup {
   // legs otherwise.
   std::array<bool, kLegs> mirror_mask() const;
 };
+// What the motion asks of the robot that the robot cannot do, naming the catalogue key (a
+// swing.pose outside the joint ranges); empty when it fits. Checked where both are loaded.
+std::string check_motion_for_robot(const RobotModel& model, const MotionSpec& motion);
 // The motion's default request: its default target on its own terrain (platform motions) or on
 // flat ground; the target height is above the landing ground.
 JumpRequest default_request(const MotionSpec& motion);

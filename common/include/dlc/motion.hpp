@@ -64,6 +64,9 @@ struct MotionSpec {
   // it (to pass a window's lower bar), unfold to the landing pose; the rest is held at the landing
   // pose so the legs are settled at touchdown.
   double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
+  // The folded leg pose held in the air (abad, hip, knee in rad), when the motion needs a tighter
+  // or other fold than the robot's stance.tuck_joints (a window's opening). Absent = the robot's.
+  std::optional<std::array<double, 3>> swing_pose;
   double energy_ref = 50;
   // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
   // that still pitches forward hits with the front feet first and tips over (group 5).
