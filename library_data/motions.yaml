@@ -28,7 +28,9 @@
 # obstacles:  a window motion's default rectangles {u, z} in the plane (optional; a request's own
 #             obstacles replace them)
 # swing:      leg swing in the air as shares of each leg's time in the air: tuck, hold, extend
-#             (the rest held at the landing pose) (optional; default 0.4, 0, 0.4)
+#             (the rest held at the landing pose) (optional; default 0.4, 0, 0.4); pose: the
+#             folded [abad, hip, knee] held in the air, rad, inside the joint ranges (optional;
+#             default the robot's stance.tuck_joints)
 # landing_foot_lead: s, landing feet touch down speed·lead ahead of their hips (optional)
 # obstacle_clearance: m kept between the robot (body box, leg points) and the obstacles (optional,
 #             default 0): room for the difference between the planned and the flown trajectory
@@ -51,30 +53,38 @@ motions:
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
   window_jump:
-    description: forward jump through a window in a wall 0.44 m ahead (opening 0.09-0.55 m, planned with 2.5 cm clearance; the paper's 0.3 m is not reached)
+    description: forward jump through a window in a wall 0.44 m ahead (opening 0.12-0.52 m, planned with 2.5 cm clearance; the paper's 0.3 m is not reached)
     schedule: four_then_four  # both pairs push to the end: the body leaves level, not nose-up
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, four_feet]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.20, 0.55]}
     search_window:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.4]}
-      - {u: [-0.20, 0.15], z: [0.10, 0.32], theta: [-0.5, 0.3]}
-      - {u: [-0.10, 0.20], z: [0.22, 0.38], theta: [-0.3, 0.3]}
+      - {u: [-0.20, 0.20], z: [0.10, 0.32], theta: [-0.5, 0.3]}
+      - {u: [-0.10, 0.30], z: [0.22, 0.42], theta: [-0.4, 0.3]}
     # The whole robot must cross the wall in flight: front feet rising after take-off, hind knees
-    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long.
-    range: {u: [0.88, 0.95], z: [0.25, 0.30], theta: [0.0, 0.0]}
-    default: {x: 0.9, z: 0.28, pitch: 0.0}
+    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long (landing at 0.88-
+    # 0.95 m in the 0.40 m window, the extending hind shanks clipped the wall's far corner).
+    range: {u: [0.95, 1.02], z: [0.25, 0.30], theta: [0.0, 0.0]}
+    default: {x: 1.0, z: 0.28, pitch: 0.0}
     obstacles:  # a wall 5 cm thick: below the sill and above the lintel
-      - {u: [0.44, 0.49], z: [-0.1, 0.09]}
-      - {u: [0.44, 0.49], z: [0.55, 1.50]}
-    swing:  # hold the fold while the wall passes under the legs (with the default shares: 50 %)
-      tuck: 0.25
-      hold: 0.5
+      - {u: [0.44, 0.49], z: [-0.1, 0.12]}
+      - {u: [0.44, 0.49], z: [0.52, 1.50]}
+    # Legs folded tighter than the robot's tuck pose (knee 2.65 of 2.7 rad: the foot 0.09 m under
+    # the hip, not 0.15; hip -1.6 puts the knee level with the hip), held while the wall passes
+    # under the legs. Folding in 25 % of the flight ran the knees at their 27 rad/s and planned
+    # less often (6 against 8 of 10 targets in this window).
+    swing:
+      tuck: 0.3
+      hold: 0.45
       extend: 0.25
+      pose: [0.0, -1.6, 2.65]
     energy_ref: 50
-    # The simulated robot flies 1-3 cm higher and lands 5-18 cm shorter than the rigid-body plan
+    # The simulated robot flies 1-3 cm higher and lands 5-20 cm shorter than the rigid-body plan
     # (its feet creep backwards in the push): with plans that only just clear the wall (0.12-0.52 m
-    # window, no clearance) 8 of 20 landed, with 2.5 cm clearance in this window 18 of 20.
+    # window, no clearance, the robot's tuck pose) 8 of 20 landed; with 2.5 cm clearance in a 0.09-
+    # 0.55 m window 18 of 20, and with this fold in this 0.40 m window 20 of 20 (38 of 40). Smaller
+    # openings plan too rarely: 0.38 m 55 %, 0.35 and 0.30 m none (docs/motions.md).
     obstacle_clearance: 0.025
   rear_jump:
     description: backward jump, front legs push last (the front jump mirrored)

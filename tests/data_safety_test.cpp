@@ -150,6 +150,17 @@ TEST_CASE("data safety: damaged data files are refused naming the file", "[data_
     INFO(e);
     CHECK_THAT(e, Contains(motions));
   }
+  SECTION("a motion's swing pose outside the robot's joint range") {
+    const std::string line = "pose: [0.0, -1.6, 2.65]";
+    std::string text = motions_text;
+    REQUIRE(text.find(line) != std::string::npos);
+    text.replace(text.find(line), line.size(), "pose: [0.0, -1.6, 2.9]");
+    dlc_test::write_text(motions, text);
+    const std::string e = load_error();
+    INFO(e);
+    CHECK_THAT(e, Contains(motions) && Contains("window_jump.swing.pose") && Contains("knee 2.9") &&
+                      Contains("joint range [0.3, 2.7]"));
+  }
   SECTION("the motion catalogue emptied") {
     dlc_test::write_text(motions, "");
     const std::string e = load_error();

@@ -138,6 +138,24 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
       dlc::plan_jump(dlc_test::context(), "window_jump", request, params, &dlc_test::pool());
   CHECK(p.feasible);
   CHECK(p.evaluation.violation[4] == 0.0);
+  // The legs fold to the motion's own swing.pose (tighter than the robot's tuck pose) and hold
+  // it; without one they fold to the robot's tuck_joints.
+  REQUIRE(window.swing_pose);
+  const Eigen::Vector3d pose((*window.swing_pose)[0], (*window.swing_pose)[1],
+                             (*window.swing_pose)[2]);
+  const dlc::RobotModel& model = dlc_test::context().model;
+  CHECK((pose - model.tuck_joints).norm() > 0.1);
+  const dlc::JumpKinematics kin(model, p.setup, p.profile, p.landing);
+  for (int leg = 0; leg < dlc::kLegs; ++leg) {
+    const dlc::LegSwing& sw = kin.swings()[leg];
+    CHECK((sw.q_tuck - pose).norm() < 1e-12);
+    const double mid_hold = sw.t_liftoff + sw.tuck_duration + 0.5 * sw.hold_duration;
+    CHECK((kin.at(mid_hold).legs[leg].q - pose).norm() < 1e-12);
+  }
+  dlc::JumpSetup robot_tuck = p.setup;
+  robot_tuck.swing_pose.reset();
+  const dlc::JumpKinematics plain(model, robot_tuck, p.profile, p.landing);
+  CHECK((plain.swings()[0].q_tuck - model.tuck_joints).norm() < 1e-12);
   // The same jump through a 0.1 m slot in that wall: the 0.1 m body with its legs cannot fit.
   dlc::JumpRequest slot = request;
   slot.terrain.obstacles = {{{0.44, 0.49}, {-0.1, 0.35}}, {{0.44, 0.49}, {0.45, 1.5}}};

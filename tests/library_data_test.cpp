@@ -68,6 +68,40 @@ TEST_CASE("shipped motion catalogue loads and every default target is valid", "[
   CHECK_THROWS_WITH(cat.get("moonwalk"), Catch::Contains("unknown motion 'moonwalk'"));
 }
 
+TEST_CASE("motion catalogue: a motion's swing.pose is read, a malformed one refused",
+          "[library_data]") {
+  const std::string path = dlc::MotionCatalogue::default_path();
+  const dlc::MotionCatalogue cat = dlc::MotionCatalogue::load(path);
+  REQUIRE(cat.get("window_jump").swing_pose);
+  const std::array<double, 3> q = *cat.get("window_jump").swing_pose;
+  CHECK(q[0] == Approx(0.0));
+  CHECK(q[1] == Approx(-1.6));
+  CHECK(q[2] == Approx(2.65));
+  CHECK_FALSE(cat.get("front_jump").swing_pose);  // absent: the robot's tuck pose
+
+  const std::string original = read_file(path);
+  const std::string line = "pose: [0.0, -1.6, 2.65]";
+  REQUIRE(original.find(line) != std::string::npos);
+  auto with = [&](const std::string& name, const std::string& replacement) {
+    std::string text = original;
+    text.replace(text.find(line), line.size(), replacement);
+    return temp_file(name, text);
+  };
+  const std::string two = with("pose_two.yaml", "pose: [-1.6, 2.65]");
+  CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(two); }),
+             Catch::Contains("motions.window_jump.swing.pose") && Catch::Contains("3 numbers") &&
+                 Catch::Contains(two));
+  const std::string scalar = with("pose_scalar.yaml", "pose: 2.65");
+  CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(scalar); }),
+             Catch::Contains("motions.window_jump.swing.pose"));
+  const std::string inf = with("pose_inf.yaml", "pose: [0.0, .inf, 2.65]");
+  CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(inf); }),
+             Catch::Contains("motions.window_jump.swing.pose[1]") && Catch::Contains("not finite"));
+  const std::string word = with("pose_word.yaml", "pose: [0.0, fold, 2.65]");
+  CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(word); }),
+             Catch::Contains("motions.window_jump"));
+}
+
 TEST_CASE("robot model file: a missing key or a bad value is named in the error",
           "[library_data]") {
   const std::string original = read_file(dlc::default_robot_path());
