@@ -164,6 +164,7 @@ motions:
     landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
     landing_foot_spread: 0.03  # a wider base for the roll error left at touchdown (80 targets, T2 <= 0.22 s: 0.03 m 76 landed, 0.05 m 72; T2 <= 0.45 s: none 50, 0.03 m 60)
     max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base
+    min_population: 48  # cold, with the short trailing-pair stance: NP 32 planned 90 % of 20 targets
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal

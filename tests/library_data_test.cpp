@@ -136,11 +136,12 @@ TEST_CASE("the robot-model hash changes with any parameter", "[library_data]") {
 TEST_CASE("motion catalogue: a bad min_population is refused naming the key", "[library_data]") {
   const std::string original = read_file(dlc::MotionCatalogue::default_path());
   const std::string key = "    min_population: 48";
-  REQUIRE(original.find(key) != std::string::npos);
+  const std::size_t at = original.find(key, original.find("  platform_backflip:"));
+  REQUIRE(at != std::string::npos);
   for (const char* bad :
        {"    min_population: 2", "    min_population: 40.5", "    min_population: many"}) {
     std::string text = original;
-    text.replace(text.find(key), key.size(), bad);
+    text.replace(at, key.size(), bad);
     const std::string path = temp_file("bad_np_catalogue.yaml", text);
     CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
                Catch::Contains("platform_backflip") && Catch::Contains("min_population") &&
