@@ -106,6 +106,30 @@ TEST_CASE("Each pair's resultant lies in the jump plane; a plane outside the fee
   const double roll = dlc::stand_setup(m, dlc::JumpPlane{kPi / 2}).inertia;
   CHECK(roll > 3 * m.body_ixx);
   CHECK(roll == Approx(m.inertia.x()).epsilon(0.2));
+  // Only a turned plane gets the composite inertia tensor and the push inertias (the base planes
+  // and the yaw axis keep the planar model unchanged).
+  for (double heading : {0.0, kPi / 2, -kPi / 2, kPi})
+    CHECK_FALSE(dlc::stand_setup(m, dlc::JumpPlane{heading}).turned);
+  dlc::JumpPlane yaw;
+  yaw.vertical_axis = true;
+  CHECK_FALSE(dlc::stand_setup(m, yaw).turned);
+  for (double heading : {0.3, -0.4, 1.2, kPi - 0.3}) {
+    INFO("heading " << heading);
+    const dlc::JumpSetup t = dlc::stand_setup(m, dlc::JumpPlane{heading});
+    REQUIRE(t.turned);
+    const Eigen::Vector3d a = t.plane.axis();
+    // The tensor's quadratic form about a is the stance inertia about a; it is symmetric.
+    CHECK(a.dot(t.body_inertia * a) == Approx(t.inertia).epsilon(1e-12));
+    CHECK((t.body_inertia - t.body_inertia.transpose()).norm() < 1e-15);
+    CHECK(t.body_inertia(0, 0) == Approx(roll).epsilon(1e-12));
+    // The pairs' foot lines run along the body's y axis (|ψ| < 45°) or x axis: the push turns the
+    // body with the composite pitch or roll inertia (the cross terms vanish by symmetry, up to the
+    // small fore-aft asymmetry of the legs).
+    const bool across = std::abs(std::cos(heading)) > std::sqrt(0.5);
+    const double principal = across ? t.body_inertia(1, 1) : t.body_inertia(0, 0);
+    CHECK(t.push_inertia_front == Approx(principal).epsilon(0.02));
+    CHECK(t.push_inertia_rear == Approx(principal).epsilon(0.02));
+  }
   // At 45° the plane passes outside the front feet.
   CHECK_THROWS_WITH(dlc::stand_setup(m, dlc::JumpPlane{kPi / 4}),
                     Catch::Matchers::Contains("cannot push in the plane"));

@@ -626,6 +626,8 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   std::vector<double> theta(n);
   Tally planar, rotation_axis, pair_moment, unwrapped;
   const bool pitch_plane = std::abs(a.y()) > 1 - 1e-9, roll_plane = std::abs(a.x()) > 1 - 1e-9;
+  // A turned plane: a is not a principal axis of the body (checked below by the total moment).
+  const bool turned_plane = !pitch_plane && !roll_plane && a.z() < 1 - 1e-9;
   for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = f.samples[i];
     const Matrix3d R = my_rpy(s.rpy);
@@ -652,8 +654,9 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
       unwrapped.add(std::abs(exported - theta[i]) < 1e-9, std::abs(exported - theta[i]), where);
     }
     // Each pair's resultant lies in the plane: its moment about the CoM is along a. (A yaw
-    // spin's tangential forces pair up across the body: there the total moment is along a.)
-    for (int pair = 0; pair < 2; ++pair) {
+    // spin's tangential forces pair up across the body: there the total moment is along a. A
+    // turned plane adds internal forces between the feet: its total moment is checked below.)
+    for (int pair = 0; pair < 2 && !turned_plane; ++pair) {
       Vector3d moment = Vector3d::Zero();
       for (int l = 0; l < kLegCount; ++l)
         if (a.z() > 1 - 1e-9 || rear[l] == (pair == 0))
@@ -692,13 +695,73 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     CHECK(d["plane_inertia"].get<double>() == Approx(f.plane_inertia).epsilon(1e-6));
   }
 
+  // ---- A turned plane: for the body to turn about a alone, the stance feet's forces must sum to
+  // m (c̈ − g) and their moment about the CoM to I α + ω × I ω, with the plan's own α = θ̈ a and
+  // ω = θ̇ a and I the world inertia of the standing robot (recomputed from the links: the tensor
+  // from the quadratic form A(n) = nᵀ I n about six axes). α and c̈ by central differences of
+  // the exported rates within a stance phase. In the one-pair push the moment about the pair's
+  // foot line is fixed by the pair's resultant; the planner picks θ̈ to match it for the level
+  // body, so there the tolerance allows the part that comes from the body's turn.
+  if (turned_plane) {
+    std::array<Vector3d, 4> rest;
+    rest.fill(Vector3d::Zero());
+    auto about = [&](const Vector3d& axis) {
+      return axis_momentum_3d(links, axis.normalized(), s0.q, rest).A;
+    };
+    Matrix3d Ib;
+    for (int i = 0; i < 3; ++i) Ib(i, i) = about(Vector3d::Unit(i));
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        Ib(i, j) = Ib(j, i) =
+            about(Vector3d::Unit(i) + Vector3d::Unit(j)) - 0.5 * (Ib(i, i) + Ib(j, j));
+    Tally body_moment, body_force;
+    double worst_moment[2] = {0, 0}, largest_moment[2] = {0, 0};  // per stance phase
+    int checked = 0;
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const Sample &p = f.samples[i - 1], &s = f.samples[i], &q = f.samples[i + 1];
+      const int ph = phase_of(s.t);
+      if (ph == 2 || phase_of(p.t) != ph || phase_of(q.t) != ph) continue;
+      const double h = q.t - p.t;
+      const Vector3d alpha = (q.omega - p.omega) / h, acc = (q.vel - p.vel) / h;
+      const Matrix3d R = my_rpy(s.rpy);
+      const Matrix3d I = R * Ib * R.transpose();
+      const Vector3d need = I * alpha + s.omega.cross(I * s.omega);
+      Vector3d M = Vector3d::Zero(), F = Vector3d::Zero();
+      for (int l = 0; l < kLegCount; ++l) {
+        if (!s.contact[l]) continue;
+        M += (s.foot[l] - s.com).cross(s.grf[l]);
+        F += s.grf[l];
+      }
+      const Vector3d F_need = f.mass * (acc + Vector3d(0, 0, f.gravity));
+      const double ef = (F - F_need).norm();
+      body_force.add(ef < 0.01 * F_need.norm() + 0.1, ef, at(s, 0));
+      const double em = (M - need).norm();
+      const double bound = ph == 0 ? 0.01 * need.norm() + 0.01 : 0.03 * need.norm() + 0.1;
+      body_moment.add(em < bound, em, at(s, 0));
+      worst_moment[ph] = std::max(worst_moment[ph], em);
+      largest_moment[ph] = std::max(largest_moment[ph], need.norm());
+      ++checked;
+    }
+    INFO(body_force.report("total force = m (c'' - g)"));
+    INFO(body_moment.report("total moment = I alpha + omega x I omega")
+         << " (worst " << worst_moment[0] << " and " << worst_moment[1]
+         << " N m in the two stance phases, largest moment " << largest_moment[0] << " and "
+         << largest_moment[1] << " N m)");
+    CHECK(checked > 20);
+    CHECK(body_force.failed == 0);
+    CHECK(body_moment.failed == 0);
+  }
+
   // ---- Re-integrate the SRB dynamics from the first sample with the exported forces and feet.
   const bool vertical_axis = a.z() > 1 - 1e-9;
-  const int degree = vertical_axis ? 5 : 2;
+  // A turned plane's internal forces follow θ̈, θ̇² and the body's orientation: smooth, not
+  // polynomial, so they are fitted by a polynomial of high degree.
+  const int degree = vertical_axis ? 5 : (turned_plane ? 10 : 2);
+  const double fit_tolerance = turned_plane ? 1e-3 : 1e-6;
   const PhaseForces p1 = fit_phase(f, f.phases[0], degree), p2 = fit_phase(f, f.phases[1], degree);
   INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
-  CHECK(p1.max_residual < 1e-6);  // the forces are piecewise quadratic in time
-  CHECK(p2.max_residual < 1e-6);
+  CHECK(p1.max_residual < fit_tolerance);  // the forces are piecewise quadratic in time
+  CHECK(p2.max_residual < fit_tolerance);
   std::vector<Body> sim(n);
   Body b{s0.com, s0.vel, theta[0], s0.omega.dot(a)};
   double t = 0;

@@ -100,6 +100,14 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
   feet_spread_ = 0;
   for (const Eigen::Vector3d& f : setup_.feet)
     feet_spread_ += (f - feet_centroid_).head<2>().squaredNorm();
+  if (setup_.turned) {
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& f : setup_.feet) {
+      const Eigen::Vector3d r = f - feet_centroid_;
+      J += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+    }
+    four_feet_inverse_ = J.inverse();
+  }
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     const bool pushes_in_phase2 =
@@ -156,6 +164,45 @@ void JumpKinematics::stance_leg(const CoMState& com, const Eigen::Matrix3d& R, i
   out->knee = c + R * (model_.hip_location(leg) + pts.knee);
 }
 
+std::array<Eigen::Vector3d, kLegs> JumpKinematics::turning_forces(
+    const RobotState& s, const StancePhase& ph, double tau,
+    const std::array<Eigen::Vector3d, kLegs>& planar) const {
+  std::array<Eigen::Vector3d, kLegs> d;
+  d.fill(Eigen::Vector3d::Zero());
+  // The moment a body turning about a alone needs: I α + ω × I ω with α = θ̈ a, ω = θ̇ a and I
+  // the world inertia in the current orientation; less what the pairs' forces already give.
+  const Eigen::Vector3d a = setup_.plane.axis();
+  const Eigen::Vector3d c = setup_.plane.to_world(s.com.pos.x, s.com.pos.z);
+  const Eigen::Vector3d Ia = s.R * (setup_.body_inertia * (s.R.transpose() * a));
+  const double w = s.com.omega, alpha = ph.omega.derivative()(tau);
+  Eigen::Vector3d missing = alpha * Ia + w * w * a.cross(Ia);
+  std::array<int, 2> stance{-1, -1};
+  int n = 0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const bool contact = setup_.leading[leg] ? ph.front_contact : ph.rear_contact;
+    if (!contact) continue;
+    missing -= (setup_.feet[leg] - c).cross(planar[leg]);
+    if (n < 2) stance[n] = leg;
+    ++n;
+  }
+  if (n == kLegs) {
+    // Four feet: the least-norm zero-sum forces with that moment, μ × ρ_i.
+    const Eigen::Vector3d mu = four_feet_inverse_ * missing;
+    for (int leg = 0; leg < kLegs; ++leg) d[leg] = mu.cross(setup_.feet[leg] - feet_centroid_);
+  } else if (n == 2) {
+    // One pair: ±δ on its two feet has the moment D × δ (D = p_i − p_j), which reaches the plane
+    // normal to the foot line; the push inertia (JumpSetup::push_inertia_*) makes the moment
+    // about the line itself the pair's own, to first order.
+    const int i = stance[0], j = stance[1];
+    const Eigen::Vector3d D = setup_.feet[i] - setup_.feet[j];
+    const double L2 = D.squaredNorm();
+    const Eigen::Vector3d normal = missing - missing.dot(D) / L2 * D;
+    d[i] = normal.cross(D) / L2;
+    d[j] = -d[i];
+  }
+  return d;
+}
+
 RobotState JumpKinematics::at(double t, int phase) const {
   RobotState s;
   s.t = t;
@@ -170,23 +217,40 @@ RobotState JumpKinematics::at(double t, int phase) const {
   const StancePhase* ph =
       s.phase == 0 ? &profile_.phase1 : (s.phase == 1 ? &profile_.phase2 : nullptr);
   const double tau = ph ? t - ph->t0 : 0.0;
+  // Each foot carries its share of the pair's force: halves in the sagittal and coronal planes
+  // (assumption 2), shares that keep the resultant in a turned plane.
+  auto planar_force = [&](int leg) {
+    const bool front = setup_.leading[leg];
+    const Polynomial& fx = front ? ph->fx_front : ph->fx_rear;
+    const Polynomial& fz = front ? ph->fz_front : ph->fz_rear;
+    Eigen::Vector3d f =
+        setup_.share[leg] * (fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau)));
+    if (setup_.plane.vertical_axis) {
+      // Yaw spin: tangential forces about the feet's centroid make the yaw torque.
+      const Eigen::Vector3d r = setup_.feet[leg] - feet_centroid_;
+      f += ph->yaw_torque(tau) / feet_spread_ * Eigen::Vector3d(-r.y(), r.x(), 0.0);
+    }
+    return f;
+  };
+  auto in_contact = [&](int leg) {
+    return ph && (setup_.leading[leg] ? ph->front_contact : ph->rear_contact);
+  };
+  // A turned plane adds internal forces between the stance feet; they depend on every stance
+  // foot, so all four are computed whatever the mask.
+  std::array<Eigen::Vector3d, kLegs> turning;
+  turning.fill(Eigen::Vector3d::Zero());
+  if (ph && setup_.turned) {
+    std::array<Eigen::Vector3d, kLegs> planar;
+    for (int leg = 0; leg < kLegs; ++leg)
+      planar[leg] = in_contact(leg) ? planar_force(leg) : Eigen::Vector3d::Zero();
+    turning = turning_forces(s, *ph, tau, planar);
+  }
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     LegState& ls = s.legs[leg];
-    const bool front = setup_.leading[leg];
-    const bool contact = ph && (front ? ph->front_contact : ph->rear_contact);
-    if (contact) {
-      // Each foot carries its share of the pair's force: halves in the sagittal and coronal
-      // planes (assumption 2), shares that keep the resultant in a turned plane.
-      const Polynomial& fx = front ? ph->fx_front : ph->fx_rear;
-      const Polynomial& fz = front ? ph->fz_front : ph->fz_rear;
-      Eigen::Vector3d f =
-          setup_.share[leg] * (fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau)));
-      if (setup_.plane.vertical_axis) {
-        // Yaw spin: tangential forces about the feet's centroid make the yaw torque.
-        const Eigen::Vector3d r = setup_.feet[leg] - feet_centroid_;
-        f += ph->yaw_torque(tau) / feet_spread_ * Eigen::Vector3d(-r.y(), r.x(), 0.0);
-      }
+    if (in_contact(leg)) {
+      Eigen::Vector3d f = planar_force(leg);
+      if (setup_.turned) f += turning[leg];
       stance_leg(s.com, s.R, leg, f, &ls);
       continue;
     }

@@ -187,6 +187,30 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
     qd.fill(Eigen::Vector3d::Zero());
     s.inertia = axis_momentum(model, a, q, qd).inertia;
   }
+  s.turned = !plane.vertical_axis && std::abs(a.x()) < 1.0 - 1e-9 && std::abs(a.y()) < 1.0 - 1e-9;
+  if (s.turned) {
+    // The composite inertia tensor of the standing robot from its quadratic form about six axes
+    // (axis_momentum is n·I·n for a unit n, so aᵀ I a is `inertia` above).
+    std::array<Eigen::Vector3d, kLegs> q, qd;
+    q.fill(model.stand_joints);
+    qd.fill(Eigen::Vector3d::Zero());
+    auto about = [&](const Eigen::Vector3d& n) {
+      return axis_momentum(model, n.normalized(), q, qd).inertia;
+    };
+    Eigen::Matrix3d& I = s.body_inertia;
+    for (int k = 0; k < 3; ++k) I(k, k) = about(Eigen::Vector3d::Unit(k));
+    for (int k = 0; k < 3; ++k)
+      for (int l = k + 1; l < 3; ++l) {
+        I(k, l) = I(l, k) =
+            about(Eigen::Vector3d::Unit(k) + Eigen::Vector3d::Unit(l)) - 0.5 * (I(k, k) + I(l, l));
+      }
+    for (int pair = 0; pair < 2; ++pair) {
+      const Eigen::Vector3d l =
+          (s.feet[order[2 * pair]] - s.feet[order[2 * pair + 1]]).normalized();
+      const double push = std::abs(a.dot(l)) > 1e-3 ? a.dot(I * l) / a.dot(l) : s.inertia;
+      (pair == 0 ? s.push_inertia_front : s.push_inertia_rear) = push;
+    }
+  }
   s.target_plane = s.start;
   return s;
 }
@@ -463,10 +487,13 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
     b.front_contact = front_pushes;
     b.rear_contact = !front_pushes;
     const double xc = front_pushes ? xf : xr, gc = g0;
+    // A turned plane's push turns the body with the inertia about a its foot line allows.
+    const double Ip =
+        setup.turned ? (front_pushes ? setup.push_inertia_front : setup.push_inertia_rear) : I;
     const Polynomial A =
-        ((Polynomial::constant(gc) - zP) * px - (Polynomial::constant(xc) - xP) * pz) * (1.0 / I);
-    const Polynomial B = ((Polynomial::constant(gc) - zP) * N + M * pz * (1.0 / m)) * (1.0 / I);
-    const Polynomial C = ((xP - Polynomial::constant(xc)) * N - M * px * (1.0 / m)) * (1.0 / I);
+        ((Polynomial::constant(gc) - zP) * px - (Polynomial::constant(xc) - xP) * pz) * (1.0 / Ip);
+    const Polynomial B = ((Polynomial::constant(gc) - zP) * N + M * pz * (1.0 / m)) * (1.0 / Ip);
+    const Polynomial C = ((xP - Polynomial::constant(xc)) * N - M * px * (1.0 / m)) * (1.0 / Ip);
     const Polynomial thA = integrate_motion(A, th1, w1), thB = integrate_motion(B, 0, 0),
                      thC = integrate_motion(C, 0, 0);
     const Polynomial dA = thA.derivative(), dB = thB.derivative(), dC = thC.derivative();

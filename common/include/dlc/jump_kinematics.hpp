@@ -66,6 +66,12 @@ class JumpKinematics {
  private:
   void stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
                   const Eigen::Vector3d& force, LegState* out) const;
+  // Turned plane (JumpSetup::turned): per stance foot the internal force (the forces sum to zero)
+  // that, added to the feet's shares of their pairs' forces, makes the total moment about the
+  // CoM the one the body needs to turn about a alone.
+  std::array<Eigen::Vector3d, kLegs> turning_forces(
+      const RobotState& s, const StancePhase& ph, double tau,
+      const std::array<Eigen::Vector3d, kLegs>& planar) const;
   const RobotModel& model_;
   const JumpSetup& setup_;
   const JumpProfile& profile_;
@@ -73,6 +79,9 @@ class JumpKinematics {
   std::array<LegSwing, kLegs> swing_;
   Eigen::Vector3d feet_centroid_;  // yaw spin: tangential forces turn about it
   double feet_spread_ = 1;         // Σ |p_i − c̄|² over the stance feet (horizontal)
+  // Inverse of Σ (|ρ_i|² 1 − ρ_i ρ_iᵀ), ρ_i = p_i − c̄: the four-foot forces μ × ρ_i (zero sum)
+  // have the moment Σ ρ_i × (μ × ρ_i) = (that matrix) μ.
+  Eigen::Matrix3d four_feet_inverse_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace dlc

@@ -60,6 +60,15 @@ struct JumpSetup {
   double inertia = 0;                         // trunk inertia about the plane axis (kg·m²)
   // The plane axis is the body pitch axis, where the legs' flight momentum model applies.
   bool pitch_axis = true;
+  // A turned plane (not the sagittal or coronal plane, not a vertical axis): a is not a principal
+  // axis of the body, and turning about a alone needs a moment with components off a,
+  // I·(θ̈ a) + θ̇² a × (I a). JumpKinematics adds internal forces between the stance feet (zero
+  // net force) that supply them. In the one-pair push the moment about the pair's foot line l is
+  // fixed by the pair's resultant, so the push turns the body with the inertia (aᵀ I l)/(a·l)
+  // instead of `inertia` (for a level body and l along the body's y axis: the pitch inertia).
+  bool turned = false;
+  Eigen::Matrix3d body_inertia = Eigen::Matrix3d::Zero();  // composite, standing, body frame
+  double push_inertia_front = 0, push_inertia_rear = 0;    // the one-pair push of that pair
   Terrain terrain;
   Target target;             // CoM at touchdown (world)
   PlanarState target_plane;  // the same in plane coordinates
