@@ -31,6 +31,8 @@
 //   + λμ[−M N/m + M N/m]: the bilinear term cancels because x and z share the same M, so θ(T2) and
 //   θ̇(T2) give a 2×2 *linear* system in (λ, μ). It is singular only for degenerate geometry; then
 //   the transformation does not exist and the candidate is infeasible.
+//   In a turned plane the moment about the pair's foot line l is the pair's own, so this phase
+//   uses the inertia (aᵀ I l)/(a·l) (JumpSetup::push_inertia_*) for Iyy; the system is the same.
 //
 // Phase 2, four feet (vertical jump): there are 9 coefficients and 6 conditions. Rule: Fx and Fz
 // take
