@@ -5,11 +5,13 @@
 # the simulator. Prints one line per jump and a landed-rate summary per motion.
 #   scripts/sim_turned_campaign.sh [N=10] [OUT_DIR=build/sim_turned] [H=0.5]
 #   MOTIONS="front_jump rear_jump" scripts/sim_turned_campaign.sh 20
+#   FIRST=41 scripts/sim_turned_campaign.sh 40   # targets 41-80
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
 out="${2:-build/sim_turned}"
 max_heading="${3:-0.5}"
+first="${FIRST:-1}"
 mkdir -p "$out"
 # u range and z range of each sagittal motion this campaign turns (docs/motions.md).
 declare -A u_range=([front_jump]="0.2 0.8" [rear_jump]="-0.5 -0.1")
@@ -22,7 +24,7 @@ for motion in $motions; do
   fi
   landed=0
   planned=0
-  for i in $(seq 1 "$n"); do
+  for i in $(seq "$first" $((first + n - 1))); do
     read -r heading x y z < <(awk -v seed="$i" -v h="$max_heading" \
       -v u="${u_range[$motion]}" -v zr="${z_range[$motion]}" 'BEGIN {
         srand(seed); split(u, U, " "); split(zr, Z, " ");
