@@ -98,8 +98,9 @@ TEST_CASE("motion catalogue: a motion's swing.pose is read, a malformed one refu
   CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(inf); }),
              Catch::Contains("motions.window_jump.swing.pose[1]") && Catch::Contains("not finite"));
   const std::string word = with("pose_word.yaml", "pose: [0.0, fold, 2.65]");
-  CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(word); }),
-             Catch::Contains("motions.window_jump"));
+  CHECK_THAT(
+      error_of([&] { dlc::MotionCatalogue::load(word); }),
+      Catch::Contains("motions.window_jump.swing.pose[1]") && Catch::Contains("must be a number"));
 }
 
 TEST_CASE("robot model file: a missing key or a bad value is named in the error",

@@ -237,20 +237,20 @@ RobotState JumpKinematics::at(double t, int phase) const {
   };
   // A turned plane adds internal forces between the stance feet; they depend on every stance
   // foot, so all four are computed whatever the mask.
-  std::array<Eigen::Vector3d, kLegs> turning;
-  turning.fill(Eigen::Vector3d::Zero());
+  // The turned plane's per-foot forces are computed once here and reused below.
+  std::array<Eigen::Vector3d, kLegs> turned_force;
   if (ph && setup_.turned) {
     std::array<Eigen::Vector3d, kLegs> planar;
     for (int leg = 0; leg < kLegs; ++leg)
       planar[leg] = in_contact(leg) ? planar_force(leg) : Eigen::Vector3d::Zero();
-    turning = turning_forces(s, *ph, tau, planar);
+    const std::array<Eigen::Vector3d, kLegs> turning = turning_forces(s, *ph, tau, planar);
+    for (int leg = 0; leg < kLegs; ++leg) turned_force[leg] = planar[leg] + turning[leg];
   }
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     LegState& ls = s.legs[leg];
     if (in_contact(leg)) {
-      Eigen::Vector3d f = planar_force(leg);
-      if (setup_.turned) f += turning[leg];
+      const Eigen::Vector3d f = setup_.turned ? turned_force[leg] : planar_force(leg);
       stance_leg(s.com, s.R, leg, f, &ls);
       continue;
     }
