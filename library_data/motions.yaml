@@ -212,6 +212,9 @@ motions:
     default: {x: 0.65, z: 0.28}
     terrain: {ground_land: 0.3, edge: 0.35, range_ground_land: [0.1, 0.4]}
     energy_ref: 60
+    # Plans cold like the platform back-flip (no library entries for a terrain): with NP 32, 74
+    # of 80 seeded targets planned and 64 landed; NP 48: 79 and 74 (docs/motions.md).
+    min_population: 48
   platform_backflip:
     description: back-flip down from a platform behind the edge (the paper landed one from 0.34 m)
     schedule: four_then_rear
