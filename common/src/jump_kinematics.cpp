@@ -236,8 +236,7 @@ RobotState JumpKinematics::at(double t, int phase) const {
     return ph && (setup_.leading[leg] ? ph->front_contact : ph->rear_contact);
   };
   // A turned plane adds internal forces between the stance feet; they depend on every stance
-  // foot, so all four are computed whatever the mask.
-  // The turned plane's per-foot forces are computed once here and reused below.
+  // foot, so all four feet's forces are computed here once, whatever the mask.
   std::array<Eigen::Vector3d, kLegs> turned_force;
   if (ph && setup_.turned) {
     std::array<Eigen::Vector3d, kLegs> planar;
