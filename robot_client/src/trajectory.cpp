@@ -64,6 +64,14 @@ TrajectorySample JointTrajectory::at(double t) const {
     s.qd[j] = a.qd[j] + w * (b.qd[j] - a.qd[j]);
     s.tau[j] = a.tau[j] + w * (b.tau[j] - a.tau[j]);
   }
+  auto lerp = [w](const Vec3& x, const Vec3& y) {
+    return Vec3{x[0] + w * (y[0] - x[0]), x[1] + w * (y[1] - x[1]), x[2] + w * (y[2] - x[2])};
+  };
+  s.rpy = lerp(a.rpy, b.rpy);
+  s.omega = lerp(a.omega, b.omega);
+  s.com = lerp(a.com, b.com);
+  s.com_vel = lerp(a.com_vel, b.com_vel);
+  for (int leg = 0; leg < kLegs; ++leg) s.feet[leg] = lerp(a.feet[leg], b.feet[leg]);
   s.contact = (t >= b.t) ? b.contact : a.contact;
   return s;
 }
@@ -101,6 +109,10 @@ std::string JointTrajectory::validate() const {
       return where(i, s.t) + ": the last sample is more than dt = " + num(dt) +
              " s after the previous one";
     }
+    if (has_attitude)
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(s.rpy[k]) || !std::isfinite(s.omega[k]))
+          return where(i, s.t) + ": com_rpy or com_omega is not a finite number";
     for (int j = 0; j < kJoints; ++j) {
       // Built only for a failure: the checks of a whole plan then allocate nothing.
       auto jn = [&] { return ", joint " + std::to_string(j) + " (" + joint_name(j) + ")"; };
@@ -196,12 +208,23 @@ JointTrajectory parse_plan(const json& j) {
   const auto jmin = numbers<3>(robot, "joint_min", "robot");
   const auto jmax = numbers<3>(robot, "joint_max", "robot");
   tr.velocity_limit = number(robot, "velocity_limit", "robot");
+  if (robot.contains("mass")) tr.mass = number(robot, "mass", "robot");
   for (int leg = 0; leg < kLegs; ++leg)
     for (int k = 0; k < 3; ++k) {
       tr.torque_limit[3 * leg + k] = torque[k];
       tr.joint_min[3 * leg + k] = jmin[k];
       tr.joint_max[3 * leg + k] = jmax[k];
     }
+
+  if (const auto links = robot.find("links"); links != robot.end()) {
+    const std::string path = "robot.links";
+    tr.geometry.hip_offset = numbers<3>(*links, "hip_offset", path);
+    tr.geometry.abad_link = number(*links, "abad_link", path);
+    tr.geometry.knee_offset_y = number(*links, "knee_offset_y", path);
+    tr.geometry.thigh = number(*links, "thigh", path);
+    tr.geometry.shank = number(*links, "shank", path);
+    if (!tr.geometry.valid()) fail(path, "the leg lengths must be positive numbers");
+  }
 
   const json& samples = member(j, "samples", "");
   if (!samples.is_array()) fail("samples", "expected an array");
@@ -215,6 +238,27 @@ JointTrajectory parse_plan(const json& j) {
     s.q = numbers<kJoints>(js, "q", path);
     s.qd = numbers<kJoints>(js, "qd", path);
     s.tau = numbers<kJoints>(js, "tau", path);
+    // The attitude is all or nothing: the first sample decides, every other must then have it.
+    if (i == 0)
+      tr.has_attitude = js.contains("com_rpy") && js.contains("com_omega") &&
+                        js.contains("com_pos") && js.contains("com_vel") && js.contains("foot_pos");
+    if (tr.has_attitude) {
+      s.rpy = numbers<3>(js, "com_rpy", path);
+      s.omega = numbers<3>(js, "com_omega", path);
+      s.com = numbers<3>(js, "com_pos", path);
+      s.com_vel = numbers<3>(js, "com_vel", path);
+      const json& feet = member(js, "foot_pos", path);
+      if (!feet.is_array() || feet.size() != kLegs)
+        fail(path + ".foot_pos", "expected an array of 4 positions");
+      for (int leg = 0; leg < kLegs; ++leg) {
+        const json& f = feet[leg];
+        const std::string name = path + ".foot_pos[" + std::to_string(leg) + "]";
+        if (!f.is_array() || f.size() != 3 || !f[0].is_number() || !f[1].is_number() ||
+            !f[2].is_number())
+          fail(name, "expected 3 numbers");
+        s.feet[leg] = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
+      }
+    }
     const json& c = member(js, "contact", path);
     if (!c.is_array() || c.size() != kLegs)
       fail(path + ".contact", "expected an array of 4 integers 0 or 1");

@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
   run->add_option("--kd-land", options.kd_land, "landing damping, N·m·s/rad");
   run->add_option("--landing-hold", options.landing_hold,
                   "s the legs hold the touchdown pose before folding to the stand");
+  run->add_option("--attitude-kp", options.attitude_kp,
+                  "stance attitude feedback stiffness, N·m/rad (0: off)");
+  run->add_option("--attitude-kd", options.attitude_kd,
+                  "stance attitude feedback damping, N·m·s/rad");
+  run->add_option("--com-kp", options.com_kp, "stance CoM feedback stiffness, 1/s² (0: off)");
+  run->add_option("--com-kd", options.com_kd, "stance CoM feedback damping, 1/s");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
   try {

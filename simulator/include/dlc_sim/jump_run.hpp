@@ -28,7 +28,9 @@ struct RunOptions {
   // Controller gains (the rest of the controller parameters keep their defaults); negative =
   // keep the controller's default.
   double kp_track = -1, kd_track = -1, kp_land = -1, kd_land = -1;
-  double landing_hold = -1;  // s; negative: the controller's default
+  double landing_hold = -1;                   // s; negative: the controller's default
+  double attitude_kp = -1, attitude_kd = -1;  // stance attitude feedback; negative: default
+  double com_kp = -1, com_kd = -1;            // its CoM part (per unit mass)
 };
 
 struct TrajectoryPoint {

@@ -1,0 +1,28 @@
+#pragma once
+// The leg geometry the robot side needs to turn foot forces into joint torques (the stance
+// attitude feedback): forward kinematics and the foot Jacobian of one leg, Cheetah-Software
+// conventions (foot relative to the leg's abad joint, body frame; q = abad, hip, knee; legs FR FL
+// HR HL). Read from the plan file's robot.links block, so the robot uses the geometry the plan was
+// made for; no Eigen.
+#include <array>
+
+namespace dlc::robot {
+
+using Vec3 = std::array<double, 3>;
+using Mat3 = std::array<Vec3, 3>;  // rows
+
+struct LegGeometry {
+  Vec3 hip_offset{};         // abad joint of the front left leg from the CoM (x, y, z), m
+  double abad_link = 0;      // abad → hip along y, m
+  double knee_offset_y = 0;  // extra y offset of the knee, m
+  double thigh = 0;          // hip → knee, m
+  double shank = 0;          // knee → foot, m
+
+  bool valid() const;  // all lengths positive, every value finite
+  // The leg's abad joint from the CoM, body frame (front +x, left +y).
+  Vec3 abad_position(int leg) const;
+  // Foot relative to the abad joint, body frame, and J = d foot / d q.
+  Vec3 foot_position(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
+};
+
+}  // namespace dlc::robot

@@ -1,0 +1,45 @@
+// One leg's kinematics on plain arrays, the planner's convention (common/src/kinematics.cpp):
+// the robot library stays free of Eigen and of the planner.
+#include "dlc_robot/leg_geometry.hpp"
+
+#include <cmath>
+
+namespace dlc::robot {
+namespace {
+
+double side_sign(int leg) {
+  return (leg == 0 || leg == 2) ? -1.0 : 1.0;
+}  // FR, HR: right
+bool is_front(int leg) {
+  return leg == 0 || leg == 1;
+}
+
+}  // namespace
+
+bool LegGeometry::valid() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  return positive(abad_link) && std::isfinite(knee_offset_y) && positive(thigh) &&
+         positive(shank) && std::isfinite(hip_offset[0]) && std::isfinite(hip_offset[1]) &&
+         std::isfinite(hip_offset[2]);
+}
+
+Vec3 LegGeometry::abad_position(int leg) const {
+  return {is_front(leg) ? hip_offset[0] : -hip_offset[0], side_sign(leg) * hip_offset[1],
+          hip_offset[2]};
+}
+
+Vec3 LegGeometry::foot_position(int leg, const Vec3& q, Mat3* J) const {
+  const double side = (abad_link + knee_offset_y) * side_sign(leg);
+  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
+  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
+  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
+  const double h = shank * c12 + thigh * c1;
+  const double x = shank * s12 + thigh * s1;
+  if (J)
+    *J = {{{0.0, h, shank * c12},
+           {-side * s0 + h * c0, -s0 * x, -s0 * shank * s12},
+           {side * c0 + h * s0, c0 * x, c0 * shank * s12}}};
+  return {x, side * c0 + h * s0, side * s0 - h * c0};
+}
+
+}  // namespace dlc::robot

@@ -1,0 +1,54 @@
+#pragma once
+// 3-vectors and 3×3 rotations on plain arrays for the robot library (which has no Eigen).
+#include <algorithm>
+#include <cmath>
+
+#include "dlc_robot/leg_geometry.hpp"
+
+namespace dlc::robot::rotation_math {
+
+// R = Rz(yaw) Ry(pitch) Rx(roll): body → world, the convention of the plan and the IMU.
+inline Mat3 from_rpy(const Vec3& rpy) {
+  const double cr = std::cos(rpy[0]), sr = std::sin(rpy[0]);
+  const double cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
+  const double cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
+  return {{{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+           {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+           {-sp, cp * sr, cp * cr}}};
+}
+
+inline Vec3 times(const Mat3& a, const Vec3& v) {
+  return {a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
+          a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
+          a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2]};
+}
+
+inline Vec3 transpose_times(const Mat3& a, const Vec3& v) {
+  return {a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
+          a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
+          a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2]};
+}
+
+inline Mat3 times_transpose(const Mat3& a, const Mat3& b) {  // a bᵀ
+  Mat3 r{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) r[i][j] += a[i][k] * b[j][k];
+  return r;
+}
+
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Rotation vector (axis · angle) of R; zero near a half turn, where the axis is ill-defined.
+inline Vec3 log_rotation(const Mat3& R) {
+  const double c = std::clamp((R[0][0] + R[1][1] + R[2][2] - 1) / 2, -1.0, 1.0);
+  const double angle = std::acos(c);
+  const double s = std::sin(angle);
+  if (angle < 1e-9 || s < 1e-6) return {0, 0, 0};
+  const double k = angle / (2 * s);
+  return {k * (R[2][1] - R[1][2]), k * (R[0][2] - R[2][0]), k * (R[1][0] - R[0][1])};
+}
+
+}  // namespace dlc::robot::rotation_math

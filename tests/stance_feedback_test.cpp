@@ -1,0 +1,205 @@
+// The robot side's leg kinematics and its stance feedback: the kinematics agree with the
+// planner's, the feedback is zero on the plan, its foot forces carry the wrench it asks for, and
+// the controller applies it only on a side pair of feet.
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <memory>
+
+#include "dlc/kinematics.hpp"
+#include "dlc/robot_model.hpp"
+#include "dlc_robot/controller.hpp"
+#include "dlc_robot/leg_geometry.hpp"
+#include "dlc_robot/stance_attitude.hpp"
+
+namespace {
+
+using dlc::robot::Joints;
+using dlc::robot::kJoints;
+using dlc::robot::kLegs;
+using dlc::robot::LegGeometry;
+using dlc::robot::TrajectorySample;
+using dlc::robot::Vec3;
+
+const dlc::RobotModel& model() {
+  static const dlc::RobotModel m = dlc::load_robot_model(dlc::default_robot_path());
+  return m;
+}
+
+LegGeometry geometry() {
+  const dlc::RobotModel& m = model();
+  LegGeometry g;
+  g.hip_offset = {m.hip_offset.x(), m.hip_offset.y(), m.hip_offset.z()};
+  g.abad_link = m.l1;
+  g.knee_offset_y = m.l4;
+  g.thigh = m.l2;
+  g.shank = m.l3;
+  return g;
+}
+
+Joints stand() {
+  Joints q{};
+  for (int j = 0; j < kJoints; ++j) q[j] = model().stand_joints[j % 3];
+  return q;
+}
+
+// A plan sample standing level with the CoM 0.28 m above the feet, legs at the stand pose.
+TrajectorySample standing_sample(std::array<std::uint8_t, kLegs> contact) {
+  const LegGeometry g = geometry();
+  TrajectorySample s;
+  s.q = stand();
+  s.contact = contact;
+  s.com = {0.0, 0.0, 0.28};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Vec3 a = g.abad_position(leg);
+    const Vec3 f = g.foot_position(leg, {s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]});
+    for (int k = 0; k < 3; ++k) s.feet[leg][k] = s.com[k] + a[k] + f[k];
+  }
+  return s;
+}
+
+// The world-frame foot force changes behind joint torques τ = Jᵀ(−Rᵀ Δf) (level body: R = I).
+std::array<Eigen::Vector3d, kLegs> forces_of(const Joints& tau, const Joints& q) {
+  std::array<Eigen::Vector3d, kLegs> f;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Eigen::Matrix3d J = dlc::foot_jacobian(
+        model(), leg, Eigen::Vector3d(q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]));
+    const Eigen::Vector3d t(tau[3 * leg], tau[3 * leg + 1], tau[3 * leg + 2]);
+    f[leg] = -J.transpose().fullPivLu().solve(t);
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("Robot-side leg kinematics agree with the planner's", "[robot][stance]") {
+  const LegGeometry g = geometry();
+  REQUIRE(g.valid());
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (const Eigen::Vector3d& q :
+         {Eigen::Vector3d(0.0, -0.8, 1.6), Eigen::Vector3d(0.3, -1.2, 2.1),
+          Eigen::Vector3d(-0.4, 0.5, 0.9)}) {
+      dlc::robot::Mat3 J{};
+      const Vec3 p = g.foot_position(leg, {q[0], q[1], q[2]}, &J);
+      const Eigen::Vector3d p_ref = dlc::foot_position(model(), leg, q);
+      const Eigen::Matrix3d J_ref = dlc::foot_jacobian(model(), leg, q);
+      const Eigen::Vector3d abad = model().hip_location(leg);
+      const Vec3 a = g.abad_position(leg);
+      for (int r = 0; r < 3; ++r) {
+        CHECK(p[r] == Approx(p_ref[r]).margin(1e-12));
+        CHECK(a[r] == Approx(abad[r]).margin(1e-12));
+        for (int c = 0; c < 3; ++c) CHECK(J[r][c] == Approx(J_ref(r, c)).margin(1e-12));
+      }
+    }
+}
+
+TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", "[robot][stance]") {
+  const LegGeometry g = geometry();
+  dlc::robot::AttitudeGains k;
+  k.kp = 30.0;
+  k.kd = 2.0;
+  k.kp_com = 100.0;
+  k.kd_com = 15.0;
+  const double mass = model().mass;
+  const Joints q = stand(), qd{};
+
+  SECTION("measured state on the plan: zero torques") {
+    const TrajectorySample s = standing_sample({0, 1, 0, 1});
+    const Joints tau =
+        dlc::robot::stance_attitude_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
+    for (double t : tau) CHECK(t == Approx(0.0).margin(1e-9));
+  }
+  SECTION("four feet: the foot forces sum to the CoM force and make the attitude moment") {
+    TrajectorySample s = standing_sample({1, 1, 1, 1});
+    // The plan has the CoM 2 cm further left over its feet, and the body rolling left at
+    // 0.5 rad/s; the robot is level and still.
+    s.com[1] += 0.02;
+    s.omega = {0.5, 0.0, 0.0};
+    const Joints tau =
+        dlc::robot::stance_attitude_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
+    const auto f = forces_of(tau, q);
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const Eigen::Vector3d p(s.feet[leg][0] - 0.0, s.feet[leg][1] - 0.0, s.feet[leg][2] - 0.28);
+      F += f[leg];
+      M += p.cross(f[leg]);
+    }
+    // The CoM force: m·kp_com·Δc towards the plan (+y); the moment: kd·Δω about +x.
+    CHECK(F.x() == Approx(0.0).margin(1e-3));
+    CHECK(F.y() == Approx(mass * 100.0 * 0.02).epsilon(1e-3));
+    CHECK(F.z() == Approx(0.0).margin(1e-3));
+    CHECK(M.x() == Approx(2.0 * 0.5).epsilon(1e-3));
+    CHECK(M.y() == Approx(0.0).margin(1e-3));
+    CHECK(M.z() == Approx(0.0).margin(1e-3));
+  }
+  SECTION("a body rolled right of the plan gets a moment rolling it left") {
+    const TrajectorySample s = standing_sample({1, 1, 1, 1});
+    dlc::robot::AttitudeGains only_attitude = k;
+    only_attitude.kp_com = only_attitude.kd_com = 0.0;
+    only_attitude.kd = 0.0;
+    // Measured roll −0.1 (right side down), plan level: the correction is +kp·0.1 about x. The
+    // legs are re-expressed in the rolled body, so compare the forces in the world frame.
+    const double roll = -0.1;
+    const Joints tau = dlc::robot::stance_attitude_torques(g, only_attitude, mass, q, qd,
+                                                           {roll, 0, 0}, {0, 0, 0}, s);
+    const auto f_body = forces_of(tau, q);  // body frame: R = Rx(roll)
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    Eigen::Vector3d M = Eigen::Vector3d::Zero();
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const Eigen::Vector3d p =
+          R * (model().hip_location(leg) +
+               dlc::foot_position(model(), leg,
+                                  Eigen::Vector3d(q[3 * leg], q[3 * leg + 1], q[3 * leg + 2])));
+      M += p.cross(R * f_body[leg]);
+    }
+    CHECK(M.x() == Approx(30.0 * 0.1).epsilon(1e-3));
+    CHECK(M.y() == Approx(0.0).margin(1e-3));
+  }
+}
+
+TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
+          "[robot][stance]") {
+  for (const std::array<std::uint8_t, kLegs> contact :
+       {std::array<std::uint8_t, kLegs>{0, 1, 0, 1}, std::array<std::uint8_t, kLegs>{0, 0, 1, 1},
+        std::array<std::uint8_t, kLegs>{1, 1, 1, 1}}) {
+    auto plan = std::make_shared<dlc::robot::JointTrajectory>();
+    plan->motion = "stance";
+    plan->dt = 0.002;
+    plan->feasible = true;
+    plan->velocity_limit = 27.0;
+    for (int j = 0; j < kJoints; ++j) {
+      plan->torque_limit[j] = 100.0;
+      plan->joint_min[j] = model().joint_min[j % 3];
+      plan->joint_max[j] = model().joint_max[j % 3];
+    }
+    plan->geometry = geometry();
+    plan->mass = model().mass;
+    plan->has_attitude = true;
+    for (int i = 0; i < 50; ++i) {
+      TrajectorySample s = standing_sample(contact);
+      s.t = i * plan->dt;
+      plan->samples.push_back(s);
+    }
+    REQUIRE(plan->validate().empty());
+    dlc::robot::ControllerParameters p;
+    p.landing_pose = stand();
+    dlc::robot::JumpController c(p);
+    c.publish(plan);
+    dlc::robot::SensorData sensors;
+    sensors.q = stand();
+    REQUIRE(c.start(sensors));
+    sensors.time = 0.01;
+    sensors.rpy = {-0.1, 0.0, 0.0};  // rolled off the plan; joints on it
+    const dlc::robot::JointCommand cmd = c.update(sensors);
+    REQUIRE(cmd.mode == dlc::robot::ControllerMode::tracking);
+    const bool side_pair = contact[0] != contact[1];
+    const Joints expected =
+        dlc::robot::stance_attitude_torques(plan->geometry, p.attitude, plan->mass, sensors.q,
+                                            sensors.qd, sensors.rpy, sensors.gyro, plan->at(0.01));
+    double difference = 0;
+    for (int j = 0; j < kJoints; ++j) {
+      CHECK(cmd.tau[j] == Approx(side_pair ? expected[j] : 0.0).margin(1e-9));
+      difference += std::abs(expected[j]);
+    }
+    CHECK(difference > 0.1);  // the feedback itself is not zero here
+  }
+}
