@@ -96,6 +96,13 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
   add_doubles(r.at("inertia"), robot->mutable_inertia());
   robot->set_mu(r.at("mu").get<double>());
   robot->set_gravity(r.at("gravity").get<double>());
+  const json& links = r.at("links");
+  auto* legs = robot->mutable_legs();
+  add_doubles(links.at("hip_offset"), legs->mutable_hip_offset());
+  legs->set_abad_link(links.at("abad_link").get<double>());
+  legs->set_knee_offset_y(links.at("knee_offset_y").get<double>());
+  legs->set_thigh(links.at("thigh").get<double>());
+  legs->set_shank(links.at("shank").get<double>());
 
   auto* tr = out.mutable_trajectory();
   tr->set_dt(j.at("dt").get<double>());

@@ -127,6 +127,19 @@ TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader ac
     dlc::robot::JointTrajectory loaded;
     CHECK(dlc::robot::load_plan_file(path, &loaded) == "");
     CHECK(loaded.samples.size() == traj.samples.size());
+    // The leg geometry and the body state reach the robot both ways, so its stance feedback
+    // runs on plans from the server as on plan files from dlc_plan.
+    for (const dlc::robot::JointTrajectory* t : {&traj, &loaded}) {
+      CHECK(t->has_attitude_model());
+      CHECK(t->geometry.thigh == Approx(ctx.model.l2));
+      CHECK(t->geometry.hip_offset[0] == Approx(ctx.model.hip_offset.x()));
+      CHECK(t->mass == Approx(ctx.model.mass));
+    }
+    const std::size_t mid = traj.samples.size() / 2;
+    for (int k = 0; k < 3; ++k) {
+      CHECK(traj.samples[mid].com[k] == Approx(loaded.samples[mid].com[k]).margin(1e-6));
+      CHECK(traj.samples[mid].feet[2][k] == Approx(loaded.samples[mid].feet[2][k]).margin(1e-6));
+    }
     // Same seed, same plan as the planner called directly, and the samples the robot gets within
     // the encoding's stated error of the offline plan file's (float32 only, or half a step).
     CHECK(r.summary().fitness() == Approx(dlc_test::default_plan("vertical_jump").fitness));

@@ -4,12 +4,15 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "dlc/kinematics.hpp"
+#include "dlc/plan_file.hpp"
 #include "dlc/robot_model.hpp"
 #include "dlc_robot/controller.hpp"
 #include "dlc_robot/leg_geometry.hpp"
 #include "dlc_robot/stance_attitude.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -202,4 +205,30 @@ TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
     }
     CHECK(difference > 0.1);  // the feedback itself is not zero here
   }
+}
+
+TEST_CASE("load_plan_file: leg geometry and mass are read, and bad ones refused by key",
+          "[robot][stance]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  nlohmann::ordered_json doc = dlc::plan_to_json(ctx.model, dlc_test::default_plan("vertical_jump"),
+                                                 1.0 / ctx.model.control_rate_hz);
+  dlc_test::TempDir dir("stance_plan");
+  const std::string good = dir.file("good.json");
+  dlc_test::write_text(good, doc.dump());
+  dlc::robot::JointTrajectory tr;
+  REQUIRE(dlc::robot::load_plan_file(good, &tr) == "");
+  CHECK(tr.has_attitude_model());
+  CHECK(tr.geometry.shank == Approx(ctx.model.l3));
+  CHECK(tr.mass == Approx(ctx.model.mass));
+  CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["com_pos"][2].get<double>()));
+
+  doc["robot"]["links"]["thigh"] = -0.2;
+  const std::string bad = dir.file("bad.json");
+  dlc_test::write_text(bad, doc.dump());
+  CHECK_THAT(dlc::robot::load_plan_file(bad, &tr),
+             Catch::Contains("robot.links") && Catch::Contains("positive"));
+  doc["robot"]["links"]["thigh"] = ctx.model.l2;
+  doc["robot"]["mass"] = 0.0;
+  dlc_test::write_text(bad, doc.dump());
+  CHECK_THAT(dlc::robot::load_plan_file(bad, &tr), Catch::Contains("robot.mass"));
 }

@@ -208,7 +208,6 @@ JointTrajectory parse_plan(const json& j) {
   const auto jmin = numbers<3>(robot, "joint_min", "robot");
   const auto jmax = numbers<3>(robot, "joint_max", "robot");
   tr.velocity_limit = number(robot, "velocity_limit", "robot");
-  if (robot.contains("mass")) tr.mass = number(robot, "mass", "robot");
   for (int leg = 0; leg < kLegs; ++leg)
     for (int k = 0; k < 3; ++k) {
       tr.torque_limit[3 * leg + k] = torque[k];
@@ -224,6 +223,8 @@ JointTrajectory parse_plan(const json& j) {
     tr.geometry.thigh = number(*links, "thigh", path);
     tr.geometry.shank = number(*links, "shank", path);
     if (!tr.geometry.valid()) fail(path, "the leg lengths must be positive numbers");
+    tr.mass = number(robot, "mass", "robot");  // with the legs: the stance feedback's mass
+    if (!(tr.mass > 0)) fail("robot.mass", "must be positive, got " + num(tr.mass));
   }
 
   const json& samples = member(j, "samples", "");

@@ -74,6 +74,12 @@ void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   add_doubles(model.inertia, out->mutable_inertia());
   out->set_mu(model.mu);
   out->set_gravity(model.gravity);
+  auto* legs = out->mutable_legs();
+  add_doubles(model.hip_offset, legs->mutable_hip_offset());
+  legs->set_abad_link(model.l1);
+  legs->set_knee_offset_y(model.l4);
+  legs->set_thigh(model.l2);
+  legs->set_shank(model.l3);
 }
 
 void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {

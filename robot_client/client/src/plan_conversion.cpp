@@ -122,6 +122,20 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
     tr.joint_min[j] = lim.joint_min(j % 3);
     tr.joint_max[j] = lim.joint_max(j % 3);
   }
+  if (lim.has_legs()) {
+    // What the controller's stance feedback needs; a server without it sends no legs.
+    const auto& legs = lim.legs();
+    if (std::string e = check(legs.hip_offset(), 3, "robot.legs.hip_offset"); !e.empty()) return e;
+    tr.geometry.hip_offset = {legs.hip_offset(0), legs.hip_offset(1), legs.hip_offset(2)};
+    tr.geometry.abad_link = legs.abad_link();
+    tr.geometry.knee_offset_y = legs.knee_offset_y();
+    tr.geometry.thigh = legs.thigh();
+    tr.geometry.shank = legs.shank();
+    if (!tr.geometry.valid()) return "robot.legs: the leg lengths must be positive numbers";
+    tr.mass = lim.mass();
+    if (!(std::isfinite(tr.mass) && tr.mass > 0)) return "robot.mass must be positive with legs";
+    tr.has_attitude = true;  // every sample carries com_* and foot_pos (check_sample)
+  }
   const auto& samples = r.trajectory().samples();
   tr.samples.reserve(samples.size());
   for (int i = 0; i < samples.size(); ++i) {
@@ -135,6 +149,13 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
       x.tau[j] = s.tau_ff(j);
     }
     for (int leg = 0; leg < kLegs; ++leg) x.contact[leg] = (s.contact_mask() >> leg) & 1u;
+    for (int k = 0; k < 3; ++k) {
+      x.rpy[k] = s.com_rpy(k);
+      x.omega[k] = s.com_omega(k);
+      x.com[k] = s.com_pos(k);
+      x.com_vel[k] = s.com_vel(k);
+      for (int leg = 0; leg < kLegs; ++leg) x.feet[leg][k] = s.foot_pos(3 * leg + k);
+    }
     tr.samples.push_back(x);
   }
   if (const std::string e = tr.validate(); !e.empty()) return e;
@@ -200,6 +221,15 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
                 {"joint_min", array_of(lim.joint_min())},
                 {"joint_max", array_of(lim.joint_max())},
                 {"gravity", lim.gravity()}};
+  if (lim.has_legs()) {
+    // The leg lengths the controller's stance feedback needs (a subset of dlc_plan's links).
+    const auto& legs = lim.legs();
+    j["robot"]["links"] = {{"hip_offset", array_of(legs.hip_offset())},
+                           {"abad_link", legs.abad_link()},
+                           {"knee_offset_y", legs.knee_offset_y()},
+                           {"thigh", legs.thigh()},
+                           {"shank", legs.shank()}};
+  }
   j["dt"] = r.trajectory().dt();
   j["samples"] = json::array();
   for (const auto& x : r.trajectory().samples()) {
