@@ -130,7 +130,7 @@ TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader ac
     // The leg geometry and the body state reach the robot both ways, so its stance feedback
     // runs on plans from the server as on plan files from dlc_plan.
     for (const dlc::robot::JointTrajectory* t : {&traj, &loaded}) {
-      CHECK(t->has_attitude_model());
+      CHECK(t->has_stance_model());
       CHECK(t->geometry.thigh == Approx(ctx.model.l2));
       CHECK(t->geometry.hip_offset[0] == Approx(ctx.model.hip_offset.x()));
       CHECK(t->mass == Approx(ctx.model.mass));

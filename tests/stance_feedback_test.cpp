@@ -1,6 +1,8 @@
 // The robot side's leg kinematics and its stance feedback: the kinematics agree with the
 // planner's, the feedback is zero on the plan, its foot forces carry the wrench it asks for, and
 // the controller applies it only on a side pair of feet.
+#include "dlc_robot/stance_feedback.hpp"
+
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <memory>
@@ -11,7 +13,6 @@
 #include "dlc/robot_model.hpp"
 #include "dlc_robot/controller.hpp"
 #include "dlc_robot/leg_geometry.hpp"
-#include "dlc_robot/stance_attitude.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -97,7 +98,7 @@ TEST_CASE("Robot-side leg kinematics agree with the planner's", "[robot][stance]
 
 TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", "[robot][stance]") {
   const LegGeometry g = geometry();
-  dlc::robot::AttitudeGains k;
+  dlc::robot::StanceFeedbackGains k;
   k.kp = 30.0;
   k.kd = 2.0;
   k.kp_com = 100.0;
@@ -108,7 +109,7 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
   SECTION("measured state on the plan: zero torques") {
     const TrajectorySample s = standing_sample({0, 1, 0, 1});
     const Joints tau =
-        dlc::robot::stance_attitude_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
+        dlc::robot::stance_feedback_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
     for (double t : tau) CHECK(t == Approx(0.0).margin(1e-9));
   }
   SECTION("four feet: the foot forces sum to the CoM force and make the attitude moment") {
@@ -118,7 +119,7 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
     s.com[1] += 0.02;
     s.omega = {0.5, 0.0, 0.0};
     const Joints tau =
-        dlc::robot::stance_attitude_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
+        dlc::robot::stance_feedback_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
     const auto f = forces_of(tau, q);
     Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
     for (int leg = 0; leg < kLegs; ++leg) {
@@ -136,13 +137,13 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
   }
   SECTION("a body rolled right of the plan gets a moment rolling it left") {
     const TrajectorySample s = standing_sample({1, 1, 1, 1});
-    dlc::robot::AttitudeGains only_attitude = k;
+    dlc::robot::StanceFeedbackGains only_attitude = k;
     only_attitude.kp_com = only_attitude.kd_com = 0.0;
     only_attitude.kd = 0.0;
     // Measured roll −0.1 (right side down), plan level: the correction is +kp·0.1 about x. The
     // legs are re-expressed in the rolled body, so compare the forces in the world frame.
     const double roll = -0.1;
-    const Joints tau = dlc::robot::stance_attitude_torques(g, only_attitude, mass, q, qd,
+    const Joints tau = dlc::robot::stance_feedback_torques(g, only_attitude, mass, q, qd,
                                                            {roll, 0, 0}, {0, 0, 0}, s);
     const auto f_body = forces_of(tau, q);  // body frame: R = Rx(roll)
     const Eigen::Matrix3d R = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -176,7 +177,7 @@ TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
     }
     plan->geometry = geometry();
     plan->mass = model().mass;
-    plan->has_attitude = true;
+    plan->has_body_state = true;
     for (int i = 0; i < 50; ++i) {
       TrajectorySample s = standing_sample(contact);
       s.t = i * plan->dt;
@@ -195,9 +196,9 @@ TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
     const dlc::robot::JointCommand cmd = c.update(sensors);
     REQUIRE(cmd.mode == dlc::robot::ControllerMode::tracking);
     const bool side_pair = contact[0] != contact[1];
-    const Joints expected =
-        dlc::robot::stance_attitude_torques(plan->geometry, p.attitude, plan->mass, sensors.q,
-                                            sensors.qd, sensors.rpy, sensors.gyro, plan->at(0.01));
+    const Joints expected = dlc::robot::stance_feedback_torques(
+        plan->geometry, p.stance_feedback, plan->mass, sensors.q, sensors.qd, sensors.rpy,
+        sensors.gyro, plan->at(0.01));
     double difference = 0;
     for (int j = 0; j < kJoints; ++j) {
       CHECK(cmd.tau[j] == Approx(side_pair ? expected[j] : 0.0).margin(1e-9));
@@ -217,7 +218,7 @@ TEST_CASE("load_plan_file: leg geometry and mass are read, and bad ones refused 
   dlc_test::write_text(good, doc.dump());
   dlc::robot::JointTrajectory tr;
   REQUIRE(dlc::robot::load_plan_file(good, &tr) == "");
-  CHECK(tr.has_attitude_model());
+  CHECK(tr.has_stance_model());
   CHECK(tr.geometry.shank == Approx(ctx.model.l3));
   CHECK(tr.mass == Approx(ctx.model.mass));
   CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["com_pos"][2].get<double>()));

@@ -251,13 +251,13 @@ JointCommand JumpController::update(const SensorData& s) {
           }
           // Only on one side pair of feet (FR+HR or FL+HL, the coronal push): about the body's
           // long axis the trunk's inertia is a quarter of the pitch inertia, so a moment error
-          // grows into a roll and a sideways fall within the push. On a front or rear pair the
+          // grows into a roll and a sideways fall within the push. Applied in every stance, the
           // same feedback took the back-flip's landings from 38 to 27–29 of 40.
           const bool side_pair = (ref.contact == std::array<std::uint8_t, kLegs>{1, 0, 1, 0}) ||
                                  (ref.contact == std::array<std::uint8_t, kLegs>{0, 1, 0, 1});
-          if (side_pair && plan.has_attitude_model()) {
-            const Joints fb = stance_attitude_torques(plan.geometry, params_.attitude, plan.mass,
-                                                      s.q, s.qd, s.rpy, s.gyro, ref);
+          if (side_pair && plan.has_stance_model()) {
+            const Joints fb = stance_feedback_torques(plan.geometry, params_.stance_feedback,
+                                                      plan.mass, s.q, s.qd, s.rpy, s.gyro, ref);
             for (int m = 0; m < kJoints; ++m) tau[m] += fb[m];
           }
         }

@@ -109,10 +109,14 @@ std::string JointTrajectory::validate() const {
       return where(i, s.t) + ": the last sample is more than dt = " + num(dt) +
              " s after the previous one";
     }
-    if (has_attitude)
-      for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(s.rpy[k]) || !std::isfinite(s.omega[k]))
-          return where(i, s.t) + ": com_rpy or com_omega is not a finite number";
+    if (has_body_state) {
+      bool finite = true;
+      for (const Vec3* v :
+           {&s.rpy, &s.omega, &s.com, &s.com_vel, &s.feet[0], &s.feet[1], &s.feet[2], &s.feet[3]})
+        for (double x : *v) finite = finite && std::isfinite(x);
+      if (!finite)
+        return where(i, s.t) + ": the body state (com_*, foot_pos) is not all finite numbers";
+    }
     for (int j = 0; j < kJoints; ++j) {
       // Built only for a failure: the checks of a whole plan then allocate nothing.
       auto jn = [&] { return ", joint " + std::to_string(j) + " (" + joint_name(j) + ")"; };
@@ -239,11 +243,12 @@ JointTrajectory parse_plan(const json& j) {
     s.q = numbers<kJoints>(js, "q", path);
     s.qd = numbers<kJoints>(js, "qd", path);
     s.tau = numbers<kJoints>(js, "tau", path);
-    // The attitude is all or nothing: the first sample decides, every other must then have it.
+    // The body state is all or nothing: the first sample decides, every other must then have it.
     if (i == 0)
-      tr.has_attitude = js.contains("com_rpy") && js.contains("com_omega") &&
-                        js.contains("com_pos") && js.contains("com_vel") && js.contains("foot_pos");
-    if (tr.has_attitude) {
+      tr.has_body_state = js.contains("com_rpy") && js.contains("com_omega") &&
+                          js.contains("com_pos") && js.contains("com_vel") &&
+                          js.contains("foot_pos");
+    if (tr.has_body_state) {
       s.rpy = numbers<3>(js, "com_rpy", path);
       s.omega = numbers<3>(js, "com_omega", path);
       s.com = numbers<3>(js, "com_pos", path);

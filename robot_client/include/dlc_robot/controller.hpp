@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "dlc_robot/stance_attitude.hpp"
+#include "dlc_robot/stance_feedback.hpp"
 #include "dlc_robot/trajectory.hpp"
 
 namespace dlc::robot {
@@ -34,10 +34,10 @@ struct ControllerParameters {
   // better but makes the robot stiff at impacts; the feed-forward torque does most of the work.
   std::array<double, 3> kp_track{40.0, 40.0, 40.0};  // N·m/rad
   std::array<double, 3> kd_track{1.0, 1.0, 1.0};     // N·m·s/rad
-  // Attitude feedback while the plan's feet push (stance_attitude.hpp): a moment towards the
-  // plan's body attitude and rate, made by the stance feet. Needs a plan with attitude and leg
-  // geometry; kp = kd = 0 turns it off.
-  AttitudeGains attitude{};
+  // Feedback while only a side pair of feet pushes (stance_feedback.hpp): a force on the CoM
+  // towards the plan's CoM relative to the feet (and, off by default, a moment towards the plan's
+  // attitude), made by the stance feet. Needs a plan with the body state and leg geometry.
+  StanceFeedbackGains stance_feedback{};
   // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};

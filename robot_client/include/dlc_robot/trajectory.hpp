@@ -18,7 +18,7 @@ struct TrajectorySample {
   double t = 0;
   Joints q{}, qd{}, tau{};
   std::array<std::uint8_t, kLegs> contact{};
-  // The plan's body state when the plan has it (JointTrajectory::has_attitude): attitude (roll,
+  // The plan's body state when the plan has it (JointTrajectory::has_body_state): attitude (roll,
   // pitch, yaw), angular velocity, CoM position and velocity and the feet (world frame).
   Vec3 rpy{}, omega{}, com{}, com_vel{};
   std::array<Vec3, kLegs> feet{};
@@ -33,13 +33,14 @@ struct JointTrajectory {
   double velocity_limit = 0;
   Joints joint_min{}, joint_max{};
   bool feasible = false;
-  // Optional (older plan files lack them): the planned body attitude per sample (samples[].com_rpy
-  // and com_omega) and the leg geometry (robot.links). With both the controller adds attitude
-  // feedback in stance (stance_attitude.hpp); without, it plays the joints as they are.
-  bool has_attitude = false;
+  // Optional (older plan files lack them): the planned body state per sample (samples[].com_pos,
+  // com_vel, com_rpy, com_omega, foot_pos), the leg geometry (robot.links) and the mass. With
+  // them the controller adds its stance feedback (stance_feedback.hpp); without, it plays the
+  // joints as they are.
+  bool has_body_state = false;
   LegGeometry geometry;
   double mass = 0;  // robot.mass, kg
-  bool has_attitude_model() const { return has_attitude && geometry.valid() && mass > 0; }
+  bool has_stance_model() const { return has_body_state && geometry.valid() && mass > 0; }
 
   double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
   // Linear interpolation of q, qd, tau at plan time t ∈ [0, duration]; contact of the sample

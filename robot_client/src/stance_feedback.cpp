@@ -1,4 +1,4 @@
-#include "dlc_robot/stance_attitude.hpp"
+#include "dlc_robot/stance_feedback.hpp"
 
 #include <cmath>
 #include <utility>
@@ -45,7 +45,7 @@ void limit(Vec3* v, double bound) {
 
 }  // namespace
 
-Joints stance_attitude_torques(const LegGeometry& g, const AttitudeGains& k, double mass,
+Joints stance_feedback_torques(const LegGeometry& g, const StanceFeedbackGains& k, double mass,
                                const Joints& q, const Joints& qd, const Vec3& rpy, const Vec3& gyro,
                                const TrajectorySample& plan) {
   Joints tau{};

@@ -1,0 +1,32 @@
+#pragma once
+// Feedback while the feet push: joint torques, added to the plan's feed-forward, that bring the
+// body back towards the plan. On one pair of feet (the last push of most jumps) the CoM's motion
+// across the foot line is an unheld inverted pendulum that the joint PD does not see: the
+// simulated side jump and side-flip fell sideways off the plan over that stance. The wrench is a
+// force F = m·(Kp_c·Δc + Kd_c·Δv) on the CoM (Δc, Δv: the CoM's offset and velocity relative to
+// the stance feet, planned − measured, from the legs and the IMU with the feet at rest) and a
+// moment M = Kp·e + Kd·(ω_plan − ω) (e: the rotation from the measured attitude to the plan's,
+// world axes), made by the least-norm change of the stance feet's forces, mapped through the
+// legs' Jacobians.
+#include "dlc_robot/leg_geometry.hpp"
+#include "dlc_robot/trajectory.hpp"
+
+namespace dlc::robot {
+
+struct StanceFeedbackGains {
+  double kp = 0;           // N·m/rad (0: no attitude term)
+  double kd = 0;           // N·m·s/rad
+  double max_moment = 15;  // N·m, bound on |M| (a bad IMU reading must not throw the legs)
+  // CoM position and velocity relative to the stance feet, per unit mass (1/s², 1/s): on one
+  // pair of feet the CoM falls sideways off the foot line, and the body's roll follows it.
+  double kp_com = 100, kd_com = 15;
+  double max_force = 40;  // N, bound on the net force change
+};
+
+// mass: the robot's (plan file); q, qd: joint encoders; rpy, gyro: IMU (gyro in the body frame);
+// plan: the plan's sample now (its body state and contact). Zero torques for legs not in stance.
+Joints stance_feedback_torques(const LegGeometry& geometry, const StanceFeedbackGains& gains,
+                               double mass, const Joints& q, const Joints& qd, const Vec3& rpy,
+                               const Vec3& gyro, const TrajectorySample& plan);
+
+}  // namespace dlc::robot
