@@ -7,9 +7,10 @@
 namespace dlc::robot {
 namespace {
 
+// Legs FR FL HR HL: FR and HR are on the right (−y), FR and FL in front (+x).
 double side_sign(int leg) {
   return (leg == 0 || leg == 2) ? -1.0 : 1.0;
-}  // FR, HR: right
+}
 bool is_front(int leg) {
   return leg == 0 || leg == 1;
 }

@@ -134,8 +134,8 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
     if (!tr.geometry.valid()) return "robot.legs: the leg lengths must be positive numbers";
     tr.mass = lim.mass();
     if (!(std::isfinite(tr.mass) && tr.mass > 0)) return "robot.mass must be positive with legs";
-    tr.has_body_state = true;  // every sample carries com_* and foot_pos (check_sample)
   }
+  tr.has_body_state = true;  // every sample carries com_* and foot_pos (check_sample)
   const auto& samples = r.trajectory().samples();
   tr.samples.reserve(samples.size());
   for (int i = 0; i < samples.size(); ++i) {
