@@ -160,10 +160,11 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
   }
 }
 
-TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
+TEST_CASE("JumpController adds each pair's own stance feedback, none on four feet",
           "[robot][stance]") {
   for (const std::array<std::uint8_t, kLegs> contact :
-       {std::array<std::uint8_t, kLegs>{0, 1, 0, 1}, std::array<std::uint8_t, kLegs>{0, 0, 1, 1},
+       {std::array<std::uint8_t, kLegs>{0, 1, 0, 1}, std::array<std::uint8_t, kLegs>{1, 0, 1, 0},
+        std::array<std::uint8_t, kLegs>{0, 0, 1, 1}, std::array<std::uint8_t, kLegs>{1, 1, 0, 0},
         std::array<std::uint8_t, kLegs>{1, 1, 1, 1}}) {
     auto plan = std::make_shared<dlc::robot::JointTrajectory>();
     plan->motion = "stance";
@@ -195,13 +196,18 @@ TEST_CASE("JumpController adds the stance feedback on a side pair of feet only",
     sensors.rpy = {-0.1, 0.0, 0.0};  // rolled off the plan; joints on it
     const dlc::robot::JointCommand cmd = c.update(sensors);
     REQUIRE(cmd.mode == dlc::robot::ControllerMode::tracking);
+    const bool four_feet = contact[0] + contact[1] + contact[2] + contact[3] == 4;
     const bool side_pair = contact[0] != contact[1];
-    const Joints expected = dlc::robot::stance_feedback_torques(
-        plan->geometry, p.stance_feedback, plan->mass, sensors.q, sensors.qd, sensors.rpy,
-        sensors.gyro, plan->at(0.01));
+    // The side pair's CoM term sees the roll through the legs; the end pair's attitude term
+    // sees it from the IMU. Four feet: the end pair's gains would act, the controller adds none.
+    const dlc::robot::StanceFeedbackGains& gains =
+        side_pair ? p.side_pair_feedback : p.end_pair_feedback;
+    const Joints expected =
+        dlc::robot::stance_feedback_torques(plan->geometry, gains, plan->mass, sensors.q,
+                                            sensors.qd, sensors.rpy, sensors.gyro, plan->at(0.01));
     double difference = 0;
     for (int j = 0; j < kJoints; ++j) {
-      CHECK(cmd.tau[j] == Approx(side_pair ? expected[j] : 0.0).margin(1e-9));
+      CHECK(cmd.tau[j] == Approx(four_feet ? 0.0 : expected[j]).margin(1e-9));
       difference += std::abs(expected[j]);
     }
     CHECK(difference > 0.1);  // the feedback itself is not zero here

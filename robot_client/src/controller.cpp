@@ -119,6 +119,16 @@ std::pair<int, double> max_error(const Joints& a, const Joints& b) {
   return {worst, e};
 }
 
+// The feedback gains for a stance of exactly one pair of feet (legs FR, FL, HR, HL), or none.
+const StanceFeedbackGains* pair_feedback(const ControllerParameters& p,
+                                         const std::array<std::uint8_t, kLegs>& contact) {
+  using Contact = std::array<std::uint8_t, kLegs>;
+  if (contact == Contact{1, 0, 1, 0} || contact == Contact{0, 1, 0, 1})
+    return &p.side_pair_feedback;
+  if (contact == Contact{1, 1, 0, 0} || contact == Contact{0, 0, 1, 1}) return &p.end_pair_feedback;
+  return nullptr;
+}
+
 }  // namespace
 
 JumpController::JumpController(ControllerParameters params)
@@ -249,15 +259,13 @@ JointCommand JumpController::update(const SensorData& s) {
             tau[m] = params_.kp_track[k] * (ref.q[m] - s.q[m]) +
                      params_.kd_track[k] * (ref.qd[m] - s.qd[m]) + ref.tau[m];
           }
-          // Only on one side pair of feet (FR+HR or FL+HL, the coronal push): about the body's
-          // long axis the trunk's inertia is a quarter of the pitch inertia, so a moment error
-          // grows into a roll and a sideways fall within the push. Applied in every stance, the
-          // same feedback took the back-flip's landings from 38 to 27–29 of 40.
-          const bool side_pair = (ref.contact == std::array<std::uint8_t, kLegs>{1, 0, 1, 0}) ||
-                                 (ref.contact == std::array<std::uint8_t, kLegs>{0, 1, 0, 1});
-          if (side_pair && plan.has_stance_model()) {
-            const Joints fb = stance_feedback_torques(plan.geometry, params_.stance_feedback,
-                                                      plan.mass, s.q, s.qd, s.rpy, s.gyro, ref);
+          // Only while one pair of feet pushes: there the body is least held, about the foot
+          // line and, for a side pair, about the long axis whose inertia is a quarter of the
+          // pitch inertia. Each kind of pair has its own gains (ControllerParameters).
+          const StanceFeedbackGains* gains = pair_feedback(params_, ref.contact);
+          if (gains && plan.has_stance_model()) {
+            const Joints fb = stance_feedback_torques(plan.geometry, *gains, plan.mass, s.q, s.qd,
+                                                      s.rpy, s.gyro, ref);
             for (int m = 0; m < kJoints; ++m) tau[m] += fb[m];
           }
         }

@@ -27,11 +27,14 @@ int main(int argc, char** argv) {
   run->add_option("--landing-hold", options.landing_hold,
                   "s the legs hold the touchdown pose before folding to the stand");
   run->add_option("--attitude-kp", options.attitude_kp,
-                  "stance attitude feedback stiffness, N·m/rad (0: off)");
+                  "attitude feedback stiffness on a front or rear pair of feet, N·m/rad "
+                  "(default 100; 0 0: off)");
   run->add_option("--attitude-kd", options.attitude_kd,
-                  "stance attitude feedback damping, N·m·s/rad");
-  run->add_option("--com-kp", options.com_kp, "stance CoM feedback stiffness, 1/s² (0: off)");
-  run->add_option("--com-kd", options.com_kd, "stance CoM feedback damping, 1/s");
+                  "attitude feedback damping on a front or rear pair, N·m·s/rad (default 5)");
+  run->add_option("--com-kp", options.com_kp,
+                  "CoM feedback stiffness on a side pair of feet, 1/s² (default 100; 0 0: off)");
+  run->add_option("--com-kd", options.com_kd,
+                  "CoM feedback damping on a side pair, 1/s (default 15)");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
   try {

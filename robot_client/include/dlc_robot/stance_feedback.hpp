@@ -13,15 +13,32 @@
 
 namespace dlc::robot {
 
+// All zero: no feedback. The controller holds one set per kind of pair (controller.hpp).
 struct StanceFeedbackGains {
-  double kp = 0;           // N·m/rad (0: no attitude term)
-  double kd = 0;           // N·m·s/rad
+  double kp = 0;           // N·m/rad, attitude (0: no attitude term)
+  double kd = 0;           // N·m·s/rad, body rate
   double max_moment = 15;  // N·m, bound on |M| (a bad IMU reading must not throw the legs)
   // CoM position and velocity relative to the stance feet, per unit mass (1/s², 1/s): on one
-  // pair of feet the CoM falls sideways off the foot line, and the body's roll follows it.
-  double kp_com = 100, kd_com = 15;
+  // side pair the CoM falls sideways off the foot line, and the body's roll follows it.
+  double kp_com = 0, kd_com = 0;
   double max_force = 40;  // N, bound on the net force change
 };
+
+// The shipped gains, chosen in the simulator on targets 1–40 and checked on 41–80 (docs/motions.md,
+// "Stance feedback"). Side pair: the CoM term 100 s⁻², 15 s⁻¹.
+inline StanceFeedbackGains side_pair_default_gains() {
+  StanceFeedbackGains g;
+  g.kp_com = 100;
+  g.kd_com = 15;
+  return g;
+}
+// End pair: the attitude term 100 N·m/rad, 5 N·m·s/rad.
+inline StanceFeedbackGains end_pair_default_gains() {
+  StanceFeedbackGains g;
+  g.kp = 100;
+  g.kd = 5;
+  return g;
+}
 
 // mass: the robot's (plan file); q, qd: joint encoders; rpy, gyro: IMU (gyro in the body frame);
 // plan: the plan's sample now (its body state and contact). Zero torques for legs not in stance.
