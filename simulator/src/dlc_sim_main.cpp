@@ -27,10 +27,10 @@ int main(int argc, char** argv) {
   run->add_option("--landing-hold", options.landing_hold,
                   "s the legs hold the touchdown pose before folding to the stand");
   run->add_option("--attitude-kp", options.attitude_kp,
-                  "attitude feedback stiffness on a front or rear pair of feet, N·m/rad "
+                  "attitude feedback stiffness while one pair of feet pushes, N·m/rad "
                   "(default 100; 0 0: off)");
   run->add_option("--attitude-kd", options.attitude_kd,
-                  "attitude feedback damping on a front or rear pair, N·m·s/rad (default 5)");
+                  "attitude feedback damping while one pair pushes, N·m·s/rad (default 5)");
   run->add_option("--com-kp", options.com_kp,
                   "CoM feedback stiffness on a side pair of feet, 1/s² (default 100; 0 0: off)");
   run->add_option("--com-kd", options.com_kd,

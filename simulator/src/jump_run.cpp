@@ -180,8 +180,10 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   override_gain(params.kp_land, opt.kp_land);
   override_gain(params.kd_land, opt.kd_land);
   if (opt.landing_hold >= 0) params.landing_hold_s = opt.landing_hold;
-  if (opt.attitude_kp >= 0) params.end_pair_feedback.kp = opt.attitude_kp;
-  if (opt.attitude_kd >= 0) params.end_pair_feedback.kd = opt.attitude_kd;
+  for (robot::StanceFeedbackGains* g : {&params.side_pair_feedback, &params.end_pair_feedback}) {
+    if (opt.attitude_kp >= 0) g->kp = opt.attitude_kp;
+    if (opt.attitude_kd >= 0) g->kd = opt.attitude_kd;
+  }
   if (opt.com_kp >= 0) params.side_pair_feedback.kp_com = opt.com_kp;
   if (opt.com_kd >= 0) params.side_pair_feedback.kd_com = opt.com_kd;
   robot::JumpController controller(params);

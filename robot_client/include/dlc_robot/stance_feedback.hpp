@@ -25,18 +25,18 @@ struct StanceFeedbackGains {
 };
 
 // The shipped gains, chosen in the simulator on targets 1–40 and checked on 41–80 (docs/motions.md,
-// "Stance feedback"). Side pair: the CoM term 100 s⁻², 15 s⁻¹.
-inline StanceFeedbackGains side_pair_default_gains() {
-  StanceFeedbackGains g;
-  g.kp_com = 100;
-  g.kd_com = 15;
-  return g;
-}
-// End pair: the attitude term 100 N·m/rad, 5 N·m·s/rad.
+// "Stance feedback"). End pair (front or rear): the attitude term, 100 N·m/rad, 5 N·m·s/rad.
 inline StanceFeedbackGains end_pair_default_gains() {
   StanceFeedbackGains g;
   g.kp = 100;
   g.kd = 5;
+  return g;
+}
+// Side pair: the same attitude term and the CoM term, 100 s⁻², 15 s⁻¹.
+inline StanceFeedbackGains side_pair_default_gains() {
+  StanceFeedbackGains g = end_pair_default_gains();
+  g.kp_com = 100;
+  g.kd_com = 15;
   return g;
 }
 

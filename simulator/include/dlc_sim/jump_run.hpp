@@ -29,7 +29,7 @@ struct RunOptions {
   // keep the controller's default.
   double kp_track = -1, kd_track = -1, kp_land = -1, kd_land = -1;
   double landing_hold = -1;                   // s; negative: the controller's default
-  double attitude_kp = -1, attitude_kd = -1;  // end-pair attitude feedback; negative: default
+  double attitude_kp = -1, attitude_kd = -1;  // one-pair attitude feedback; negative: default
   double com_kp = -1, com_kd = -1;            // side-pair CoM feedback (per unit mass)
 };
 
