@@ -19,7 +19,8 @@
 # search_window: the motion's part of the C-space for s(t1/2), s(t1), s(t2): u, z, θ relative to
 #             the stand-pose CoM and the start ground (optional; default the whole C-space)
 # range:      target in plane coordinates (z and apex above the landing ground); a range with
-#             min == max pins the field
+#             min == max pins the field; turn (optional, rad): how far the jump plane may turn off
+#             the base plane towards a target off it (default 0: the base plane only)
 # default:    world-frame target (x, y, z, roll, pitch, yaw, apex; missing fields are 0)
 # energy_ref: J, scale of the energy term (fitness = ζ / (ζ + energy_ref) once feasible)
 # max_touchdown_pitch_rate: rad/s, the θ rate at touchdown the landing can absorb (optional)
@@ -51,7 +52,9 @@ motions:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
       - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}
       - {u: [-0.10, 0.20], z: [0.28, 0.50], theta: [-1.2, 0.2]}
-    range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0]}
+    # turn: 80 seeded targets with headings within ±0.35 rad all plan, 75 land (docs/motions.md);
+    # from 0.35 to 0.5 rad a third do not plan (one foot carries most of the push).
+    range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
   window_jump:
@@ -98,7 +101,7 @@ motions:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.5]}
       - {u: [-0.05, 0.25], z: [0.15, 0.35], theta: [-0.4, 0.6]}
       - {u: [-0.20, 0.10], z: [0.28, 0.50], theta: [-0.2, 1.2]}
-    range: {u: [-0.5, -0.1], z: [0.2, 0.35], theta: [0.0, 0.0]}
+    range: {u: [-0.5, -0.1], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}  # ±0.35 rad: 80 of 80 plan, 77 land
     default: {x: -0.3, z: 0.28, pitch: 0.0}
     energy_ref: 50
   vertical_jump:

@@ -2,15 +2,17 @@
 # Jumps in a turned plane ("jumping in any direction"): N seeded random targets per motion, the
 # jump plane turned by a heading drawn uniformly from [-H, H] rad and the distance and landing
 # height drawn uniformly from the motion's range (u, z), planned with dlc_plan --x --y and run in
-# the simulator. Prints one line per jump and a landed-rate summary per motion.
-#   scripts/sim_turned_campaign.sh [N=10] [OUT_DIR=build/sim_turned] [H=0.5]
+# the simulator. Prints one line per jump and a landed-rate summary per motion ("landed" counts
+# every jump the controller played, infeasible plans within the motor limits too).
+# The motions' documented range.turn is 0.35 rad; a larger H probes beyond it (--beyond-range).
+#   scripts/sim_turned_campaign.sh [N=10] [OUT_DIR=build/sim_turned] [H=0.35]
 #   MOTIONS="front_jump rear_jump" scripts/sim_turned_campaign.sh 20
 #   FIRST=41 scripts/sim_turned_campaign.sh 40   # targets 41-80
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
 out="${2:-build/sim_turned}"
-max_heading="${3:-0.5}"
+max_heading="${3:-0.35}"
 first="${FIRST:-1}"
 mkdir -p "$out"
 # u range and z range of each sagittal motion this campaign turns (docs/motions.md).
@@ -33,7 +35,7 @@ for motion in $motions; do
         printf "%.4f %.4f %.4f %.4f\n", psi, d * cos(psi), d * sin(psi), zz }')
     plan="$out/${motion}_$i.json"
     log="$(build/bin/dlc_plan --motion "$motion" --x "$x" --y "$y" --z "$z" --seed "$i" \
-      --out "$plan" 2>&1 || true)"
+      --beyond-range --out "$plan" 2>&1 || true)"
     feasible="$(grep '^feasible' <<<"$log" | awk '{print $2}')"
     [[ "$feasible" == yes ]] && planned=$((planned + 1))
     if [[ -f "$plan" ]]; then

@@ -27,6 +27,33 @@ dlc::PlaneResolution resolve(const std::string& motion, const dlc::Target& t,
 
 }  // namespace
 
+TEST_CASE(
+    "A plane turned beyond the motion's range.turn is refused naming it, unless ranges are off",
+    "[plane]") {
+  const dlc::MotionSpec& front = dlc_test::context().catalogue.get("front_jump");
+  REQUIRE(front.range_turn == Approx(0.35));
+  dlc::Target t;
+  t.x = 0.4;
+  t.y = 0.2;  // heading 0.46 rad
+  t.z = 0.28;
+  dlc::PlaneResolution r;
+  const std::string err = dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r);
+  CHECK_THAT(err, Catch::Contains("turned 0.46") && Catch::Contains("at most 0.35 rad"));
+  // The same with an explicit heading, and a motion documented in its base plane only.
+  CHECK_THAT(dlc::resolve_jump_plane(front, t, std::atan2(0.2, 0.4), 0.0, &r),
+             Catch::Contains("outside its range"));
+  dlc::Target side;
+  side.x = 0.05;
+  side.y = 0.3;
+  side.z = 0.28;
+  CHECK_THAT(dlc::resolve_jump_plane(dlc_test::context().catalogue.get("side_jump"), side,
+                                     std::nullopt, 0.0, &r),
+             Catch::Contains("side_jump's plane, outside its range (at most 0 rad)"));
+  // Beyond the range (dlc_plan --beyond-range): the plane through the target, to be planned.
+  REQUIRE(dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r, false).empty());
+  CHECK(r.plane.heading == Approx(std::atan2(0.2, 0.4)));
+}
+
 TEST_CASE("Targets resolve to the base, turned or mirrored plane", "[plane]") {
   dlc::Target t;
   t.x = 0.5;
@@ -35,11 +62,11 @@ TEST_CASE("Targets resolve to the base, turned or mirrored plane", "[plane]") {
   CHECK(r.plane.heading == Approx(0.0).margin(1e-12));
   CHECK(r.u == Approx(0.5));
   // A target off the body axis turns the plane through it.
-  t.x = 0.4;
-  t.y = 0.2;
+  t.x = 0.5;
+  t.y = 0.15;
   r = resolve("front_jump", t);
-  CHECK(r.plane.heading == Approx(std::atan2(0.2, 0.4)));
-  CHECK(r.u == Approx(std::hypot(0.4, 0.2)));
+  CHECK(r.plane.heading == Approx(std::atan2(0.15, 0.5)));
+  CHECK(r.u == Approx(std::hypot(0.5, 0.15)));
   // A side jump to the right is the left one mirrored: e_u = −y, u > 0.
   dlc::Target side;
   side.y = -0.3;

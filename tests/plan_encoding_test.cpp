@@ -192,11 +192,11 @@ TEST_CASE("Direct encoding equals the plan file's: coronal, turned plane, platfo
   check_same_encoding(dlc_test::default_plan("side_jump"));
 
   dlc::JumpRequest turned = dlc::default_request(ctx.catalogue.get("front_jump"));
-  turned.heading = 0.4;
-  turned.target.x = 0.5 * std::cos(0.4);
-  turned.target.y = 0.5 * std::sin(0.4);
+  turned.heading = 0.3;
+  turned.target.x = 0.5 * std::cos(0.3);
+  turned.target.y = 0.5 * std::sin(0.3);
   const dlc::Plan turned_plan = plan_for("front_jump", turned);
-  CHECK(turned_plan.setup.plane.heading == Approx(0.4));
+  CHECK(turned_plan.setup.plane.heading == Approx(0.3));
   check_same_encoding(turned_plan);
 
   dlc::JumpRequest desk = dlc::default_request(ctx.catalogue.get("desk_jump"));

@@ -261,6 +261,9 @@ TEST_CASE("loopback: bad requests are answered with the reason, and the server k
   turned.mutable_target()->set_y(0.2);
   turned.mutable_terrain()->set_heading(0);  // the target is off the requested plane
   expect_bad(turned, "off the jump plane");
+  turned.mutable_target()->set_x(0.4);
+  turned.mutable_terrain()->clear_heading();  // the plane through it: turned 0.46 rad
+  expect_bad(turned, "outside its range (at most 0.35 rad)");
   dlc::v1::PlanRequest window;
   window.set_motion("front_jump");
   auto* o = window.mutable_terrain()->add_obstacles();
@@ -270,7 +273,7 @@ TEST_CASE("loopback: bad requests are answered with the reason, and the server k
   o->set_z_max(0.1);
   expect_bad(window, "obstacle 0");
   CHECK(s.server.metrics().solves == 0);
-  CHECK(s.server.metrics().bad_requests >= 7);
+  CHECK(s.server.metrics().bad_requests >= 8);
   // Still serving.
   const auto ok = client.plan(vertical_jump_request());
   REQUIRE(ok.complete);
@@ -339,9 +342,14 @@ TEST_CASE("loopback: a platform motion gets its own terrain, as dlc_plan gives i
 
 TEST_CASE("loopback: heading and obstacles reach the planner", "[server][udp]") {
   Server s;
-  dlc::client::PlanClient client(client_options(s.server.port(), key_a()));
+  dlc::client::ClientOptions options = client_options(s.server.port(), key_a());
+  options.timeout = std::chrono::milliseconds(30000);  // a cold front jump: ~1 s, more when loaded
+  dlc::client::PlanClient client(options);
   dlc::v1::PlanRequest req;
-  req.set_motion("vertical_jump");
+  req.set_motion("front_jump");
+  req.mutable_target()->set_x(0.5 * std::cos(0.3));
+  req.mutable_target()->set_y(0.5 * std::sin(0.3));
+  req.mutable_target()->set_z(0.28);
   req.mutable_terrain()->set_heading(0.3);
   auto* o = req.mutable_terrain()->add_obstacles();  // far off, a wall behind the robot
   o->set_u_min(-1.5);
@@ -497,8 +505,12 @@ TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server stil
   dlc_test::write_text(obstacles, R"({"obstacles": [{"u": [-1.5, -1.4], "z": [0.0, 1.0]}]})");
   const std::string turned = dir.file("turned.json");
   run = dlc_test::run_tool(dir, "dlc_client",
-                           base + "--motion vertical_jump --heading 0.3 --obstacles '" + obstacles +
-                               "' --no-library --out '" + turned + "'");
+                           base +
+                               "--motion front_jump --x 0.47767 --y 0.14776 --heading 0.3 "
+                               // A cold plan, about 1 s (more on a loaded machine): a long deadline
+                               // gives the client a long timeout.
+                               "--deadline-ms 20000 --obstacles '" +
+                               obstacles + "' --no-library --out '" + turned + "'");
   INFO(run.out << run.err);
   CHECK(run.exit_code == 0);
   CHECK_THAT(run.out, Catch::Contains("warm start      none (--no-library)"));

@@ -101,7 +101,7 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
   std::optional<PlaneResolution> fallback;
   double fallback_turn = 1e9;
 
-  std::string first_error;
+  std::string first_error, turn_error;
   bool found = false;
   double best_turn = 1e9;
   for (bool mirrored : {false, true}) {
@@ -141,6 +141,13 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
         fallback_turn = turn;
         fallback = PlaneResolution{plane, u, t.z, theta, mirrored};
       }
+      if (e.empty() && turn > m.range_turn + 1e-9) {
+        e = "the jump plane of heading " + fmt(plane.heading) + " rad is turned " + fmt(turn) +
+            " rad off " + m.name + "'s plane, outside its range (at most " + fmt(m.range_turn) +
+            " rad)";
+        if (turn_error.empty()) turn_error = e;
+        continue;
+      }
       if (e.empty()) e = range_error(u_name, u, m.range_u);
       if (e.empty()) {
         e = range_error("z", t.z - ground_land, m.range_z);
@@ -163,6 +170,7 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
     *out = *fallback;
     return {};
   }
+  if (!turn_error.empty()) return turn_error;  // the target is on a plane, only too far turned
   return first_error.empty() ? "no jump plane fits the target" : first_error;
 }
 

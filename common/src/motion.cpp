@@ -134,6 +134,11 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       m.range_z = interval(range["z"], path, where + "range.z");
       m.range_theta = interval(range["theta"], path, where + "range.theta");
       if (range["apex"]) m.range_apex = interval(range["apex"], path, where + "range.apex");
+      if (range["turn"]) {
+        m.range_turn = number(range["turn"], path, where + "range.turn");
+        if (!(m.range_turn >= 0 && m.range_turn < 1.0))
+          fail(path, "'" + where + "range.turn' must be in [0, 1) rad");
+      }
       const YAML::Node def = n["default"];
       if (!def) fail(path, "missing key '" + where + "default'");
       // World-frame default target; fields not given are 0.

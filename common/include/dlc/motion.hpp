@@ -51,6 +51,9 @@ struct MotionSpec {
   // Target range in plane coordinates: u along the plane, z (and apex) above the landing
   // ground, θ about the plane axis. A range with min == max pins the field.
   Interval range_u, range_z, range_theta;
+  // rad: how far the jump plane may turn off the motion's base plane (or its mirror) within the
+  // documented range ("jumping in any direction"; range.turn). 0 = only the base plane.
+  double range_turn = 0.0;
   std::optional<Interval> range_apex;  // present ⇔ the motion is specified by its apex height
   Target default_target;
   // Platform motions: the terrain a request gets when it gives none (landing ground height
