@@ -211,6 +211,20 @@ TEST_CASE("JumpController adds each pair's own stance feedback, none on four fee
       difference += std::abs(expected[j]);
     }
     CHECK(difference > 0.1);  // the feedback itself is not zero here
+
+    // The IMU's heading is its own: a robot that starts facing 1.2 rad in the IMU's frame gets
+    // the same command (the feedback compares yaw relative to the start, not the IMU's zero).
+    dlc::robot::JumpController turned(p);
+    turned.publish(plan);
+    dlc::robot::SensorData at_start;
+    at_start.q = stand();
+    at_start.rpy = {0.0, 0.0, 1.2};
+    REQUIRE(turned.start(at_start));
+    dlc::robot::SensorData rolled = sensors;
+    rolled.rpy = {-0.1, 0.0, 1.2};
+    const dlc::robot::JointCommand turned_cmd = turned.update(rolled);
+    REQUIRE(turned_cmd.mode == dlc::robot::ControllerMode::tracking);
+    for (int j = 0; j < kJoints; ++j) CHECK(turned_cmd.tau[j] == Approx(cmd.tau[j]).margin(1e-9));
   }
 }
 

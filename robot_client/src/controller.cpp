@@ -33,7 +33,10 @@ struct JumpController::State {
   // The plan being played (control thread only); stays the same until the next start().
   std::shared_ptr<const JointTrajectory> playing;
 
-  double t0 = 0;           // robot time of plan time 0
+  double t0 = 0;  // robot time of plan time 0
+  // The IMU's yaw at start() less the plan's: the IMU's heading is its own (arbitrary, drifting),
+  // the plan's is that of its own frame, so the stance feedback compares yaw relative to start.
+  double yaw_offset = 0;
   bool have_prev = false;  // a previous update() / start() time is known
   double prev_time = 0;    // its robot time
   bool hold_set = false;   // idle: the posture to hold has been measured
@@ -192,6 +195,7 @@ bool JumpController::start(const SensorData& now) {
     st.playing = std::move(plan);
     st.limit = effective_limit(params_.torque_limit, st.playing.get());
     st.t0 = now.time;
+    st.yaw_offset = now.rpy[2] - st.playing->samples.front().rpy[2];
     st.have_prev = true;
     st.prev_time = now.time;
     mode_ = ControllerMode::tracking;
@@ -264,8 +268,9 @@ JointCommand JumpController::update(const SensorData& s) {
           // pitch inertia. Each kind of pair has its own gains (ControllerParameters).
           const StanceFeedbackGains* gains = pair_feedback(params_, ref.contact);
           if (gains && plan.has_stance_model()) {
+            const Vec3 rpy_in_plan{s.rpy[0], s.rpy[1], s.rpy[2] - st.yaw_offset};
             const Joints fb = stance_feedback_torques(plan.geometry, *gains, plan.mass, s.q, s.qd,
-                                                      s.rpy, s.gyro, ref);
+                                                      rpy_in_plan, s.gyro, ref);
             for (int m = 0; m < kJoints; ++m) tau[m] += fb[m];
           }
         }
