@@ -13,7 +13,8 @@
 
 namespace dlc::robot {
 
-// All zero: no feedback. The controller holds one set per kind of pair (controller.hpp).
+// The gains default to zero: no feedback. The controller holds one set per kind of pair
+// (controller.hpp).
 struct StanceFeedbackGains {
   double kp = 0;           // N·m/rad, attitude (0: no attitude term)
   double kd = 0;           // N·m·s/rad, body rate
