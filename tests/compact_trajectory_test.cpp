@@ -310,10 +310,11 @@ TEST_CASE("compact: planned jumps, encoded by the server, within half a step of 
         near(got.foot_pos(j), w.foot_pos[j / 3][j % 3], 1e-5, "foot_pos");
       }
       for (int j = 0; j < 3; ++j) {
-        near(got.com_pos(j), w.com_pos[j], 1e-5, "com_pos");
-        near(got.com_vel(j), w.com_vel[j], 1e-4, "com_vel");
-        near(got.com_rpy(j), w.com_rpy[j], 1e-5, "com_rpy");
-        near(got.com_omega(j), w.com_omega[j], 1e-4, "com_omega");
+        // The wire's com_* channels carry the plan's trunk frame (base_*).
+        near(got.com_pos(j), w.base_pos[j], 1e-5, "com_pos");
+        near(got.com_vel(j), w.base_vel[j], 1e-4, "com_vel");
+        near(got.com_rpy(j), w.base_rpy[j], 1e-5, "com_rpy");
+        near(got.com_omega(j), w.base_omega[j], 1e-4, "com_omega");
       }
     }
     CHECK(dlc::client::verify_response(compact, nullptr) == "");  // not expanded: decodes itself

@@ -74,16 +74,12 @@ int main(int argc, char** argv) {
   app.add_option("--strategy", strategy, "DE strategy: rand1bin, best1bin, current_to_best1bin");
   app.add_option("--F", params.de.F, "DE differential weight (initial value with jDE)");
   app.add_option("--CR", params.de.CR, "DE crossover rate (initial value with jDE)");
-  std::string flight_model = "legs";
-  app.add_option(
-      "--flight-model", flight_model,
-      "flight pitch: legs (whole-robot angular momentum, default) or rigid (single body)");
   bool no_jde = false;
   app.add_flag("--no-jde", no_jde, "fixed F and CR instead of self-adaptive jDE");
   std::optional<double> deadline_ms;
   app.add_option("--deadline-ms", deadline_ms,
                  "stop the search after this long and return the best plan so far (flagged)");
-  app.add_option("--out", out, "write the plan file (dlc.plan/1 JSON)");
+  app.add_option("--out", out, "write the plan file (dlc.plan/2 JSON)");
   app.add_option("--data-dir", data_dir, "library_data directory");
   std::optional<double> dt;
   app.add_option("--dt", dt, "plan file sample period (s); default the robot's control period");
@@ -153,11 +149,6 @@ int main(int argc, char** argv) {
   }
   params.seed = seed;
   params.de.self_adaptive = !no_jde;
-  if (flight_model != "legs" && flight_model != "rigid") {
-    std::cerr << "dlc_plan: --flight-model must be legs or rigid\n";
-    return 2;
-  }
-  params.problem.flight_leg_momentum = flight_model == "legs";
   using Strategy = dlc::optim::DeParameters::Strategy;
   if (strategy == "rand1bin")
     params.de.strategy = Strategy::rand1bin;

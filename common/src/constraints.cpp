@@ -32,12 +32,8 @@ const char* to_string(ConstraintGroup g) {
   return "?";
 }
 
-double kinematic_reach_violation(const LegState& leg) {
-  return leg.contact && !leg.ik_ok ? 1.0 + leg.ik_excess : 0.0;
-}
-
 double configuration_violation(const ConstraintContext& c, const LegState& leg) {
-  if (!leg.contact || !leg.ik_ok) return 0.0;
+  if (!leg.contact) return 0.0;
   const RobotModel& m = *c.model;
   const double floor = c.setup->terrain.ground_start + m.min_joint_height;
   return joint_range_excess(m, leg.q, 0.5 * c.margin.fraction) +
@@ -55,7 +51,6 @@ double contact_force_violation(const ConstraintContext& c, const LegState& leg) 
 }
 
 double actuator_violation(const ConstraintContext& c, const LegState& leg) {
-  if (!leg.ik_ok) return 0.0;
   const RobotModel& m = *c.model;
   const double keep = 1.0 - c.margin.fraction;
   double v = 0;
@@ -90,14 +85,14 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
   const Eigen::Vector3d half = 0.5 * c.model->body_box;
   const Terrain& t = c.setup->terrain;
   const JumpPlane& plane = c.setup->plane;
-  const Eigen::Vector3d com = plane.to_world(s.com.pos.x, s.com.pos.z);
+  const Eigen::Vector3d& trunk = s.trunk.pos;
   double below = 0;
   std::vector<Eigen::Vector2d> silhouette;
   silhouette.reserve(8);
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d local((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
                                 (corner & 4 ? 1 : -1) * half.z());
-    const Eigen::Vector3d p = com + s.R * local;
+    const Eigen::Vector3d p = trunk + s.trunk.R * local;
     const double u = plane.u_of(p);
     below = std::max(below, over(t.ground_height(u), p.z()));
     silhouette.emplace_back(u, p.z());
@@ -107,7 +102,7 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
 }
 
 double leg_power(const LegState& leg) {
-  if (!leg.contact || !leg.ik_ok) return 0.0;
+  if (!leg.contact) return 0.0;
   return std::abs(leg.tau[0] * leg.qd[0]) + std::abs(leg.tau[1] * leg.qd[1]) +
          std::abs(leg.tau[2] * leg.qd[2]);
 }

@@ -1,6 +1,7 @@
 #include "dlc/jump_evaluation.hpp"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace dlc {
@@ -25,17 +26,23 @@ double Evaluation::fitness(double energy_ref) const {
   return f + energy / (energy + energy_ref);
 }
 
-Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
-                         const LandingPose& landing, const JumpProfile& profile,
-                         const EvaluationOptions& options, double max_touchdown_pitch_rate) {
-  Evaluation ev;
-  ev.transformed = true;
+std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const EvaluationOptions& options) {
   const std::array<bool, kLegs> symmetric = setup.mirror_mask();
   const bool mirrored = options.mirror_pairs && symmetric != std::array<bool, kLegs>{1, 1, 1, 1};
-  const std::array<bool, kLegs> mask =
-      mirrored ? symmetric : std::array<bool, kLegs>{true, true, true, true};
-  const double leg_weight = mirrored ? 2.0 : 1.0;
-  const JumpKinematics kin(model, setup, profile, landing, mask);
+  return mirrored ? symmetric : std::array<bool, kLegs>{true, true, true, true};
+}
+
+Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
+                         const WholeBodyJump& jump, const EvaluationOptions& options,
+                         double max_touchdown_pitch_rate) {
+  Evaluation ev;
+  ev.transformed = true;
+  const std::array<bool, kLegs> mask = evaluation_mask(setup, options);
+  double legs_counted = 0;
+  for (bool m : mask) legs_counted += m ? 1.0 : 0.0;
+  const double leg_weight = kLegs / legs_counted;
+  const JumpKinematics& kin = *jump.kinematics;
+  const JumpProfile& profile = jump.profile;
   ConstraintContext ctx{&model, &setup, options.margin};
   auto& v = ev.violation;
 
@@ -44,7 +51,6 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
       if (!mask[leg]) continue;
       const LegState& ls = s.legs[leg];
       if (ls.contact) {
-        v[0] += kinematic_reach_violation(ls) * weight;
         v[1] += configuration_violation(ctx, ls) * weight;
         v[2] += contact_force_violation(ctx, ls) * weight;
         v[3] += actuator_violation(ctx, ls) * weight;
@@ -58,30 +64,35 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
   };
 
   // Stance phases: trapezoid weights on each phase's own grid, boundaries included on both sides.
-  const StancePhase* phases[2] = {&profile.phase1, &profile.phase2};
   for (int p = 0; p < 2; ++p) {
-    const double T = phases[p]->T;
-    const int n = std::max(1, static_cast<int>(std::ceil(T / options.dt - 1e-9)));
-    for (int k = 0; k <= n; ++k) {
-      const double tau = std::min(T, k * options.dt);
-      const double next = std::min(T, (k + 1) * options.dt),
-                   prev = std::max(0.0, (k - 1) * options.dt);
-      const double w = 0.5 * ((k < n ? next - tau : 0.0) + (k > 0 ? tau - prev : 0.0));
-      visit(kin.at(phases[p]->t0 + tau, p), w, false);
+    const std::vector<RobotState>& nodes = kin.nodes(p);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const double next = k + 1 < nodes.size() ? nodes[k + 1].t - nodes[k].t : 0.0;
+      const double prev = k > 0 ? nodes[k].t - nodes[k - 1].t : 0.0;
+      visit(nodes[k], 0.5 * (next + prev), false);
     }
   }
   // Flight.
-  const double T3 = profile.t3 - profile.t2;
-  const int n = std::max(1, static_cast<int>(std::ceil(T3 / options.dt - 1e-9)));
-  for (int k = 1; k <= n; ++k) {
-    const double tau = std::min(T3, k * options.dt);
-    visit(kin.at(profile.t2 + tau, 2), options.dt, true);
+  const std::vector<RobotState>& flight = kin.nodes(2);
+  for (std::size_t k = 1; k < flight.size(); ++k)
+    visit(flight[k], flight[k].t - flight[k - 1].t, true);
+  if (!kin.ok()) {
+    // A stance foot left its leg's reach: the trunk cannot follow the plan from there on. Graded
+    // by how far out of reach and how much of the jump was still to come.
+    v[0] += (1.0 + kin.reach_excess()) * (1.0 + (profile.t3 - kin.failure_time()) / profile.t3);
+    return ev;
   }
-  if (!landing.reachable) v[4] += 1.0 + landing.excess;
-  // A landing that still pitches fast tips over on the feet that hit first.
-  const double touchdown_rate = std::abs(profile.state(profile.t3).omega);
+  if (!jump.landing.reachable) v[4] += 1.0 + jump.landing.excess;
+  const RobotState& td = kin.touchdown();
+  // A landing that still turns fast tips over on the feet that hit first.
+  const double touchdown_rate = std::abs(setup.plane.axis().dot(td.trunk.omega));
   if (touchdown_rate > max_touchdown_pitch_rate)
     v[4] += (touchdown_rate - max_touchdown_pitch_rate) / max_touchdown_pitch_rate;
+  const PlanarState& target = setup.target_plane;
+  const Eigen::Matrix3d R_target = setup.plane.rotation(target.theta);
+  const Eigen::AngleAxisd off(R_target.transpose() * td.trunk.R);
+  ev.touchdown_attitude_error = std::abs(off.angle());
+  ev.touchdown_axis_error = td.theta - target.theta;
   return ev;
 }
 

@@ -47,7 +47,7 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
   LandingPose out;
   const PlanarState& t = setup.target_plane;
   const Eigen::Matrix3d R = setup.plane.rotation(t.theta);
-  const Eigen::Vector3d com = setup.plane.to_world(t.x, t.z);
+  const Eigen::Vector3d trunk = setup.plane.to_world(t.x, t.z);
   const double lead_time = motion.landing_foot_lead.value_or(model.landing_foot_lead);
   const Eigen::Vector3d lead = lead_time * touchdown_vx * setup.plane.e_u();
   const double ground = setup.terrain.ground_land;
@@ -58,13 +58,13 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
       continue;
     }
     // The foot where it stands under its hip (level body), led by the touchdown speed.
-    const Eigen::Vector3d hip_world = com + R * model.hip_location(leg);
+    const Eigen::Vector3d hip_world = trunk + R * model.hip_location(leg);
     Eigen::Vector3d under = foot_position(model, leg, model.stand_joints);
     under.y() += side_sign(leg) * motion.landing_foot_spread;  // a wider stance when asked
     if (setup.plane.vertical_axis) under = R * under;  // the body has turned about the vertical
     const Eigen::Vector3d foot(hip_world.x() + under.x() + lead.x(),
                                hip_world.y() + under.y() + lead.y(), ground);
-    const Eigen::Vector3d rel = R.transpose() * (foot - com) - model.hip_location(leg);
+    const Eigen::Vector3d rel = R.transpose() * (foot - trunk) - model.hip_location(leg);
     IkResult ik = inverse_kinematics(model, leg, rel);
     if (!ik.reachable) {
       out.reachable = false;
@@ -75,7 +75,7 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
     double over = joint_range_excess(model, ik.q);
     // The knee must land above the ground too (in metres, scaled like a joint-range excess).
     const LegPoints pts = leg_points(model, leg, ik.q);
-    const double knee_z = (com + R * (model.hip_location(leg) + pts.knee)).z();
+    const double knee_z = (trunk + R * (model.hip_location(leg) + pts.knee)).z();
     over += std::max(0.0, ground + model.min_joint_height - knee_z) / 0.05;
     // Landing feet must be on the landing ground, a foot length past the edge.
     if (setup.terrain.edge)
@@ -91,10 +91,18 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
   return out;
 }
 
+PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
+                        const LandingPose& landing) {
+  const PlanarState& t = setup.target_plane;
+  const Eigen::Vector3d c = setup.plane.to_world(t.x, t.z) +
+                            setup.plane.rotation(t.theta) * com_offset(model, landing.q);
+  return {setup.plane.u_of(c), c.z(), t.theta};
+}
+
 JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
                                const JumpProfile& profile, const LandingPose& landing,
-                               std::array<bool, kLegs> mask)
-    : model_(model), setup_(setup), profile_(profile), mask_(mask) {
+                               std::array<bool, kLegs> mask, double dt)
+    : model_(model), setup_(setup), profile_(profile), landing_(landing), mask_(mask) {
   feet_centroid_.setZero();
   for (const Eigen::Vector3d& f : setup_.feet) feet_centroid_ += f / kLegs;
   feet_spread_ = 0;
@@ -108,73 +116,41 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     }
     four_feet_inverse_ = J.inverse();
   }
-  for (int leg = 0; leg < kLegs; ++leg) {
-    if (!mask_[leg]) continue;
-    const bool pushes_in_phase2 =
-        setup_.leading[leg] ? profile_.phase2.front_contact : profile_.phase2.rear_contact;
-    const double t_lo = pushes_in_phase2 ? profile_.t2 : profile_.t1;
-    // Lift-off state: evaluate the stance leg at the end of its last contact phase.
-    const StancePhase& ph = pushes_in_phase2 ? profile_.phase2 : profile_.phase1;
-    const CoMState com = ph.state(ph.T);
-    LegState ls;
-    stance_leg(com, setup_.plane.rotation(com.pos.theta), leg, Eigen::Vector3d::Zero(), &ls);
-    LegSwing& sw = swing_[leg];
-    sw.t_liftoff = t_lo;
-    // Shares of this leg's time in the air (the default: 40 % to tuck, 40 % to extend, the last
-    // 20 % held at the landing pose so the legs are settled at touchdown).
-    sw.tuck_duration = setup_.swing_tuck * (profile_.t3 - t_lo);
-    sw.hold_duration = setup_.swing_hold * (profile_.t3 - t_lo);
-    sw.extend_duration = setup_.swing_extend * (profile_.t3 - t_lo);
-    sw.q_liftoff = ls.q;
-    sw.qd_liftoff = ls.ik_ok ? ls.qd : Eigen::Vector3d::Zero();
-    sw.q_tuck = setup_.swing_pose.value_or(model_.tuck_joints);  // the motion's fold if it has one
-    sw.q_land = landing.q[leg];
-  }
+  // In the sagittal plane the left legs mirror the right ones exactly (the links mirror in y and
+  // so do the forces): two legs carry the whole robot's recovery.
+  sagittal_mirror_ = setup_.mirror_mask() == std::array<bool, kLegs>{true, false, true, false};
+  for (int leg = 0; leg < kLegs; ++leg) swing_[leg].q_land = landing_.q[leg];
+  integrate(dt);
 }
 
 Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
   return setup_.feet[leg];
 }
 
-void JumpKinematics::stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
-                                const Eigen::Vector3d& force, LegState* out) const {
-  const Eigen::Vector3d c = setup_.plane.to_world(com.pos.x, com.pos.z);
-  const Eigen::Vector3d v = com.vx * setup_.plane.e_u() + Eigen::Vector3d(0, 0, com.vz);
-  const Eigen::Vector3d omega_world = com.omega * setup_.plane.axis();
-  out->contact = true;
-  out->foot = stance_foot(leg);
-  out->force = force;
-  const Eigen::Vector3d r_body = R.transpose() * (out->foot - c);
-  const Eigen::Vector3d p = r_body - model_.hip_location(leg);
-  const IkResult ik = inverse_kinematics(model_, leg, p);
-  out->ik_ok = ik.reachable;
-  out->ik_excess = ik.excess;
-  if (!ik.reachable) return;
-  out->q = ik.q;
-  Eigen::Matrix3d J;
-  const LegPoints pts = leg_points_and_jacobian(model_, leg, ik.q, &J);
-  // Foot fixed in the world: ṗ_body = −ω_b × Rᵀ(p_f − c) − Rᵀ ċ, with ω_b = Rᵀ ω.
-  const Eigen::Vector3d omega_b = R.transpose() * omega_world;
-  const Eigen::Vector3d pdot = -omega_b.cross(r_body) - R.transpose() * v;
-  // IK succeeded inside the workspace, so J is regular unless the knee is fully stretched; the
-  // closed-form 3×3 inverse is then still finite and the speed limit flags the singularity.
-  out->qd = J.inverse() * pdot;
-  out->tau = J.transpose() * (-(R.transpose() * force));
-  out->hip = c + R * (model_.hip_location(leg) + pts.hip);
-  out->knee = c + R * (model_.hip_location(leg) + pts.knee);
+bool JumpKinematics::in_contact(int phase, int leg) const {
+  if (phase >= 2) return false;
+  const StancePhase& ph = phase == 0 ? profile_.phase1 : profile_.phase2;
+  return setup_.leading[leg] ? ph.front_contact : ph.rear_contact;
+}
+
+Eigen::Vector3d JumpKinematics::com_world(const CoMState& c) const {
+  const double h = setup_.plane.heading;
+  return setup_.plane.to_world(c.pos.x, c.pos.z) +
+         setup_.com_normal * Eigen::Vector3d(-std::sin(h), std::cos(h), 0.0);
 }
 
 std::array<Eigen::Vector3d, kLegs> JumpKinematics::turning_forces(
-    const RobotState& s, const StancePhase& ph, double tau,
+    const CoMState& com, const StancePhase& ph, double tau,
     const std::array<Eigen::Vector3d, kLegs>& planar) const {
   std::array<Eigen::Vector3d, kLegs> d;
   d.fill(Eigen::Vector3d::Zero());
-  // The moment a body turning about a alone needs: I α + ω × I ω with α = θ̈ a, ω = θ̇ a and I
-  // the world inertia in the current orientation; less what the pairs' forces already give.
+  // The moment a body turning about a alone needs: I α + ω × I ω with α = Θ̈ a, ω = Θ̇ a and I
+  // the composite inertia in the momentum angle's orientation; less what the pairs' forces give.
   const Eigen::Vector3d a = setup_.plane.axis();
-  const Eigen::Vector3d c = setup_.plane.to_world(s.com.pos.x, s.com.pos.z);
-  const Eigen::Vector3d Ia = s.R * (setup_.body_inertia * (s.R.transpose() * a));
-  const double w = s.com.omega, alpha = ph.omega.derivative()(tau);
+  const Eigen::Vector3d c = com_world(com);
+  const Eigen::Matrix3d R = setup_.plane.rotation(com.pos.theta);
+  const Eigen::Vector3d Ia = R * (setup_.body_inertia * (R.transpose() * a));
+  const double w = com.omega, alpha = ph.omega.derivative()(tau);
   Eigen::Vector3d missing = alpha * Ia + w * w * a.cross(Ia);
   std::array<int, 2> stance{-1, -1};
   int n = 0;
@@ -191,8 +167,8 @@ std::array<Eigen::Vector3d, kLegs> JumpKinematics::turning_forces(
     for (int leg = 0; leg < kLegs; ++leg) d[leg] = mu.cross(setup_.feet[leg] - feet_centroid_);
   } else if (n == 2) {
     // One pair: ±δ on its two feet has the moment D × δ (D = p_i − p_j), which reaches the plane
-    // normal to the foot line; the push inertia (JumpSetup::push_inertia_*) makes the moment
-    // about the line itself the pair's own, to first order.
+    // normal to the foot line; the moment about the line itself is the pair's own (what it
+    // lacks is integrated into h, JumpKinematics::h_correction_).
     const int i = stance[0], j = stance[1];
     const Eigen::Vector3d D = setup_.feet[i] - setup_.feet[j];
     const double L2 = D.squaredNorm();
@@ -203,66 +179,249 @@ std::array<Eigen::Vector3d, kLegs> JumpKinematics::turning_forces(
   return d;
 }
 
-RobotState JumpKinematics::at(double t, int phase) const {
-  RobotState s;
-  s.t = t;
-  s.phase = phase >= 0 ? phase : profile_.phase_at(t);
-  if (s.phase == 0 || s.phase == 1) {
-    const StancePhase& p = s.phase == 0 ? profile_.phase1 : profile_.phase2;
-    s.com = p.state(t - p.t0);
-  } else {
-    s.com = profile_.state(t);
-  }
-  s.R = setup_.plane.rotation(s.com.pos.theta);
-  const StancePhase* ph =
-      s.phase == 0 ? &profile_.phase1 : (s.phase == 1 ? &profile_.phase2 : nullptr);
-  const double tau = ph ? t - ph->t0 : 0.0;
-  // Each foot carries its share of the pair's force: halves in the sagittal and coronal planes
-  // (assumption 2), shares that keep the resultant in a turned plane.
-  auto planar_force = [&](int leg) {
+std::array<Eigen::Vector3d, kLegs> JumpKinematics::forces(int phase, double tau) const {
+  std::array<Eigen::Vector3d, kLegs> f;
+  f.fill(Eigen::Vector3d::Zero());
+  if (phase >= 2) return f;
+  const StancePhase& ph = phase == 0 ? profile_.phase1 : profile_.phase2;
+  // Each foot carries its share of the pair's force: halves in the sagittal plane (assumption
+  // 2), shares that keep the resultant through the CoM's parallel of the plane otherwise.
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!in_contact(phase, leg)) continue;
     const bool front = setup_.leading[leg];
-    const Polynomial& fx = front ? ph->fx_front : ph->fx_rear;
-    const Polynomial& fz = front ? ph->fz_front : ph->fz_rear;
-    Eigen::Vector3d f =
+    const Polynomial& fx = front ? ph.fx_front : ph.fx_rear;
+    const Polynomial& fz = front ? ph.fz_front : ph.fz_rear;
+    f[leg] =
         setup_.share[leg] * (fx(tau) * setup_.plane.e_u() + Eigen::Vector3d(0.0, 0.0, fz(tau)));
     if (setup_.plane.vertical_axis) {
       // Yaw spin: tangential forces about the feet's centroid make the yaw torque.
       const Eigen::Vector3d r = setup_.feet[leg] - feet_centroid_;
-      f += ph->yaw_torque(tau) / feet_spread_ * Eigen::Vector3d(-r.y(), r.x(), 0.0);
+      f[leg] += ph.yaw_torque(tau) / feet_spread_ * Eigen::Vector3d(-r.y(), r.x(), 0.0);
     }
-    return f;
-  };
-  auto in_contact = [&](int leg) {
-    return ph && (setup_.leading[leg] ? ph->front_contact : ph->rear_contact);
-  };
-  // A turned plane adds internal forces between the stance feet; they depend on every stance
-  // foot, so all four feet's forces are computed here once, whatever the mask.
-  std::array<Eigen::Vector3d, kLegs> turned_force;
-  if (ph && setup_.turned) {
-    std::array<Eigen::Vector3d, kLegs> planar;
-    for (int leg = 0; leg < kLegs; ++leg)
-      planar[leg] = in_contact(leg) ? planar_force(leg) : Eigen::Vector3d::Zero();
-    const std::array<Eigen::Vector3d, kLegs> turning = turning_forces(s, *ph, tau, planar);
-    for (int leg = 0; leg < kLegs; ++leg) turned_force[leg] = planar[leg] + turning[leg];
   }
+  if (setup_.turned) {
+    const std::array<Eigen::Vector3d, kLegs> turning = turning_forces(ph.state(tau), ph, tau, f);
+    for (int leg = 0; leg < kLegs; ++leg) f[leg] += turning[leg];
+  }
+  return f;
+}
+
+bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double theta,
+                           const Eigen::Vector3d& h_correction, const Eigen::Vector3d& trunk_guess,
+                           RobotState* out) const {
+  RobotState& s = *out;
+  s.t = t;
+  s.phase = phase;
+  const StancePhase* ph =
+      phase == 0 ? &profile_.phase1 : (phase == 1 ? &profile_.phase2 : nullptr);
+  const double tau = ph ? t - ph->t0 : t - profile_.t2;
+  s.com = ph ? ph->state(tau) : profile_.state(t);
+  const Eigen::Vector3d a = setup_.plane.axis();
+  RecoveryInput in;
+  in.com = com_world(s.com);
+  in.com_vel = s.com.vx * setup_.plane.e_u() + Eigen::Vector3d(0, 0, s.com.vz);
+  if (ph) {
+    // The planned momentum: I_p Θ̇ a, or in a turned plane the composite body's turning about a
+    // plus what its one-pair push adds (h_correction).
+    if (setup_.turned) {
+      const Eigen::Matrix3d Rs = setup_.plane.rotation(s.com.pos.theta);
+      in.h = s.com.omega * (Rs * (setup_.body_inertia * (Rs.transpose() * a))) + h_correction;
+    } else {
+      in.h = setup_.inertia * s.com.omega * a;
+    }
+  } else {
+    in.h = nodes_[1].back().h;  // conserved from take-off
+  }
+  in.R = R;
+  in.sagittal_mirror = sagittal_mirror_;
+  in.trunk_guess = trunk_guess;
   for (int leg = 0; leg < kLegs; ++leg) {
-    if (!mask_[leg]) continue;
-    LegState& ls = s.legs[leg];
-    if (in_contact(leg)) {
-      const Eigen::Vector3d f = setup_.turned ? turned_force[leg] : planar_force(leg);
-      stance_leg(s.com, s.R, leg, f, &ls);
-      continue;
-    }
-    ls.contact = false;
-    swing_[leg].at(t, &ls.q, &ls.qd);
-    const LegPoints pts = leg_points(model_, leg, ls.q);
-    const Eigen::Vector3d c = setup_.plane.to_world(s.com.pos.x, s.com.pos.z);
-    const Eigen::Vector3d base = c + s.R * model_.hip_location(leg);
-    ls.hip = base + s.R * pts.hip;
-    ls.knee = base + s.R * pts.knee;
-    ls.foot = base + s.R * pts.foot;
+    in.stance[leg] = in_contact(phase, leg);
+    if (in.stance[leg])
+      in.feet[leg] = setup_.feet[leg];
+    else
+      swing_[leg].at(t, &in.q[leg], &in.qd[leg]);
   }
+  const RecoveryResult r = recover_trunk(model_, in);
+  if (!r.ok) {
+    s.trunk.pos.setConstant(r.ik_excess);  // read by integrate() for the graded violation
+    return false;
+  }
+  s.trunk = r.trunk;
+  s.theta = theta;
+  s.com_world = in.com;
+  s.com_vel_world = in.com_vel;
+  s.h = in.h;
+  const std::array<Eigen::Vector3d, kLegs> f = forces(phase, tau);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    LegState& ls = s.legs[leg];
+    ls.contact = in.stance[leg];
+    ls.q = r.q[leg];
+    ls.qd = r.qd[leg];
+    if (!mask_[leg]) continue;
+    ls.force = f[leg];
+    ls.tau = ls.contact ? Eigen::Vector3d(r.J[leg].transpose() * (-(R.transpose() * f[leg])))
+                        : Eigen::Vector3d::Zero();
+    const LegPoints pts = leg_points(model_, leg, ls.q);
+    const Eigen::Vector3d base = r.trunk.pos + R * model_.hip_location(leg);
+    ls.hip = base + R * pts.hip;
+    ls.knee = base + R * pts.knee;
+    ls.foot = ls.contact ? setup_.feet[leg] : Eigen::Vector3d(base + R * pts.foot);
+  }
+  return true;
+}
+
+void JumpKinematics::integrate(double dt) {
+  const double durations[3] = {profile_.t1, profile_.t2 - profile_.t1, profile_.t3 - profile_.t2};
+  const double starts[3] = {0.0, profile_.t1, profile_.t2};
+  const Eigen::Vector3d a = setup_.plane.axis();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  double theta = 0;
+  Eigen::Vector3d guess = setup_.plane.to_world(setup_.start.x, setup_.start.z);
+  Eigen::Vector3d h_corr = Eigen::Vector3d::Zero(), residual_prev = Eigen::Vector3d::Zero();
+  // Adams–Bashforth 2 on SO(3): the step's rotation vector from the last two angular velocities
+  // (at a phase boundary the two phases' nodes share a time; the later one's ω counts).
+  Eigen::Vector3d w_last = Eigen::Vector3d::Zero(), w_before = Eigen::Vector3d::Zero();
+  double t_last = 0, t_before = 0;
+  bool have_last = false, have_before = false;
+  for (int p = 0; p < 3; ++p) {
+    const double T = durations[p];
+    const int n = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+    nodes_[p].clear();
+    nodes_[p].reserve(static_cast<std::size_t>(n) + 1);
+    h_correction_[p].clear();
+    for (int k = 0; k <= n; ++k) {
+      const double t = starts[p] + std::min(T, k * dt);
+      const double step = have_last ? t - t_last : 0.0;
+      if (step > 0) {
+        Eigen::Vector3d w = w_last;
+        if (have_before) w += 0.5 * step / (t_last - t_before) * (w_last - w_before);
+        R = rotation_exp(step * w) * R;
+        theta += step * a.dot(w);
+      }
+      if (setup_.turned && p < 2 && step > 0) {
+        // h = rigid-body momentum + ∫ (feet's moment − its rate): trapezoid on the grid.
+        const StancePhase& ph = p == 0 ? profile_.phase1 : profile_.phase2;
+        const double tau = t - ph.t0;
+        const CoMState c = ph.state(tau);
+        const std::array<Eigen::Vector3d, kLegs> f = forces(p, tau);
+        Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+        for (int leg = 0; leg < kLegs; ++leg)
+          moment += (setup_.feet[leg] - com_world(c)).cross(f[leg]);
+        const Eigen::Matrix3d Rs = setup_.plane.rotation(c.pos.theta);
+        const Eigen::Vector3d Ia = Rs * (setup_.body_inertia * (Rs.transpose() * a));
+        const double alpha = ph.omega.derivative()(tau);
+        const Eigen::Vector3d residual = moment - (alpha * Ia + c.omega * c.omega * a.cross(Ia));
+        if (k > 0) h_corr += 0.5 * step * (residual + residual_prev);
+        residual_prev = residual;
+      }
+      RobotState s;
+      if (!solve(t, p, R, theta, h_corr, guess, &s)) {
+        ok_ = false;
+        failure_time_ = t;
+        reach_excess_ = s.trunk.pos.x();
+        return;
+      }
+      guess = s.trunk.pos + (k < n ? std::min(dt, T - k * dt) : 0.0) * s.trunk.vel;
+      if (have_last && step > 0) {
+        w_before = w_last;
+        t_before = t_last;
+        have_before = true;
+      }
+      w_last = s.trunk.omega;
+      t_last = t;
+      have_last = true;
+      nodes_[p].push_back(std::move(s));
+      h_correction_[p].push_back(h_corr);
+    }
+    if (p == 2) break;
+    // Legs that leave the ground at this phase's end start their swing from its last state.
+    const RobotState& last = nodes_[p].back();
+    for (int leg = 0; leg < kLegs; ++leg) {
+      if (!in_contact(p, leg) || in_contact(p + 1, leg)) continue;
+      LegSwing& sw = swing_[leg];
+      const double t_lo = starts[p] + T, air = profile_.t3 - t_lo;
+      sw.t_liftoff = t_lo;
+      // Shares of this leg's time in the air (the default: 40 % to tuck, 40 % to extend, the
+      // last 20 % held at the landing pose so the legs are settled at touchdown).
+      sw.tuck_duration = setup_.swing_tuck * air;
+      sw.hold_duration = setup_.swing_hold * air;
+      sw.extend_duration = setup_.swing_extend * air;
+      sw.q_liftoff = last.legs[leg].q;
+      sw.qd_liftoff = last.legs[leg].qd;
+      sw.q_tuck = setup_.swing_pose.value_or(model_.tuck_joints);
+      sw.q_land = landing_.q[leg];
+    }
+  }
+}
+
+RobotState JumpKinematics::at(double t, int phase) const {
+  const int p = phase >= 0 ? phase : profile_.phase_at(t);
+  const std::vector<RobotState>& nodes = nodes_[p];
+  RobotState s;
+  if (!ok_ || nodes.empty()) return s;
+  // The node at or before t, and the orientation carried on from it with ω varying linearly.
+  std::size_t k = 0;
+  while (k + 1 < nodes.size() && nodes[k + 1].t <= t) ++k;
+  if (k + 1 >= nodes.size() || nodes[k].t == t) return nodes[std::min(k, nodes.size() - 1)];
+  const RobotState& n0 = nodes[k];
+  const RobotState& n1 = nodes[k + 1];
+  const double h = n1.t - n0.t, u = t - n0.t;
+  const Eigen::Vector3d turn = u * n0.trunk.omega + 0.5 * u * u / h * (n1.trunk.omega - n0.trunk.omega);
+  const Eigen::Matrix3d R = rotation_exp(turn) * n0.trunk.R;
+  const double theta = n0.theta + setup_.plane.axis().dot(turn);
+  const Eigen::Vector3d h_corr =
+      h_correction_[p][k] + (u / h) * (h_correction_[p][k + 1] - h_correction_[p][k]);
+  if (!solve(t, p, R, theta, h_corr, n0.trunk.pos + u * n0.trunk.vel, &s)) return n0;
   return s;
+}
+
+std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& motion,
+                                  const JumpSetup& setup, const JumpWaypoints& waypoints,
+                                  std::array<bool, kLegs> legs_mask, double dt, double tolerance,
+                                  WholeBodyJump* out) {
+  JumpWaypoints w = waypoints;
+  if (motion.uses_apex()) w.T3 = 0;  // recomputed from the apex
+  // The landing pose depends on the touchdown speed and the landing CoM on the pose: a fixed
+  // point that settles in two or three rounds (the feet's lead moves the CoM a little).
+  out->landing = compute_landing_pose(model, motion, setup, 0.0);
+  PlanarState com3 = landing_com(model, setup, out->landing);
+  double vx = 0;
+  for (int round = 0; round < 4; ++round) {
+    if (std::string e = build_jump_profile(model, motion, setup, w, com3, &out->profile);
+        !e.empty())
+      return e;
+    const double next_vx = out->profile.takeoff.vx;
+    if (round > 0 && std::abs(next_vx - vx) < 1e-4) break;
+    vx = next_vx;
+    out->landing = compute_landing_pose(model, motion, setup, vx);
+    com3 = landing_com(model, setup, out->landing);
+  }
+  // The take-off momentum rate that lands the trunk at the target angle: secant steps on
+  // θ(t3) − θ_target, nearly affine in it.
+  const double target = setup.target_plane.theta;
+  double prev_rate = 0, prev_error = 0;
+  constexpr int kMaxIterations = 8;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    out->kinematics = std::make_unique<JumpKinematics>(model, setup, out->profile, out->landing,
+                                                       legs_mask, dt);
+    out->attitude_iterations = it + 1;
+    if (!out->kinematics->ok()) return {};  // the evaluation grades how far the trunk got
+    const double error = out->kinematics->touchdown().theta - target;
+    if (std::abs(error) < tolerance) return {};
+    const double rate = out->profile.takeoff.omega;
+    const double T3 = out->profile.t3 - out->profile.t2;
+    double next = rate - error / T3;  // first step: the trunk turns about as Θ does
+    if (it > 0 && std::abs(error - prev_error) > 1e-12)
+      next = rate - error * (rate - prev_rate) / (error - prev_error);
+    if (!std::isfinite(next)) return "attitude iteration diverged";
+    prev_rate = rate;
+    prev_error = error;
+    if (std::string e = build_jump_profile(model, motion, setup, w, com3, &out->profile, next);
+        !e.empty())
+      return e;
+  }
+  return "attitude iteration did not converge";
 }
 
 }  // namespace dlc

@@ -14,7 +14,11 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
   // The motion's base-plane tables; a turned plane uses them as its search space (the exact
   // joint-range and ground checks along the jump decide feasibility).
   const PlaneKind plane = motion_.plane;
-  const double origin[3] = {setup_.start.x, setup_.terrain.ground_start, 0.0};
+  // The tables and windows are of the trunk pose relative to the stand; the waypoints are the
+  // whole robot's CoM, which sits stand_com_offset from the trunk (at Θ = 0 for the bounds).
+  const Eigen::Vector2d offset = com_offset_in_plane(0.0);
+  const double origin[3] = {setup_.start.x + offset.x(), setup_.terrain.ground_start + offset.y(),
+                            0.0};
   const CSpaceBox full =
       cspace_ ? cspace_->get(plane, ContactMode::four_feet).box() : default_cspace_box(plane);
   for (int wp = 0; wp < 3; ++wp) {
@@ -41,11 +45,6 @@ JumpProblem::JumpProblem(const RobotModel& model, const MotionSpec& motion, cons
   }
 }
 
-LandingPose JumpProblem::landing_for(const JumpProfile& profile) const {
-  // The flight's horizontal speed is set by s(t2), the target and T3; the ω iteration keeps it.
-  return compute_landing_pose(model_, motion_, setup_, profile.takeoff.vx);
-}
-
 JumpWaypoints JumpProblem::decode(const optim::Vector& x) const {
   std::array<double, 12> d{};
   for (std::size_t i = 0; i < x.size() && i < 12; ++i) d[i] = x[i];
@@ -64,39 +63,41 @@ void JumpProblem::repair(optim::Vector& x) const {
   if (!options_.use_cspace) return;
   for (int wp = 0; wp < 3; ++wp) {
     const double ground = setup_.terrain.ground_start;
-    double rx = x[3 * wp] - setup_.start.x, rz = x[3 * wp + 1] - ground;
+    // The trunk where the CoM waypoint puts it with the legs in about the stand, projected into
+    // the C-space, and the CoM again.
     double th = x[3 * wp + 2];
+    const Eigen::Vector2d before = com_offset_in_plane(th);
+    double rx = x[3 * wp] - before.x() - setup_.start.x, rz = x[3 * wp + 1] - before.y() - ground;
     cspace_->get(motion_.plane, motion_.waypoint_modes[wp]).project(&rx, &rz, &th);
-    x[3 * wp] = rx + setup_.start.x;
-    x[3 * wp + 1] = rz + ground;
+    const Eigen::Vector2d after = com_offset_in_plane(th);
+    x[3 * wp] = rx + setup_.start.x + after.x();
+    x[3 * wp + 1] = rz + ground + after.y();
     x[3 * wp + 2] = th;
   }
 }
 
+Eigen::Vector2d JumpProblem::com_offset_in_plane(double theta) const {
+  const Eigen::Vector3d d = setup_.plane.rotation(theta) * setup_.stand_com_offset;
+  return {setup_.plane.u_of(d), d.z()};
+}
+
 Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions& options,
-                                 JumpProfile* profile_out) const {
-  JumpProfile local;
-  JumpProfile& profile = profile_out ? *profile_out : local;
-  std::string failure = build_jump_profile(model_, motion_, setup_, decode(x), &profile);
-  const LandingPose landing = failure.empty() ? landing_for(profile) : LandingPose{};
-  if (failure.empty() && options_.flight_leg_momentum) {
-    // Integrate the flight at about twice the evaluation step (trapezoid on smooth swings).
-    const double T3 = profile.t3 - profile.t2;
-    // A motion with a fast leg swing asks for a finer table (MotionSpec::flight_refine).
-    const int steps = std::clamp(static_cast<int>(std::ceil(T3 / (2 * options.dt))), 8, 200) *
-                      motion_.flight_refine;
-    // Screening (coarse grid) converges the take-off rate loosely; the fine check tightly.
-    const double tolerance = options.dt > 0.005 ? 1e-2 : 1e-4;
-    failure = apply_flight_momentum(model_, motion_, setup_, landing, &profile, steps, tolerance);
-  }
-  if (!failure.empty()) {
+                                 WholeBodyJump* jump_out) const {
+  WholeBodyJump local;
+  WholeBodyJump& jump = jump_out ? *jump_out : local;
+  const double tolerance = options.dt > 0.005 ? options_.screen_attitude_tolerance
+                                              : options_.final_attitude_tolerance;
+  const std::string failure =
+      build_whole_body_jump(model_, motion_, setup_, decode(x), evaluation_mask(setup_, options),
+                            options.dt, tolerance, &jump);
+  if (!failure.empty() || !jump.kinematics) {
     Evaluation ev;
     ev.transformed = false;
     ev.failure = failure;
     ev.violation[0] = 1.0;  // group 1: no transformation
     return ev;
   }
-  return evaluate_jump(model_, setup_, landing, profile, options, motion_.max_touchdown_pitch_rate);
+  return evaluate_jump(model_, setup_, jump, options, motion_.max_touchdown_pitch_rate);
 }
 
 double JumpProblem::fitness(const optim::Vector& x) const {

@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "dlc/flight_momentum.hpp"
+#include "dlc/whole_body.hpp"
 #include "dlc/kinematics.hpp"
 
-// Derivation (sagittal plane, single rigid body, pitch θ positive nose-down, lever arm r = foot −
-// CoM):
-//   m ẍ = Fx,  m z̈ = Fz − m g,  Iyy θ̈ = Σ (r_z f_x − r_x f_z).
+// Derivation (sagittal plane, θ positive nose-down, lever arm r = foot − CoM). (x, z) is the whole
+// robot's CoM and θ its momentum angle, Iyy θ̇ = h_y with Iyy the standing robot's composite pitch
+// inertia (JumpSetup::inertia), so these are the whole robot's centroidal laws, not a rigid body's:
+//   m ẍ = Fx,  m z̈ = Fz − m g,  Iyy θ̈ = ḣ_y = Σ (r_z f_x − r_x f_z).
 //
 // Phase 1, four feet, τ ∈ [0, T1], start at rest. Fx (shared equally by all feet, assumption 3),
 // Fz = Fz_front + Fz_rear, each linear: F = a0 + a1 τ.
@@ -94,15 +95,15 @@ double inner_product(const Polynomial& a, const Polynomial& b, double T) {
   return p(T);
 }
 
-// The take-off state that flies from s(t2) to the target in T3 (every schedule): ballistic CoM;
-// θ rate rigid ((θ3 − θ2)/T3) unless the flight-momentum model gives it.
-CoMState ballistic_takeoff(const PlanarState& s2, const PlanarState& target, double T3, double g,
-                           double takeoff_omega) {
+// The take-off state that flies from s(t2) to the landing CoM in T3 (every schedule): ballistic
+// CoM; the momentum rate as given, or first guessed from the trunk's target angle.
+CoMState ballistic_takeoff(const PlanarState& s2, const PlanarState& landing_com,
+                           double target_theta, double T3, double g, double takeoff_omega) {
   CoMState to;
   to.pos = s2;
-  to.vx = (target.x - s2.x) / T3;
-  to.vz = (target.z - s2.z + 0.5 * g * T3 * T3) / T3;
-  to.omega = std::isnan(takeoff_omega) ? (target.theta - s2.theta) / T3 : takeoff_omega;
+  to.vx = (landing_com.x - s2.x) / T3;
+  to.vz = (landing_com.z - s2.z + 0.5 * g * T3 * T3) / T3;
+  to.omega = std::isnan(takeoff_omega) ? (target_theta - s2.theta) / T3 : takeoff_omega;
   return to;
 }
 
@@ -159,6 +160,14 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
     n[leg] = plane.n_of(s.feet[leg]);
   }
   s.start = {0.0, terrain.ground_start + stand_height, 0.0};
+  // The whole robot's CoM in the stand (trunk level at the origin, every leg at stand_joints).
+  std::array<Eigen::Vector3d, kLegs> q, qd;
+  q.fill(model.stand_joints);
+  qd.fill(Eigen::Vector3d::Zero());
+  s.stand_com_offset = com_offset(model, q);
+  const Eigen::Vector3d com0 = Eigen::Vector3d(0.0, 0.0, s.start.z) + s.stand_com_offset;
+  s.start_com = {plane.u_of(com0), com0.z(), 0.0};
+  s.com_normal = plane.n_of(com0);
   // The two feet with the largest u form the front (leading) pair.
   std::array<int, kLegs> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return u[a] > u[b]; });
@@ -166,46 +175,27 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
   static const char* kNames[kLegs] = {"FR", "FL", "HR", "HL"};
   for (int pair = 0; pair < 2; ++pair) {
     const int i = order[2 * pair], j = order[2 * pair + 1];
-    // Shares w_i + w_j = 1 with w_i n_i + w_j n_j = 0: the resultant crosses the plane.
-    if (n[i] * n[j] > 0 || std::abs(n[i] - n[j]) < 1e-9)
+    // Shares w_i + w_j = 1 with w_i n_i + w_j n_j = n_c: the resultant passes through the CoM's
+    // parallel of the plane, so it turns the robot about a alone.
+    const double ni = n[i] - s.com_normal, nj = n[j] - s.com_normal;
+    if (ni * nj > 0 || std::abs(ni - nj) < 1e-9)
       throw std::invalid_argument(std::string("a jump plane of heading ") +
                                   std::to_string(plane.heading) + " rad passes outside the " +
                                   kNames[i] + "/" + kNames[j] +
                                   " feet, so that pair cannot push in the plane");
-    s.share[i] = n[j] / (n[j] - n[i]);
+    s.share[i] = nj / (nj - ni);
     s.share[j] = 1.0 - s.share[i];
     (pair == 0 ? s.pair_u_front : s.pair_u_rear) = s.share[i] * u[i] + s.share[j] * u[j];
   }
   const Eigen::Vector3d a = plane.axis();
   s.pitch_axis = a.y() > 1.0 - 1e-9;
-  // The pitch axis keeps the planning inertia of the paper (tuned with it); about any other axis
-  // the stance uses the composite inertia of the standing robot, consistent with the flight
-  // model's A(q) at take-off (about roll it is 0.069 kg·m², the paper's 0.07).
-  if (s.pitch_axis) {
-    s.inertia = model.inertia.y();
-  } else {
-    std::array<Eigen::Vector3d, kLegs> q, qd;
-    q.fill(model.stand_joints);
-    qd.fill(Eigen::Vector3d::Zero());
-    s.inertia = axis_momentum(model, a, q, qd).inertia;
-  }
+  // The composite inertia of the standing robot (joints locked), trunk frame = world frame here:
+  // I_p = aᵀ A a is the momentum angle's inertia about the plane axis.
+  s.body_inertia = locked_inertia(model, q);
+  s.inertia = a.dot(s.body_inertia * a);
   s.turned = !plane.vertical_axis && std::abs(a.x()) < 1.0 - 1e-9 && std::abs(a.y()) < 1.0 - 1e-9;
   if (s.turned) {
-    // The composite inertia tensor of the standing robot from its quadratic form about six axes
-    // (axis_momentum is n·I·n for a unit n, so aᵀ I a is `inertia` above).
-    std::array<Eigen::Vector3d, kLegs> q, qd;
-    q.fill(model.stand_joints);
-    qd.fill(Eigen::Vector3d::Zero());
-    auto about = [&](const Eigen::Vector3d& n) {
-      return axis_momentum(model, n.normalized(), q, qd).inertia;
-    };
-    Eigen::Matrix3d& I = s.body_inertia;
-    for (int k = 0; k < 3; ++k) I(k, k) = about(Eigen::Vector3d::Unit(k));
-    for (int k = 0; k < 3; ++k)
-      for (int l = k + 1; l < 3; ++l) {
-        I(k, l) = I(l, k) =
-            about(Eigen::Vector3d::Unit(k) + Eigen::Vector3d::Unit(l)) - 0.5 * (I(k, k) + I(l, l));
-      }
+    const Eigen::Matrix3d& I = s.body_inertia;
     for (int pair = 0; pair < 2; ++pair) {
       const Eigen::Vector3d l =
           (s.feet[order[2 * pair]] - s.feet[order[2 * pair + 1]]).normalized();
@@ -307,7 +297,7 @@ CoMState JumpProfile::state(double t) const {
   t = std::clamp(t, 0.0, t3);
   if (t < t1) return phase1.state(t);
   if (t < t2) return phase2.state(t - t1);
-  // Flight: ballistic CoM; pitch from the rigid body or, when tabulated, from the momentum model.
+  // Flight: ballistic CoM; the angular momentum and so Θ̇ are constant.
   const double tau = t - t2;
   CoMState s;
   s.pos = {takeoff.pos.x + takeoff.vx * tau,
@@ -316,16 +306,6 @@ CoMState JumpProfile::state(double t) const {
   s.vx = takeoff.vx;
   s.vz = takeoff.vz - gravity * tau;
   s.omega = takeoff.omega;
-  if (!flight_theta.empty()) {
-    // Piecewise-linear ω between the table's points, θ its exact integral.
-    const std::size_t last = flight_theta.size() - 1;
-    const std::size_t k = std::min(static_cast<std::size_t>(tau / flight_step), last - 1);
-    const double u = tau - k * flight_step;
-    const double w0 = flight_omega[k], w1 = flight_omega[k + 1];
-    const double slope = (w1 - w0) / flight_step;
-    s.omega = w0 + slope * u;
-    s.pos.theta = flight_theta[k] + w0 * u + 0.5 * slope * u * u;
-  }
   return s;
 }
 
@@ -341,8 +321,8 @@ namespace {
 //   Pitch held level: the front/rear split of Fz cancels the pitch moment of Fx and Fz,
 //   Fz_front = ((g0 − z) Fx + (x − x_rear) Fz) / (x_front − x_rear).
 std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
-                               const JumpWaypoints& w, double T3, double takeoff_omega,
-                               JumpProfile* out) {
+                               const JumpWaypoints& w, const PlanarState& landing_com, double T3,
+                               double takeoff_omega, JumpProfile* out) {
   const double m = model.mass, g = model.gravity, I = setup.inertia;
   const double T1 = w.T1, T2 = w.T2;
   const PlanarState& target = setup.target_plane;
@@ -358,7 +338,7 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
   a.t0 = 0;
   a.T = T1;
   a.front_contact = a.rear_contact = true;
-  const PlanarState& s0 = setup.start;
+  const PlanarState& s0 = setup.start_com;
   Polynomial fx, fz, tau;
   if (std::string e = fit_phase1_translation(m, g, T1, s0, w, &fx, &fz, &a.x, &a.z); !e.empty())
     return e;
@@ -377,7 +357,7 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
   const double vx1 = a.vx(T1), vz1 = a.vz(T1), w1 = a.omega(T1);
   // ---- Flight.
   CoMState& to = p.takeoff;
-  to = ballistic_takeoff(w.s2, target, T3, g, takeoff_omega);
+  to = ballistic_takeoff(w.s2, landing_com, target.theta, T3, g, takeoff_omega);
   // ---- Phase 2: four feet, minimum-norm translation forces.
   StancePhase& b = p.phase2;
   b.t0 = T1;
@@ -410,7 +390,8 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
 }  // namespace
 
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
-                               const JumpSetup& setup, const JumpWaypoints& w, JumpProfile* out,
+                               const JumpSetup& setup, const JumpWaypoints& w,
+                               const PlanarState& landing_com, JumpProfile* out,
                                double takeoff_omega) {
   const double m = model.mass, g = model.gravity, I = setup.inertia;
   const double T1 = w.T1, T2 = w.T2;
@@ -419,7 +400,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   const Target& world_target = setup.target;
   const PlanarState& target = setup.target_plane;
   if (motion.uses_apex()) {
-    T3 = flight_time_for_apex(w.s2.z, target.z, world_target.apex.value_or(0.0), g);
+    T3 = flight_time_for_apex(w.s2.z, landing_com.z, world_target.apex.value_or(0.0), g);
     if (T3 <= 0) return "apex below the take-off height";
   }
   if (!(T3 > 0)) return "non-positive flight duration";
@@ -427,14 +408,13 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   JumpProfile& p = *out;
   p.gravity = g;
   p.waypoints = w;
-  p.flight_step = 0;
-  p.flight_theta.clear();
-  p.flight_omega.clear();
+  p.landing_com = landing_com;
   p.waypoints.T3 = T3;
   p.t1 = T1;
   p.t2 = T1 + T2;
   p.t3 = T1 + T2 + T3;
-  if (setup.plane.vertical_axis) return build_spin_profile(model, setup, w, T3, takeoff_omega, out);
+  if (setup.plane.vertical_axis)
+    return build_spin_profile(model, setup, w, landing_com, T3, takeoff_omega, out);
 
   const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
   // ---- Phase 1: four feet, start at rest.
@@ -442,7 +422,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   a.t0 = 0;
   a.T = T1;
   a.front_contact = a.rear_contact = true;
-  const PlanarState& s0 = setup.start;
+  const PlanarState& s0 = setup.start_com;
   Polynomial fx, fz, fz_front;
   if (std::string e = fit_phase1_translation(m, g, T1, s0, w, &fx, &fz, &a.x, &a.z); !e.empty())
     return e;
@@ -468,7 +448,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
 
   // ---- Flight: take-off velocity from the ballistic arc to the target.
   CoMState& to = p.takeoff;
-  to = ballistic_takeoff(w.s2, target, T3, g, takeoff_omega);
+  to = ballistic_takeoff(w.s2, landing_com, target.theta, T3, g, takeoff_omega);
 
   // ---- Phase 2.
   StancePhase& b = p.phase2;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <Eigen/Geometry>
 #include <fstream>
 #include <stdexcept>
 
@@ -18,10 +19,15 @@ nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
 PlanSample make_sample(const JumpPlane& plane, const RobotState& s) {
   PlanSample out;
   out.t = s.t;
-  out.com_pos = plane.to_world(s.com.pos.x, s.com.pos.z);
-  out.com_rpy = body_rpy(plane, s.R, s.com.pos.theta);
-  out.com_vel = s.com.vx * plane.e_u() + Eigen::Vector3d(0, 0, s.com.vz);
-  out.com_omega = s.com.omega * plane.axis();
+  out.base_pos = s.trunk.pos;
+  out.base_rpy = body_rpy(plane, s.trunk.R, s.theta);
+  const Eigen::Quaterniond quat(s.trunk.R);
+  out.base_quat = Eigen::Vector4d(quat.w(), quat.x(), quat.y(), quat.z());
+  out.base_vel = s.trunk.vel;
+  out.base_omega = s.trunk.omega;
+  out.com_pos = s.com_world;
+  out.com_vel = s.com_vel_world;
+  out.h_ang = s.h;
   for (int leg = 0; leg < kLegs; ++leg) {
     const LegState& l = s.legs[leg];
     out.contact[leg] = l.contact;
@@ -40,10 +46,14 @@ nlohmann::ordered_json sample_json(const PlanSample& s) {
   using json = nlohmann::ordered_json;
   json j;
   j["t"] = s.t;
+  j["base_pos"] = vec(s.base_pos);
+  j["base_rpy"] = vec(s.base_rpy);
+  j["base_quat"] = {s.base_quat[0], s.base_quat[1], s.base_quat[2], s.base_quat[3]};
+  j["base_vel"] = vec(s.base_vel);
+  j["base_omega"] = vec(s.base_omega);
   j["com_pos"] = vec(s.com_pos);
-  j["com_rpy"] = vec(s.com_rpy);
   j["com_vel"] = vec(s.com_vel);
-  j["com_omega"] = vec(s.com_omega);
+  j["h_ang"] = vec(s.h_ang);
   auto contact = json::array(), feet = json::array(), grf = json::array();
   auto q = json::array(), qd = json::array(), tau = json::array();
   for (int leg = 0; leg < kLegs; ++leg) {
@@ -68,19 +78,35 @@ nlohmann::ordered_json sample_json(const PlanSample& s) {
 }  // namespace
 
 Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta) {
+  constexpr double kTwoPi = 6.283185307179586;
   const Eigen::Vector3d a = plane.axis();
-  if (plane.vertical_axis) return {0.0, 0.0, theta};
-  if (std::abs(a.y()) > 1 - 1e-9) return {0.0, a.y() * theta, 0.0};
-  if (std::abs(a.x()) > 1 - 1e-9) return {a.x() * theta, 0.0, 0.0};
+  // Z-Y-X angles of R, then the plane's own angle moved by whole turns to the unwrapped theta.
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+  Eigen::Vector3d rpy(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+  auto unwrap = [&](double angle, double near) {
+    return angle + kTwoPi * std::round((near - angle) / kTwoPi);
+  };
+  if (plane.vertical_axis) {
+    rpy.z() = unwrap(rpy.z(), theta);
+  } else if (std::abs(a.y()) > 1 - 1e-9) {
+    // Pitch: Z-Y-X cannot pass ±π/2, but a sagittal trunk turns about y alone, so its pitch is
+    // theta and roll and yaw stay 0.
+    return {0.0, a.y() * theta, 0.0};
+  } else if (std::abs(a.x()) > 1 - 1e-9) {
+    rpy.x() = unwrap(rpy.x(), a.x() * theta);
+  }
+  return rpy;
 }
 
 std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, double dt) {
   std::vector<PlanSample> out;
   if (!plan.evaluation.transformed) return out;
   const JumpProfile& p = plan.profile;
-  const JumpKinematics kin(model, plan.setup, p, plan.landing);
+  // The trunk integrated on the evaluation's grid (so the exported plan is the evaluated one),
+  // sampled every dt.
+  const JumpKinematics kin(model, plan.setup, p, plan.landing, {true, true, true, true},
+                           plan.grid_dt);
+  if (!kin.ok()) return out;
   const int n = static_cast<int>(std::floor(p.t3 / dt + 1e-9));
   out.reserve(static_cast<std::size_t>(n) + 2);
   for (int k = 0; k <= n; ++k) out.push_back(make_sample(plan.setup.plane, kin.at(k * dt)));
@@ -159,46 +185,34 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
     j["phases"].push_back(
         {{"name", ph.name}, {"start", ph.start}, {"end", ph.end}, {"contact", contact}});
   }
+  json links = {{"frames",
+                 "each link in its own frame about its CoM, for the left legs; right legs mirror "
+                 "y (com.y, Ixy, Iyz change sign); inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]"},
+                {"hip_offset", vec(model.hip_offset)},
+                {"abad_link", model.l1},
+                {"knee_offset_y", model.l4},
+                {"thigh", model.l2},
+                {"shank", model.l3}};
+  json inertial = json::object();
+  for (int k = 0; k < kLinkKinds; ++k) {
+    const LinkInertia& l = model.links[k];
+    const Eigen::Matrix3d& I = l.inertia;
+    inertial[to_string(static_cast<LinkKind>(k))] = {
+        {"mass", l.mass},
+        {"com", vec(l.com)},
+        {"inertia", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}}};
+  }
+  links["inertial"] = inertial;
   j["robot"] = {{"mass", model.mass},
-                {"inertia", vec(model.inertia)},
                 {"mu", model.mu},
                 {"torque_limits", vec(model.torque_limit)},
                 {"velocity_limit", model.joint_speed_limit},
                 {"joint_min", vec(model.joint_min)},
                 {"joint_max", vec(model.joint_max)},
                 {"gravity", model.gravity},
-                // The multibody details behind the flight model: in flight the whole robot's
-                // angular momentum A(q)·ω + C(q, q̇) is conserved (docs/planner.md).
-                // Roll inertias and the leg's lateral geometry are there for the planes whose
-                // axis is not the pitch axis (coronal, turned).
-                {"links",
-                 {{"hip_offset", vec(model.hip_offset)},
-                  {"abad_link", model.l1},
-                  {"knee_offset_y", model.l4},
-                  {"thigh", model.l2},
-                  {"shank", model.l3},
-                  {"body",
-                   {{"mass", model.mass_body},
-                    {"iyy", model.body_iyy},
-                    {"ixx", model.body_ixx},
-                    {"izz", model.body_izz}}},
-                  {"abad",
-                   {{"mass", model.mass_abad},
-                    {"iyy", model.abad_iyy},
-                    {"ixx", model.abad_ixx},
-                    {"izz", model.abad_izz}}},
-                  {"hip",
-                   {{"mass", model.mass_hip},
-                    {"iyy", model.hip_iyy},
-                    {"ixx", model.hip_ixx},
-                    {"izz", model.hip_izz},
-                    {"com_xz", {model.hip_com.x(), model.hip_com.y()}}}},
-                  {"knee",
-                   {{"mass", model.mass_knee},
-                    {"iyy", model.knee_iyy},
-                    {"ixx", model.knee_ixx},
-                    {"izz", model.knee_izz},
-                    {"com_xz", {model.knee_com.x(), model.knee_com.y()}}}}}}};
+                // Everything a reader needs to re-derive the whole robot's CoM and momentum from
+                // the trunk state and the joints (docs/plan-format.md).
+                {"links", links}};
   // The inertia the stance dynamics turn the trunk with about the plane axis (JumpSetup::inertia).
   j["plane_inertia"] = setup.inertia;
   j["dt"] = dt;

@@ -163,8 +163,11 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
 
   EvaluationOptions fine;
   fine.dt = params.problem.final_dt;
-  plan.evaluation = problem.evaluate(result.best, fine, &plan.profile);
-  plan.landing = problem.landing_for(plan.profile);
+  WholeBodyJump jump;
+  plan.evaluation = problem.evaluate(result.best, fine, &jump);
+  plan.profile = jump.profile;
+  plan.landing = jump.landing;
+  plan.grid_dt = fine.dt;
   plan.violated_group = plan.evaluation.violated_group();
   plan.feasible = plan.violated_group == 0;
   plan.fitness = plan.evaluation.fitness(motion.energy_ref);

@@ -1,5 +1,5 @@
 // JointTrajectory: time-indexed lookup, validation against the plan's own limits, and the
-// dlc.plan/1 reader.
+// dlc.plan/1 and dlc.plan/2 reader.
 #include "dlc_robot/trajectory.hpp"
 
 #include <algorithm>
@@ -193,8 +193,16 @@ JointTrajectory parse_plan(const json& j) {
   JointTrajectory tr;
   const json& schema = member(j, "schema", "");
   if (!schema.is_string()) fail("schema", "expected a string, got " + schema.dump());
-  if (schema.get<std::string>() != "dlc.plan/1")
-    fail("schema", "'" + schema.get<std::string>() + "' is not the supported \"dlc.plan/1\"");
+  // plan/2 names the trunk frame base_* (its com_* are the whole robot's CoM); plan/1's com_* were
+  // the trunk, which the planner then took for the CoM.
+  const bool v2 = schema.get<std::string>() == "dlc.plan/2";
+  if (!v2 && schema.get<std::string>() != "dlc.plan/1")
+    fail("schema", "'" + schema.get<std::string>() +
+                       "' is not a supported plan schema (\"dlc.plan/1\", \"dlc.plan/2\")");
+  const char* k_rpy = v2 ? "base_rpy" : "com_rpy";
+  const char* k_omega = v2 ? "base_omega" : "com_omega";
+  const char* k_pos = v2 ? "base_pos" : "com_pos";
+  const char* k_vel = v2 ? "base_vel" : "com_vel";
 
   const json& motion = member(j, "motion", "");
   if (!motion.is_string()) fail("motion", "expected a string, got " + motion.dump());
@@ -245,14 +253,13 @@ JointTrajectory parse_plan(const json& j) {
     s.tau = numbers<kJoints>(js, "tau", path);
     // The body state is all or nothing: the first sample decides, every other must then have it.
     if (i == 0)
-      tr.has_body_state = js.contains("com_rpy") && js.contains("com_omega") &&
-                          js.contains("com_pos") && js.contains("com_vel") &&
-                          js.contains("foot_pos");
+      tr.has_body_state = js.contains(k_rpy) && js.contains(k_omega) && js.contains(k_pos) &&
+                          js.contains(k_vel) && js.contains("foot_pos");
     if (tr.has_body_state) {
-      s.rpy = numbers<3>(js, "com_rpy", path);
-      s.omega = numbers<3>(js, "com_omega", path);
-      s.com = numbers<3>(js, "com_pos", path);
-      s.com_vel = numbers<3>(js, "com_vel", path);
+      s.rpy = numbers<3>(js, k_rpy, path);
+      s.omega = numbers<3>(js, k_omega, path);
+      s.com = numbers<3>(js, k_pos, path);
+      s.com_vel = numbers<3>(js, k_vel, path);
       const json& feet = member(js, "foot_pos", path);
       if (!feet.is_array() || feet.size() != kLegs)
         fail(path + ".foot_pos", "expected an array of 4 positions");

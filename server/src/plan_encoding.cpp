@@ -2,6 +2,7 @@
 
 #include "dlc/constraints.hpp"
 #include "dlc/plan_file.hpp"
+#include "dlc/whole_body.hpp"
 #include "dlc_proto/compact_trajectory.hpp"
 
 namespace dlc::server {
@@ -71,7 +72,12 @@ void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   add_doubles(model.joint_min, out->mutable_joint_min());
   add_doubles(model.joint_max, out->mutable_joint_max());
   out->set_mass(model.mass);
-  add_doubles(model.inertia, out->mutable_inertia());
+  // The standing robot's composite inertia (diagonal, trunk frame): what the trunk turns with
+  // when the legs are still.
+  std::array<Eigen::Vector3d, kLegs> stand;
+  stand.fill(model.stand_joints);
+  add_doubles(Eigen::Vector3d(dlc::locked_inertia(model, stand).diagonal()),
+              out->mutable_inertia());
   out->set_mu(model.mu);
   out->set_gravity(model.gravity);
   auto* legs = out->mutable_legs();
@@ -88,10 +94,12 @@ void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
   set_floats(in.qd, out->mutable_qd());
   set_floats(in.tau, out->mutable_tau_ff());
   out->set_contact_mask(contact_mask(in.contact));
-  add_floats(in.com_pos, out->mutable_com_pos());
-  add_floats(in.com_vel, out->mutable_com_vel());
-  add_floats(in.com_rpy, out->mutable_com_rpy());
-  add_floats(in.com_omega, out->mutable_com_omega());
+  // The wire's com_* channels carry the trunk frame (the robot's stance feedback compares it with
+  // its legs and IMU).
+  add_floats(in.base_pos, out->mutable_com_pos());
+  add_floats(in.base_vel, out->mutable_com_vel());
+  add_floats(in.base_rpy, out->mutable_com_rpy());
+  add_floats(in.base_omega, out->mutable_com_omega());
   FloatField* feet = out->mutable_foot_pos();
   feet->Reserve(3 * kLegs);
   for (const Eigen::Vector3d& foot : in.foot_pos) add_floats(foot, feet);
@@ -113,10 +121,10 @@ dlc::compact::Samples plain_samples(const std::vector<PlanSample>& samples) {
     put(s.q, 3 * kLegs);
     put(s.qd, 3 * kLegs);
     put(s.tau, 3 * kLegs);
-    put(s.com_pos, 3);
-    put(s.com_vel, 3);
-    put(s.com_rpy, 3);
-    put(s.com_omega, 3);
+    put(s.base_pos, 3);
+    put(s.base_vel, 3);
+    put(s.base_rpy, 3);
+    put(s.base_omega, 3);
     for (const Eigen::Vector3d& foot : s.foot_pos) put(foot, 3);
   }
   return out;

@@ -66,9 +66,11 @@ PlanInfo read_plan_info(const std::string& path) {
       if (ph.at("name").get<std::string>() == "flight")
         p.takeoff_time = ph.at("start").get<double>();
     const auto& s0 = j.at("samples").at(0);
+    // The trunk's start: plan/2 base_*, plan/1 com_* (then the trunk).
+    const bool v2 = j.at("schema").get<std::string>() == "dlc.plan/2";
     for (int k = 0; k < 3; ++k) {
-      p.start_pos[k] = s0.at("com_pos").at(k).get<double>();
-      p.start_rpy[k] = s0.at("com_rpy").at(k).get<double>();
+      p.start_pos[k] = s0.at(v2 ? "base_pos" : "com_pos").at(k).get<double>();
+      p.start_rpy[k] = s0.at(v2 ? "base_rpy" : "com_rpy").at(k).get<double>();
     }
     try {
       p.terrain = terrain_of_plan(j);

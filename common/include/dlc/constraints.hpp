@@ -31,8 +31,9 @@ struct ConstraintContext {
   LimitMargin margin;
 };
 
-// Each returns the violation of one leg (or the body) at one sample; 0 when satisfied.
-double kinematic_reach_violation(const LegState& leg);
+// Each returns the violation of one leg (or the body) at one sample; 0 when satisfied. (Group 1,
+// a stance foot out of its leg's reach, ends the trunk's recovery: the evaluator grades it by how
+// long before touchdown that happens.)
 double configuration_violation(const ConstraintContext& c, const LegState& leg);
 double contact_force_violation(const ConstraintContext& c, const LegState& leg);
 double actuator_violation(const ConstraintContext& c, const LegState& leg);

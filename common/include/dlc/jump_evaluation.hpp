@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dlc/constraints.hpp"
+#include "dlc/jump_kinematics.hpp"
 
 namespace dlc {
 
@@ -23,6 +24,9 @@ struct Evaluation {
   std::string failure;                                // why the transformation failed
   std::array<double, kConstraintGroups> violation{};  // index g-1 for group g
   double energy = 0;                                  // ζ = ∫ Σ|τ q̇| dt over stance (J)
+  // The trunk's attitude at touchdown against the target: the angle of the rotation between them
+  // (rad), and its part about the plane axis.
+  double touchdown_attitude_error = 0, touchdown_axis_error = 0;
   double tolerance = 1e-9;
 
   int violated_group() const;  // highest-priority violated group (1..5), 0 when feasible
@@ -33,9 +37,13 @@ struct Evaluation {
 // Feasible plans have fitness < 1; fitness ≥ 10 means some group is violated.
 constexpr double kFeasibleFitnessBound = 1.0;
 
-// max_touchdown_pitch_rate: the motion's landing limit on the trunk pitch rate (group 5).
+// The legs the evaluation computes: one per mirrored pair when options.mirror_pairs.
+std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const EvaluationOptions& options);
+// Samples a whole-body jump (built on the grid options.dt with evaluation_mask). 
+// max_touchdown_pitch_rate: the motion's landing limit on the trunk's rate about the plane axis
+// (group 5).
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
-                         const LandingPose& landing, const JumpProfile& profile,
-                         const EvaluationOptions& options, double max_touchdown_pitch_rate = 1e9);
+                         const WholeBodyJump& jump, const EvaluationOptions& options,
+                         double max_touchdown_pitch_rate = 1e9);
 
 }  // namespace dlc

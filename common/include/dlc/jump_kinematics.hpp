@@ -1,11 +1,22 @@
 #pragma once
-// Whole-robot kinematic state of a jump at a time t: CoM, per-leg contact, foot, force, joint
-// angles, velocities and feed-forward torques. Shared by the constraint checks and the exporter.
+// The whole robot along a jump: the planned CoM, momentum and foot forces (jump_profile.hpp) and
+// the trunk and joint motion that realise them (whole_body.hpp), on a time grid. Shared by the
+// constraint checks and the exporter.
+//
+// The trunk's orientation is the one state that is integrated: at every grid node the trunk
+// position, its velocity and angular velocity and the stance joints follow from the planned c, ċ
+// and h and the current orientation (recover_trunk); the orientation advances with the angular
+// velocity (second-order Adams–Bashforth on SO(3)). In flight c is ballistic and h constant, so the
+// trunk turns under the swinging legs exactly as the whole robot's momentum allows.
 #include <Eigen/Core>
 #include <array>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "dlc/jump_profile.hpp"
 #include "dlc/kinematics.hpp"
+#include "dlc/whole_body.hpp"
 
 namespace dlc {
 
@@ -24,8 +35,6 @@ struct LegSwing {
 
 struct LegState {
   bool contact = false;
-  bool ik_ok = true;
-  double ik_excess = 0;
   Eigen::Vector3d foot = Eigen::Vector3d::Zero();   // world
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // ground on foot, world
   Eigen::Vector3d q = Eigen::Vector3d::Zero(), qd = Eigen::Vector3d::Zero();
@@ -36,8 +45,11 @@ struct LegState {
 struct RobotState {
   double t = 0;
   int phase = 0;
-  CoMState com;
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  CoMState com;        // planned, plane coordinates: CoM (u, z), momentum angle Θ and rates
+  TrunkState trunk;    // the trunk frame that realises it (world)
+  double theta = 0;    // the trunk's angle about the plane axis, unwrapped (∫ a·ω dt)
+  Eigen::Vector3d com_world = Eigen::Vector3d::Zero(), com_vel_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // angular momentum about the CoM, world
   std::array<LegState, kLegs> legs;
 };
 
@@ -52,36 +64,81 @@ struct LandingPose {
 // model.landing_foot_lead · vx (a Raibert-style foot placement).
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
                                  const JumpSetup& setup, double touchdown_vx = 0.0);
+// The whole robot's CoM (u, z in the plane) when the trunk is at the target in the landing pose.
+PlanarState landing_com(const RobotModel& model, const JumpSetup& setup, const LandingPose& landing);
 
 class JumpKinematics {
  public:
-  // legs_mask selects which legs to compute (the fitness uses one leg per mirrored pair).
+  // legs_mask selects which legs get forces, torques and joint points (the fitness uses one leg
+  // per mirrored pair); the trunk recovery always accounts for all four. dt: the grid step of
+  // each phase (nodes at k·dt from its start and at its end).
   JumpKinematics(const RobotModel& model, const JumpSetup& setup, const JumpProfile& profile,
-                 const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1});
-  // phase forces the stance phase (0 or 1) at a boundary instant; -1 picks it from t.
+                 const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1},
+                 double dt = 0.002);
+  // False when a stance foot leaves its leg's reach: the grid stops there.
+  bool ok() const { return ok_; }
+  double failure_time() const { return failure_time_; }
+  double reach_excess() const { return reach_excess_; }
+  // The grid nodes of a phase (0: four feet, 1: push, 2: flight), both ends included.
+  const std::vector<RobotState>& nodes(int phase) const { return nodes_[phase]; }
+  const RobotState& touchdown() const { return nodes_[2].back(); }
+  // Any t ∈ [0, t3] (ok() only); phase forces the stance phase at a boundary instant.
   RobotState at(double t, int phase = -1) const;
   const std::array<LegSwing, kLegs>& swings() const { return swing_; }
   Eigen::Vector3d stance_foot(int leg) const;  // world position of a leg's stance foot
 
  private:
-  void stance_leg(const CoMState& com, const Eigen::Matrix3d& R, int leg,
-                  const Eigen::Vector3d& force, LegState* out) const;
+  void integrate(double dt);
+  bool in_contact(int phase, int leg) const;
+  // The planned foot forces of a stance phase at local time tau (world).
+  std::array<Eigen::Vector3d, kLegs> forces(int phase, double tau) const;
+  // Planned quantities and the trunk recovered at one instant, with the orientation R.
+  bool solve(double t, int phase, const Eigen::Matrix3d& R, double theta,
+             const Eigen::Vector3d& h_correction, const Eigen::Vector3d& trunk_guess,
+             RobotState* out) const;
   // Turned plane (JumpSetup::turned): per stance foot the internal force (the forces sum to zero)
   // that, added to the feet's shares of their pairs' forces, makes the total moment about the
   // CoM the one the body needs to turn about a alone.
   std::array<Eigen::Vector3d, kLegs> turning_forces(
-      const RobotState& s, const StancePhase& ph, double tau,
+      const CoMState& com, const StancePhase& ph, double tau,
       const std::array<Eigen::Vector3d, kLegs>& planar) const;
+  Eigen::Vector3d com_world(const CoMState& c) const;
   const RobotModel& model_;
   const JumpSetup& setup_;
   const JumpProfile& profile_;
+  const LandingPose& landing_;
   std::array<bool, kLegs> mask_;
+  bool sagittal_mirror_ = false;
   std::array<LegSwing, kLegs> swing_;
+  std::array<std::vector<RobotState>, 3> nodes_;
+  // Turned plane: the part of the feet's moment the one-pair push cannot give the rigid-body
+  // momentum, integrated into h at each node (zero elsewhere).
+  std::array<std::vector<Eigen::Vector3d>, 3> h_correction_;
+  bool ok_ = true;
+  double failure_time_ = 0, reach_excess_ = 0;
   Eigen::Vector3d feet_centroid_;  // yaw spin: tangential forces turn about it
   double feet_spread_ = 1;         // Σ |p_i − c̄|² over the stance feet (horizontal)
   // Inverse of Σ (|ρ_i|² 1 − ρ_i ρ_iᵀ), ρ_i = p_i − c̄: the four-foot forces μ × ρ_i (zero sum)
   // have the moment Σ ρ_i × (μ × ρ_i) = (that matrix) μ.
   Eigen::Matrix3d four_feet_inverse_ = Eigen::Matrix3d::Zero();
 };
+
+// Builds the profile of the waypoints and the whole-robot trajectory on a grid of step dt, with
+// the landing pose and landing CoM that match the flight, and the take-off momentum rate that
+// brings the trunk to the target angle at touchdown (secant steps until |error| < tolerance rad).
+// Empty string on success, else why the transformation does not exist.
+struct WholeBodyJump {
+  WholeBodyJump() = default;
+  WholeBodyJump(const WholeBodyJump&) = delete;  // the kinematics refer to profile and landing
+  WholeBodyJump& operator=(const WholeBodyJump&) = delete;
+  JumpProfile profile;
+  LandingPose landing;
+  std::unique_ptr<JumpKinematics> kinematics;  // also set when the trunk leaves a leg's reach
+  int attitude_iterations = 0;
+};
+std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& motion,
+                                  const JumpSetup& setup, const JumpWaypoints& waypoints,
+                                  std::array<bool, kLegs> legs_mask, double dt, double tolerance,
+                                  WholeBodyJump* out);
 
 }  // namespace dlc

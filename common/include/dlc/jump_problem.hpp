@@ -4,7 +4,6 @@
 #include <memory>
 
 #include "dlc/cspace.hpp"
-#include "dlc/flight_momentum.hpp"
 #include "dlc/jump_evaluation.hpp"
 #include "dlc/optim/problem.hpp"
 
@@ -20,10 +19,10 @@ struct JumpProblemOptions {
   double screen_dt = 0.01;
   double screen_margin = 0.03;
   double final_dt = 0.002;
-  // Flight with the legs' momentum (flight_momentum.hpp): the take-off pitch rate accounts for
-  // the trunk's counter-rotation while the legs swing. Off = rigid-body flight, which lands
-  // flips short of their turn on the multibody robot. Costs ~1.5x per evaluation.
-  bool flight_leg_momentum = true;
+  // The trunk's angle about the plane axis at touchdown is iterated to the target within these
+  // (rad): loosely while screening, tightly for the fine check.
+  double screen_attitude_tolerance = 1e-2;
+  double final_attitude_tolerance = 1e-4;
 };
 
 class JumpProblem final : public optim::Problem {
@@ -38,17 +37,18 @@ class JumpProblem final : public optim::Problem {
 
   JumpWaypoints decode(const optim::Vector& x) const;
   optim::Vector encode(const JumpWaypoints& w) const;
-  // Full evaluation on a given grid; fills profile when the transformation exists.
+  // Full evaluation on a given grid; fills jump (profile, landing pose, whole-body trajectory)
+  // when given and the transformation exists.
   Evaluation evaluate(const optim::Vector& x, const EvaluationOptions& options,
-                      JumpProfile* profile = nullptr) const;
+                      WholeBodyJump* jump = nullptr) const;
 
   const JumpSetup& setup() const { return setup_; }
-  // The landing pose of a profile: the feet lead the hips according to the touchdown speed.
-  LandingPose landing_for(const JumpProfile& profile) const;
   const MotionSpec& motion() const { return motion_; }
   const JumpProblemOptions& options() const { return options_; }
 
  private:
+  // The standing robot's CoM offset from the trunk (u, z) with the trunk turned by theta.
+  Eigen::Vector2d com_offset_in_plane(double theta) const;
   const RobotModel& model_;
   const MotionSpec& motion_;
   JumpSetup setup_;

@@ -1,7 +1,10 @@
 #pragma once
-// The exact variable transformation of DESIGN.md §4: decision waypoints and durations
+// The exact variable transformation: decision waypoints and durations
 // D = [s(t1/2), s(t1), s(t2), T1, T2, T3] → piecewise-polynomial ground reaction forces and the
-// CoM trajectory they produce under the planar single-rigid-body dynamics of the jump plane.
+// centroidal trajectory they produce. s = (u, z, Θ) is the whole robot's CoM in the jump plane and
+// its momentum angle Θ (I_p Θ̇ = h·a, the centroidal angular momentum about the plane axis over
+// the standing robot's composite inertia I_p): m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i hold
+// exactly, legs included. The trunk pose is not planned here; whole_body.hpp recovers it.
 #include <array>
 #include <limits>
 #include <optional>
@@ -19,7 +22,7 @@ namespace dlc {
 // Plane coordinates (jump_plane.hpp). The member is called x for the plane's u: in the sagittal
 // plane of heading 0 it is the world x.
 struct PlanarState {
-  double x = 0, z = 0, theta = 0;  // CoM u, z (world height) and θ about the plane axis
+  double x = 0, z = 0, theta = 0;  // u, z (world height) and an angle about the plane axis
 };
 
 // Decision variables in physical units; the 12-vector layout is the plan file's d_res.
@@ -32,8 +35,8 @@ struct JumpWaypoints {
   static JumpWaypoints from_array(const std::array<double, 12>& d);
 };
 
-// What the user asks for: the target CoM state at touchdown (world), optionally the heading of the
-// jump plane, and the terrain.
+// What the user asks for: the target trunk pose at touchdown (world; an apex is the whole robot's
+// CoM's), optionally the heading of the jump plane, and the terrain.
 struct JumpRequest {
   Target target;
   std::optional<double> heading;
@@ -52,12 +55,18 @@ struct JumpSetup {
   PlaneKind base_plane = PlaneKind::sagittal;  // the motion's plane (its C-space tables)
   JumpPlane plane;
   bool mirrored = false;
-  PlanarState start;                          // CoM at rest at t = 0 (u = 0)
+  PlanarState start;      // trunk at rest in the stand at t = 0 (u = 0, θ = 0)
+  PlanarState start_com;  // the whole robot's CoM then (Θ = 0): where the polynomials start
+  // The CoM's distance from the plane (JumpPlane::n_of): constant, since no force leaves the
+  // plane; the pairs' resultants pass through it so that they turn the robot about a alone.
+  double com_normal = 0;
+  // The standing robot's CoM offset from the trunk origin, trunk frame.
+  Eigen::Vector3d stand_com_offset = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, kLegs> feet{};  // world stance feet
   std::array<bool, kLegs> leading{};          // the leg is in the "front" pair (larger u)
   std::array<double, kLegs> share{};          // its share of its pair's force
   double pair_u_front = 0, pair_u_rear = 0;   // u of the pairs' resultants
-  double inertia = 0;                         // trunk inertia about the plane axis (kg·m²)
+  double inertia = 0;  // I_p: the standing robot's composite inertia about the plane axis (kg·m²)
   // The plane axis is the body pitch axis, where the legs' flight momentum model applies.
   bool pitch_axis = true;
   // A turned plane (not the sagittal or coronal plane, not a vertical axis): a is not a principal
@@ -70,7 +79,7 @@ struct JumpSetup {
   Eigen::Matrix3d body_inertia = Eigen::Matrix3d::Zero();  // composite, standing, body frame
   double push_inertia_front = 0, push_inertia_rear = 0;    // the one-pair push of that pair
   Terrain terrain;
-  Target target;             // CoM at touchdown (world)
+  Target target;             // the trunk pose at touchdown (world)
   PlanarState target_plane;  // the same in plane coordinates
   // Leg swing shares of the time in the air (MotionSpec::swing_*).
   double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
@@ -102,8 +111,8 @@ JumpSetup standard_setup(const RobotModel& model, const Target& target);
 
 // One stance phase, in local time τ ∈ [0, T]. Pair forces are the sum over the pair's two feet.
 struct CoMState {
-  PlanarState pos;
-  double vx = 0, vz = 0, omega = 0;  // world-frame velocities; omega = dθ/dt
+  PlanarState pos;                   // CoM u, z and the momentum angle Θ
+  double vx = 0, vz = 0, omega = 0;  // world-frame velocities; omega = dΘ/dt = h·a / I_p
 };
 
 struct StancePhase {
@@ -111,7 +120,7 @@ struct StancePhase {
   bool front_contact = false, rear_contact = false;
   Polynomial fx_front, fz_front, fx_rear, fz_rear;
   Polynomial yaw_torque;     // yaw spin: the feet's tangential forces' moment about the vertical
-  Polynomial x, z, theta;    // CoM trajectory
+  Polynomial x, z, theta;    // CoM trajectory and momentum angle
   Polynomial vx, vz, omega;  // their derivatives, kept because the evaluator needs them per sample
   CoMState state(double tau) const {  // tau: local time in [0, T]
     return {{x(tau), z(tau), theta(tau)}, vx(tau), vz(tau), omega(tau)};
@@ -121,25 +130,24 @@ struct StancePhase {
 struct JumpProfile {
   StancePhase phase1, phase2;
   CoMState takeoff;  // state at t2
+  PlanarState landing_com;  // the CoM at touchdown (u, z): where the ballistic flight ends
   double t1 = 0, t2 = 0, t3 = 0;
   double gravity = 9.81;
   JumpWaypoints waypoints;
-  // Flight pitch with the legs' momentum (flight_momentum.hpp): θ and ω every flight_step from
-  // t2. Empty = rigid-body flight (constant pitch rate).
-  double flight_step = 0;
-  std::vector<double> flight_theta, flight_omega;
 
-  CoMState state(double t) const;  // t ∈ [0, t3], clamped
+  CoMState state(double t) const;  // t ∈ [0, t3], clamped; in flight Θ turns at the take-off rate
   // 0: four-foot phase, 1: push phase, 2: flight
   int phase_at(double t) const { return t < t1 ? 0 : (t < t2 ? 1 : 2); }
 };
 
 // Returns an empty string on success, otherwise why the transformation does not exist
 // (a singular pitch system, an apex below the take-off height, ...).
-// takeoff_omega: the pitch rate phase 2 must end with; NaN = the rigid-body value (θ3 − θ2)/T3.
+// landing_com: the whole robot's CoM at touchdown (u, z; whole_body.hpp: the trunk target plus
+// the landing pose's CoM offset). takeoff_omega: the momentum rate Θ̇ phase 2 must end with; NaN
+// = (θ_target − Θ2)/T3, the first guess of the attitude iteration (trunk_trajectory.hpp).
 std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion,
                                const JumpSetup& setup, const JumpWaypoints& waypoints,
-                               JumpProfile* out,
+                               const PlanarState& landing_com, JumpProfile* out,
                                double takeoff_omega = std::numeric_limits<double>::quiet_NaN());
 
 // For apex motions the flight time follows from the apex height: the ballistic flight from z2

@@ -1,5 +1,5 @@
 #pragma once
-// The plan file, dlc.plan/1 (JSON): the summary of a plan and its trajectory sampled at the
+// The plan file, dlc.plan/2 (JSON): the summary of a plan and its trajectory sampled at the
 // robot's control period. Documented in docs/plan-format.md; every tool exchanges it.
 // plan_samples and plan_phases are what the file's samples and phases hold, in world coordinates,
 // for writers of other encodings (the server's protobuf response), so every encoding carries the
@@ -14,13 +14,19 @@
 
 namespace dlc {
 
-constexpr const char* kPlanSchema = "dlc.plan/1";
+constexpr const char* kPlanSchema = "dlc.plan/2";
 
 // One control period of a plan, world frame (docs/plan-format.md, "Each sample").
 struct PlanSample {
   double t = 0;
-  Eigen::Vector3d com_pos = Eigen::Vector3d::Zero(), com_rpy = Eigen::Vector3d::Zero();
-  Eigen::Vector3d com_vel = Eigen::Vector3d::Zero(), com_omega = Eigen::Vector3d::Zero();
+  // The trunk frame: origin, roll-pitch-yaw (the plane's angle unwrapped), quaternion (w, x, y,
+  // z), velocity and angular velocity.
+  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero(), base_rpy = Eigen::Vector3d::Zero();
+  Eigen::Vector4d base_quat = Eigen::Vector4d(1, 0, 0, 0);
+  Eigen::Vector3d base_vel = Eigen::Vector3d::Zero(), base_omega = Eigen::Vector3d::Zero();
+  // The whole robot: CoM, its velocity, angular momentum about it.
+  Eigen::Vector3d com_pos = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d h_ang = Eigen::Vector3d::Zero();
   std::array<bool, kLegs> contact{};
   std::array<Eigen::Vector3d, kLegs> foot_pos{};
   std::array<Eigen::Vector3d, kLegs> grf{};  // zero for legs in the air
@@ -42,8 +48,9 @@ struct PlanPhase {
 std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, double dt);
 // The three contact phases; empty when the plan has no trajectory.
 std::vector<PlanPhase> plan_phases(const Plan& plan);
-// Roll, pitch, yaw of the body at plane angle theta (rotation R); unwrapped in the sagittal and
-// coronal planes (a back-flip ends at pitch −2π, not 0).
+// Roll, pitch, yaw of the trunk with orientation R whose unwrapped angle about the plane axis is
+// theta: the plane's angle is unwrapped (a back-flip ends at pitch −2π, not 0), the others are
+// R's small turns off the plane axis (Z-Y-X angles).
 Eigen::Vector3d body_rpy(const JumpPlane& plane, const Eigen::Matrix3d& R, double theta);
 
 // The plan file: summary, phases, robot and plan_samples(model, plan, dt).

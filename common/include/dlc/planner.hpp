@@ -74,6 +74,7 @@ struct Plan {
   JumpProfile profile;
   JumpSetup setup;
   LandingPose landing;
+  double grid_dt = 0.002;  // the trunk's integration grid of the evaluation (and of the export)
   JumpWaypoints d_res;
   PlanStats stats;
   std::vector<double> history;  // best fitness per generation (when recorded)

@@ -19,25 +19,46 @@ constexpr bool is_front(int leg) {
   return leg == FR || leg == FL;
 }
 
+// A rigid link in its own frame: mass, CoM and the inertia tensor about the CoM.
+struct LinkInertia {
+  double mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+// The four kinds of rigid body of the robot; each leg has one abad, thigh and shank.
+enum class LinkKind : int { trunk = 0, abad = 1, thigh = 2, shank = 3 };
+constexpr int kLinkKinds = 4;
+const char* to_string(LinkKind k);
+
+// A motor rotor as published: its carrier link, where it sits (carrier frame, left legs) and its
+// spin axis (0 x, 1 y, 2 z) and gear ratio.
+struct RotorSpec {
+  LinkKind carrier = LinkKind::trunk;
+  Eigen::Vector3d location = Eigen::Vector3d::Zero();
+  int axis = 0;
+  double gear_ratio = 1;
+};
+
 struct RobotModel {
   std::string name;
+  // Sum of every link and rotor (robot file: links, rotors): the one mass of planner, plan files
+  // and simulator.
   double mass = 0;
-  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // body-frame diagonal
   double gravity = 9.81;
   double mu = 0.6;
   double min_joint_height = 0.02;
   Eigen::Vector3d hip_offset = Eigen::Vector3d::Zero();  // magnitudes; signs per leg
   double l1 = 0, l2 = 0, l3 = 0, l4 = 0;                 // abad link, thigh, shank, knee y offset
   Eigen::Vector3d body_box = Eigen::Vector3d::Zero();
-  double mass_body = 0, mass_abad = 0, mass_hip = 0, mass_knee = 0;
-  // Sagittal multibody details for the flight model: link CoMs (x, z) in their link frames and
-  // pitch inertias about the link CoMs.
-  double body_iyy = 0, abad_iyy = 0, hip_iyy = 0, knee_iyy = 0;
-  // Roll inertias about the link CoMs (coronal plane: composite roll inertia of the robot).
-  double body_ixx = 0, abad_ixx = 0, hip_ixx = 0, knee_ixx = 0;
-  // Yaw inertias about the link CoMs (yaw spin).
-  double body_izz = 0, abad_izz = 0, hip_izz = 0, knee_izz = 0;
-  Eigen::Vector2d hip_com = Eigen::Vector2d::Zero(), knee_com = Eigen::Vector2d::Zero();
+  double foot_radius = 0, thigh_radius = 0, shank_radius = 0;
+  // The published links (without rotors), left legs, index LinkKind.
+  std::array<LinkInertia, kLinkKinds> published{};
+  // Rotors: mass, inertias about the spin axis and across it; abad, hip, knee rotor.
+  double rotor_mass = 0, rotor_spin_inertia = 0, rotor_transverse_inertia = 0;
+  std::array<RotorSpec, 3> rotors{};
+  // The links as the dynamics see them: each published link with the rotors it carries (the
+  // trunk with all four abad rotors), left legs, index LinkKind. Their masses sum to `mass`.
+  std::array<LinkInertia, kLinkKinds> links{};
   Eigen::Vector3d torque_limit = Eigen::Vector3d::Zero();
   double joint_speed_limit = 0;
   Eigen::Vector3d joint_min = Eigen::Vector3d::Zero();
@@ -47,11 +68,21 @@ struct RobotModel {
   double landing_foot_lead = 0;  // s: landing feet placed vx·lead ahead of the hips
   double control_rate_hz = 500;
 
-  // Position of leg's abad joint relative to the CoM, body frame.
+  // Position of leg's abad joint relative to the trunk origin, body frame.
   Eigen::Vector3d hip_location(int leg) const;
+  // A leg's link (or the trunk, leg ignored) in its own frame: the left-leg data, mirrored in y
+  // for the right legs.
+  LinkInertia link(LinkKind kind, int leg) const;
+  // Joint armature of a joint (0 abad, 1 hip, 2 knee): rotor spin inertia × gear ratio².
+  double armature(int joint) const;
   // 64-bit FNV-1a over every parameter, printed with fixed precision; hex string.
   std::string hash() const;
 };
+
+// The link mirrored to the other side: com.y and the products Ixy, Iyz change sign.
+LinkInertia mirror_y(const LinkInertia& link);
+// Two rigid bodies in one frame as one: mass, CoM and inertia about the new CoM.
+LinkInertia combine(const LinkInertia& a, const LinkInertia& b);
 
 // Loads and validates a robot file; throws std::runtime_error naming the file and the key.
 RobotModel load_robot_model(const std::string& path);

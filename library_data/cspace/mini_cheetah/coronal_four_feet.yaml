@@ -2,7 +2,7 @@
 format: dlc.cspace/1
 plane: coronal
 mode: four_feet
-robot_hash: "2ce26207bd6e4060"
+robot_hash: "36884fd7ba02db2d"
 axes: [u, z, theta]  # CoM relative to the stand-pose CoM and to the ground; m, m, rad
 box:
   - [-0.34999999999999998, 0.34999999999999998]

@@ -18,8 +18,9 @@ struct TrajectorySample {
   double t = 0;
   Joints q{}, qd{}, tau{};
   std::array<std::uint8_t, kLegs> contact{};
-  // The plan's body state when the plan has it (JointTrajectory::has_body_state): attitude (roll,
-  // pitch, yaw), angular velocity, CoM position and velocity and the feet (world frame).
+  // The plan's trunk state when the plan has it (JointTrajectory::has_body_state): attitude (roll,
+  // pitch, yaw), angular velocity, the trunk origin's position and velocity (plan/2 base_pos and
+  // base_vel; plan/1 com_pos and com_vel) and the feet (world frame).
   Vec3 rpy{}, omega{}, com{}, com_vel{};
   std::array<Vec3, kLegs> feet{};
 };
@@ -33,8 +34,8 @@ struct JointTrajectory {
   double velocity_limit = 0;
   Joints joint_min{}, joint_max{};
   bool feasible = false;
-  // Optional (older plan files lack them): the planned body state per sample (samples[].com_pos,
-  // com_vel, com_rpy, com_omega, foot_pos), the leg geometry (robot.links) and the mass. With
+  // Optional (older plan files lack them): the planned trunk state per sample (samples[].base_*
+  // or plan/1 com_*, and foot_pos), the leg geometry (robot.links) and the mass. With
   // them the controller adds its stance feedback (stance_feedback.hpp); without, it plays the
   // joints as they are.
   bool has_body_state = false;

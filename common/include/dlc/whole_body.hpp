@@ -1,0 +1,81 @@
+#pragma once
+// The whole robot's centroidal quantities (DESIGN: trunk + 12 links, each link's inertia turning
+// with it) and their inverse, the trunk state that realises a planned CoM and angular momentum.
+//
+// With c the whole-robot CoM and h the angular momentum about c (world frame):
+//   c = b + R ρ(q),          ρ = Σ m_k r_k(q) / m           (r_k: link CoMs, trunk frame)
+//   ċ = v + ω × R ρ + R ρ̇,   ρ̇ = Σ G_l(q) q̇_l / m          (G_l = Σ_{k in leg l} m_k J_k)
+//   Rᵀ h = A(q) ω_b + Σ K_l(q) q̇_l − m ρ × ρ̇
+// A is the locked (composite) inertia about c in the trunk frame, K_l the momentum of leg l's
+// joint motion (its links' spin and the orbit of their CoMs). A stance foot is fixed in the world,
+// q̇_l = −J_l⁻¹ (v_b + ω_b × f_l) (trunk-frame velocity v_b and foot f_l), so for given c, ċ, h and
+// R the unknowns (b, v, ω) follow from a 3×3 Newton solve for b and one linear 3×3 solve for ω.
+#include <Eigen/Core>
+#include <array>
+
+#include "dlc/robot_model.hpp"
+
+namespace dlc {
+
+// One leg's share of the centroidal quantities at joint angles q (trunk frame).
+struct LegMomentumTerms {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // Σ m_k r_k
+  Eigen::Matrix3d origin_inertia = Eigen::Matrix3d::Zero();  // Σ I_k + m_k (|r|² 1 − r rᵀ)
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();  // Σ m_k J_k: d(first_moment)/dt = G q̇
+  Eigen::Matrix3d K = Eigen::Matrix3d::Zero();  // angular momentum about the trunk origin = K q̇
+};
+// The link CoMs of a leg (abad, thigh, shank), trunk frame.
+std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& model, int leg,
+                                             const Eigen::Vector3d& q);
+LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const Eigen::Vector3d& q);
+// The same for the leg's mirror image in the trunk's x–z plane moving with the same q (the other
+// leg of a sagittal pair).
+LegMomentumTerms mirrored(const LegMomentumTerms& t);
+
+// The trunk frame: pose and world-frame velocities.
+struct TrunkState {
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();  // world
+};
+struct CentroidalState {
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // about the CoM, world
+  Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
+};
+// Forward: c, ċ and h of the whole robot.
+CentroidalState centroidal_state(const RobotModel& model, const TrunkState& trunk,
+                                 const std::array<Eigen::Vector3d, kLegs>& q,
+                                 const std::array<Eigen::Vector3d, kLegs>& qd);
+// The CoM offset R ρ(q) from the trunk origin, body frame ρ.
+Eigen::Vector3d com_offset(const RobotModel& model, const std::array<Eigen::Vector3d, kLegs>& q);
+// Composite inertia about the CoM in the trunk frame, joints locked at q.
+Eigen::Matrix3d locked_inertia(const RobotModel& model,
+                               const std::array<Eigen::Vector3d, kLegs>& q);
+
+// Inverse: what the trunk and stance legs do for a planned c, ċ, h at a given trunk orientation.
+struct RecoveryInput {
+  Eigen::Vector3d com, com_vel, h;  // world
+  Eigen::Matrix3d R;                // trunk orientation (integrated by the caller)
+  std::array<bool, kLegs> stance{};
+  std::array<Eigen::Vector3d, kLegs> feet{};        // world, stance legs
+  std::array<Eigen::Vector3d, kLegs> q{}, qd{};     // swing legs (and computed stance legs)
+  // Legs 1 and 3 (FL, HL) are the mirror images of 0 and 2: compute two legs and double them.
+  bool sagittal_mirror = false;
+  Eigen::Vector3d trunk_guess = Eigen::Vector3d::Zero();  // starting point of the Newton solve
+};
+struct RecoveryResult {
+  bool ok = false;
+  double ik_excess = 0;  // graded unreachability of the stance feet (0 when ok)
+  TrunkState trunk;
+  std::array<Eigen::Vector3d, kLegs> q{}, qd{};
+  std::array<Eigen::Matrix3d, kLegs> J{};  // foot Jacobians (stance legs)
+};
+RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
+
+// Rotation by the rotation vector w (Rodrigues).
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& w);
+
+}  // namespace dlc

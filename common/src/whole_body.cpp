@@ -1,0 +1,305 @@
+#include "dlc/whole_body.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "dlc/kinematics.hpp"
+
+namespace dlc {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Eigen::Matrix3d point_inertia(double m, const Eigen::Vector3d& r) {
+  return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+}
+
+Eigen::Matrix3d rot_x(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, c, -s, 0, s, c;
+  return R;
+}
+
+// Rotation about −y by a (the hip and knee joints: positive a swings the foot forward).
+Eigen::Matrix3d rot_minus_y(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d R;
+  R << c, 0, -s, 0, 1, 0, s, 0, c;
+  return R;
+}
+
+// The frames of one leg's links in the trunk frame (robot file: links).
+struct LegFrames {
+  std::array<Eigen::Matrix3d, 3> R;  // abad, thigh, shank
+  std::array<Eigen::Vector3d, 3> O;  // their origins: abad, hip, knee joints
+  Eigen::Vector3d hinge;             // hip and knee axis (−y turned by the abad angle)
+};
+
+LegFrames leg_frames(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
+  const double s = side_sign(leg);
+  LegFrames f;
+  f.R[0] = rot_x(q[0]);
+  f.R[1] = f.R[0] * rot_minus_y(q[1]);
+  f.R[2] = f.R[1] * rot_minus_y(q[2]);
+  f.O[0] = m.hip_location(leg);
+  f.O[1] = f.O[0] + f.R[0] * Eigen::Vector3d(0.0, s * m.l1, 0.0);
+  f.O[2] = f.O[1] + f.R[1] * Eigen::Vector3d(0.0, s * m.l4, -m.l2);
+  f.hinge = f.R[0] * Eigen::Vector3d(0.0, -1.0, 0.0);
+  return f;
+}
+
+constexpr LinkKind kLegLinks[3] = {LinkKind::abad, LinkKind::thigh, LinkKind::shank};
+
+const Eigen::Matrix3d& mirror_matrix() {
+  static const Eigen::Matrix3d M = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
+  return M;
+}
+
+}  // namespace
+
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Eigen::Matrix3d::Identity() + skew(w);
+  const Eigen::Matrix3d K = skew(w / a);
+  return Eigen::Matrix3d::Identity() + std::sin(a) * K + (1 - std::cos(a)) * K * K;
+}
+
+std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& m, int leg,
+                                             const Eigen::Vector3d& q) {
+  const LegFrames f = leg_frames(m, leg, q);
+  std::array<Eigen::Vector3d, 3> out;
+  for (int k = 0; k < 3; ++k) out[k] = f.O[k] + f.R[k] * m.link(kLegLinks[k], leg).com;
+  return out;
+}
+
+LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
+  const LegFrames f = leg_frames(m, leg, q);
+  LegMomentumTerms t;
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
+  for (int k = 0; k < 3; ++k) {
+    const LinkInertia link = m.link(kLegLinks[k], leg);
+    const Eigen::Vector3d r = f.O[k] + f.R[k] * link.com;
+    const Eigen::Matrix3d I = f.R[k] * link.inertia * f.R[k].transpose();
+    // CoM velocity J q̇ and link spin W q̇ relative to the trunk.
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero(), W = Eigen::Matrix3d::Zero();
+    J.col(0) = ex.cross(r - f.O[0]);
+    W.col(0) = ex;
+    if (k >= 1) {
+      J.col(1) = f.hinge.cross(r - f.O[1]);
+      W.col(1) = f.hinge;
+    }
+    if (k == 2) {
+      J.col(2) = f.hinge.cross(r - f.O[2]);
+      W.col(2) = f.hinge;
+    }
+    t.mass += link.mass;
+    t.first_moment += link.mass * r;
+    t.origin_inertia += I + point_inertia(link.mass, r);
+    t.G += link.mass * J;
+    t.K += I * W + link.mass * skew(r) * J;
+  }
+  return t;
+}
+
+LegMomentumTerms mirrored(const LegMomentumTerms& t) {
+  // Positions and velocities reflect (M x); angular momentum is a pseudo-vector (−M L).
+  const Eigen::Matrix3d& M = mirror_matrix();
+  LegMomentumTerms o;
+  o.mass = t.mass;
+  o.first_moment = M * t.first_moment;
+  o.origin_inertia = M * t.origin_inertia * M;
+  o.G = M * t.G;
+  o.K = -M * t.K;
+  return o;
+}
+
+namespace {
+
+LinkInertia trunk_link(const RobotModel& m) {
+  return m.link(LinkKind::trunk, 0);
+}
+
+// Trunk plus the given legs' terms.
+struct Totals {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d origin_inertia = Eigen::Matrix3d::Zero();
+};
+
+Totals trunk_totals(const RobotModel& m) {
+  const LinkInertia t = trunk_link(m);
+  return {t.mass, t.mass * t.com, t.inertia + point_inertia(t.mass, t.com)};
+}
+
+void add(Totals* s, const LegMomentumTerms& t) {
+  s->mass += t.mass;
+  s->first_moment += t.first_moment;
+  s->origin_inertia += t.origin_inertia;
+}
+
+}  // namespace
+
+Eigen::Vector3d com_offset(const RobotModel& m, const std::array<Eigen::Vector3d, kLegs>& q) {
+  Totals s = trunk_totals(m);
+  for (int leg = 0; leg < kLegs; ++leg) add(&s, leg_momentum_terms(m, leg, q[leg]));
+  return s.first_moment / s.mass;
+}
+
+Eigen::Matrix3d locked_inertia(const RobotModel& m, const std::array<Eigen::Vector3d, kLegs>& q) {
+  Totals s = trunk_totals(m);
+  for (int leg = 0; leg < kLegs; ++leg) add(&s, leg_momentum_terms(m, leg, q[leg]));
+  const Eigen::Vector3d rho = s.first_moment / s.mass;
+  return s.origin_inertia - point_inertia(s.mass, rho);
+}
+
+CentroidalState centroidal_state(const RobotModel& m, const TrunkState& trunk,
+                                 const std::array<Eigen::Vector3d, kLegs>& q,
+                                 const std::array<Eigen::Vector3d, kLegs>& qd) {
+  Totals s = trunk_totals(m);
+  Eigen::Vector3d moment_rate = Eigen::Vector3d::Zero(), spin = Eigen::Vector3d::Zero();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const LegMomentumTerms t = leg_momentum_terms(m, leg, q[leg]);
+    add(&s, t);
+    moment_rate += t.G * qd[leg];
+    spin += t.K * qd[leg];
+  }
+  const Eigen::Vector3d rho = s.first_moment / s.mass, rho_dot = moment_rate / s.mass;
+  const Eigen::Matrix3d A = s.origin_inertia - point_inertia(s.mass, rho);
+  const Eigen::Vector3d w_b = trunk.R.transpose() * trunk.omega;
+  CentroidalState out;
+  out.com = trunk.pos + trunk.R * rho;
+  out.com_vel = trunk.vel + trunk.omega.cross(trunk.R * rho) + trunk.R * rho_dot;
+  out.h = trunk.R * (A * w_b + spin - s.mass * rho.cross(rho_dot));
+  out.locked_inertia = trunk.R * A * trunk.R.transpose();
+  return out;
+}
+
+RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
+  RecoveryResult out;
+  out.q = in.q;
+  out.qd = in.qd;
+  const Eigen::Matrix3d& R = in.R;
+  const Eigen::Matrix3d& M = mirror_matrix();
+  const int n_legs = in.sagittal_mirror ? 2 : kLegs;
+  auto leg_of = [&](int i) { return in.sagittal_mirror ? 2 * i : i; };  // FR, HR when mirrored
+  std::array<LegMomentumTerms, kLegs> terms;  // per computed leg, pair sums when mirrored
+  std::array<Eigen::Vector3d, kLegs> foot_body;  // stance foot from the trunk origin
+  Totals s;
+  Eigen::Vector3d rho = Eigen::Vector3d::Zero();
+  auto pair_terms = [&](int leg, const Eigen::Vector3d& q) {
+    LegMomentumTerms t = leg_momentum_terms(m, leg, q);
+    if (in.sagittal_mirror) {
+      const LegMomentumTerms o = mirrored(t);
+      t.mass += o.mass;
+      t.first_moment += o.first_moment;
+      t.origin_inertia += o.origin_inertia;
+      t.G += o.G;
+      t.K += o.K;
+    }
+    return t;
+  };
+
+  // ---- Position: b with b + R ρ(q(b)) = c, the stance legs' q from IK at b.
+  Eigen::Vector3d b = in.trunk_guess;
+  constexpr int kMaxNewton = 12;
+  bool converged = false;
+  for (int it = 0; it < kMaxNewton; ++it) {
+    s = trunk_totals(m);
+    Eigen::Matrix3d N_sum = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n_legs; ++i) {
+      const int leg = leg_of(i);
+      if (in.stance[leg]) {
+        const Eigen::Vector3d rel = R.transpose() * (in.feet[leg] - b) - m.hip_location(leg);
+        const IkResult ik = inverse_kinematics(m, leg, rel);
+        if (!ik.reachable) {
+          out.ik_excess = ik.excess;
+          return out;
+        }
+        out.q[leg] = ik.q;
+        foot_body[leg] = rel + m.hip_location(leg);
+        leg_points_and_jacobian(m, leg, ik.q, &out.J[leg]);
+      }
+      terms[leg] = pair_terms(leg, out.q[leg]);
+      add(&s, terms[leg]);
+    }
+    rho = s.first_moment / s.mass;
+    const Eigen::Vector3d r = b + R * rho - in.com;
+    if (r.norm() < 1e-10) {
+      converged = true;
+      break;
+    }
+    for (int i = 0; i < n_legs; ++i) {
+      const int leg = leg_of(i);
+      if (in.stance[leg]) N_sum += terms[leg].G * out.J[leg].inverse() / s.mass;
+    }
+    // d(b + R ρ)/db = R (1 − Σ N) Rᵀ: a stance leg's CoM follows its hip only in part.
+    b -= R * (Eigen::Matrix3d::Identity() - N_sum).inverse() * (R.transpose() * r);
+  }
+  if (!converged) return out;
+
+  // ---- Velocity: v and ω_b from ċ and h (linear, see the header).
+  const Eigen::Vector3d cdot_b = R.transpose() * in.com_vel, h_b = R.transpose() * in.h;
+  Eigen::Vector3d moment_sw = Eigen::Vector3d::Zero(), spin_sw = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d N_sum = Eigen::Matrix3d::Zero(), NF_sum = Eigen::Matrix3d::Zero();
+  std::array<Eigen::Matrix3d, kLegs> Jinv;
+  for (int i = 0; i < n_legs; ++i) {
+    const int leg = leg_of(i);
+    if (in.stance[leg]) {
+      Jinv[leg] = out.J[leg].inverse();
+      const Eigen::Matrix3d N = terms[leg].G * Jinv[leg] / s.mass;
+      N_sum += N;
+      NF_sum += N * skew(foot_body[leg]);
+    } else {
+      moment_sw += terms[leg].G * out.qd[leg];
+      spin_sw += terms[leg].K * out.qd[leg];
+    }
+  }
+  const Eigen::Matrix3d Q = (Eigen::Matrix3d::Identity() - N_sum).inverse();
+  const Eigen::Vector3d V0 = Q * (cdot_b - moment_sw / s.mass);
+  const Eigen::Matrix3d V1 = Q * (skew(rho) - NF_sum);
+  Eigen::Vector3d r0 = moment_sw / s.mass, rhs_spin = spin_sw;
+  Eigen::Matrix3d R1 = Eigen::Matrix3d::Zero(), lhs_spin = Eigen::Matrix3d::Zero();
+  std::array<Eigen::Vector3d, kLegs> a;
+  std::array<Eigen::Matrix3d, kLegs> B;
+  for (int i = 0; i < n_legs; ++i) {
+    const int leg = leg_of(i);
+    if (!in.stance[leg]) continue;
+    a[leg] = -Jinv[leg] * V0;
+    B[leg] = Jinv[leg] * (skew(foot_body[leg]) - V1);
+    r0 += terms[leg].G * a[leg] / s.mass;
+    R1 += terms[leg].G * B[leg] / s.mass;
+    rhs_spin += terms[leg].K * a[leg];
+    lhs_spin += terms[leg].K * B[leg];
+  }
+  const Eigen::Matrix3d A = s.origin_inertia - point_inertia(s.mass, rho);
+  const Eigen::Matrix3d lhs = A + lhs_spin - s.mass * skew(rho) * R1;
+  const Eigen::Vector3d rhs = h_b - rhs_spin + s.mass * rho.cross(r0);
+  const Eigen::Vector3d w_b = lhs.partialPivLu().solve(rhs);
+  const Eigen::Vector3d v_b = V0 + V1 * w_b;
+  for (int i = 0; i < n_legs; ++i) {
+    const int leg = leg_of(i);
+    if (in.stance[leg]) out.qd[leg] = a[leg] + B[leg] * w_b;
+  }
+  if (in.sagittal_mirror) {
+    // The left legs mirror the right ones: the same hip and knee angles, the abad negated.
+    for (int leg : {FL, HL}) {
+      const int src = leg - 1;
+      out.q[leg] = Eigen::Vector3d(-out.q[src][0], out.q[src][1], out.q[src][2]);
+      out.qd[leg] = Eigen::Vector3d(-out.qd[src][0], out.qd[src][1], out.qd[src][2]);
+      if (in.stance[src]) out.J[leg] = M * out.J[src] * Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
+    }
+  }
+  out.trunk.pos = b;
+  out.trunk.R = R;
+  out.trunk.vel = R * v_b;
+  out.trunk.omega = R * w_b;
+  out.ok = true;
+  return out;
+}
+
+}  // namespace dlc
