@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "dlc/jump_evaluation.hpp"
+#include "dlc/jump_problem.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -29,19 +30,28 @@ dlc::LegState standing_leg(const dlc::RobotModel& m, const Vector3d& force) {
 
 }  // namespace
 
-TEST_CASE("group 1: a stance leg whose foot is out of reach is a kinematic violation",
+TEST_CASE("group 1: a waypoint that takes the stance feet out of reach is a kinematic violation",
           "[constraints]") {
-  dlc::LegState leg;
-  leg.contact = true;
-  CHECK(dlc::kinematic_reach_violation(leg) == 0.0);
-  leg.ik_ok = false;
-  leg.ik_excess = 0.3;
-  const double v = dlc::kinematic_reach_violation(leg);
-  CHECK(v > 0);
-  leg.ik_excess = 0.6;
-  CHECK(dlc::kinematic_reach_violation(leg) > v);
-  leg.contact = false;  // a leg in the air has no foot to reach
-  CHECK(dlc::kinematic_reach_violation(leg) == 0.0);
+  // The trunk follows the planned CoM only while the stance legs reach their feet: a take-off
+  // 0.6 m above the ground ends the recovery in the push, graded by how far out of reach.
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const dlc::MotionSpec& motion = ctx.catalogue.get("front_jump");
+  const dlc::Plan& plan = dlc_test::default_plan("front_jump");
+  REQUIRE(plan.feasible);
+  const dlc::JumpSetup& setup = plan.setup;
+  dlc::JumpProblemOptions options;
+  options.use_cspace = false;
+  const dlc::JumpProblem problem(ctx.model, motion, setup, nullptr, options);
+  dlc::JumpWaypoints w = plan.d_res;
+  dlc::EvaluationOptions opt;
+  const dlc::Evaluation reachable = problem.evaluate(problem.encode(w), opt);
+  CHECK(reachable.violation[0] == 0.0);
+  w.s2.z = 0.6;
+  const dlc::Evaluation far = problem.evaluate(problem.encode(w), opt);
+  CHECK(far.violation[0] > 0);
+  CHECK(far.violated_group() == 1);
+  w.s2.z = 0.8;
+  CHECK(problem.evaluate(problem.encode(w), opt).violation[0] > far.violation[0]);
 }
 
 TEST_CASE("group 2: joint ranges and hip/knee height during stance", "[constraints]") {
@@ -107,15 +117,15 @@ TEST_CASE("group 5: swing legs and the body must clear the ground", "[constraint
   CHECK(dlc::swing_leg_violation(f.ctx, leg) > 0);
 
   dlc::RobotState s;
-  s.com.pos = {0, 0.30, 0};
-  s.R = dlc::pitch_rotation(0);
+  s.trunk.pos = {0, 0, 0.30};
+  s.trunk.R = dlc::pitch_rotation(0);
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  s.com.pos.z = 0.18;
-  s.R = dlc::pitch_rotation(-1.5);  // upright body: its rear end ≈0.193 m below the CoM
+  s.trunk.pos.z() = 0.18;
+  s.trunk.R = dlc::pitch_rotation(-1.5);  // upright body: its rear end ≈0.193 m below the origin
   CHECK(dlc::body_clearance_violation(f.ctx, s) > 0);
-  s.com.pos.z = 0.2;
+  s.trunk.pos.z() = 0.2;
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  s.com.pos.z = 0.18;
+  s.trunk.pos.z() = 0.18;
   CHECK(dlc::body_clearance_violation(f.ctx, s) > 0);
 }
 
@@ -145,11 +155,11 @@ TEST_CASE("group 5: the terrain's desk and obstacles count as ground", "[constra
 
   // The body box (about 0.4 m long) flying level at z = 0.5 through a window bar at z 0.5–0.6.
   dlc::RobotState s;
-  s.com.pos = {0.0, 0.5, 0};
-  s.R = dlc::pitch_rotation(0);
+  s.trunk.pos = {0.0, 0, 0.5};
+  s.trunk.R = dlc::pitch_rotation(0);
   g.setup.terrain.obstacles = {{{0.1, 0.15}, {0.5, 0.6}}};
   CHECK(dlc::body_clearance_violation(g.ctx, s) > 0);
-  s.com.pos.z = 0.3;  // under the bar: clear
+  s.trunk.pos.z() = 0.3;  // under the bar: clear
   CHECK(dlc::body_clearance_violation(g.ctx, s) == 0.0);
 }
 
@@ -159,8 +169,8 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   // A bar whose underside is 2 cm above the top of the level body box (half height 0.05 m).
   f.setup.terrain.obstacles = {{{-0.05, 0.05}, {0.57, 0.7}}};
   dlc::RobotState s;
-  s.com.pos = {0.0, 0.5, 0};
-  s.R = dlc::pitch_rotation(0);
+  s.trunk.pos = {0.0, 0, 0.5};
+  s.trunk.R = dlc::pitch_rotation(0);
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
   f.setup.obstacle_clearance = 0.015;
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);

@@ -7,7 +7,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "dlc/flight_momentum.hpp"
+#include <Eigen/Dense>
+
+#include "dlc/kinematics.hpp"
+#include "dlc/whole_body.hpp"
 #include "dlc/planner.hpp"
 #include "test_support.hpp"
 
@@ -122,17 +125,16 @@ TEST_CASE("Each pair's resultant lies in the jump plane; a plane outside the fee
         CHECK(s.share[leg] >= 0.0);
       }
       CHECK(share == Approx(1.0));
-      CHECK(n == Approx(0.0).margin(1e-12));  // no moment out of the plane
+      // Through the CoM's parallel of the plane: no moment out of the plane.
+      CHECK(n == Approx(s.com_normal).margin(1e-12));
     }
     CHECK(s.pair_u_front > s.pair_u_rear);
   }
-  // Sagittal: the paper's pitch inertia; coronal: the standing robot's composite roll inertia,
-  // several times the trunk's own (the legs stand out to the sides), close to the paper's
-  // single-body 0.07 kg·m².
-  CHECK(dlc::stand_setup(m, dlc::JumpPlane{0.0}).inertia == Approx(m.inertia.y()));
+  // The standing robot's composite inertia about the plane axis: about pitch the paper's 0.26
+  // kg·m² to 1 %; about roll several times the trunk's own (the legs stand out to the sides).
+  CHECK(dlc::stand_setup(m, dlc::JumpPlane{0.0}).inertia == Approx(0.26).epsilon(0.01));
   const double roll = dlc::stand_setup(m, dlc::JumpPlane{kPi / 2}).inertia;
-  CHECK(roll > 3 * m.body_ixx);
-  CHECK(roll == Approx(m.inertia.x()).epsilon(0.2));
+  CHECK(roll > 3 * m.links[0].inertia(0, 0));
   // Only a turned plane gets the composite inertia tensor and the push inertias (the base planes
   // and the yaw axis keep the planar model unchanged).
   for (double heading : {0.0, kPi / 2, -kPi / 2, kPi})
@@ -213,6 +215,10 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
   const dlc::Plan q =
       dlc::plan_jump(dlc_test::context(), "window_jump", slot, params, &dlc_test::pool());
   CHECK_FALSE(q.feasible);
+  INFO("slot plan violations " << q.evaluation.violation[0] << ", " << q.evaluation.violation[1]
+                               << ", " << q.evaluation.violation[2] << ", "
+                               << q.evaluation.violation[3] << ", " << q.evaluation.violation[4]
+                               << " after " << q.stats.generations << " generations");
   CHECK(q.violated_group == static_cast<int>(dlc::ConstraintGroup::flight));
 }
 
@@ -228,23 +234,58 @@ TEST_CASE("A desk jump lands on the desk, feet past its edge", "[plane][planner]
   REQUIRE(p.feasible);
   CHECK(p.landing.reachable);
   CHECK(p.target.z == Approx(request.terrain.ground_land + desk.default_target.z));
-  // The touchdown CoM is above the desk by the catalogue's landing height.
-  const dlc::CoMState td = p.profile.state(p.profile.t3);
-  CHECK(td.pos.z - p.setup.terrain.ground_land == Approx(desk.default_target.z).margin(1e-6));
+  // The trunk touches down above the desk by the catalogue's landing height.
+  const dlc::JumpKinematics kin(dlc_test::context().model, p.setup, p.profile, p.landing,
+                                {true, true, true, true}, p.grid_dt);
+  REQUIRE(kin.ok());
+  CHECK(kin.touchdown().trunk.pos.z() - p.setup.terrain.ground_land ==
+        Approx(desk.default_target.z).margin(1e-5));
 }
 
-TEST_CASE("The 3-D flight momentum about +y equals the sagittal model", "[plane]") {
-  // Two independent formulations of the same physics must agree where both apply.
+TEST_CASE("The trunk recovery inverts the whole robot's centroidal state", "[plane]") {
+  // For a trunk state and joint motion, c, ċ and h are computed forward; recover_trunk must give
+  // back the trunk from them, in flight and with stance feet (whose joint rates then follow from
+  // the feet staying put), and the sagittal mirror shortcut must agree with all four legs.
   const dlc::RobotModel& m = dlc_test::context().model;
+  dlc::TrunkState trunk;
+  trunk.pos = {0.1, 0.0, 0.3};
+  trunk.R = dlc::pitch_rotation(-0.4);
+  trunk.vel = {1.2, 0.0, 0.8};
+  trunk.omega = {0.0, -3.0, 0.0};
   std::array<Eigen::Vector3d, dlc::kLegs> q, qd;
-  q.fill(Eigen::Vector3d(0.0, -0.8, 1.6));
-  qd.fill(Eigen::Vector3d(0.0, 10.0, -20.0));
-  const dlc::SagittalMomentum a = dlc::sagittal_momentum(m, q, qd);
-  const dlc::SagittalMomentum b = dlc::axis_momentum(m, Eigen::Vector3d(0, 1, 0), q, qd);
-  CHECK(b.coupling == Approx(a.coupling).epsilon(1e-4));
-  // The composite inertia differs only by the abad links' offset along y (the sagittal model
-  // puts them at the hip location, as does axis_momentum) — equal here.
-  CHECK(b.inertia == Approx(a.inertia).epsilon(1e-3));
+  q.fill(Eigen::Vector3d(0.0, -0.9, 1.7));
+  qd.fill(Eigen::Vector3d(0.0, 8.0, -15.0));
+  for (bool stance_rear : {false, true}) {
+    INFO((stance_rear ? "rear feet on the ground" : "flight"));
+    dlc::RecoveryInput in;
+    in.R = trunk.R;
+    for (int leg : {dlc::HR, dlc::HL}) {
+      if (!stance_rear) continue;
+      in.stance[leg] = true;
+      const Eigen::Vector3d f = m.hip_location(leg) + dlc::foot_position(m, leg, q[leg]);
+      in.feet[leg] = trunk.pos + trunk.R * f;
+      // The foot stays put: J q̇ = −(v_b + ω_b × f) in the trunk frame.
+      const Eigen::Vector3d v_b = trunk.R.transpose() * trunk.vel;
+      const Eigen::Vector3d w_b = trunk.R.transpose() * trunk.omega;
+      qd[leg] = dlc::foot_jacobian(m, leg, q[leg]).inverse() * (-(v_b + w_b.cross(f)));
+    }
+    const dlc::CentroidalState c = dlc::centroidal_state(m, trunk, q, qd);
+    in.com = c.com;
+    in.com_vel = c.com_vel;
+    in.h = c.h;
+    in.q = q;
+    in.qd = qd;
+    in.trunk_guess = trunk.pos + Eigen::Vector3d(0.01, 0.0, -0.01);
+    for (bool mirror : {false, true}) {
+      in.sagittal_mirror = mirror;
+      const dlc::RecoveryResult r = dlc::recover_trunk(m, in);
+      REQUIRE(r.ok);
+      CHECK((r.trunk.pos - trunk.pos).norm() < 1e-9);
+      CHECK((r.trunk.vel - trunk.vel).norm() < 1e-9);
+      CHECK((r.trunk.omega - trunk.omega).norm() < 1e-9);
+      for (int leg = 0; leg < dlc::kLegs; ++leg) CHECK((r.qd[leg] - qd[leg]).norm() < 1e-8);
+    }
+  }
 }
 
 TEST_CASE("landing_foot_spread puts the landing feet further out to the side", "[plane]") {

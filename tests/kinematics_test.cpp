@@ -1,6 +1,7 @@
 // Leg kinematics of the Mini Cheetah (DESIGN.md §2): FK/IK round trips over the joint ranges, the
 // workspace boundary, link lengths, frame and side-sign conventions, the Jacobian.
 #include "dlc/kinematics.hpp"
+#include "dlc/whole_body.hpp"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
@@ -44,8 +45,17 @@ TEST_CASE("Robot model has the DESIGN.md geometry", "[kinematics]") {
   CHECK(m.l2 == Approx(0.209));
   CHECK(m.l3 == Approx(0.195));
   CHECK(m.l4 == Approx(0.004));
-  CHECK(m.mass == Approx(9.0));
-  CHECK(m.inertia.y() == Approx(0.26));
+  // One mass: the links and rotors of Cheetah-Software's model (3.3 + 4 × (0.54 + 0.634 + 0.064) +
+  // 12 × 0.055 kg), the paper's 9 kg to 1 %.
+  CHECK(m.mass == Approx(8.912));
+  double sum = m.links[0].mass;
+  for (int k = 1; k < dlc::kLinkKinds; ++k) sum += kLegs * m.links[k].mass;
+  CHECK(sum == Approx(m.mass));
+  // The standing robot's composite pitch inertia is the paper's planning inertia 0.26 kg·m² to
+  // 1 %.
+  std::array<Vector3d, kLegs> stand;
+  stand.fill(m.stand_joints);
+  CHECK(dlc::locked_inertia(m, stand)(1, 1) == Approx(0.26).epsilon(0.01));
   // Abad joints at (±0.19, ±0.049, 0) from the CoM; legs FR, FL, HR, HL; right legs at y < 0.
   const double sx[] = {1, 1, -1, -1}, sy[] = {-1, 1, -1, 1};
   for (int leg = 0; leg < kLegs; ++leg) {

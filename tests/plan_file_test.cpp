@@ -1,12 +1,12 @@
-// Independent verification of exported plan files (dlc.plan/1). dlc_plan writes the file; this test
+// Independent verification of exported plan files (dlc.plan/2). dlc_plan writes the file; this test
 // reads it back with nothing but the file's contents, the DESIGN.md leg formula and Newton–Euler:
-// the single-rigid-body dynamics are re-integrated from the exported forces and compared with the
-// exported CoM trajectory, and every sample is checked against the physical limits, the leg
-// kinematics (FK of q gives foot_pos) and the statics (τ = Jᵀ(−Rᵀ f)).
-// The jump plane comes from the file's `terrain` (direction e_u, axis a = e_z × e_u, ground
-// heights, edge, obstacles): the body turns about a by θ, the CoM moves in the vertical plane
-// through the start CoM along e_u, and the flight conserves the whole robot's angular momentum
-// about a. No planner code is used here on purpose: the file must be right on its own.
+// the whole robot's CoM c and angular momentum h are re-derived from each sample's trunk state,
+// joint angles and rates and the file's links (its own kinematics, link velocities by finite
+// differences), and the centroidal laws m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i are integrated
+// from the first sample with the exported forces and compared with them at every sample (in
+// flight: c ballistic, h constant). Every sample is also checked against the physical limits, the
+// leg kinematics (FK of q gives foot_pos) and the statics (τ = Jᵀ(−Rᵀ f)). No planner code is used
+// here on purpose: the file must be right on its own.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -66,131 +66,109 @@ Matrix3d my_rpy(const Vector3d& rpy) {
   return Rz * Ry * Rx;
 }
 
-// Whole-robot pitch momentum from the file's own link data, written here independently of the
-// planner: point masses for the trunk, abad, thigh and shank CoMs in the body x–z plane, plus the
-// links' own inertias. Returns {A, C} with L = A·ω + C about the whole-body CoM.
-std::pair<double, double> pitch_momentum(const json& links, const std::array<Vector3d, 4>& q,
-                                         const std::array<Vector3d, 4>& qd) {
-  struct P {
-    double m, x, z, vx, vz;
-  };
-  std::vector<P> pts;
-  const double hx = links["hip_offset"][0].get<double>(), l2 = links["thigh"].get<double>();
-  auto lk = [&](const char* name, const char* key) { return links[name][key].get<double>(); };
-  pts.push_back({lk("body", "mass"), 0, 0, 0, 0});
-  double spin_inertia = lk("body", "iyy"), relative_spin = 0;
-  for (int leg = 0; leg < 4; ++leg) {
-    const double x0 = leg < 2 ? hx : -hx;  // FR, FL front; HR, HL hind
-    const double a = q[leg][1], b = q[leg][1] + q[leg][2];
-    const double wa = qd[leg][1], wb = qd[leg][1] + qd[leg][2];
-    const double tcx = links["hip"]["com_xz"][0].get<double>(),
-                 tcz = links["hip"]["com_xz"][1].get<double>();
-    const double scx = links["knee"]["com_xz"][0].get<double>(),
-                 scz = links["knee"]["com_xz"][1].get<double>();
-    // A link-frame point (u, w) at joint angle a (axis −y): (u cos a − w sin a, u sin a + w cos a).
-    const double tx = tcx * std::cos(a) - tcz * std::sin(a),
-                 tz = tcx * std::sin(a) + tcz * std::cos(a);
-    const double kx = l2 * std::sin(a), kz = -l2 * std::cos(a);
-    const double sx = scx * std::cos(b) - scz * std::sin(b),
-                 sz = scx * std::sin(b) + scz * std::cos(b);
-    pts.push_back({lk("abad", "mass"), x0, 0, 0, 0});
-    pts.push_back({lk("hip", "mass"), x0 + tx, tz, -wa * tz, wa * tx});
-    pts.push_back(
-        {lk("knee", "mass"), x0 + kx + sx, kz + sz, -wa * kz - wb * sz, wa * kx + wb * sx});
-    spin_inertia += lk("abad", "iyy") + lk("hip", "iyy") + lk("knee", "iyy");
-    relative_spin += lk("hip", "iyy") * wa + lk("knee", "iyy") * wb;
-  }
-  double M = 0, cx = 0, cz = 0;
-  for (const P& p : pts) M += p.m, cx += p.m * p.x, cz += p.m * p.z;
-  cx /= M;
-  cz /= M;
-  double A = spin_inertia, C = -relative_spin;
-  for (const P& p : pts) {
-    A += p.m * ((p.x - cx) * (p.x - cx) + (p.z - cz) * (p.z - cz));
-    C += p.m * ((p.z - cz) * p.vx - (p.x - cx) * p.vz);
-  }
-  return {A, C};
-}
-
-// Whole-robot angular momentum about a body axis a (unit; the trunk turns about a, so a is the same
-// in the body and the world frame) from the file's link data, written independently of the
-// planner: point masses at the abad joints and at the thigh and shank CoMs on their links (full
-// 3-D leg kinematics, abad included), the links' own roll/pitch inertias projected on a
-// (ixx·a_x² + iyy·a_y²), and their spin relative to the trunk. L·a = A·(ω·a) + C.
-struct AxisMomentum {
-  double A = 0;     // composite inertia about a through the whole-body CoM
-  double C = 0;     // momentum of the joint motion about a (point masses + link spin)
-  double spin = 0;  // the link-spin part of C
+// ---- The whole robot from the file's robot.links, written here independently of the planner:
+// each link in its own frame (the file's rule: left-leg data, right legs mirror y), frames built
+// from the joint axes (abad about x, hip and knee about −y), link velocities by central
+// differences of the kinematics along q̇.
+struct LinkData {
+  double m = 0;
+  Vector3d com = Vector3d::Zero();
+  Matrix3d I = Matrix3d::Zero();
 };
-AxisMomentum axis_momentum_3d(const json& links, const Vector3d& a,
-                              const std::array<Vector3d, 4>& q, const std::array<Vector3d, 4>& qd) {
-  auto num = [&](const char* key) { return links[key].get<double>(); };
-  auto lk = [&](const char* name, const char* key) { return links[name][key].get<double>(); };
-  const double l1 = num("abad_link"), l4 = num("knee_offset_y"), l2 = num("thigh"),
-               l3 = num("shank");
-  const double hx = links["hip_offset"][0].get<double>(), hy = links["hip_offset"][1].get<double>(),
-               hz = links["hip_offset"][2].get<double>();
-  const double tcx = links["hip"]["com_xz"][0].get<double>(),
-               tcz = links["hip"]["com_xz"][1].get<double>();
-  const double scx = links["knee"]["com_xz"][0].get<double>(),
-               scz = links["knee"]["com_xz"][1].get<double>();
-  // Body-frame CoMs of a leg's abad link, thigh and shank: the leg turns about the body x axis by
-  // q0 (abad), its thigh and shank about the (abad-turned) −y axis by q1 and q1 + q2.
-  auto coms = [&](int leg, const Vector3d& qq) {
-    const double side = side_of(leg);
-    const Vector3d base(leg < 2 ? hx : -hx, side * hy, hz);
-    const Matrix3d Rx = Eigen::AngleAxisd(qq[0], Vector3d::UnitX()).toRotationMatrix();
-    const double s1 = std::sin(qq[1]), c1 = std::cos(qq[1]);
-    const double s12 = std::sin(qq[1] + qq[2]), c12 = std::cos(qq[1] + qq[2]);
-    const Vector3d hip = base + Rx * Vector3d(0, side * l1, 0);
-    const Vector3d knee = base + Rx * Vector3d(l2 * s1, side * (l1 + l4), -l2 * c1);
-    const Vector3d foot =
-        base + Rx * Vector3d(l2 * s1 + l3 * s12, side * (l1 + l4), -l2 * c1 - l3 * c12);
-    // com_xz: z along the link (negative: from the joint towards the next one), x across it.
-    const Vector3d thigh =
-        hip + (knee - hip) * (std::abs(tcz) / l2) + tcx * (Rx * Vector3d(c1, 0, s1));
-    const Vector3d shank =
-        knee + (foot - knee) * (std::abs(scz) / l3) + scx * (Rx * Vector3d(c12, 0, s12));
-    return std::array<Vector3d, 3>{base, thigh, shank};
-  };
-  struct P {
-    double m;
-    Vector3d r, v;
-  };
-  std::vector<P> pts;
-  pts.push_back({lk("body", "mass"), Vector3d::Zero(), Vector3d::Zero()});
-  const double ax2 = a.x() * a.x(), ay2 = a.y() * a.y(), az2 = a.z() * a.z();
-  const char* names[3] = {"abad", "hip", "knee"};
-  AxisMomentum out;
-  out.A = lk("body", "ixx") * ax2 + lk("body", "iyy") * ay2 + lk("body", "izz") * az2;
-  constexpr double h = 1e-6;  // s: velocities by central differences of the kinematics
+struct Links {
+  LinkData trunk, abad, thigh, shank;
+  double l1 = 0, l2 = 0, l3 = 0, l4 = 0;
+  Vector3d hip = Vector3d::Zero();
+  double mass() const { return trunk.m + 4 * (abad.m + thigh.m + shank.m); }
+};
+LinkData link_data(const json& j) {
+  LinkData l;
+  l.m = j["mass"].get<double>();
+  for (int k = 0; k < 3; ++k) l.com[k] = j["com"][k].get<double>();
+  const auto v = [&](int k) { return j["inertia"][k].get<double>(); };
+  l.I << v(0), v(3), v(4), v(3), v(1), v(5), v(4), v(5), v(2);
+  return l;
+}
+Links parse_links(const json& links) {
+  Links L;
+  const json& in = links["inertial"];
+  L.trunk = link_data(in["trunk"]);
+  L.abad = link_data(in["abad"]);
+  L.thigh = link_data(in["thigh"]);
+  L.shank = link_data(in["shank"]);
+  L.l1 = links["abad_link"].get<double>();
+  L.l2 = links["thigh"].get<double>();
+  L.l3 = links["shank"].get<double>();
+  L.l4 = links["knee_offset_y"].get<double>();
+  for (int k = 0; k < 3; ++k) L.hip[k] = links["hip_offset"][k].get<double>();
+  return L;
+}
+// One rigid body of the robot at joint angles q: mass, CoM and orientation in the trunk frame.
+struct BodyPose {
+  const LinkData* link;
+  Vector3d com;
+  Matrix3d R;
+  bool mirrored;
+};
+std::vector<BodyPose> body_poses(const Links& L, const std::array<Vector3d, 4>& q) {
+  std::vector<BodyPose> out;
+  out.push_back({&L.trunk, L.trunk.com, Matrix3d::Identity(), false});
+  const Matrix3d M = Vector3d(1, -1, 1).asDiagonal();
   for (int leg = 0; leg < 4; ++leg) {
-    const auto now = coms(leg, q[leg]);
-    const auto fwd = coms(leg, q[leg] + h * qd[leg]), bwd = coms(leg, q[leg] - h * qd[leg]);
-    // Angular velocities of the links relative to the trunk (body frame).
-    const Vector3d x_axis = Vector3d::UnitX();
-    const Vector3d pitch_axis = -(Eigen::AngleAxisd(q[leg][0], x_axis) * Vector3d::UnitY());
-    const Vector3d w_rel[3] = {qd[leg][0] * x_axis, qd[leg][0] * x_axis + qd[leg][1] * pitch_axis,
-                               qd[leg][0] * x_axis + (qd[leg][1] + qd[leg][2]) * pitch_axis};
+    const double side = side_of(leg);
+    const bool right = side < 0;
+    const Vector3d O(leg < 2 ? L.hip.x() : -L.hip.x(), side * L.hip.y(), L.hip.z());
+    const Matrix3d Ra = Eigen::AngleAxisd(q[leg][0], Vector3d::UnitX()).toRotationMatrix();
+    const Matrix3d Rt = Ra * Eigen::AngleAxisd(q[leg][1], -Vector3d::UnitY()).toRotationMatrix();
+    const Matrix3d Rs = Rt * Eigen::AngleAxisd(q[leg][2], -Vector3d::UnitY()).toRotationMatrix();
+    const Vector3d Ot = O + Ra * Vector3d(0, side * L.l1, 0);
+    const Vector3d Os = Ot + Rt * Vector3d(0, side * L.l4, -L.l2);
+    const LinkData* links[3] = {&L.abad, &L.thigh, &L.shank};
+    const Matrix3d* Rs_[3] = {&Ra, &Rt, &Rs};
+    const Vector3d origins[3] = {O, Ot, Os};
     for (int k = 0; k < 3; ++k) {
-      pts.push_back({lk(names[k], "mass"), now[k], (fwd[k] - bwd[k]) / (2 * h)});
-      const double ixx = lk(names[k], "ixx"), iyy = lk(names[k], "iyy"), izz = lk(names[k], "izz");
-      out.A += ixx * ax2 + iyy * ay2 + izz * az2;
-      out.spin +=
-          ixx * w_rel[k].x() * a.x() + iyy * w_rel[k].y() * a.y() + izz * w_rel[k].z() * a.z();
+      const Vector3d c = right ? Vector3d(M * links[k]->com) : links[k]->com;
+      out.push_back({links[k], origins[k] + *Rs_[k] * c, *Rs_[k], right});
     }
   }
-  double M = 0;
-  Vector3d c = Vector3d::Zero();
-  for (const P& p : pts) M += p.m, c += p.m * p.r;
-  c /= M;
-  for (const P& p : pts) {
-    const Vector3d r = p.r - c;
-    out.A += p.m * (r.squaredNorm() - r.dot(a) * r.dot(a));
-    out.C += p.m * a.dot(r.cross(p.v));
-  }
-  out.C += out.spin;
   return out;
+}
+struct WholeBody {
+  Vector3d c, cdot, h;
+  Matrix3d A;  // locked inertia about c, world
+};
+WholeBody whole_body(const Links& L, const Vector3d& pos, const Matrix3d& R, const Vector3d& vel,
+                     const Vector3d& omega, const std::array<Vector3d, 4>& q,
+                     const std::array<Vector3d, 4>& qd) {
+  constexpr double h = 1e-6;
+  std::array<Vector3d, 4> qf = q, qb = q;
+  for (int l = 0; l < 4; ++l) qf[l] += h * qd[l], qb[l] -= h * qd[l];
+  const auto now = body_poses(L, q), fwd = body_poses(L, qf), bwd = body_poses(L, qb);
+  const Matrix3d M = Vector3d(1, -1, 1).asDiagonal();
+  const double m = L.mass();
+  WholeBody w;
+  w.c = w.cdot = w.h = Vector3d::Zero();
+  w.A = Matrix3d::Zero();
+  std::vector<Vector3d> x(now.size()), xd(now.size());
+  for (std::size_t k = 0; k < now.size(); ++k) {
+    const Vector3d rdot = (fwd[k].com - bwd[k].com) / (2 * h);
+    x[k] = pos + R * now[k].com;
+    xd[k] = vel + omega.cross(R * now[k].com) + R * rdot;
+    w.c += now[k].link->m * x[k] / m;
+    w.cdot += now[k].link->m * xd[k] / m;
+  }
+  for (std::size_t k = 0; k < now.size(); ++k) {
+    const LinkData& l = *now[k].link;
+    const Matrix3d Ilink = now[k].mirrored ? Matrix3d(M * l.I * M) : l.I;
+    const Matrix3d Iw = R * now[k].R * Ilink * now[k].R.transpose() * R.transpose();
+    // The link's spin relative to the trunk: vee of Ṙ_k R_kᵀ (trunk frame).
+    const Matrix3d W = (fwd[k].R - bwd[k].R) / (2 * h) * now[k].R.transpose();
+    const Vector3d w_rel(W(2, 1), W(0, 2), W(1, 0));
+    const Vector3d d = x[k] - w.c;
+    w.h += Iw * (omega + R * w_rel) + l.m * d.cross(xd[k] - w.cdot);
+    w.A += Iw + l.m * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+  }
+  return w;
 }
 
 // ---- The jump plane and the ground, from the file's `terrain` (docs/plan-format.md).
@@ -266,7 +244,9 @@ double rotation_angle(const Matrix3d& R, const Vector3d& a) {
 // ---- Parsed file.
 struct Sample {
   double t = 0;
-  Vector3d com, rpy, vel, omega;
+  Vector3d base, rpy, vel, omega;  // the trunk frame
+  Matrix3d R;                      // from base_quat
+  Vector3d com, com_vel, h;        // the whole robot, as exported
   std::array<int, kLegCount> contact{};
   std::array<Vector3d, kLegCount> foot, grf;
   std::array<Vector3d, kLegCount> q, qd, tau;
@@ -279,7 +259,7 @@ struct PhaseInfo {
 struct PlanFile {
   json doc;
   double dt = 0, mass = 0, mu = 0, gravity = 9.81, vel_limit = 0;
-  Vector3d inertia, torque_limit, joint_min, joint_max;
+  Vector3d torque_limit, joint_min, joint_max;
   Plane plane;
   double plane_inertia = 0;  // the stance inertia about a, recomputed from links (see below)
   std::vector<PhaseInfo> phases;
@@ -308,7 +288,7 @@ PlanFile parse(const std::string& text) {
                {"schema", "motion", "target", "feasible", "fitness", "violated_group", "stats",
                 "d_res", "phases", "robot", "dt", "samples"},
                "plan");
-  CHECK(d["schema"] == "dlc.plan/1");
+  CHECK(d["schema"] == "dlc.plan/2");
   require_keys(d["target"], {"x", "y", "z", "roll", "pitch", "yaw", "apex"}, "target");
   require_keys(
       d["stats"],
@@ -316,7 +296,7 @@ PlanFile parse(const std::string& text) {
       "stats");
   require_keys(
       d["robot"],
-      {"mass", "inertia", "mu", "torque_limits", "velocity_limit", "joint_min", "joint_max"},
+      {"mass", "mu", "torque_limits", "velocity_limit", "joint_min", "joint_max", "links"},
       "robot");
   REQUIRE(d["feasible"].is_boolean());
   REQUIRE(d["fitness"].is_number());
@@ -326,7 +306,6 @@ PlanFile parse(const std::string& text) {
   REQUIRE(d["d_res"].size() == 12u);
   const json& r = d["robot"];
   f.mass = r["mass"].get<double>();
-  f.inertia = vec3(r["inertia"]);
   f.mu = r["mu"].get<double>();
   f.torque_limit = vec3(r["torque_limits"]);
   f.vel_limit = r["velocity_limit"].get<double>();
@@ -349,15 +328,23 @@ PlanFile parse(const std::string& text) {
   REQUIRE(d["samples"].is_array());
   for (const json& s : d["samples"]) {
     require_keys(s,
-                 {"t", "com_pos", "com_rpy", "com_vel", "com_omega", "contact", "foot_pos", "grf",
-                  "q", "qd", "tau"},
+                 {"t", "base_pos", "base_rpy", "base_quat", "base_vel", "base_omega", "com_pos",
+                  "com_vel", "h_ang", "contact", "foot_pos", "grf", "q", "qd", "tau"},
                  "sample");
     Sample x;
     x.t = s["t"].get<double>();
+    x.base = vec3(s["base_pos"]);
+    x.rpy = vec3(s["base_rpy"]);
+    REQUIRE(s["base_quat"].size() == 4u);
+    const Eigen::Quaterniond quat(s["base_quat"][0].get<double>(), s["base_quat"][1].get<double>(),
+                                  s["base_quat"][2].get<double>(), s["base_quat"][3].get<double>());
+    CHECK(std::abs(quat.norm() - 1) < 1e-9);
+    x.R = quat.normalized().toRotationMatrix();
+    x.vel = vec3(s["base_vel"]);
+    x.omega = vec3(s["base_omega"]);
     x.com = vec3(s["com_pos"]);
-    x.rpy = vec3(s["com_rpy"]);
-    x.vel = vec3(s["com_vel"]);
-    x.omega = vec3(s["com_omega"]);
+    x.com_vel = vec3(s["com_vel"]);
+    x.h = vec3(s["h_ang"]);
     REQUIRE(s["contact"].size() == 4u);
     REQUIRE(s["foot_pos"].size() == 4u);
     REQUIRE(s["grf"].size() == 4u);
@@ -442,50 +429,38 @@ PhaseForces fit_phase(const PlanFile& f, const PhaseInfo& ph, int degree = 2) {
   return pf;
 }
 
-// Single rigid body turning about the plane axis a, with 3-D translation: (p, v, θ, ω·a).
-struct Body {
-  Vector3d p, v;
-  double theta = 0, omega = 0;
+// The whole robot's centroidal state (CoM, its velocity, angular momentum about it), integrated
+// with RK4 from the fitted foot forces: m c̈ = Σ f + m g, ḣ = Σ (p − c) × f (no forces: flight).
+struct Centroid {
+  Vector3d c, v, h;
 };
 
-Body rk4(const PlanFile& f, const PhaseForces& ph, Body b, double t0, double t1) {
+Centroid rk4(const PlanFile& f, const PhaseForces* ph, Centroid b, double t0, double t1) {
   if (t1 <= t0) return b;
   const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / 1e-5)));
   const double h = (t1 - t0) / n;
-  struct D {
-    Vector3d dp, dv;
-    double dth, dom;
-  };
-  auto deriv = [&](double t, const Body& y) {
-    Vector3d F = Vector3d::Zero();
-    double tau_a = 0;
-    for (int l = 0; l < kLegCount; ++l) {
-      if (!ph.contact[l]) continue;
-      const Vector3d fl = ph.force(l, t);
-      const Vector3d r = ph.foot[l] - y.p;
+  auto deriv = [&](double t, const Centroid& y) {
+    Vector3d F = Vector3d::Zero(), M = Vector3d::Zero();
+    for (int l = 0; ph && l < kLegCount; ++l) {
+      if (!ph->contact[l]) continue;
+      const Vector3d fl = ph->force(l, t);
       F += fl;
-      tau_a += r.cross(fl).dot(f.plane.a);
+      M += (ph->foot[l] - y.c).cross(fl);
     }
-    return D{y.v, F / f.mass - Vector3d(0, 0, f.gravity), y.omega, tau_a / f.plane_inertia};
+    return Centroid{y.v, F / f.mass - Vector3d(0, 0, f.gravity), M};
   };
-  auto step = [](const Body& y, double s, const D& d) {
-    Body o = y;
-    o.p += s * d.dp;
-    o.v += s * d.dv;
-    o.theta += s * d.dth;
-    o.omega += s * d.dom;
-    return o;
+  auto step = [](const Centroid& y, double s, const Centroid& d) {
+    return Centroid{y.c + s * d.c, y.v + s * d.v, y.h + s * d.h};
   };
   for (int i = 0; i < n; ++i) {
     const double t = t0 + i * h;
-    const D k1 = deriv(t, b);
-    const D k2 = deriv(t + h / 2, step(b, h / 2, k1));
-    const D k3 = deriv(t + h / 2, step(b, h / 2, k2));
-    const D k4 = deriv(t + h, step(b, h, k3));
-    b.p += h / 6 * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
-    b.v += h / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
-    b.theta += h / 6 * (k1.dth + 2 * k2.dth + 2 * k3.dth + k4.dth);
-    b.omega += h / 6 * (k1.dom + 2 * k2.dom + 2 * k3.dom + k4.dom);
+    const Centroid k1 = deriv(t, b);
+    const Centroid k2 = deriv(t + h / 2, step(b, h / 2, k1));
+    const Centroid k3 = deriv(t + h / 2, step(b, h / 2, k2));
+    const Centroid k4 = deriv(t + h, step(b, h, k3));
+    b.c += h / 6 * (k1.c + 2 * k2.c + 2 * k3.c + k4.c);
+    b.v += h / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v);
+    b.h += h / 6 * (k1.h + 2 * k2.h + 2 * k3.h + k4.h);
   }
   return b;
 }
@@ -539,18 +514,19 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
                 << "'): checking only the groups above it, the dynamics and the kinematics");
   auto group_holds = [&](int g) { return g < rank; };
 
-  // ---- Robot block and timing.
-  CHECK(f.mass == Approx(9.0));
-  CHECK(f.inertia.y() == Approx(0.26));
+  // ---- Robot block and timing: one mass, the sum of the links (Cheetah-Software's model with
+  // its rotors: 8.912 kg, the paper's 9 kg to 1 %).
+  const json& links = d["robot"]["links"];
+  require_keys(links, {"hip_offset", "abad_link", "knee_offset_y", "thigh", "shank", "inertial"},
+               "robot.links");
+  for (const char* link : {"trunk", "abad", "thigh", "shank"})
+    require_keys(links["inertial"][link], {"mass", "com", "inertia"},
+                 std::string("robot.links.inertial.") + link);
+  const Links L = parse_links(links);
+  CHECK(f.mass == Approx(L.mass()).epsilon(1e-12));
+  CHECK(f.mass == Approx(8.912).margin(1e-3));
   CHECK(f.dt == Approx(0.002));
   for (int j = 0; j < 3; ++j) CHECK(f.joint_min[j] < f.joint_max[j]);
-  const json& links = d["robot"]["links"];
-  require_keys(
-      links,
-      {"hip_offset", "abad_link", "knee_offset_y", "thigh", "shank", "body", "abad", "hip", "knee"},
-      "robot.links");
-  for (const char* link : {"body", "abad", "hip", "knee"})
-    require_keys(links[link], {"mass", "iyy", "ixx"}, std::string("robot.links.") + link);
   // The file's leg geometry is the one of my FK (DESIGN.md §2).
   CHECK(links["abad_link"].get<double>() == Approx(kL1));
   CHECK(links["knee_offset_y"].get<double>() == Approx(kL4));
@@ -618,302 +594,146 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     CHECK(s.contact == f.phases[phase_of(s.t)].contact);
   }
 
-  // ---- Start at rest above the world origin; planar motion in the file's jump plane.
-  CHECK(s0.vel.norm() < 1e-9);
-  CHECK(s0.omega.norm() < 1e-9);
-  CHECK(std::hypot(s0.com.x(), s0.com.y()) < 1e-9);
-  // θ of every sample: the angle of its rotation about a, unwrapped by integrating ω·a.
-  std::vector<double> theta(n);
-  Tally planar, rotation_axis, pair_moment, unwrapped;
-  const bool pitch_plane = std::abs(a.y()) > 1 - 1e-9, roll_plane = std::abs(a.x()) > 1 - 1e-9;
-  // A turned plane: a is not a principal axis of the body (checked below by the total moment).
-  const bool turned_plane = !pitch_plane && !roll_plane && a.z() < 1 - 1e-9;
+  // ---- The whole robot re-derived from each sample's trunk state and joints.
+  std::vector<WholeBody> wb(n);
+  Tally com_field, vel_field, h_field, attitude_field;
   for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = f.samples[i];
-    const Matrix3d R = my_rpy(s.rpy);
+    wb[i] = whole_body(L, s.base, s.R, s.vel, s.omega, s.q, s.qd);
     const std::string where = at(s, 0);
-    const double th = rotation_angle(R, a);
-    if (i == 0) {
-      theta[i] = th;
-    } else {
-      const Sample& p = f.samples[i - 1];
-      const double predicted = theta[i - 1] + 0.5 * (s.t - p.t) * (p.omega + s.omega).dot(a);
-      theta[i] = predicted + std::remainder(th - predicted, 2 * M_PI);
-    }
-    // The body turns about a only, the CoM stays on the plane and moves along it.
-    rotation_axis.add((R * a - a).norm() < 1e-9, (R * a - a).norm(), where);
-    // (A vertical axis: the CoM stays on the vertical plane along e_u.)
-    const Vector3d normal = a.z() > 1 - 1e-9 ? Vector3d(Vector3d::UnitZ().cross(plane.eu)) : a;
-    const double off =
-        std::max({std::abs((s.com - s0.com).dot(normal)), std::abs(s.vel.dot(normal)),
-                  (s.omega - s.omega.dot(a) * a).norm()});
-    planar.add(off < 1e-9, off, where);
-    // In the base planes the exported angle is θ itself, unwrapped (a back-flip ends at −2π).
-    if (pitch_plane || roll_plane) {
-      const double exported = pitch_plane ? a.y() * s.rpy.y() : a.x() * s.rpy.x();
-      unwrapped.add(std::abs(exported - theta[i]) < 1e-9, std::abs(exported - theta[i]), where);
-    }
-    // Each pair's resultant lies in the plane: its moment about the CoM is along a. (A yaw
-    // spin's tangential forces pair up across the body: there the total moment is along a. A
-    // turned plane adds internal forces between the feet: its total moment is checked below.)
-    for (int pair = 0; pair < 2 && !turned_plane; ++pair) {
-      Vector3d moment = Vector3d::Zero();
-      for (int l = 0; l < kLegCount; ++l)
-        if (a.z() > 1 - 1e-9 || rear[l] == (pair == 0))
-          moment += (s.foot[l] - s.com).cross(s.grf[l]);
-      const double m_off = (moment - moment.dot(a) * a).norm();
-      pair_moment.add(m_off < 1e-6, m_off, where);
-    }
+    com_field.add((wb[i].c - s.com).norm() < 1e-6, (wb[i].c - s.com).norm(), where);
+    vel_field.add((wb[i].cdot - s.com_vel).norm() < 1e-4, (wb[i].cdot - s.com_vel).norm(), where);
+    h_field.add((wb[i].h - s.h).norm() < 1e-4, (wb[i].h - s.h).norm(), where);
+    // The exported roll-pitch-yaw is the quaternion's attitude (with the plane's angle unwrapped).
+    const double e = Eigen::AngleAxisd(my_rpy(s.rpy).transpose() * s.R).angle();
+    attitude_field.add(std::abs(e) < 1e-6, std::abs(e), where);
   }
   {
-    INFO(planar.report("planarity (CoM on the plane, omega along a)"));
-    CHECK(planar.failed == 0);
+    INFO(com_field.report("com_pos = the CoM of trunk and links"));
+    CHECK(com_field.failed == 0);
   }
   {
-    INFO(rotation_axis.report("body rotation about a"));
-    CHECK(rotation_axis.failed == 0);
+    INFO(vel_field.report("com_vel = its velocity"));
+    CHECK(vel_field.failed == 0);
   }
   {
-    INFO(pair_moment.report("pair moments along a"));
-    CHECK(pair_moment.failed == 0);
+    INFO(h_field.report("h_ang = the angular momentum about it"));
+    CHECK(h_field.failed == 0);
   }
   {
-    INFO(unwrapped.report("exported angle = unwrapped theta"));
-    CHECK(unwrapped.failed == 0);
+    INFO(attitude_field.report("base_rpy = base_quat"));
+    CHECK(attitude_field.failed == 0);
   }
 
-  // ---- The stance inertia about a: the paper's Iyy for the pitch axis, otherwise the composite
-  // inertia of the robot standing in its first-sample pose (joints at rest).
-  const bool pitch_axis = a.y() > 1 - 1e-9;
-  {
-    std::array<Vector3d, 4> rest;
-    rest.fill(Vector3d::Zero());
-    f.plane_inertia = pitch_axis ? f.inertia.y() : axis_momentum_3d(links, a, s0.q, rest).A;
-    REQUIRE(d.contains("plane_inertia"));
-    INFO("plane inertia: file " << d["plane_inertia"].get<double>() << ", recomputed "
-                                << f.plane_inertia);
-    CHECK(d["plane_inertia"].get<double>() == Approx(f.plane_inertia).epsilon(1e-6));
-  }
-
-  // ---- A turned plane: for the body to turn about a alone, the stance feet's forces must sum to
-  // m (c̈ − g) and their moment about the CoM to I α + ω × I ω, with the plan's own α = θ̈ a and
-  // ω = θ̇ a and I the world inertia of the standing robot (recomputed from the links: the tensor
-  // from the quadratic form A(n) = nᵀ I n about six axes). α and c̈ by central differences of
-  // the exported rates within a stance phase. In the one-pair push the moment about the pair's
-  // foot line is fixed by the pair's resultant; the planner picks θ̈ to match it for the level
-  // body, so there the tolerance allows the part that comes from the body's turn.
-  if (turned_plane) {
-    std::array<Vector3d, 4> rest;
-    rest.fill(Vector3d::Zero());
-    auto about = [&](const Vector3d& axis) {
-      return axis_momentum_3d(links, axis.normalized(), s0.q, rest).A;
-    };
-    Matrix3d Ib;
-    for (int i = 0; i < 3; ++i) Ib(i, i) = about(Vector3d::Unit(i));
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        Ib(i, j) = Ib(j, i) =
-            about(Vector3d::Unit(i) + Vector3d::Unit(j)) - 0.5 * (Ib(i, i) + Ib(j, j));
-    Tally body_moment, body_force;
-    double worst_moment[2] = {0, 0}, largest_moment[2] = {0, 0};  // per stance phase
-    int checked = 0;
-    for (std::size_t i = 1; i + 1 < n; ++i) {
-      const Sample &p = f.samples[i - 1], &s = f.samples[i], &q = f.samples[i + 1];
-      const int ph = phase_of(s.t);
-      if (ph == 2 || phase_of(p.t) != ph || phase_of(q.t) != ph) continue;
-      const double h = q.t - p.t;
-      const Vector3d alpha = (q.omega - p.omega) / h, acc = (q.vel - p.vel) / h;
-      const Matrix3d R = my_rpy(s.rpy);
-      const Matrix3d I = R * Ib * R.transpose();
-      const Vector3d need = I * alpha + s.omega.cross(I * s.omega);
-      Vector3d M = Vector3d::Zero(), F = Vector3d::Zero();
-      for (int l = 0; l < kLegCount; ++l) {
-        if (!s.contact[l]) continue;
-        M += (s.foot[l] - s.com).cross(s.grf[l]);
-        F += s.grf[l];
-      }
-      const Vector3d F_need = f.mass * (acc + Vector3d(0, 0, f.gravity));
-      const double ef = (F - F_need).norm();
-      body_force.add(ef < 0.01 * F_need.norm() + 0.1, ef, at(s, 0));
-      const double em = (M - need).norm();
-      const double bound = ph == 0 ? 0.01 * need.norm() + 0.01 : 0.03 * need.norm() + 0.1;
-      body_moment.add(em < bound, em, at(s, 0));
-      worst_moment[ph] = std::max(worst_moment[ph], em);
-      largest_moment[ph] = std::max(largest_moment[ph], need.norm());
-      ++checked;
+  // ---- Start at rest in the stand, trunk above the world origin.
+  CHECK(s0.vel.norm() < 1e-9);
+  CHECK(s0.omega.norm() < 1e-9);
+  CHECK(wb[0].cdot.norm() < 1e-9);
+  CHECK(wb[0].h.norm() < 1e-9);
+  CHECK(std::hypot(s0.base.x(), s0.base.y()) < 1e-9);
+  // The momentum angle's inertia: the standing robot's composite inertia about a.
+  REQUIRE(d.contains("plane_inertia"));
+  const double plane_inertia = a.dot(wb[0].A * a);
+  CHECK(d["plane_inertia"].get<double>() == Approx(plane_inertia).epsilon(1e-6));
+  // Outside a turned plane the forces turn the robot about a alone: h stays along a.
+  const bool turned_plane = std::abs(a.x()) < 1 - 1e-9 && std::abs(a.y()) < 1 - 1e-9 &&
+                            std::abs(a.z()) < 1 - 1e-9;
+  if (!turned_plane) {
+    Tally along;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double off = (wb[i].h - wb[i].h.dot(a) * a).norm();
+      along.add(off < 1e-6, off, at(f.samples[i], 0));
     }
-    INFO(body_force.report("total force = m (c'' - g)"));
-    INFO(body_moment.report("total moment = I alpha + omega x I omega")
-         << " (worst " << worst_moment[0] << " and " << worst_moment[1]
-         << " N m in the two stance phases, largest moment " << largest_moment[0] << " and "
-         << largest_moment[1] << " N m)");
-    CHECK(checked > 20);
-    CHECK(body_force.failed == 0);
-    CHECK(body_moment.failed == 0);
+    INFO(along.report("h along the plane axis"));
+    CHECK(along.failed == 0);
   }
 
-  // ---- Re-integrate the SRB dynamics from the first sample with the exported forces and feet.
+  // ---- The centroidal laws: c, ċ and h integrated from the first sample with the exported
+  // forces (each stance phase's per-foot forces fitted by polynomials: the transformation's are
+  // quadratic) must be the re-derived ones at every sample; in flight c is ballistic and h
+  // constant. A turned plane's internal forces follow the body's turn: a high-degree fit.
   const bool vertical_axis = a.z() > 1 - 1e-9;
-  // A turned plane's internal forces follow θ̈, θ̇² and the body's orientation: smooth, not
-  // polynomial, so they are fitted by a polynomial of high degree.
   const int degree = vertical_axis ? 5 : (turned_plane ? 10 : 2);
   const double fit_tolerance = turned_plane ? 1e-3 : 1e-6;
   const PhaseForces p1 = fit_phase(f, f.phases[0], degree), p2 = fit_phase(f, f.phases[1], degree);
   INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
-  CHECK(p1.max_residual < fit_tolerance);  // the forces are piecewise quadratic in time
+  CHECK(p1.max_residual < fit_tolerance);
   CHECK(p2.max_residual < fit_tolerance);
-  std::vector<Body> sim(n);
-  Body b{s0.com, s0.vel, theta[0], s0.omega.dot(a)};
-  double t = 0;
+  const PhaseForces* by_phase[3] = {&p1, &p2, nullptr};
+  std::vector<Centroid> law(n);
+  Centroid y{wb[0].c, wb[0].cdot, wb[0].h};
+  double t = 0, theta_m = 0;  // Θ: ∫ h·a / I_p, the momentum angle of d_res
+  std::array<Centroid, 3> at_waypoints;
+  std::array<double, 3> theta_waypoints{};
+  const double wp_times[3] = {0.5 * f.phases[0].end, f.phases[0].end, f.phases[1].end};
+  std::vector<double> events;
+  for (const Sample& s : f.samples) events.push_back(s.t);
+  for (double w : wp_times) events.push_back(w);
+  std::sort(events.begin(), events.end());
   std::size_t k = 0;
-  std::array<Body, 3> waypoints;  // s(t1/2), s(t1), s(t2)
-  const PhaseForces* stance[2] = {&p1, &p2};
-  for (int ph = 0; ph < 2; ++ph) {
-    const PhaseForces& pf = *stance[ph];
-    std::vector<double> events;
-    for (std::size_t i = k; i < n && f.samples[i].t < pf.end - 1e-12; ++i)
-      events.push_back(f.samples[i].t);
-    if (ph == 0) events.push_back(0.5 * pf.end);
-    std::sort(events.begin(), events.end());
-    for (double e : events) {
-      b = rk4(f, pf, b, t, e);
-      t = e;
-      if (ph == 0 && e == 0.5 * pf.end) waypoints[0] = b;
-      if (k < n && std::abs(f.samples[k].t - e) < 1e-12) sim[k++] = b;
+  for (double e : events) {
+    // Step through the phases up to e, stopping at each phase end.
+    while (t < e - 1e-15) {
+      const int ph = phase_of(t + 1e-12);
+      const double stop = std::min(e, f.phases[ph].end);
+      const Centroid before = y;
+      y = rk4(f, by_phase[ph], y, t, stop);
+      theta_m += 0.5 * (stop - t) * (before.h + y.h).dot(a) / plane_inertia;
+      t = stop;
     }
-    b = rk4(f, pf, b, t, pf.end);
-    t = pf.end;
-    waypoints[ph + 1] = b;
+    for (int w = 0; w < 3; ++w)
+      if (e == wp_times[w]) at_waypoints[w] = y, theta_waypoints[w] = theta_m;
+    while (k < n && std::abs(f.samples[k].t - e) < 1e-12) law[k++] = y;
   }
-  // Flight: the CoM is ballistic from take-off; θ follows from the conservation of the whole
-  // robot's angular momentum about a with the exported leg motion (the trunk counter-rotates
-  // when the legs swing): ω = (L − C)/A, L fixed at take-off, θ integrated by the trapezoid rule.
-  // The pitch axis has its sagittal model; any other axis the 3-D one (which, about +y, is the
-  // sagittal one: cross-checked on the way).
-  const Body takeoff = b;
-  const std::size_t first_flight = k;
-  Tally momentum_models;
-  auto momentum = [&](const Sample& s) {
-    const AxisMomentum m3 = axis_momentum_3d(links, a, s.q, s.qd);
-    if (!pitch_axis) return m3;
-    const auto [A, C] = pitch_momentum(links, s.q, s.qd);
-    const double e = std::max(std::abs(A - m3.A), std::abs(C - m3.C));
-    momentum_models.add(e < 1e-6, e, at(s, 0));
-    AxisMomentum m;
-    m.A = A;
-    m.C = C;
-    m.spin = m3.spin;
-    return m;
-  };
-  REQUIRE(first_flight < n);
-  // L from the first flight sample (a fraction of a control period after take-off, where the
-  // exported rate still equals the re-integrated take-off rate: checked below). The same with
-  // the link spin left out of C, to tell a missing spin term from other errors.
-  double L = 0, L_nospin = 0;
-  {
-    const Sample& s = f.samples[first_flight];
-    const AxisMomentum m = momentum(s);
-    L = m.A * s.omega.dot(a) + m.C;
-    L_nospin = L - m.spin;
-    CHECK(std::abs(s.omega.dot(a) - takeoff.omega) < 0.05);
-  }
-  double prev_omega = takeoff.omega, prev_t = f.phases[2].start, th = takeoff.theta;
-  double prev_omega_ns = takeoff.omega, th_ns = takeoff.theta;
-  double err_th_ns = 0, err_om_ns = 0;  // flight errors of the spin-free variant
-  for (; k < n; ++k) {
-    const Sample& s = f.samples[k];
-    const double tau = s.t - f.phases[2].start;
-    Body y = takeoff;
-    y.p = takeoff.p + takeoff.v * tau - Vector3d(0, 0, 0.5 * f.gravity * tau * tau);
-    y.v = takeoff.v - Vector3d(0, 0, f.gravity * tau);
-    const AxisMomentum m = momentum(s);
-    y.omega = (L - m.C) / m.A;
-    th += 0.5 * (s.t - prev_t) * (prev_omega + y.omega);
-    y.theta = th;
-    const double omega_ns = (L_nospin - (m.C - m.spin)) / m.A;
-    th_ns += 0.5 * (s.t - prev_t) * (prev_omega_ns + omega_ns);
-    err_th_ns = std::max(err_th_ns, std::abs(th_ns - theta[k]));
-    err_om_ns = std::max(err_om_ns, std::abs(omega_ns - s.omega.dot(a)));
-    prev_omega = y.omega;
-    prev_omega_ns = omega_ns;
-    prev_t = s.t;
-    sim[k] = y;
-  }
-  {
-    INFO(momentum_models.report("3-D momentum about +y = sagittal momentum"));
-    CHECK(momentum_models.failed == 0);
-  }
-  double err_p = 0, err_v = 0, err_th = 0, err_om = 0, err_th_flight = 0, err_om_flight = 0;
+  double err_c = 0, err_v = 0, err_h = 0;
+  std::string worst_at;
   for (std::size_t i = 0; i < n; ++i) {
-    const Sample& s = f.samples[i];
-    err_p = std::max(err_p, (sim[i].p - s.com).norm());
-    err_v = std::max(err_v, (sim[i].v - s.vel).norm());
-    const double e_th = std::abs(sim[i].theta - theta[i]);
-    const double e_om = std::abs(sim[i].omega - s.omega.dot(a));
-    err_th = std::max(err_th, e_th);
-    err_om = std::max(err_om, e_om);
-    if (i >= first_flight) {
-      err_th_flight = std::max(err_th_flight, e_th);
-      err_om_flight = std::max(err_om_flight, e_om);
-    }
+    err_c = std::max(err_c, (law[i].c - wb[i].c).norm());
+    err_v = std::max(err_v, (law[i].v - wb[i].cdot).norm());
+    const double eh = (law[i].h - wb[i].h).norm() / plane_inertia;
+    if (eh > err_h) err_h = eh, worst_at = at(f.samples[i], 0);
   }
-  const double err_th_stance = [&] {
-    double e = 0;
-    for (std::size_t i = 0; i < first_flight; ++i)
-      e = std::max(e, std::abs(sim[i].theta - theta[i]));
-    return e;
-  }();
   std::ostringstream errors;
-  errors << motion << " " << args << ": re-integrated vs exported: |dp| " << err_p << " m, |dv| "
-         << err_v << " m/s, |dtheta| " << err_th << " rad, |domega| " << err_om
-         << " rad/s (flight without the link spin: |dtheta| " << err_th_ns << ", |domega| "
-         << err_om_ns << ")";
+  errors << motion << " " << args << ": integrated laws vs the re-derived whole robot: |dc| "
+         << err_c << " m, |dc'| " << err_v << " m/s, |dh|/I_p " << err_h << " rad/s (at "
+         << worst_at << ")";
   std::printf("%s\n", errors.str().c_str());
   INFO(errors.str());
-  CHECK(err_p < 2e-3);
+  CHECK(err_c < 3e-3);
   CHECK(err_v < 1e-2);
-  CHECK(err_th_stance < 5e-3);
-  // The flight conserves the whole robot's angular momentum about a, the links' spin included
-  // (the spin-free variant above is printed to tell a missing spin term from other errors).
-  CHECK(err_th_flight < 5e-3);
-  CHECK(err_om_flight < 2e-2);
-  // The waypoints of d_res are where the re-integrated body is at t1/2, t1 and t2 (plane
-  // coordinates: u along e_u from the world origin under the start CoM, z, θ).
+  CHECK(err_h < 3e-2);
+  // The waypoints of d_res are the whole robot's CoM (u, z) and momentum angle at t1/2, t1, t2.
   for (int w = 0; w < 3; ++w) {
-    INFO("waypoint " << w << ": (" << plane.u(waypoints[w].p) << ", " << waypoints[w].p.z() << ", "
-                     << waypoints[w].theta << ") vs d_res (" << dres[3 * w] << ", "
-                     << dres[3 * w + 1] << ", " << dres[3 * w + 2] << ")");
-    CHECK(std::abs(plane.u(waypoints[w].p) - dres[3 * w]) < 2e-3);
-    CHECK(std::abs(waypoints[w].p.z() - dres[3 * w + 1]) < 2e-3);
-    CHECK(std::abs(waypoints[w].theta - dres[3 * w + 2]) < 5e-3);
+    INFO("waypoint " << w << ": (" << plane.u(at_waypoints[w].c) << ", "
+                     << at_waypoints[w].c.z() << ", " << theta_waypoints[w] << ") vs d_res ("
+                     << dres[3 * w] << ", " << dres[3 * w + 1] << ", " << dres[3 * w + 2] << ")");
+    CHECK(std::abs(plane.u(at_waypoints[w].c) - dres[3 * w]) < 2e-3);
+    CHECK(std::abs(at_waypoints[w].c.z() - dres[3 * w + 1]) < 2e-3);
+    CHECK(std::abs(theta_waypoints[w] - dres[3 * w + 2]) < 5e-3);
   }
-  // The re-integrated landing state reaches the target. The target's θ: its pitch (roll) in the
-  // sagittal (coronal) planes, unwrapped; otherwise the angle of its rotation about a, taken
-  // nearest to the landing θ (no full turns out of the base planes).
+
+  // ---- The trunk lands at the target pose; an apex is the whole robot's CoM's.
   const json& target = d["target"];
-  const Body& land = sim.back();
+  const Sample& last = f.samples.back();
   const Vector3d target_rpy(target["roll"].get<double>(), target["pitch"].get<double>(),
                             target["yaw"].get<double>());
-  double target_theta = 0;
-  if (pitch_plane) {
-    target_theta = a.y() * target_rpy.y();
-  } else if (roll_plane) {
-    target_theta = a.x() * target_rpy.x();
-  } else {
-    const Matrix3d Rt = my_rpy(target_rpy);
-    CHECK((Rt * a - a).norm() < 1e-9);
-    const double th_t = rotation_angle(Rt, a);
-    target_theta = land.theta + std::remainder(th_t - land.theta, 2 * M_PI);
-  }
-  INFO("landing (" << land.p.transpose() << ", theta " << land.theta << ") vs target ("
-                   << target["x"] << ", " << target["y"] << ", " << target["z"] << ", theta "
-                   << target_theta << ")");
-  CHECK(std::abs(land.p.x() - target["x"].get<double>()) < 0.02);
-  CHECK(std::abs(land.p.y() - target["y"].get<double>()) < 0.02);
-  CHECK(std::abs(land.p.z() - target["z"].get<double>()) < 0.02);
-  CHECK(std::abs(land.theta - target_theta) < 0.05);
+  INFO("touchdown trunk (" << last.base.transpose() << ", rpy " << last.rpy.transpose()
+                           << ") vs target (" << target["x"] << ", " << target["y"] << ", "
+                           << target["z"] << ", rpy " << target_rpy.transpose() << ")");
+  CHECK(std::abs(last.base.x() - target["x"].get<double>()) < 1e-3);
+  CHECK(std::abs(last.base.y() - target["y"].get<double>()) < 1e-3);
+  CHECK(std::abs(last.base.z() - target["z"].get<double>()) < 1e-3);
+  // About the plane axis the trunk's angle reaches the target (unwrapped: a back-flip −2π).
+  CHECK(std::abs((last.rpy - target_rpy).dot(a)) < 2e-3);
   if (target["apex"].is_number()) {
-    const double apex = takeoff.p.z() + takeoff.v.z() * takeoff.v.z() / (2 * f.gravity);
+    const std::size_t first_flight = [&] {
+      std::size_t i = 0;
+      while (i < n && phase_of(f.samples[i].t) < 2) ++i;
+      return i;
+    }();
+    REQUIRE(first_flight < n);
+    const WholeBody& w = wb[first_flight];
+    const double apex = w.c.z() + w.cdot.z() * w.cdot.z() / (2 * f.gravity);
     CHECK(std::abs(apex - target["apex"].get<double>()) < 0.02);
   }
 
@@ -925,15 +745,15 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   std::array<bool, kLegCount> stance_seen{};
   for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = f.samples[i];
-    const Matrix3d R = my_rpy(s.rpy);
+    const Matrix3d& R = s.R;
     for (int l = 0; l < kLegCount; ++l) {
       const std::string where = at(s, l);
       const Vector3d& fl = s.grf[l];
-      // My FK of q, placed at the CoM pose, is the exported foot position.
-      const Vector3d foot = s.com + R * (hip_of(l) + my_fk(l, s.q[l]));
+      // My FK of q, placed at the trunk pose, is the exported foot position.
+      const Vector3d foot = s.base + R * (hip_of(l) + my_fk(l, s.q[l]));
       fk.add((foot - s.foot[l]).norm() < 1e-6, (foot - s.foot[l]).norm(), where);
       if (s.contact[l]) {
-        unilateral.add(fl.z() >= -1e-9, -fl.z(), where);
+        unilateral.add(fl.z() >= -1e-4 * f.mass * f.gravity, -fl.z(), where);
         const double ft = std::hypot(fl.x(), fl.y());
         friction.add(ft <= f.mu * fl.z() + 1e-6, ft - f.mu * fl.z(), where);
         // The stance foot is fixed on the start ground, on the start side of the edge.

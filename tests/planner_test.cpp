@@ -2,6 +2,7 @@
 // runs are reproducible from the seed whatever the thread count, and feasible plans are within the
 // limits when re-checked independently.
 #include "dlc/planner.hpp"
+#include "dlc/jump_problem.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -103,7 +104,8 @@ TEST_CASE("A feasible default front jump is within every limit", "[planner]") {
     dlc::EvaluationOptions opt;
     opt.dt = dt;
     opt.mirror_pairs = false;
-    const dlc::Evaluation ev = dlc::evaluate_jump(ctx.model, p.setup, p.landing, p.profile, opt);
+    const dlc::JumpProblem problem(ctx.model, spec, p.setup, &ctx.cspace, {});
+    const dlc::Evaluation ev = problem.evaluate(problem.encode(p.d_res), opt);
     INFO("dt = " << dt << ": violations " << ev.violation[0] << ", " << ev.violation[1] << ", "
                  << ev.violation[2] << ", " << ev.violation[3] << ", " << ev.violation[4]);
     CHECK(ev.transformed);

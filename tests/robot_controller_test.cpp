@@ -367,8 +367,8 @@ TEST_CASE("load_plan_file refuses broken files with the file and key named", "[r
   const std::string full = j.dump();
   const std::vector<Case> cases = {
       {"wrong schema",
-       edited([](auto& k) { k["schema"] = "dlc.plan/2"; }),
-       {"schema", "dlc.plan/2"}},
+       edited([](auto& k) { k["schema"] = "dlc.plan/3"; }),
+       {"schema", "dlc.plan/3"}},
       {"no schema", edited([](auto& k) { k.erase("schema"); }), {"schema", "missing"}},
       {"truncated JSON", full.substr(0, full.size() / 2), {"malformed JSON"}},
       {"empty file", "", {"malformed JSON"}},

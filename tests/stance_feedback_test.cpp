@@ -241,7 +241,8 @@ TEST_CASE("load_plan_file: leg geometry and mass are read, and bad ones refused 
   CHECK(tr.has_stance_model());
   CHECK(tr.geometry.shank == Approx(ctx.model.l3));
   CHECK(tr.mass == Approx(ctx.model.mass));
-  CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["com_pos"][2].get<double>()));
+  // The robot's stance feedback compares the trunk (plan/2 base_pos) with its legs.
+  CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["base_pos"][2].get<double>()));
 
   doc["robot"]["links"]["thigh"] = -0.2;
   const std::string bad = dir.file("bad.json");

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "dlc/flight_momentum.hpp"
+#include "dlc/jump_kinematics.hpp"
+#include "dlc/whole_body.hpp"
 #include "dlc/jump_kinematics.hpp"
 #include "dlc/jump_profile.hpp"
 #include "test_support.hpp"
@@ -127,7 +128,7 @@ void check_reproduces_waypoints(const std::string& motion_name, const JumpWaypoi
   const JumpSetup setup = dlc::standard_setup(m, motion.default_target);
   const dlc::Target& target = setup.target;
   JumpProfile p;
-  const std::string err = dlc::build_jump_profile(m, motion, setup, w, &p);
+  const std::string err = dlc::build_jump_profile(m, motion, setup, w, setup.target_plane, &p);
   INFO(motion_name << " (" << label << ")");
   REQUIRE(err.empty());
 
@@ -155,7 +156,9 @@ void check_reproduces_waypoints(const std::string& motion_name, const JumpWaypoi
   };
 
   // Start at rest in the stand pose.
-  State y = {setup.start.x, setup.start.z, setup.start.theta, 0, 0, 0};
+  // (The polynomials are the whole robot's CoM and momentum angle: they start at the standing
+  // CoM and, given the target as the landing CoM, end there.)
+  State y = {setup.start_com.x, setup.start_com.z, setup.start_com.theta, 0, 0, 0};
   y = integrate(m, setup, p.phase1, y, 0.0, T1 / 2);
   check_pose(y, w.mid, "s(t1/2)");
   y = integrate(m, setup, p.phase1, y, T1 / 2, T1);
@@ -238,23 +241,41 @@ TEST_CASE("Flight: ballistic translation, conserved whole-body angular momentum"
   REQUIRE(p.t3 > p.t2 + 0.05);
   // Take-off state from the end of the push phase (the stance polynomials), not from the flight.
   const StancePhase& b = p.phase2;
-  const double x2 = b.x(b.T), z2 = b.z(b.T), th2 = b.theta(b.T);
+  const double x2 = b.x(b.T), z2 = b.z(b.T);
   const double vx2 = b.x.derivative()(b.T), vz2 = b.z.derivative()(b.T);
   const double w2 = b.theta.derivative()(b.T);
   const double h = 1e-4;
   const dlc::RobotModel& model = dlc_test::context().model;
-  const dlc::JumpKinematics kin(model, plan.setup, p, plan.landing);
-  auto momentum = [&](double t, double omega) {
+  const dlc::JumpKinematics kin(model, plan.setup, p, plan.landing, {true, true, true, true},
+                                plan.grid_dt);
+  REQUIRE(kin.ok());
+  // The whole robot's momentum re-derived from the recovered trunk and the joints (not from the
+  // plan's own h): constant through the flight while the legs swing and the trunk turns under
+  // them; the trunk lands at the target pitch.
+  auto whole_body = [&](const dlc::RobotState& s) {
     std::array<Eigen::Vector3d, dlc::kLegs> q, qd;
-    for (int leg = 0; leg < dlc::kLegs; ++leg) kin.swings()[leg].at(t, &q[leg], &qd[leg]);
-    const dlc::SagittalMomentum sm = dlc::sagittal_momentum(model, q, qd);
-    return sm.inertia * omega + sm.coupling;
+    for (int leg = 0; leg < dlc::kLegs; ++leg) {
+      q[leg] = s.legs[leg].q;
+      qd[leg] = s.legs[leg].qd;
+    }
+    return dlc::centroidal_state(model, s.trunk, q, qd);
   };
-  // The trunk leaves the ground with the push phase's pitch rate and lands at the target pitch.
-  CHECK(p.state(p.t2 + 1e-9).omega == Approx(w2).margin(2e-4));  // the iteration tolerance
-  CHECK(p.state(p.t2 + 1e-9).pos.theta == Approx(th2).margin(1e-6));
-  CHECK(p.state(p.t3).pos.theta == Approx(plan.target.pitch).margin(1e-9));
-  CHECK(std::abs(p.state(0.5 * (p.t2 + p.t3)).omega - w2) > 1e-3);  // the legs do move it
+  const dlc::CentroidalState at_takeoff = whole_body(kin.nodes(2).front());
+  CHECK(at_takeoff.h.y() == Approx(plan.setup.inertia * w2).margin(1e-6));
+  CHECK(kin.touchdown().theta == Approx(plan.target.pitch).margin(1e-4));  // the iteration
+  double trunk_rate_change = 0;
+  for (const dlc::RobotState& s : kin.nodes(2)) {
+    const double tau = s.t - p.t2;
+    INFO("t = " << s.t);
+    const dlc::CentroidalState c = whole_body(s);
+    CHECK((c.h - at_takeoff.h).norm() < 1e-6);
+    CHECK(c.com.x() == Approx(x2 + vx2 * tau).margin(1e-9));
+    CHECK(c.com.z() == Approx(z2 + vz2 * tau - 0.5 * g * tau * tau).margin(1e-9));
+    CHECK(c.com_vel.z() == Approx(vz2 - g * tau).margin(1e-7));
+    trunk_rate_change =
+        std::max(trunk_rate_change, std::abs(s.trunk.omega.y() - kin.nodes(2).front().trunk.omega.y()));
+  }
+  CHECK(trunk_rate_change > 0.1);  // the legs do turn the trunk (rad/s)
   for (int k = 1; k < 50; ++k) {
     const double t = p.t2 + (p.t3 - p.t2) * k / 50.0, tau = t - p.t2;
     const dlc::CoMState s = p.state(t);
@@ -263,15 +284,12 @@ TEST_CASE("Flight: ballistic translation, conserved whole-body angular momentum"
     CHECK(s.vz == Approx(vz2 - g * tau).margin(1e-9));
     CHECK(s.pos.x == Approx(x2 + vx2 * tau).margin(1e-9));
     CHECK(s.pos.z == Approx(z2 + vz2 * tau - 0.5 * g * tau * tau).margin(1e-9));
-    // Zero torque in flight: the whole robot's angular momentum A ω + C (trunk and swinging legs)
-    // stays what it was at take-off, so the trunk's own rate changes while the legs swing.
-    CHECK(momentum(t, s.omega) == Approx(momentum(p.t2, w2)).epsilon(2e-3));
+    CHECK(s.omega == Approx(w2).margin(1e-9));  // the momentum angle turns at the take-off rate
     // The reported velocities are the derivatives of the reported positions; z̈ = −g, ẍ = 0.
     if (t + h < p.t3) {
       const dlc::CoMState a = p.state(t - h), c = p.state(t + h);
       CHECK((c.pos.x - a.pos.x) / (2 * h) == Approx(s.vx).margin(1e-7));
       CHECK((c.pos.z - a.pos.z) / (2 * h) == Approx(s.vz).margin(1e-7));
-      CHECK((c.pos.theta - a.pos.theta) / (2 * h) == Approx(s.omega).margin(1e-4));
       CHECK((c.pos.z - 2 * s.pos.z + a.pos.z) / (h * h) == Approx(-g).margin(1e-3));
       CHECK((c.pos.x - 2 * s.pos.x + a.pos.x) / (h * h) == Approx(0.0).margin(1e-3));
     }
@@ -286,7 +304,6 @@ TEST_CASE("Stance impulse equals the momentum change plus the weight impulse", "
     INFO(name);
     REQUIRE(plan.evaluation.transformed);
     const JumpProfile& p = plan.profile;
-    const dlc::Target& target = plan.target;
     const JumpWaypoints& w = plan.d_res;
     double Ix = 0, Iz = 0;
     for (const StancePhase* ph : {&p.phase1, &p.phase2}) {
@@ -303,10 +320,11 @@ TEST_CASE("Stance impulse equals the momentum change plus the weight impulse", "
           },
           ph->T);
     }
-    // Take-off velocity from the waypoints and the target alone (ballistic flight).
+    // Take-off velocity from the waypoints and the landing CoM alone (ballistic flight; the CoM
+    // lands where the trunk target puts it in the landing pose).
     const double T3 = p.t3 - p.t2;
-    const double vx = (target.x - w.s2.x) / T3;
-    const double vz = (target.z - w.s2.z + 0.5 * m.gravity * T3 * T3) / T3;
+    const double vx = (p.landing_com.x - w.s2.x) / T3;
+    const double vz = (p.landing_com.z - w.s2.z + 0.5 * m.gravity * T3 * T3) / T3;
     const double t2 = w.T1 + w.T2;
     CHECK(Ix == Approx(m.mass * vx).margin(1e-6));
     CHECK(Iz == Approx(m.mass * vz + m.mass * m.gravity * t2).margin(1e-6));
@@ -324,14 +342,14 @@ TEST_CASE("Transformation rejects impossible durations and apex heights", "[dyna
   JumpProfile p;
   JumpWaypoints bad = w;
   bad.T1 = 0;
-  CHECK_FALSE(dlc::build_jump_profile(m, front, sf, bad, &p).empty());
+  CHECK_FALSE(dlc::build_jump_profile(m, front, sf, bad, sf.target_plane, &p).empty());
   bad = w;
   bad.T3 = -0.1;
-  CHECK_FALSE(dlc::build_jump_profile(m, front, sf, bad, &p).empty());
+  CHECK_FALSE(dlc::build_jump_profile(m, front, sf, bad, sf.target_plane, &p).empty());
   // A take-off above the requested apex cannot fly through it.
   JumpWaypoints high = hand_made_cases()[2].w;
   high.s2.z = *vertical.default_target.apex + 0.05;
-  CHECK_FALSE(dlc::build_jump_profile(m, vertical, sv, high, &p).empty());
+  CHECK_FALSE(dlc::build_jump_profile(m, vertical, sv, high, sv.target_plane, &p).empty());
   CHECK(dlc::flight_time_for_apex(0.7, 0.28, 0.6, m.gravity) < 0);
   CHECK(dlc::flight_time_for_apex(0.3, 0.28, 0.6, m.gravity) ==
         Approx(apex_flight_time(0.3, 0.28, 0.6, m.gravity)));
@@ -343,7 +361,9 @@ TEST_CASE("Stance legs: feet fixed, joint velocities are the derivative of the j
   const dlc::RobotModel& m = ctx.model;
   const dlc::Plan& plan = dlc_test::default_plan("front_jump");
   REQUIRE(plan.evaluation.transformed);
-  const dlc::JumpKinematics kin(m, plan.setup, plan.profile, plan.landing);
+  const dlc::JumpKinematics kin(m, plan.setup, plan.profile, plan.landing,
+                                {true, true, true, true}, plan.grid_dt);
+  REQUIRE(kin.ok());
   const JumpProfile& p = plan.profile;
   const double h = 1e-6;
   for (int k = 1; k < 40; ++k) {
@@ -354,14 +374,14 @@ TEST_CASE("Stance legs: feet fixed, joint velocities are the derivative of the j
       const dlc::LegState& ls = s.legs[leg];
       if (!ls.contact) continue;
       INFO("t = " << t << " leg " << leg);
-      REQUIRE(ls.ik_ok);
+      // (Between grid nodes the trunk turns with ω interpolated linearly: the joint rates agree
+      // with the angles' derivative to that order.)
       const Eigen::Vector3d fd = (c.legs[leg].q - a.legs[leg].q) / (2 * h);
-      CHECK((fd - ls.qd).cwiseAbs().maxCoeff() < 1e-5 * std::max(1.0, ls.qd.norm()));
+      CHECK((fd - ls.qd).cwiseAbs().maxCoeff() < 1e-3 * std::max(1.0, ls.qd.norm()));
       // Foot on the ground where the stand pose put it; the world foot is the FK of q.
       CHECK(ls.foot.z() == Approx(plan.setup.terrain.ground_start).margin(1e-12));
-      const Eigen::Vector3d com = plan.setup.plane.to_world(s.com.pos.x, s.com.pos.z);
       const Eigen::Vector3d fk =
-          com + s.R * (m.hip_location(leg) + dlc::foot_position(m, leg, ls.q));
+          s.trunk.pos + s.trunk.R * (m.hip_location(leg) + dlc::foot_position(m, leg, ls.q));
       CHECK((fk - ls.foot).norm() < 1e-9);
     }
   }

@@ -47,7 +47,8 @@ double contact_force_violation(const ConstraintContext& c, const LegState& leg) 
   const double fz = leg.force.z();
   const double ft = std::hypot(leg.force.x(), leg.force.y());
   const double mu = m.mu * (1.0 - c.margin.fraction);
-  return (over(0.0, fz) + over(ft, mu * std::max(fz, 0.0))) / weight;
+  // A pull of 1e-4 of the weight (9 mN) is rounding where a push ends, not a violation.
+  return (over(-1e-4 * weight, fz) + over(ft, mu * std::max(fz, 0.0))) / weight;
 }
 
 double actuator_violation(const ConstraintContext& c, const LegState& leg) {

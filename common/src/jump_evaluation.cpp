@@ -27,9 +27,11 @@ double Evaluation::fitness(double energy_ref) const {
 }
 
 std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const EvaluationOptions& options) {
-  const std::array<bool, kLegs> symmetric = setup.mirror_mask();
-  const bool mirrored = options.mirror_pairs && symmetric != std::array<bool, kLegs>{1, 1, 1, 1};
-  return mirrored ? symmetric : std::array<bool, kLegs>{true, true, true, true};
+  // Only the sagittal plane's left/right mirror is exact for the whole robot: in the coronal plane
+  // the legs' swing pitches the trunk a little, so the hind legs no longer repeat the front ones.
+  const std::array<bool, kLegs> sagittal{true, false, true, false};
+  const bool mirrored = options.mirror_pairs && setup.mirror_mask() == sagittal;
+  return mirrored ? sagittal : std::array<bool, kLegs>{true, true, true, true};
 }
 
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
