@@ -85,7 +85,7 @@ TEST_CASE("dlc_plan plans the default front jump, exit 0, and writes the plan fi
   REQUIRE(std::filesystem::exists(out));
   CHECK_FALSE(std::filesystem::exists(out + ".tmp"));
   const nlohmann::json j = nlohmann::json::parse(dlc_test::read_text(out));
-  CHECK(j.at("schema") == "dlc.plan/1");
+  CHECK(j.at("schema") == "dlc.plan/2");
   CHECK(j.at("motion") == "front_jump");
   CHECK(j.at("feasible") == true);
   CHECK(j.at("violated_group").is_null());
@@ -136,7 +136,7 @@ TEST_CASE("dlc_plan --sequence chains jumps, each from where the previous one la
   for (const nlohmann::json& jmp : jumps) {
     const nlohmann::json plan =
         nlohmann::json::parse(dlc_test::read_text(out + "/" + jmp.at("plan").get<std::string>()));
-    CHECK(plan.at("schema") == "dlc.plan/1");
+    CHECK(plan.at("schema") == "dlc.plan/2");
     CHECK(plan.at("motion") == jmp.at("motion"));
     CHECK(plan.at("feasible") == jmp.at("feasible"));
     // Each jump starts after the previous touchdown plus the settle time.

@@ -108,7 +108,7 @@ TEST_CASE("robot model file: a missing key or a bad value is named in the error"
   const std::string original = read_file(dlc::default_robot_path());
   REQUIRE(!original.empty());
   const dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
-  CHECK(model.mass == Approx(9.0));
+  CHECK(model.mass == Approx(8.912));
   CHECK(model.torque_limit.z() == Approx(26.0));
 
   std::string missing = original;
@@ -118,9 +118,18 @@ TEST_CASE("robot model file: a missing key or a bad value is named in the error"
              Catch::Contains("geometry.thigh") && Catch::Contains(p1));
 
   std::string bad = original;
-  bad.replace(bad.find("mass: 9.0"), 9, "mass: -1.0");
+  bad.replace(bad.find("mass: 3.3"), 9, "mass: -1.0");
   const std::string p2 = temp_file("negative_mass.yaml", bad);
-  CHECK_THAT(error_of([&] { dlc::load_robot_model(p2); }), Catch::Contains("planning.mass"));
+  CHECK_THAT(error_of([&] { dlc::load_robot_model(p2); }), Catch::Contains("links.trunk.mass"));
+  // A tensor no rigid body can have (the published thigh's, products included) is refused.
+  std::string tensor = original;
+  const std::string thigh = "inertia: [0.001983, 0.002103, 0.000408, 0.0, 0.0, 0.0]";
+  REQUIRE(tensor.find(thigh) != std::string::npos);
+  tensor.replace(tensor.find(thigh), thigh.size(),
+                 "inertia: [0.001983, 0.002103, 0.000408, 0.000245, 0.000013, 0.0000015]");
+  const std::string p4 = temp_file("thigh_products.yaml", tensor);
+  CHECK_THAT(error_of([&] { dlc::load_robot_model(p4); }),
+             Catch::Contains("links.thigh.inertia") && Catch::Contains("triangle"));
 
   const std::string p3 = temp_file("truncated.yaml", original.substr(0, original.size() / 3));
   CHECK_THAT(error_of([&] { dlc::load_robot_model(p3); }), Catch::Contains(p3));

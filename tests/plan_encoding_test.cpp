@@ -1,5 +1,5 @@
 // The server's direct encoder (planner result -> PlanResponse) against the path it replaced: the
-// dlc.plan/1 document of dlc::plan_to_json converted field by field to protobuf. Both must give the
+// dlc.plan/2 document of dlc::plan_to_json converted field by field to protobuf. Both must give the
 // same message, byte for byte, for plans of every kind of plane, terrain and outcome.
 #include "dlc_server/plan_encoding.hpp"
 
@@ -93,7 +93,7 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
   add_doubles(r.at("joint_min"), robot->mutable_joint_min());
   add_doubles(r.at("joint_max"), robot->mutable_joint_max());
   robot->set_mass(r.at("mass").get<double>());
-  add_doubles(r.at("inertia"), robot->mutable_inertia());
+  add_doubles(r.at("standing_inertia"), robot->mutable_inertia());
   robot->set_mu(r.at("mu").get<double>());
   robot->set_gravity(r.at("gravity").get<double>());
   const json& links = r.at("links");
@@ -113,10 +113,11 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
     add_floats(js.at("qd"), x->mutable_qd());
     add_floats(js.at("tau"), x->mutable_tau_ff());
     x->set_contact_mask(mask_of(js.at("contact")));
-    add_floats(js.at("com_pos"), x->mutable_com_pos());
-    add_floats(js.at("com_vel"), x->mutable_com_vel());
-    add_floats(js.at("com_rpy"), x->mutable_com_rpy());
-    add_floats(js.at("com_omega"), x->mutable_com_omega());
+    // The wire's com_* channels carry the trunk frame (plan/2 base_*).
+    add_floats(js.at("base_pos"), x->mutable_com_pos());
+    add_floats(js.at("base_vel"), x->mutable_com_vel());
+    add_floats(js.at("base_rpy"), x->mutable_com_rpy());
+    add_floats(js.at("base_omega"), x->mutable_com_omega());
     for (const json& foot : js.at("foot_pos")) add_floats(foot, x->mutable_foot_pos());
   }
   return out;
@@ -138,8 +139,8 @@ void check_sample_within_float32(const dlc::v1::Sample& s, const json& js, int i
   near(s.q(), js.at("q"), "q");
   near(s.qd(), js.at("qd"), "qd");
   near(s.tau_ff(), js.at("tau"), "tau_ff");
-  near(s.com_pos(), js.at("com_pos"), "com_pos");
-  near(s.com_vel(), js.at("com_vel"), "com_vel");
+  near(s.com_pos(), js.at("base_pos"), "com_pos");
+  near(s.com_vel(), js.at("base_vel"), "com_vel");
   json feet = json::array();
   for (const json& foot : js.at("foot_pos"))
     for (const json& v : foot) feet.push_back(v);

@@ -11,6 +11,7 @@
 
 #include "dlc/constraints.hpp"
 #include "dlc/jump_evaluation.hpp"
+#include "dlc/jump_kinematics.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -25,12 +26,18 @@ dlc::Plan plan(const std::string& motion, const dlc::Target& target, std::uint64
   return dlc::plan_jump(dlc_test::context(), motion, target, params, pool);
 }
 
+// The trunk the whole-body trajectory ends with is at the target pose (an infeasible plan's trunk
+// may not get there: its stance feet can leave their reach).
 void check_lands_on_target(const dlc::Plan& p) {
   REQUIRE(p.evaluation.transformed);
-  const dlc::CoMState s = p.profile.state(p.profile.t3);
-  CHECK(s.pos.x == Approx(p.target.x).margin(1e-6));
-  CHECK(s.pos.z == Approx(p.target.z).margin(1e-6));
-  CHECK(s.pos.theta == Approx(p.target.pitch).margin(1e-6));
+  const dlc::JumpKinematics kin(dlc_test::context().model, p.setup, p.profile, p.landing,
+                                {true, true, true, true}, p.grid_dt);
+  if (!p.feasible && !kin.ok()) return;
+  REQUIRE(kin.ok());
+  const dlc::RobotState& td = kin.touchdown();
+  CHECK(td.trunk.pos.x() == Approx(p.target.x).margin(1e-5));
+  CHECK(td.trunk.pos.z() == Approx(p.target.z).margin(1e-5));
+  CHECK(td.theta == Approx(p.target.pitch).margin(1e-3));
 }
 
 }  // namespace

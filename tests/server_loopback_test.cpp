@@ -40,15 +40,26 @@ dlc::v1::PlanResponse slow_solve(const dlc::v1::PlanRequest&,
 
 }  // namespace
 
-// The largest |udp - offline| over the samples of two dlc.plan/1 documents, in units of the
+// The largest |udp - offline| over the samples of the client's plan file (dlc.plan/1 as the wire
+// carries it: com_* is the trunk) and the planner's (dlc.plan/2: base_*), in units of the
 // allowed error of each key: half the compact encoding's step when compact (proto/README.md,
 // "Compact trajectory"), else 0, plus float32 rounding and the plan file's shortest decimal of it
 // (together at most 2^-23 relative) either way. <= 1 passes.
 double worst_error(const nlohmann::ordered_json& udp, const nlohmann::ordered_json& offline,
                    bool compact, std::string* where) {
-  const std::pair<const char*, double> keys[] = {
-      {"q", 1e-5},       {"qd", 1e-4},      {"tau", 1e-4},       {"com_pos", 1e-5},
-      {"com_vel", 1e-4}, {"com_rpy", 1e-5}, {"com_omega", 1e-4}, {"foot_pos", 1e-5}};
+  struct Key {
+    const char* udp;
+    const char* offline;
+    double step;
+  };
+  const Key keys[] = {{"q", "q", 1e-5},
+                      {"qd", "qd", 1e-4},
+                      {"tau", "tau", 1e-4},
+                      {"com_pos", "base_pos", 1e-5},
+                      {"com_vel", "base_vel", 1e-4},
+                      {"com_rpy", "base_rpy", 1e-5},
+                      {"com_omega", "base_omega", 1e-4},
+                      {"foot_pos", "foot_pos", 1e-5}};
   double worst = 0;
   if (udp.at("samples").size() != offline.at("samples").size()) {
     *where = "sample counts differ";
@@ -61,7 +72,9 @@ double worst_error(const nlohmann::ordered_json& udp, const nlohmann::ordered_js
       *where = "sample " + std::to_string(i) + ": t or contact differ";
       return 1e30;
     }
-    for (const auto& [key, step] : keys) {
+    for (const Key& k : keys) {
+      const char* key = k.udp;
+      const double step = k.step;
       auto flat = [](const nlohmann::ordered_json& v) {
         std::vector<double> out;
         for (const auto& x : v) {
@@ -72,7 +85,7 @@ double worst_error(const nlohmann::ordered_json& udp, const nlohmann::ordered_js
         }
         return out;
       };
-      const auto x = flat(a.at(key)), y = flat(b.at(key));
+      const auto x = flat(a.at(key)), y = flat(b.at(k.offline));
       if (x.size() != y.size()) {
         *where = "sample " + std::to_string(i) + ": " + key + " lengths differ";
         return 1e30;

@@ -48,6 +48,7 @@ std::string plan_with_terrain(const dlc_test::TempDir& dir, const std::string& n
   json plan = vertical_plan();
   plan["terrain"] = terrain;
   for (auto& s : plan["samples"]) {
+    s["base_pos"][2] = s["base_pos"][2].get<double>() + dz;
     s["com_pos"][2] = s["com_pos"][2].get<double>() + dz;
     for (auto& f : s["foot_pos"]) f[2] = f[2].get<double>() + dz;
   }
@@ -88,8 +89,8 @@ void place_start_pose(dlc::sim::MujocoRobot& robot, double dx, double dy, double
   std::array<double, 3> pos{}, rpy{};
   dlc::robot::Joints q{};
   for (int k = 0; k < 3; ++k) {
-    pos[k] = s0["com_pos"][k].get<double>();
-    rpy[k] = s0["com_rpy"][k].get<double>();
+    pos[k] = s0["base_pos"][k].get<double>();
+    rpy[k] = s0["base_rpy"][k].get<double>();
   }
   for (int i = 0; i < 12; ++i) q[i] = s0["q"][i].get<double>();
   pos[0] += dx;
@@ -294,7 +295,7 @@ TEST_CASE("a jump from raised ground stands on ground_start and lands on it", "[
   INFO(r.verdict);
   CHECK(r.landed);
   REQUIRE_FALSE(r.trajectory.empty());
-  const double start_z = vertical_plan()["samples"][0]["com_pos"][2].get<double>() + 0.2;
+  const double start_z = vertical_plan()["samples"][0]["base_pos"][2].get<double>() + 0.2;
   CHECK(r.trajectory.front().base_pos[2] == Approx(start_z).margin(0.005));
   // Standing still until the push: the robot rests on the raised floor, it does not drop.
   for (const auto& p : r.trajectory)

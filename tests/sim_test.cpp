@@ -46,7 +46,7 @@ TEST_CASE("the simulator refuses a missing, truncated or foreign plan file as ba
   std::ofstream(truncated) << "{\"schema\": \"dlc.plan/1\", \"samples\": [";
   CHECK_THROWS_AS(dlc::sim::run_plan_file(truncated, {}), dlc::sim::BadPlanFile);
   const std::string foreign = (dir / "foreign.json").string();
-  std::ofstream(foreign) << "{\"schema\": \"dlc.plan/2\"}";
+  std::ofstream(foreign) << "{\"schema\": \"dlc.plan/3\"}";
   CHECK_THROWS_WITH(dlc::sim::run_plan_file(foreign, {}), Catch::Contains("dlc.plan/1"));
 }
 #endif

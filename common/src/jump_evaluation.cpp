@@ -90,11 +90,18 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
   const double touchdown_rate = std::abs(setup.plane.axis().dot(td.trunk.omega));
   if (touchdown_rate > max_touchdown_pitch_rate)
     v[4] += (touchdown_rate - max_touchdown_pitch_rate) / max_touchdown_pitch_rate;
+  // The legs' swing also turns the trunk off the plane axis (a side-flip's or a spin's legs carry
+  // momentum across it): the trunk must still touch down within kMaxOffAxis of the target.
   const PlanarState& target = setup.target_plane;
   const Eigen::Matrix3d R_target = setup.plane.rotation(target.theta);
-  const Eigen::AngleAxisd off(R_target.transpose() * td.trunk.R);
-  ev.touchdown_attitude_error = std::abs(off.angle());
+  const Eigen::AngleAxisd error(R_target.transpose() * td.trunk.R);
+  const Eigen::Vector3d turn = error.angle() * error.axis();  // trunk frame at the target
+  const Eigen::Vector3d a = setup.plane.axis();
+  ev.touchdown_attitude_error = (turn - turn.dot(a) * a).norm();
   ev.touchdown_axis_error = td.theta - target.theta;
+  constexpr double kMaxOffAxis = 0.15;  // rad
+  if (ev.touchdown_attitude_error > kMaxOffAxis)
+    v[4] += (ev.touchdown_attitude_error - kMaxOffAxis) / kMaxOffAxis;
   return ev;
 }
 

@@ -101,7 +101,8 @@ PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
 
 JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
                                const JumpProfile& profile, const LandingPose& landing,
-                               std::array<bool, kLegs> mask, double dt)
+                               std::array<bool, kLegs> mask, double dt,
+                               const JumpKinematics* same_phase1)
     : model_(model), setup_(setup), profile_(profile), landing_(landing), mask_(mask) {
   feet_centroid_.setZero();
   for (const Eigen::Vector3d& f : setup_.feet) feet_centroid_ += f / kLegs;
@@ -120,7 +121,19 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
   // so do the forces): two legs carry the whole robot's recovery.
   sagittal_mirror_ = setup_.mirror_mask() == std::array<bool, kLegs>{true, false, true, false};
   for (int leg = 0; leg < kLegs; ++leg) swing_[leg].q_land = landing_.q[leg];
-  integrate(dt);
+  if (same_phase1 && same_phase1->phase1_complete_) {
+    // The first phase depends only on the waypoints: take it over, with the legs that lift off
+    // at its end.
+    nodes_[0] = same_phase1->nodes_[0];
+    h_correction_[0] = same_phase1->h_correction_[0];
+    after_phase1_ = same_phase1->after_phase1_;
+    phase1_complete_ = true;
+    for (int leg = 0; leg < kLegs; ++leg)
+      if (in_contact(0, leg) && !in_contact(1, leg)) swing_[leg] = same_phase1->swing_[leg];
+    integrate(dt, 1);
+    return;
+  }
+  integrate(dt, 0);
 }
 
 Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
@@ -207,7 +220,7 @@ std::array<Eigen::Vector3d, kLegs> JumpKinematics::forces(int phase, double tau)
 }
 
 bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double theta,
-                           const Eigen::Vector3d& h_correction, const Eigen::Vector3d& trunk_guess,
+                           const Eigen::Vector3d& h_correction, const Eigen::Vector3d& offset_guess,
                            RobotState* out) const {
   RobotState& s = *out;
   s.t = t;
@@ -234,7 +247,7 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
   }
   in.R = R;
   in.sagittal_mirror = sagittal_mirror_;
-  in.trunk_guess = trunk_guess;
+  in.trunk_guess = in.com - offset_guess;
   for (int leg = 0; leg < kLegs; ++leg) {
     in.stance[leg] = in_contact(phase, leg);
     if (in.stance[leg])
@@ -249,6 +262,7 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
   }
   s.trunk = r.trunk;
   s.theta = theta;
+  s.axis_inertia = a.dot(r.locked_inertia * a);
   s.com_world = in.com;
   s.com_vel_world = in.com_vel;
   s.h = in.h;
@@ -271,27 +285,36 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
   return true;
 }
 
-void JumpKinematics::integrate(double dt) {
+void JumpKinematics::integrate(double dt, int first_phase) {
   const double durations[3] = {profile_.t1, profile_.t2 - profile_.t1, profile_.t3 - profile_.t2};
   const double starts[3] = {0.0, profile_.t1, profile_.t2};
   const Eigen::Vector3d a = setup_.plane.axis();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  double theta = 0;
-  Eigen::Vector3d guess = setup_.plane.to_world(setup_.start.x, setup_.start.z);
-  Eigen::Vector3d h_corr = Eigen::Vector3d::Zero(), residual_prev = Eigen::Vector3d::Zero();
+  Integrator st = first_phase == 0 ? Integrator{} : after_phase1_;
+  if (first_phase == 0) st.guess = setup_.stand_com_offset;  // the trunk level at the start
+  Eigen::Matrix3d& R = st.R;
+  double& theta = st.theta;
+  Eigen::Vector3d& guess = st.guess;
+  Eigen::Vector3d &h_corr = st.h_corr, &residual_prev = st.residual_prev;
   // Adams–Bashforth 2 on SO(3): the step's rotation vector from the last two angular velocities
   // (at a phase boundary the two phases' nodes share a time; the later one's ω counts).
-  Eigen::Vector3d w_last = Eigen::Vector3d::Zero(), w_before = Eigen::Vector3d::Zero();
-  double t_last = 0, t_before = 0;
-  bool have_last = false, have_before = false;
-  for (int p = 0; p < 3; ++p) {
+  Eigen::Vector3d &w_last = st.w_last, &w_before = st.w_before;
+  double &t_last = st.t_last, &t_before = st.t_before;
+  bool &have_last = st.have_last, &have_before = st.have_before;
+  for (int p = first_phase; p < 3; ++p) {
     const double T = durations[p];
-    const int n = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+    // Nodes on the jump's global grid k·dt (so a plan sampled every dt is sampled at the nodes),
+    // plus the phase's start and end.
+    std::vector<double> times{starts[p]};
+    for (long k = static_cast<long>(std::floor(starts[p] / dt + 1e-9)) + 1;
+         k * dt < starts[p] + T - 1e-9; ++k)
+      times.push_back(k * dt);
+    times.push_back(starts[p] + T);
+    const int n = static_cast<int>(times.size()) - 1;
     nodes_[p].clear();
-    nodes_[p].reserve(static_cast<std::size_t>(n) + 1);
+    nodes_[p].reserve(times.size());
     h_correction_[p].clear();
     for (int k = 0; k <= n; ++k) {
-      const double t = starts[p] + std::min(T, k * dt);
+      const double t = times[k];
       const double step = have_last ? t - t_last : 0.0;
       if (step > 0) {
         Eigen::Vector3d w = w_last;
@@ -322,7 +345,9 @@ void JumpKinematics::integrate(double dt) {
         reach_excess_ = s.trunk.pos.x();
         return;
       }
-      guess = s.trunk.pos + (k < n ? std::min(dt, T - k * dt) : 0.0) * s.trunk.vel;
+      // The CoM's offset from the trunk, carried on to the next node at its rate.
+      guess = (s.com_world - s.trunk.pos) +
+              (k < n ? times[k + 1] - t : 0.0) * (s.com_vel_world - s.trunk.vel);
       if (have_last && step > 0) {
         w_before = w_last;
         t_before = t_last;
@@ -335,6 +360,10 @@ void JumpKinematics::integrate(double dt) {
       h_correction_[p].push_back(h_corr);
     }
     if (p == 2) break;
+    if (p == 0) {
+      after_phase1_ = st;
+      phase1_complete_ = true;
+    }
     // Legs that leave the ground at this phase's end start their swing from its last state.
     const RobotState& last = nodes_[p].back();
     for (int leg = 0; leg < kLegs; ++leg) {
@@ -359,11 +388,12 @@ RobotState JumpKinematics::at(double t, int phase) const {
   const int p = phase >= 0 ? phase : profile_.phase_at(t);
   const std::vector<RobotState>& nodes = nodes_[p];
   RobotState s;
-  if (!ok_ || nodes.empty()) return s;
+  if (nodes.empty()) return s;  // (a failed recovery keeps the nodes before the failure)
   // The node at or before t, and the orientation carried on from it with ω varying linearly.
   std::size_t k = 0;
-  while (k + 1 < nodes.size() && nodes[k + 1].t <= t) ++k;
-  if (k + 1 >= nodes.size() || nodes[k].t == t) return nodes[std::min(k, nodes.size() - 1)];
+  while (k + 1 < nodes.size() && nodes[k + 1].t <= t + 1e-12) ++k;
+  if (k + 1 >= nodes.size() || std::abs(nodes[k].t - t) < 1e-12)
+    return nodes[std::min(k, nodes.size() - 1)];
   const RobotState& n0 = nodes[k];
   const RobotState& n1 = nodes[k + 1];
   const double h = n1.t - n0.t, u = t - n0.t;
@@ -372,7 +402,9 @@ RobotState JumpKinematics::at(double t, int phase) const {
   const double theta = n0.theta + setup_.plane.axis().dot(turn);
   const Eigen::Vector3d h_corr =
       h_correction_[p][k] + (u / h) * (h_correction_[p][k + 1] - h_correction_[p][k]);
-  if (!solve(t, p, R, theta, h_corr, n0.trunk.pos + u * n0.trunk.vel, &s)) return n0;
+  const Eigen::Vector3d offset =
+      (n0.com_world - n0.trunk.pos) + u * (n0.com_vel_world - n0.trunk.vel);
+  if (!solve(t, p, R, theta, h_corr, offset, &s)) return n0;
   return s;
 }
 
@@ -402,16 +434,23 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
   const double target = setup.target_plane.theta;
   double prev_rate = 0, prev_error = 0;
   constexpr int kMaxIterations = 8;
+  std::unique_ptr<JumpKinematics> previous;
   for (int it = 0; it < kMaxIterations; ++it) {
     out->kinematics = std::make_unique<JumpKinematics>(model, setup, out->profile, out->landing,
-                                                       legs_mask, dt);
+                                                       legs_mask, dt, previous.get());
     out->attitude_iterations = it + 1;
     if (!out->kinematics->ok()) return {};  // the evaluation grades how far the trunk got
     const double error = out->kinematics->touchdown().theta - target;
     if (std::abs(error) < tolerance) return {};
     const double rate = out->profile.takeoff.omega;
-    const double T3 = out->profile.t3 - out->profile.t2;
-    double next = rate - error / T3;  // first step: the trunk turns about as Θ does
+    // First step: in flight the trunk turns at (I_p Θ̇ − C)/A about a, so a change of the
+    // take-off rate turns it by ∫ I_p / A dt more by touchdown.
+    double gain = 0;
+    const std::vector<RobotState>& flight = out->kinematics->nodes(2);
+    for (std::size_t k = 1; k < flight.size(); ++k)
+      gain += 0.5 * (flight[k].t - flight[k - 1].t) * setup.inertia *
+              (1.0 / flight[k].axis_inertia + 1.0 / flight[k - 1].axis_inertia);
+    double next = rate - error / std::max(gain, 1e-3);
     if (it > 0 && std::abs(error - prev_error) > 1e-12)
       next = rate - error * (rate - prev_rate) / (error - prev_error);
     if (!std::isfinite(next)) return "attitude iteration diverged";
@@ -420,6 +459,7 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
     if (std::string e = build_jump_profile(model, motion, setup, w, com3, &out->profile, next);
         !e.empty())
       return e;
+    previous = std::move(out->kinematics);
   }
   return "attitude iteration did not converge";
 }

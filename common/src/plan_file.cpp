@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dlc/file_io.hpp"
+#include "dlc/whole_body.hpp"
 
 namespace dlc {
 namespace {
@@ -106,11 +107,14 @@ std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, 
   // sampled every dt.
   const JumpKinematics kin(model, plan.setup, p, plan.landing, {true, true, true, true},
                            plan.grid_dt);
-  if (!kin.ok()) return out;
-  const int n = static_cast<int>(std::floor(p.t3 / dt + 1e-9));
+  // A best-effort plan whose stance feet leave their legs' reach ends where the trunk does.
+  const double end = kin.ok() ? p.t3 : kin.failure_time() - plan.grid_dt;
+  const int n = static_cast<int>(std::floor(end / dt + 1e-9));
+  if (end < 0) return out;
   out.reserve(static_cast<std::size_t>(n) + 2);
   for (int k = 0; k <= n; ++k) out.push_back(make_sample(plan.setup.plane, kin.at(k * dt)));
-  if (p.t3 - n * dt > 1e-9) out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
+  if (kin.ok() && p.t3 - n * dt > 1e-9)
+    out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
   return out;
 }
 
@@ -203,7 +207,11 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
         {"inertia", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}}};
   }
   links["inertial"] = inertial;
+  std::array<Eigen::Vector3d, kLegs> stand;
+  stand.fill(model.stand_joints);
   j["robot"] = {{"mass", model.mass},
+                // The standing robot's composite inertia about its CoM (diagonal, trunk frame).
+                {"standing_inertia", vec(Eigen::Vector3d(locked_inertia(model, stand).diagonal()))},
                 {"mu", model.mu},
                 {"torque_limits", vec(model.torque_limit)},
                 {"velocity_limit", model.joint_speed_limit},

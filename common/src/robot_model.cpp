@@ -101,10 +101,10 @@ Eigen::Vector3d RobotModel::hip_location(int leg) const {
           hip_offset.z()};
 }
 
-LinkInertia RobotModel::link(LinkKind kind, int leg) const {
-  const LinkInertia& l = links[static_cast<int>(kind)];
-  if (kind == LinkKind::trunk || side_sign(leg) > 0) return l;
-  return mirror_y(l);
+const LinkInertia& RobotModel::link(LinkKind kind, int leg) const {
+  const int k = static_cast<int>(kind);
+  if (kind == LinkKind::trunk || side_sign(leg) > 0) return links[k];
+  return links_right[k];
 }
 
 double RobotModel::armature(int joint) const {
@@ -266,6 +266,7 @@ RobotModel load_robot_model(const std::string& path) {
     }
   }
   m.mass = m.links[0].mass + kLegs * (m.links[1].mass + m.links[2].mass + m.links[3].mass);
+  for (int k = 0; k < kLinkKinds; ++k) m.links_right[k] = mirror_y(m.links[k]);
   YAML::Node limits = child(root, "limits", path, "");
   m.torque_limit = vec3(limits, "torque", path, "limits.");
   m.joint_speed_limit = number(limits, "joint_speed", path, "limits.");

@@ -77,13 +77,32 @@ std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& m, int leg,
   return out;
 }
 
-LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
+LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const Eigen::Vector3d& q,
+                                    bool momentum, Eigen::Matrix3d* foot_jacobian) {
   const LegFrames f = leg_frames(m, leg, q);
   LegMomentumTerms t;
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
+  if (foot_jacobian) {
+    // The foot Jacobian from the same frames: each joint turns the foot about its axis.
+    const Eigen::Vector3d foot = f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3);
+    foot_jacobian->col(0) = ex.cross(foot - f.O[0]);
+    foot_jacobian->col(1) = f.hinge.cross(foot - f.O[1]);
+    foot_jacobian->col(2) = f.hinge.cross(foot - f.O[2]);
+  }
   for (int k = 0; k < 3; ++k) {
-    const LinkInertia link = m.link(kLegLinks[k], leg);
+    const LinkInertia& link = m.link(kLegLinks[k], leg);
     const Eigen::Vector3d r = f.O[k] + f.R[k] * link.com;
+    if (!momentum) {
+      // The CoM and its Jacobian only (the position solve's Newton steps).
+      Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+      J.col(0) = ex.cross(r - f.O[0]);
+      if (k >= 1) J.col(1) = f.hinge.cross(r - f.O[1]);
+      if (k == 2) J.col(2) = f.hinge.cross(r - f.O[2]);
+      t.mass += link.mass;
+      t.first_moment += link.mass * r;
+      t.G += link.mass * J;
+      continue;
+    }
     const Eigen::Matrix3d I = f.R[k] * link.inertia * f.R[k].transpose();
     // CoM velocity J q̇ and link spin W q̇ relative to the trunk.
     Eigen::Matrix3d J = Eigen::Matrix3d::Zero(), W = Eigen::Matrix3d::Zero();
@@ -107,14 +126,17 @@ LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const Eigen::V
 }
 
 LegMomentumTerms mirrored(const LegMomentumTerms& t) {
-  // Positions and velocities reflect (M x); angular momentum is a pseudo-vector (−M L).
-  const Eigen::Matrix3d& M = mirror_matrix();
-  LegMomentumTerms o;
-  o.mass = t.mass;
-  o.first_moment = M * t.first_moment;
-  o.origin_inertia = M * t.origin_inertia * M;
-  o.G = M * t.G;
-  o.K = -M * t.K;
+  // Positions and velocities reflect (M x, M = diag(1, −1, 1)); angular momentum is a
+  // pseudo-vector (−M L). Written out as sign changes.
+  LegMomentumTerms o = t;
+  o.first_moment.y() = -t.first_moment.y();
+  o.origin_inertia(0, 1) = -t.origin_inertia(0, 1);
+  o.origin_inertia(1, 0) = -t.origin_inertia(1, 0);
+  o.origin_inertia(1, 2) = -t.origin_inertia(1, 2);
+  o.origin_inertia(2, 1) = -t.origin_inertia(2, 1);
+  o.G.row(1) = -t.G.row(1);
+  o.K.row(0) = -t.K.row(0);
+  o.K.row(2) = -t.K.row(2);
   return o;
 }
 
@@ -191,8 +213,9 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   std::array<Eigen::Vector3d, kLegs> foot_body;  // stance foot from the trunk origin
   Totals s;
   Eigen::Vector3d rho = Eigen::Vector3d::Zero();
-  auto pair_terms = [&](int leg, const Eigen::Vector3d& q) {
-    LegMomentumTerms t = leg_momentum_terms(m, leg, q);
+  auto pair_terms = [&](int leg, const Eigen::Vector3d& q, bool momentum,
+                        Eigen::Matrix3d* J = nullptr) {
+    LegMomentumTerms t = leg_momentum_terms(m, leg, q, momentum, J);
     if (in.sagittal_mirror) {
       const LegMomentumTerms o = mirrored(t);
       t.mass += o.mass;
@@ -204,27 +227,39 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
     return t;
   };
 
-  // ---- Position: b with b + R ρ(q(b)) = c, the stance legs' q from IK at b.
+  // ---- Position: b with b + R ρ(q(b)) = c, the stance legs' q from IK at b. Newton steps; the
+  // last, tiny one moves the stance joints along their Jacobians instead of another IK (exact to
+  // second order in a step below 1e-6 m).
+  // The swing legs' joints are given: their terms are computed once, in full.
+  Totals swing = trunk_totals(m);
+  bool any_stance = false;
+  for (int i = 0; i < n_legs; ++i) {
+    const int leg = leg_of(i);
+    if (in.stance[leg]) {
+      any_stance = true;
+      continue;
+    }
+    terms[leg] = pair_terms(leg, out.q[leg], true);
+    add(&swing, terms[leg]);
+  }
   Eigen::Vector3d b = in.trunk_guess;
+  if (!any_stance) b = in.com - R * (swing.first_moment / swing.mass);  // in the air: exact
   constexpr int kMaxNewton = 12;
-  bool converged = false;
-  for (int it = 0; it < kMaxNewton; ++it) {
-    s = trunk_totals(m);
+  bool converged = !any_stance;
+  for (int it = 0; it < kMaxNewton && !converged; ++it) {
+    s = swing;
     Eigen::Matrix3d N_sum = Eigen::Matrix3d::Zero();
     for (int i = 0; i < n_legs; ++i) {
       const int leg = leg_of(i);
-      if (in.stance[leg]) {
-        const Eigen::Vector3d rel = R.transpose() * (in.feet[leg] - b) - m.hip_location(leg);
-        const IkResult ik = inverse_kinematics(m, leg, rel);
-        if (!ik.reachable) {
-          out.ik_excess = ik.excess;
-          return out;
-        }
-        out.q[leg] = ik.q;
-        foot_body[leg] = rel + m.hip_location(leg);
-        leg_points_and_jacobian(m, leg, ik.q, &out.J[leg]);
+      if (!in.stance[leg]) continue;
+      const Eigen::Vector3d rel = R.transpose() * (in.feet[leg] - b) - m.hip_location(leg);
+      const IkResult ik = inverse_kinematics(m, leg, rel);
+      if (!ik.reachable) {
+        out.ik_excess = ik.excess;
+        return out;
       }
-      terms[leg] = pair_terms(leg, out.q[leg]);
+      out.q[leg] = ik.q;
+      terms[leg] = pair_terms(leg, out.q[leg], false, &out.J[leg]);
       add(&s, terms[leg]);
     }
     rho = s.first_moment / s.mass;
@@ -238,9 +273,30 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
       if (in.stance[leg]) N_sum += terms[leg].G * out.J[leg].inverse() / s.mass;
     }
     // d(b + R ρ)/db = R (1 − Σ N) Rᵀ: a stance leg's CoM follows its hip only in part.
-    b -= R * (Eigen::Matrix3d::Identity() - N_sum).inverse() * (R.transpose() * r);
+    const Eigen::Vector3d step =
+        -(R * ((Eigen::Matrix3d::Identity() - N_sum).inverse() * (R.transpose() * r)));
+    b += step;
+    if (step.norm() < 1e-6) {
+      for (int i = 0; i < n_legs; ++i) {
+        const int leg = leg_of(i);
+        if (!in.stance[leg]) continue;
+        out.q[leg] -= out.J[leg].inverse() * (R.transpose() * step);
+      }
+      converged = true;
+      break;
+    }
   }
   if (!converged) return out;
+  // The stance legs' momentum terms at the solution.
+  s = swing;
+  for (int i = 0; i < n_legs; ++i) {
+    const int leg = leg_of(i);
+    if (!in.stance[leg]) continue;
+    foot_body[leg] = R.transpose() * (in.feet[leg] - b);
+    terms[leg] = pair_terms(leg, out.q[leg], true, &out.J[leg]);
+    add(&s, terms[leg]);
+  }
+  rho = s.first_moment / s.mass;
 
   // ---- Velocity: v and ω_b from ċ and h (linear, see the header).
   const Eigen::Vector3d cdot_b = R.transpose() * in.com_vel, h_b = R.transpose() * in.h;
@@ -298,6 +354,7 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   out.trunk.R = R;
   out.trunk.vel = R * v_b;
   out.trunk.omega = R * w_b;
+  out.locked_inertia = R * A * R.transpose();
   out.ok = true;
   return out;
 }

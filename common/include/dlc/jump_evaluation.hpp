@@ -24,8 +24,8 @@ struct Evaluation {
   std::string failure;                                // why the transformation failed
   std::array<double, kConstraintGroups> violation{};  // index g-1 for group g
   double energy = 0;                                  // ζ = ∫ Σ|τ q̇| dt over stance (J)
-  // The trunk's attitude at touchdown against the target: the angle of the rotation between them
-  // (rad), and its part about the plane axis.
+  // The trunk's attitude at touchdown against the target: the turn off the plane axis (rad; group
+  // 5 allows 0.15) and the error about it (the attitude iteration's tolerance).
   double touchdown_attitude_error = 0, touchdown_axis_error = 0;
   double tolerance = 1e-9;
 

@@ -50,6 +50,7 @@ struct RobotState {
   double theta = 0;    // the trunk's angle about the plane axis, unwrapped (∫ a·ω dt)
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero(), com_vel_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d h = Eigen::Vector3d::Zero();  // angular momentum about the CoM, world
+  double axis_inertia = 0;  // the locked inertia about the plane axis through the CoM
   std::array<LegState, kLegs> legs;
 };
 
@@ -72,9 +73,11 @@ class JumpKinematics {
   // legs_mask selects which legs get forces, torques and joint points (the fitness uses one leg
   // per mirrored pair); the trunk recovery always accounts for all four. dt: the grid step of
   // each phase (nodes at k·dt from its start and at its end).
+  // same_phase1: kinematics of a profile with the same first phase (the attitude iteration
+  // changes only the push), whose first-phase nodes are taken over instead of recomputed.
   JumpKinematics(const RobotModel& model, const JumpSetup& setup, const JumpProfile& profile,
                  const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1},
-                 double dt = 0.002);
+                 double dt = 0.002, const JumpKinematics* same_phase1 = nullptr);
   // False when a stance foot leaves its leg's reach: the grid stops there.
   bool ok() const { return ok_; }
   double failure_time() const { return failure_time_; }
@@ -88,13 +91,23 @@ class JumpKinematics {
   Eigen::Vector3d stance_foot(int leg) const;  // world position of a leg's stance foot
 
  private:
-  void integrate(double dt);
+  // The integrator's state, kept at the end of the first phase for reuse.
+  struct Integrator {
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    double theta = 0;
+    Eigen::Vector3d guess = Eigen::Vector3d::Zero();  // the CoM's offset from the trunk, world
+    Eigen::Vector3d h_corr = Eigen::Vector3d::Zero(), residual_prev = Eigen::Vector3d::Zero();
+    Eigen::Vector3d w_last = Eigen::Vector3d::Zero(), w_before = Eigen::Vector3d::Zero();
+    double t_last = 0, t_before = 0;
+    bool have_last = false, have_before = false;
+  };
+  void integrate(double dt, int first_phase);
   bool in_contact(int phase, int leg) const;
   // The planned foot forces of a stance phase at local time tau (world).
   std::array<Eigen::Vector3d, kLegs> forces(int phase, double tau) const;
   // Planned quantities and the trunk recovered at one instant, with the orientation R.
   bool solve(double t, int phase, const Eigen::Matrix3d& R, double theta,
-             const Eigen::Vector3d& h_correction, const Eigen::Vector3d& trunk_guess,
+             const Eigen::Vector3d& h_correction, const Eigen::Vector3d& offset_guess,
              RobotState* out) const;
   // Turned plane (JumpSetup::turned): per stance foot the internal force (the forces sum to zero)
   // that, added to the feet's shares of their pairs' forces, makes the total moment about the
@@ -116,6 +129,8 @@ class JumpKinematics {
   std::array<std::vector<Eigen::Vector3d>, 3> h_correction_;
   bool ok_ = true;
   double failure_time_ = 0, reach_excess_ = 0;
+  Integrator after_phase1_;
+  bool phase1_complete_ = false;
   Eigen::Vector3d feet_centroid_;  // yaw spin: tangential forces turn about it
   double feet_spread_ = 1;         // Σ |p_i − c̄|² over the stance feet (horizontal)
   // Inverse of Σ (|ρ_i|² 1 − ρ_i ρ_iᵀ), ρ_i = p_i − c̄: the four-foot forces μ × ρ_i (zero sum)

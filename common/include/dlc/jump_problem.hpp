@@ -16,7 +16,7 @@ struct JumpProblemOptions {
   // Candidates are first screened on a coarse grid with tightened limits; only those that pass
   // are checked on the fine grid with the real limits, so a reported "feasible" always means the
   // fine grid. Coarser screening is faster; a larger margin makes fewer fine checks fail.
-  double screen_dt = 0.01;
+  double screen_dt = 0.02;
   double screen_margin = 0.03;
   double final_dt = 0.002;
   // The trunk's angle about the plane axis at touchdown is iterated to the target within these

@@ -59,6 +59,7 @@ struct RobotModel {
   // The links as the dynamics see them: each published link with the rotors it carries (the
   // trunk with all four abad rotors), left legs, index LinkKind. Their masses sum to `mass`.
   std::array<LinkInertia, kLinkKinds> links{};
+  std::array<LinkInertia, kLinkKinds> links_right{};  // the same mirrored to the right legs
   Eigen::Vector3d torque_limit = Eigen::Vector3d::Zero();
   double joint_speed_limit = 0;
   Eigen::Vector3d joint_min = Eigen::Vector3d::Zero();
@@ -72,7 +73,7 @@ struct RobotModel {
   Eigen::Vector3d hip_location(int leg) const;
   // A leg's link (or the trunk, leg ignored) in its own frame: the left-leg data, mirrored in y
   // for the right legs.
-  LinkInertia link(LinkKind kind, int leg) const;
+  const LinkInertia& link(LinkKind kind, int leg) const;
   // Joint armature of a joint (0 abad, 1 hip, 2 knee): rotor spin inertia × gear ratio².
   double armature(int joint) const;
   // 64-bit FNV-1a over every parameter, printed with fixed precision; hex string.

@@ -28,7 +28,11 @@ struct LegMomentumTerms {
 // The link CoMs of a leg (abad, thigh, shank), trunk frame.
 std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& model, int leg,
                                              const Eigen::Vector3d& q);
-LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const Eigen::Vector3d& q);
+// momentum = false: mass, first moment and G only (cheaper; what a position solve needs).
+// foot_jacobian, when given, receives d foot / d q from the same frames.
+LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const Eigen::Vector3d& q,
+                                    bool momentum = true,
+                                    Eigen::Matrix3d* foot_jacobian = nullptr);
 // The same for the leg's mirror image in the trunk's x–z plane moving with the same q (the other
 // leg of a sagittal pair).
 LegMomentumTerms mirrored(const LegMomentumTerms& t);
@@ -72,6 +76,7 @@ struct RecoveryResult {
   TrunkState trunk;
   std::array<Eigen::Vector3d, kLegs> q{}, qd{};
   std::array<Eigen::Matrix3d, kLegs> J{};  // foot Jacobians (stance legs)
+  Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
 };
 RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
 
