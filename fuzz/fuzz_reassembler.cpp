@@ -73,7 +73,7 @@ class Run {
     ValidMessage& m = messages_[k];
     dlc::protocol::Datagram d;
     d.header.type = kValidType;
-    d.header.sender_id = dlc_fuzz::kValidSender;
+    d.header.session = dlc_fuzz::kValidSender;
     d.header.request_id = m.request_id;
     d.header.chunk_index = static_cast<std::uint16_t>(index);
     d.header.chunk_count = static_cast<std::uint16_t>(m.chunks.size());
@@ -85,7 +85,7 @@ class Run {
       if (done) {
         DLC_FUZZ_CHECK(done->bytes == m.bytes,
                        "a valid message was reassembled into different bytes");
-        DLC_FUZZ_CHECK(done->sender_id == dlc_fuzz::kValidSender && done->type == kValidType &&
+        DLC_FUZZ_CHECK(done->session == dlc_fuzz::kValidSender && done->type == kValidType &&
                            done->request_id == m.request_id,
                        "a reassembled message carries another key");
       }
@@ -122,10 +122,10 @@ class Run {
 
   void deliver_junk(dlc_fuzz::FuzzInput& in) {
     dlc::protocol::Datagram d;
-    d.header.sender_id = 1 + in.u8() % 4;
+    d.header.session = 1 + in.u8() % 4;
     d.header.type = static_cast<MessageType>(in.u8());
     d.header.request_id = in.u64();
-    if (d.header.sender_id == dlc_fuzz::kValidSender) d.header.request_id |= 0x100;
+    if (d.header.session == dlc_fuzz::kValidSender) d.header.request_id |= 0x100;
     d.header.chunk_index = in.u16();
     d.header.chunk_count = in.u16();
     d.payload = in.blob();
@@ -133,9 +133,8 @@ class Run {
     {
       const auto done = reassembler_.add(d, now_, drops_);
       if (done) {
-        DLC_FUZZ_CHECK(
-            done->request_id == d.header.request_id && done->sender_id == d.header.sender_id,
-            "a junk chunk completed a message of another key");
+        DLC_FUZZ_CHECK(done->request_id == d.header.request_id && done->session == d.header.session,
+                       "a junk chunk completed a message of another key");
         DLC_FUZZ_CHECK(
             done->bytes.size() <= std::size_t{d.header.chunk_count} * options_.max_chunk_payload,
             "a reassembled message is longer than its chunks can carry");
@@ -184,7 +183,7 @@ class Run {
   }
   void check_missing(const ValidMessage& m) {
     if (m.chunks.size() == 1) return;
-    const auto missing = reassembler_.missing(dlc_fuzz::kValidSender, kValidType, m.request_id);
+    const auto missing = reassembler_.missing(0, dlc_fuzz::kValidSender, kValidType, m.request_id);
     std::size_t expected = 0;
     if (m.partial) {
       for (std::size_t i = 0, j = 0; i < m.chunks.size(); ++i) {
@@ -196,7 +195,7 @@ class Run {
       }
     }
     DLC_FUZZ_CHECK(missing.size() == expected, "missing() lists chunks that arrived");
-    DLC_FUZZ_CHECK(reassembler_.received(dlc_fuzz::kValidSender, kValidType, m.request_id) ==
+    DLC_FUZZ_CHECK(reassembler_.received(0, dlc_fuzz::kValidSender, kValidType, m.request_id) ==
                        (m.partial ? m.held_count : 0),
                    "received() differs from the chunks the model holds");
   }

@@ -31,7 +31,7 @@ TEST_CASE("reassembler: chunk slots count against the byte bound", "[protocol]")
   for (std::uint64_t id = 1; id <= 64; ++id) {
     Datagram d;
     d.header.type = MessageType::plan_request;
-    d.header.sender_id = 7;
+    d.header.session = 7;
     d.header.request_id = id;
     d.header.chunk_index = 0;
     d.header.chunk_count = 65535;
@@ -52,7 +52,7 @@ TEST_CASE("reassembler: chunk slots count against the byte bound", "[protocol]")
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     Datagram d;
     d.header.type = MessageType::plan_response;
-    d.header.sender_id = 8;
+    d.header.session = 8;
     d.header.request_id = 1;
     d.header.chunk_index = static_cast<std::uint16_t>(i);
     d.header.chunk_count = static_cast<std::uint16_t>(chunks.size());

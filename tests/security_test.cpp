@@ -77,7 +77,7 @@ TEST_CASE("security: unauthenticated datagrams are dropped, counted and never an
           "[security][udp]") {
   dlc_test::LoopbackServer s(dlc_test::loopback_config(), quick_answer);
   // What an eavesdropper captured: a victim's status and plan requests, accepted by the server.
-  dlc::protocol::Sealer victim(dlc_test::key_a(), dlc::protocol::random_sender_id());
+  dlc::protocol::Sealer victim(dlc_test::key_a());
   dlc::v1::PlanRequest plan = dlc_test::vertical_jump_request();
   plan.set_request_id(0x5eed);
   const std::string plan_bytes = plan.SerializeAsString();
@@ -101,7 +101,8 @@ TEST_CASE("security: unauthenticated datagrams are dropped, counted and never an
   SECTION("wrong key") {
     const auto a = dlc::security::wrong_key({plan_bytes.begin(), plan_bytes.end()}, 1);
     const auto after = run_attack(s.server, a, &before);
-    CHECK(delta(before, after, DropReason::bad_tag) == a.datagrams.size());
+    // A guessed key has another key id: refused before any decryption is tried.
+    CHECK(delta(before, after, DropReason::unknown_key) == a.datagrams.size());
   }
   SECTION("one flipped bit, at every position") {
     const auto a = dlc::security::flipped_bits(captured);
@@ -116,10 +117,13 @@ TEST_CASE("security: unauthenticated datagrams are dropped, counted and never an
     CHECK(delta(before, after, DropReason::replay) == a.datagrams.size());
     CHECK(s.server.metrics().solves == 1);
   }
-  SECTION("spoofed sender id") {
-    const auto a = dlc::security::spoofed_sender(captured, victim.sender_id(), 2);
+  SECTION("spoofed sender") {
+    const auto a = dlc::security::spoofed_sender(captured, victim.session(), 2);
     const auto after = run_attack(s.server, a, &before);
-    CHECK(delta(before, after, DropReason::bad_tag) == a.datagrams.size());
+    CHECK(delta(before, after, DropReason::bad_tag) +
+              delta(before, after, DropReason::unknown_key) ==
+          a.datagrams.size());
+    CHECK(delta(before, after, DropReason::unknown_key) == captured.size());
     // The forgeries under the victim's id far ahead did not move its replay window: its next
     // authentic datagram is still accepted.
     dlc::security::AttackSocket victim_socket("127.0.0.1", s.server.port());

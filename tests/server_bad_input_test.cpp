@@ -81,7 +81,7 @@ class RawClient {
   explicit RawClient(std::uint16_t port)
       : socket_(io_, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0)),
         server_(boost::asio::ip::make_address("127.0.0.1"), port),
-        sealer_(bad_input_key(), dlc::protocol::random_sender_id()),
+        sealer_(bad_input_key()),
         opener_(bad_input_key()) {
     socket_.non_blocking(true);
   }
@@ -99,7 +99,7 @@ class RawClient {
     std::vector<std::uint8_t> buf(65536);
     const auto end = Clock::now() + timeout;
     auto last_chunk = Clock::now();
-    std::optional<std::uint32_t> server_sender;
+    std::optional<std::uint64_t> server_sender;
     while (Clock::now() < end) {
       udp::endpoint from;
       boost::system::error_code ec;
@@ -108,7 +108,7 @@ class RawClient {
         if (server_sender && Clock::now() - last_chunk > std::chrono::milliseconds(50)) {
           dlc::v1::ChunkAck ack;
           ack.set_request_id(request_id);
-          for (const auto i : reassembler.missing(*server_sender, type, request_id))
+          for (const auto i : reassembler.missing(0, *server_sender, type, request_id))
             ack.add_missing(i);
           send(MessageType::chunk_ack, request_id, ack.SerializeAsString());
           last_chunk = Clock::now();
@@ -118,7 +118,7 @@ class RawClient {
       }
       const auto d = opener_.open(buf.data(), n, drops);
       if (!d || d->header.type != type || d->header.request_id != request_id) continue;
-      server_sender = d->header.sender_id;
+      server_sender = d->header.session;
       last_chunk = Clock::now();
       if (auto m = reassembler.add(*d, Clock::now(), drops)) return m->bytes;
     }
@@ -352,20 +352,39 @@ TEST_CASE("bad input: authentic datagrams whose bytes are no message are counted
   expect_served(client);
 }
 
-TEST_CASE("bad input: a huge request (10 000 obstacles, hundreds of chunks) is answered",
-          "[server][udp][bad_input]") {
+TEST_CASE("bad input: a huge request (10 000 obstacles, hundreds of chunks) is refused unsolved",
+          "[server][udp][bad_input][network]") {
   BadInputServer s;
   auto client = client_of(s);
   dlc::v1::PlanRequest r = good_request();
   for (int i = 0; i < 10000; ++i) {
     auto* o = r.mutable_terrain()->add_obstacles();
     o->set_u_min(-10 - i);
-    o->set_u_max(i == 9999 ? -11 - i : -9.5 - i);  // the last one is an empty interval
+    o->set_u_max(-9.5 - i);
     o->set_z_min(0);
     o->set_z_max(1);
   }
-  REQUIRE(r.ByteSizeLong() > 200 * 1332);  // more than 200 chunks
-  expect_refused(client, r, "obstacle 9999");
+  REQUIRE(r.ByteSizeLong() > 200 * 1332);  // more than 200 chunks, above the 64 KiB bound
+  {
+    dlc::client::ClientOptions o;
+    o.port = s.server.port();
+    o.key = bad_input_key();
+    o.timeout = std::chrono::milliseconds(600);
+    dlc::client::PlanClient quick(o);
+    const auto ex = quick.plan(r);
+    CHECK_FALSE(ex.complete);  // its first chunk names more chunks than a request may have
+  }
+  CHECK(s.server.metrics().drops.get(dlc::protocol::DropReason::request_too_large) > 0);
+  CHECK(s.server.metrics().requests == 0);
+  // Within the byte bound, more than 64 obstacles: refused before planning, naming the bound.
+  r.mutable_terrain()->mutable_obstacles()->DeleteSubrange(65, 10000 - 65);
+  REQUIRE(r.ByteSizeLong() < (64u << 10));
+  expect_refused(client, r, "at most 64 are planned around");
+  CHECK(s.server.metrics().solves == 0);
+  r.mutable_terrain()->mutable_obstacles()->DeleteSubrange(64, 1);
+  const auto ok = client.plan(r);
+  REQUIRE(ok.complete);
+  CHECK(ok.response.status() != dlc::v1::STATUS_BAD_REQUEST);
   expect_served(client);
 }
 

@@ -170,7 +170,8 @@ TEST_CASE("loopback: a client with the wrong key gets no answer and the drop is 
   dlc::client::PlanClient friendly(client_options(s.server.port(), key_a()));
   const auto st = friendly.status();
   REQUIRE(st.complete);
-  CHECK(st.response.drops().at("bad_tag") == static_cast<std::uint64_t>(ex.attempts));
+  // A key the server does not hold has a key id it does not know.
+  CHECK(st.response.drops().at("unknown_key") == static_cast<std::uint64_t>(ex.attempts));
   CHECK(st.response.solves() == 0);
 }
 

@@ -2,6 +2,7 @@
 // bounds and eviction, key files, and real UDP datagrams on loopback.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <boost/asio.hpp>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -47,8 +48,10 @@ std::string temp_dir(const std::string& name) {
 TEST_CASE("header encodes big-endian and round-trips", "[protocol]") {
   Header h;
   h.type = MessageType::plan_response;
-  h.sender_id = 0x01020304;
+  h.key_id = 0x01020304;
+  h.session = 0x0A0B0C0D0E0F1011ull;
   h.sequence = 0x1112131415161718ull;
+  h.timestamp_us = 0x6162636465666768ull;
   h.request_id = 0x2122232425262728ull;
   h.chunk_index = 0x3132;
   h.chunk_count = 0x4142;
@@ -59,20 +62,27 @@ TEST_CASE("header encodes big-endian and round-trips", "[protocol]") {
   CHECK(buf[1] == 'L');
   CHECK(buf[2] == 'C');
   CHECK(buf[3] == 'P');
-  CHECK(buf[4] == 1);
+  CHECK(buf[4] == 2);
   CHECK(buf[5] == 2);
   CHECK(buf[8] == 0x01);
   CHECK(buf[11] == 0x04);
-  CHECK(buf[12] == 0x11);
-  CHECK(buf[19] == 0x18);
-  CHECK(buf[20] == 0x21);
-  CHECK(buf[28] == 0x31);
-  CHECK(buf[30] == 0x41);
-  CHECK(buf[32] == 0x51);
+  CHECK(buf[12] == 0x0A);
+  CHECK(buf[19] == 0x11);
+  CHECK(buf[20] == 0x11);
+  CHECK(buf[27] == 0x18);
+  CHECK(buf[28] == 0x61);
+  CHECK(buf[35] == 0x68);
+  CHECK(buf[36] == 0x21);
+  CHECK(buf[44] == 0x31);
+  CHECK(buf[46] == 0x41);
+  CHECK(buf[48] == 0x51);
+  CHECK(buf[50] == 0);
   const Header d = decode_header(buf);
   CHECK(d.magic == kMagic);
   CHECK(d.type == h.type);
-  CHECK(d.sender_id == h.sender_id);
+  CHECK(d.key_id == h.key_id);
+  CHECK(d.session == h.session);
+  CHECK(d.timestamp_us == h.timestamp_us);
   CHECK(d.sequence == h.sequence);
   CHECK(d.request_id == h.request_id);
   CHECK(d.chunk_index == h.chunk_index);
@@ -91,7 +101,8 @@ TEST_CASE("a sealed datagram opens and every flipped bit is rejected", "[protoco
     const auto d = opener.open(dg.data(), dg.size(), drops);
     REQUIRE(d);
     CHECK(d->payload == "hello");
-    CHECK(d->header.sender_id == 42);
+    CHECK(d->header.session == 42);
+    CHECK(d->header.key_id == key_id(key));
     CHECK(d->header.request_id == 99);
     CHECK(drops.total() == 0);
   }
@@ -106,10 +117,20 @@ TEST_CASE("a sealed datagram opens and every flipped bit is rejected", "[protoco
       REQUIRE(drops.total() == 1);
     }
   }
-  // Wrong key: bad tag.
+  // The payload travels encrypted: "hello" is not in the datagram.
+  CHECK(std::search(dg.begin(), dg.end(), std::begin("hello"), std::end("hello") - 1) == dg.end());
+  // Another robot's key: its key id is not this one (unknown key); the same key id with another
+  // key (a forged header): bad tag.
   Opener other(test_key(2));
   DropCounters drops;
   CHECK_FALSE(other.open(dg.data(), dg.size(), drops));
+  CHECK(drops.get(DropReason::unknown_key) == 1);
+  Bytes forged = Sealer(test_key(2), 42).seal(MessageType::plan_request, 99, 0, 1, "hello");
+  Header fh = decode_header(forged.data());
+  fh.key_id = key_id(key);
+  encode_header(fh, forged.data());
+  Opener mine(key);
+  CHECK_FALSE(mine.open(forged.data(), forged.size(), drops));
   CHECK(drops.get(DropReason::bad_tag) == 1);
 }
 
@@ -134,7 +155,7 @@ TEST_CASE("malformed datagrams are counted by reason", "[protocol]") {
   CHECK_FALSE(opener.open(magic.data(), magic.size(), drops));
   CHECK(drops.get(DropReason::bad_magic) == 1);
   Bytes version = dg;
-  version[4] = 2;
+  version[4] = 1;
   CHECK_FALSE(opener.open(version.data(), version.size(), drops));
   CHECK(drops.get(DropReason::bad_version) == 1);
   Bytes type = dg;
@@ -214,7 +235,7 @@ TEST_CASE("chunker: sizes, limits and reassembly in any order", "[protocol]") {
       REQUIRE(d2);
       CHECK_FALSE(r.add(*d2, now, drops));
       CHECK(drops.get(DropReason::duplicate_chunk) == 1);
-      CHECK(r.missing(21, MessageType::plan_response, 77).size() == order.size() - k - 1);
+      CHECK(r.missing(0, 21, MessageType::plan_response, 77).size() == order.size() - k - 1);
       continue;
     }
     auto m = r.add(*d, now, drops);
@@ -257,7 +278,7 @@ TEST_CASE("reassembler: inconsistent chunk count, eviction and memory bounds", "
   auto chunk = [](std::uint64_t req, std::uint16_t idx, std::uint16_t count, std::size_t n) {
     Datagram d;
     d.header.type = MessageType::plan_response;
-    d.header.sender_id = 1;
+    d.header.session = 1;
     d.header.request_id = req;
     d.header.chunk_index = idx;
     d.header.chunk_count = count;
@@ -284,7 +305,7 @@ TEST_CASE("reassembler: inconsistent chunk count, eviction and memory bounds", "
   r.expire(t0 + std::chrono::milliseconds(150), drops);
   CHECK(drops.get(DropReason::evicted) == 1);
   CHECK(r.partial_messages() == 1);
-  CHECK(r.missing(1, MessageType::plan_response, 1) == std::vector<std::uint16_t>{2});
+  CHECK(r.missing(0, 1, MessageType::plan_response, 1) == std::vector<std::uint16_t>{2});
   // Eviction happens also when a new message needs room.
   CHECK_FALSE(r.add(chunk(4, 0, 2, 10), t0 + std::chrono::milliseconds(150), drops));
   CHECK_FALSE(r.add(chunk(5, 0, 2, 10), t0 + std::chrono::milliseconds(300), drops));
@@ -294,7 +315,7 @@ TEST_CASE("reassembler: inconsistent chunk count, eviction and memory bounds", "
   CHECK(m->bytes.size() == 20);
   // A chunk_count that would exceed the message bound is refused up front.
   CHECK_FALSE(r.add(chunk(9, 0, 60000, 10), t0, drops));
-  CHECK(drops.get(DropReason::oversize) == 1);
+  CHECK(drops.get(DropReason::request_too_large) == 1);
 }
 
 TEST_CASE("key files: hex and raw, permissions, length, creation", "[protocol]") {
@@ -381,5 +402,5 @@ TEST_CASE("real UDP datagrams on loopback: chunked message reassembled", "[proto
   sender.join();
   REQUIRE(done);
   CHECK(done->bytes == msg);
-  CHECK(drops.get(DropReason::bad_tag) == 1);
+  CHECK(drops.get(DropReason::unknown_key) == 1);  // the forger's key id is not ours
 }

@@ -16,3 +16,5 @@ target_link_libraries(dlc_transport_bench PRIVATE dlc_server_core dlc_client_cor
 # The UDP fault proxy and fault-injection campaign, and the security probe (own CMakeLists).
 add_subdirectory(fault_proxy)
 add_subdirectory(security_probe)
+# dlc_keys manages the per-robot key files.
+target_link_libraries(dlc_keys PRIVATE dlc_protocol)

@@ -4,12 +4,12 @@
 //   dlc_transport_bench [--log FILE] [--runs N] [--max-datagram N] [--encoding E] [--out DIR]
 // Parts: the server's encoding (planner result -> PlanResponse), for comparison the plan file's
 // JSON (the first half of the former encoding path), protobuf serialization, chunking, sealing
-// every chunk, the burst of sealed datagrams on loopback to a receiving thread that opens and
-// reassembles them (send start -> message complete), opening and reassembling alone, the client's
-// protobuf parsing (with the expansion of a compact trajectory) and verify_response. Each part is
-// timed for both trajectory encodings (samples and compact, alternating), unless --encoding names
-// one.
-// Prints p50/p90/p99/max per part and writes DIR/transport_bench.csv and DIR/summary.txt.
+// (encrypting, XChaCha20-Poly1305) every chunk, the burst of sealed datagrams on loopback to a
+// receiving thread that opens and reassembles them (send start -> message complete), opening
+// (decrypting) every chunk alone, opening and reassembling alone, the client's protobuf parsing
+// (with the expansion of a compact trajectory) and verify_response. Each part is timed for both
+// trajectory encodings (samples and compact, alternating), unless --encoding names one. Prints
+// p50/p90/p99/max per part and writes DIR/transport_bench.csv and DIR/summary.txt.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -161,8 +161,8 @@ int main(int argc, char** argv) {
   udp::socket send_socket(io, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
   send_socket.set_option(boost::asio::socket_base::send_buffer_size(4 << 20));
 
-  const char* parts[] = {"encode",          "plan_file_json", "serialize", "split", "seal_all",
-                         "open_reassemble", "burst_loopback", "parse",     "verify"};
+  const char* parts[] = {"encode",   "plan_file_json",  "serialize",      "split", "seal_all",
+                         "open_all", "open_reassemble", "burst_loopback", "parse", "verify"};
   // Per encoding: the times of each part, and chunk and byte counts per plan.
   struct Results {
     std::map<std::string, std::vector<double>> times;
@@ -219,8 +219,18 @@ int main(int argc, char** argv) {
         for (std::uint16_t i = 0; i < count; ++i)
           datagrams.push_back(
               sealer.seal(dlc::protocol::MessageType::plan_response, id, i, count, chunks[i]));
+        dlc::protocol::OpenerOptions oo;
+        oo.max_datagram = max_datagram;
+        oo.freshness.check_time = false;  // the robot's opener
         {
-          dlc::protocol::Opener opener(key, {max_datagram, 1024, 16});
+          dlc::protocol::Opener opener(key, oo);
+          dlc::protocol::DropCounters drops;
+          t0 = Clock::now();
+          for (const auto& dg : datagrams) opener.open(dg.data(), dg.size(), drops);
+          t["open_all"] = ms_since(t0);
+        }
+        {
+          dlc::protocol::Opener opener(key, oo);
           dlc::protocol::ReassemblerOptions ro;
           ro.max_chunk_payload = max_datagram - dlc::protocol::kOverhead;
           dlc::protocol::Reassembler reassembler(ro);

@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <chrono>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -22,6 +24,30 @@ std::size_t draw_distinct(Rng& rng, std::size_t n, std::initializer_list<std::si
     const std::size_t r = rng.index(n);
     if (std::find(taken.begin(), taken.end(), r) == taken.end()) return r;
   }
+}
+
+// Evaluates the trials like evaluate(), except that once the deadline has passed the trials not
+// started yet are skipped (evaluated[i] = 0): a generation of slow evaluations cannot overrun the
+// deadline by more than one evaluation per thread. Returns the number evaluated.
+std::size_t evaluate_until(const Problem& problem, Population& trials,
+                           std::vector<unsigned char>& evaluated, ThreadPool* pool,
+                           const std::optional<std::chrono::steady_clock::time_point>& deadline) {
+  const std::size_t n = trials.members.size();
+  trials.fitness.resize(n);
+  evaluated.assign(n, 0);
+  const auto body = [&](std::size_t i) {
+    if (deadline && std::chrono::steady_clock::now() >= *deadline) return;
+    trials.fitness[i] = problem.fitness(trials.members[i]);
+    evaluated[i] = 1;
+  };
+  if (pool) {
+    pool->parallel_for(n, body);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+  }
+  std::size_t count = 0;
+  for (const unsigned char e : evaluated) count += e;
+  return count;
 }
 
 }  // namespace
@@ -73,6 +99,7 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
   std::vector<double> trial_f(np);
   std::vector<double> trial_cr(np);
   Population trials;
+  std::vector<unsigned char> evaluated;
   trials.members.assign(np, Vector(dim));
   trials.fitness.assign(np, 0.0);
 
@@ -157,8 +184,18 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
       problem.repair(trial);
     }
 
-    evaluate(problem, trials, pool);
-    result.evaluations += np;
+    const std::size_t done = evaluate_until(problem, trials, evaluated, pool, p.deadline);
+    result.evaluations += done;
+    if (done < np) {  // the deadline came within the generation: keep what was evaluated
+      for (std::size_t i = 0; i < np; ++i)
+        if (evaluated[i] && not_worse(trials.fitness[i], population.fitness[i])) {
+          std::swap(population.members[i], trials.members[i]);
+          population.fitness[i] = trials.fitness[i];
+        }
+      best = population.best();  // not a completed generation: no history entry
+      result.stop_reason = Stop::deadline;
+      break;
+    }
     ++result.generations;
 
     for (std::size_t i = 0; i < np; ++i) {

@@ -26,34 +26,6 @@ bool verify_tag(const Key& key, const std::uint8_t* data, std::size_t size,
   return crypto_auth_verify(tag, data, size, key.data()) == 0;
 }
 
-static_assert(sizeof(crypto_auth_hmacsha512256_state) == 416, "TagKey::kStateBytes");
-
-TagKey::TagKey(const Key& key) {
-  ensure_sodium();
-  auto* state = reinterpret_cast<crypto_auth_hmacsha512256_state*>(keyed_);
-  crypto_auth_hmacsha512256_init(state, key.data(), key.size());
-}
-
-TagKey::~TagKey() {
-  sodium_memzero(keyed_, sizeof keyed_);
-}
-
-void TagKey::tag(const std::uint8_t* data, std::size_t size, std::uint8_t* out) const {
-  crypto_auth_hmacsha512256_state state;
-  std::memcpy(&state, keyed_, sizeof state);
-  crypto_auth_hmacsha512256_update(&state, data, size);
-  crypto_auth_hmacsha512256_final(&state, out);
-  sodium_memzero(&state, sizeof state);
-}
-
-bool TagKey::verify(const std::uint8_t* data, std::size_t size, const std::uint8_t* tag) const {
-  std::uint8_t expected[crypto_auth_hmacsha512256_BYTES];
-  this->tag(data, size, expected);
-  const bool ok = crypto_verify_32(tag, expected) == 0;
-  sodium_memzero(expected, sizeof expected);
-  return ok;
-}
-
 Key random_key() {
   ensure_sodium();
   Key k;

@@ -22,6 +22,11 @@ bool is_known_type(std::uint8_t t) {
   return t >= 1 && t <= 5;
 }
 
+bool is_to_server(MessageType t) {
+  return t == MessageType::plan_request || t == MessageType::chunk_ack ||
+         t == MessageType::status_request;
+}
+
 const char* to_string(MessageType t) {
   switch (t) {
     case MessageType::plan_request:
@@ -44,8 +49,10 @@ void encode_header(const Header& h, std::uint8_t* out) {
   put<std::uint8_t>(p, h.version);
   put<std::uint8_t>(p, static_cast<std::uint8_t>(h.type));
   put<std::uint16_t>(p, h.flags);
-  put<std::uint32_t>(p, h.sender_id);
+  put<std::uint32_t>(p, h.key_id);
+  put<std::uint64_t>(p, h.session);
   put<std::uint64_t>(p, h.sequence);
+  put<std::uint64_t>(p, h.timestamp_us);
   put<std::uint64_t>(p, h.request_id);
   put<std::uint16_t>(p, h.chunk_index);
   put<std::uint16_t>(p, h.chunk_count);
@@ -60,8 +67,10 @@ Header decode_header(const std::uint8_t* in) {
   h.version = get<std::uint8_t>(p);
   h.type = static_cast<MessageType>(get<std::uint8_t>(p));
   h.flags = get<std::uint16_t>(p);
-  h.sender_id = get<std::uint32_t>(p);
+  h.key_id = get<std::uint32_t>(p);
+  h.session = get<std::uint64_t>(p);
   h.sequence = get<std::uint64_t>(p);
+  h.timestamp_us = get<std::uint64_t>(p);
   h.request_id = get<std::uint64_t>(p);
   h.chunk_index = get<std::uint16_t>(p);
   h.chunk_count = get<std::uint16_t>(p);

@@ -112,6 +112,22 @@ void print_status(const dlc::v1::StatusResponse& s) {
   std::printf("\n");
   print_histogram("solve ms", s.solve_ms());
   print_histogram("service ms", s.service_ms());
+  const std::map<std::string, dlc::v1::RobotCounters> robots(s.robots().begin(), s.robots().end());
+  for (const auto& [name, r] : robots) {
+    std::printf(
+        "robot %-10s key id %08x: %llu datagrams in, %llu out; %llu requests, %llu solves, %llu "
+        "cache hits, %llu busy, %llu bad, %u in progress; refused:",
+        name.c_str(), r.key_id(), static_cast<unsigned long long>(r.datagrams_received()),
+        static_cast<unsigned long long>(r.datagrams_sent()),
+        static_cast<unsigned long long>(r.requests()), static_cast<unsigned long long>(r.solves()),
+        static_cast<unsigned long long>(r.cache_hits()), static_cast<unsigned long long>(r.busy()),
+        static_cast<unsigned long long>(r.bad_requests()), r.solves_in_progress());
+    const std::map<std::string, std::uint64_t> refused(r.refused().begin(), r.refused().end());
+    if (refused.empty()) std::printf(" none");
+    for (const auto& [k, v] : refused)
+      std::printf(" %s=%llu", k.c_str(), static_cast<unsigned long long>(v));
+    std::printf("\n");
+  }
 }
 
 }  // namespace
@@ -134,7 +150,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--server", server, "HOST:PORT of dlc_server")->required();
     cmd->add_option(
         "--key-file", key_file,
-        "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key)");
+        "this robot's key (dlc_keys add ROBOT on the server; default $XDG_CONFIG_HOME/dlc/psk.key "
+        "or ~/.config/dlc/psk.key)");
     cmd->add_option("--max-datagram", options.max_datagram,
                     "largest datagram sent and accepted (bytes, default 1400; as the server's)")
         ->check(CLI::Range(132, 65507));

@@ -2,7 +2,9 @@
 //   dlc_replay --server HOST:PORT --log FILE [--rate recorded|max|N] [--concurrency K] [--repeat N]
 //              [--encoding compact|samples|both] [--out DIR]
 // Every request gets a fresh request id (the server would otherwise answer from its cache), also
-// on every pass of --repeat, so each replayed request is solved again.
+// on every pass of --repeat, so each replayed request is solved again. --key-file may be given
+// several times, one robot key each: client k uses key k mod n, so --concurrency 2 with two keys
+// plans for two robots at once; the summary has a line per robot.
 // --encoding both sends every request twice in a row, with each trajectory encoding, and prints
 // the chunks and transport of each and their ratio.
 // Writes DIR/replay.csv (one row per request), DIR/summary.txt and DIR/latency_histogram.png.
@@ -33,7 +35,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Row {
   std::size_t index = 0;
-  std::string motion, encoding;
+  std::string motion, encoding, robot;
   double scheduled_ms = 0, sent_ms = 0, latency_ms = 0;
   std::string status = "timeout";
   bool complete = false, verified = false;
@@ -54,14 +56,17 @@ struct Row {
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a recorded request log against dlc_server and measure latency"};
-  std::string server, key_file, log, rate = "recorded", out_dir = "out/replay", plot_script,
-                                     encoding = "compact";
+  std::vector<std::string> key_files;
+  std::string server, log, rate = "recorded", out_dir = "out/replay", plot_script,
+                           encoding = "compact";
   std::size_t concurrency = 1, repeat = 1;
   std::uint32_t timeout_ms = 0;
   bool no_plot = false;
   dlc::client::ClientOptions options;
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
-  app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
+  app.add_option("--key-file", key_files,
+                 "robot key file (default: the client's default path); repeat it for several "
+                 "robots: client k uses key k mod n");
   app.add_option("--log", log, "request log written by dlc_client --record")->required();
   app.add_option("--rate", rate,
                  "recorded (keep the recorded gaps), max (as fast as the concurrency allows) or "
@@ -109,9 +114,14 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<dlc::v1::RecordedRequest> records;
+  std::vector<dlc::protocol::Key> keys;
+  std::vector<std::string> robots;
   try {
-    options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
-                                                                : key_file);
+    if (key_files.empty()) key_files.push_back(dlc::protocol::default_key_path());
+    for (const std::string& f : key_files) {
+      keys.push_back(dlc::protocol::read_key_file(f));
+      robots.push_back(std::filesystem::path(f).stem().string());
+    }
     records = dlc::client::read_records(log);
   } catch (const std::exception& e) {
     std::cerr << "dlc_replay: " << e.what() << "\n";
@@ -150,7 +160,9 @@ int main(int argc, char** argv) {
   const auto start = Clock::now();
   std::mutex error_mutex;
   std::string setup_error, realtime_error;
+  std::atomic<std::size_t> next_worker{0};
   auto worker = [&] {
+    const std::size_t robot = next_worker.fetch_add(1) % keys.size();
     std::unique_ptr<dlc::client::PlanClient> client;
     for (;;) {
       const std::size_t i = next.fetch_add(1);
@@ -161,6 +173,7 @@ int main(int argc, char** argv) {
       req.set_trajectory_encoding(samples ? dlc::v1::TRAJECTORY_ENCODING_SAMPLES
                                           : dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
       dlc::client::ClientOptions o = options;
+      o.key = keys[robot];
       o.timeout = std::chrono::milliseconds(
           timeout_ms ? timeout_ms : (req.deadline_ms() ? req.deadline_ms() : 2000) + 5000);
       try {
@@ -174,6 +187,7 @@ int main(int argc, char** argv) {
       Row& row = rows[i];
       row.index = i;
       row.motion = req.motion();
+      row.robot = robots[robot];
       row.encoding = samples ? "samples" : "compact";
       row.scheduled_ms = offset_ms[i];
       std::this_thread::sleep_until(
@@ -233,18 +247,18 @@ int main(int argc, char** argv) {
     f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
          "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
          "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms,overhead_"
-         "ms,encoding,bytes\n";
+         "ms,encoding,bytes,robot\n";
     char buf[640];
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf,
                     "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                    "%.3f,%.3f,%.3f,%.3f,%.3f,%s,%zu\n",
+                    "%.3f,%.3f,%.3f,%.3f,%.3f,%s,%zu,%s\n",
                     r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
                     r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
                     r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
                     r.server_ms, r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
                     r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms, r.encoding.c_str(),
-                    r.bytes);
+                    r.bytes, r.robot.c_str());
       f << buf;
     }
   }
@@ -377,6 +391,25 @@ int main(int argc, char** argv) {
         dlc::client::percentile(a.network, 0.9) / dlc::client::percentile(b.network, 0.9),
         dlc::client::percentile(a.network, 0.99) / dlc::client::percentile(b.network, 0.99));
     s << buf;
+  }
+  if (keys.size() > 1) {
+    for (const std::string& name : robots) {
+      std::vector<double> net;
+      std::size_t asked = 0, answered_ok = 0;
+      for (const Row& r : rows) {
+        if (r.robot != name) continue;
+        ++asked;
+        if (!r.complete) continue;
+        net.push_back(r.network_ms);
+        if (r.status == "STATUS_OK" && r.verified) ++answered_ok;
+      }
+      std::snprintf(buf, sizeof buf,
+                    "robot %-10s %zu requests, %zu answered, %zu ok (verified); transport ms p50 "
+                    "%.2f  p99 %.2f\n",
+                    name.c_str(), asked, net.size(), answered_ok, dlc::client::percentile(net, 0.5),
+                    dlc::client::percentile(net, 0.99));
+      s << buf;
+    }
   }
   if (options.realtime_priority > 0)
     s << "scheduling      "

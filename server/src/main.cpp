@@ -1,4 +1,4 @@
-// dlc_server: the UDP plan server (protocol dlc.v1, proto/README.md).
+// dlc_server: the UDP plan server (protocol dlc.v2, proto/README.md).
 // Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 2 bad option or config, 1 start-up failure
 // (key file, data files, socket).
 #include <CLI/CLI.hpp>
@@ -10,6 +10,7 @@
 
 #include "dlc/premotion_library.hpp"
 #include "dlc/robot_model.hpp"
+#include "dlc_protocol/key_dir.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_protocol/realtime.hpp"
 #include "dlc_server/plan_server.hpp"
@@ -17,9 +18,9 @@
 #include "dlc_server/server_config.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"DLC plan server: plans jumps for robots over authenticated UDP"};
+  CLI::App app{"DLC plan server: plans jumps for robots over encrypted UDP (protocol dlc.v2)"};
   std::string config_file;
-  std::optional<std::string> bind, data_dir, library_dir, key_file;
+  std::optional<std::string> bind, data_dir, library_dir, key_file, key_dir;
   std::optional<std::uint16_t> port;
   std::optional<std::size_t> threads, queue;
   std::optional<int> io_priority;
@@ -34,8 +35,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-library", no_library, "no pre-motion library: every plan is cold");
   app.add_option("--threads", threads, "solver threads, i.e. concurrent solves (default 1)");
   app.add_option("--key-file", key_file,
-                 "pre-shared key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
+                 "one robot's key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
                  "created when missing)");
+  app.add_option("--key-dir", key_dir,
+                 "a key per robot: every DIR/ROBOT.key (made with dlc_keys add ROBOT --key-dir "
+                 "DIR); excludes --key-file");
   app.add_option("--queue", queue, "requests that may wait for a solver (default 8)");
   app.add_option("--io-priority", io_priority,
                  "SCHED_FIFO priority (1-99) of the I/O thread, which receives, seals and sends "
@@ -59,6 +63,7 @@ int main(int argc, char** argv) {
   if (library_dir) config.library_dir = *library_dir;
   if (no_library) config.use_library = false;
   if (key_file) config.key_file = *key_file;
+  if (key_dir) config.key_dir = *key_dir;
   if (threads) config.solver_threads = *threads;
   if (queue) config.queue = *queue;
   if (io_priority) config.io_priority = *io_priority;
@@ -71,13 +76,26 @@ int main(int argc, char** argv) {
     config.planner_threads =
         std::max<std::size_t>(1, std::thread::hardware_concurrency() / config.solver_threads);
 
-  dlc::protocol::Key key;
+  dlc::protocol::KeyRing keys;
   try {
-    if (config.key_file.empty()) config.key_file = dlc::protocol::default_key_path();
-    bool created = false;
-    key = dlc::protocol::load_or_create_key_file(config.key_file, &created);
-    std::fprintf(stderr, "dlc_server: %s key file %s\n", created ? "created new" : "using",
-                 config.key_file.c_str());
+    if (!config.key_dir.empty()) {
+      keys = dlc::protocol::load_key_ring(config.key_dir);
+      std::fprintf(stderr, "dlc_server: %zu robot keys from %s:", keys.size(),
+                   config.key_dir.c_str());
+      for (std::size_t k = 0; k < keys.size(); ++k)
+        std::fprintf(stderr, " %s (%08x)", keys.at(k).name().c_str(), keys.at(k).id());
+      std::fprintf(stderr, "\n");
+    } else {
+      if (config.key_file.empty()) config.key_file = dlc::protocol::default_key_path();
+      bool created = false;
+      const dlc::protocol::Key key =
+          dlc::protocol::load_or_create_key_file(config.key_file, &created);
+      const std::string name = std::filesystem::path(config.key_file).stem().string();
+      keys.add(dlc::protocol::RobotKey(key, name.empty() ? "robot" : name));
+      std::fprintf(stderr, "dlc_server: %s key file %s (robot %s, key id %08x)\n",
+                   created ? "created new" : "using", config.key_file.c_str(),
+                   keys.at(0).name().c_str(), keys.at(0).id());
+    }
   } catch (const std::exception& e) {
     std::cerr << "dlc_server: " << e.what() << "\n";
     return 1;
@@ -119,7 +137,7 @@ int main(int argc, char** argv) {
   }
   try {
     dlc::server::PlanServer server(
-        config, key, dlc::server::make_planner_solver(ctx, config.planner_threads, library_used),
+        config, keys, dlc::server::make_planner_solver(ctx, config.planner_threads, library_used),
         dlc::server::make_planner_checker(ctx));
     std::fprintf(stderr,
                  "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "

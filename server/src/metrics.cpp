@@ -49,6 +49,26 @@ void LatencyHistogram::to_proto(dlc::v1::Histogram* out) const {
   out->set_max_ms(max_);
 }
 
+void RobotMetrics::to_proto(dlc::v1::RobotCounters* out) const {
+  out->set_key_id(key_id);
+  out->set_datagrams_received(datagrams_received);
+  out->set_bytes_received(bytes_received);
+  out->set_datagrams_sent(datagrams_sent);
+  out->set_bytes_sent(bytes_sent);
+  out->set_requests(requests);
+  out->set_solves(solves);
+  out->set_cache_hits(cache_hits);
+  out->set_busy(busy);
+  out->set_bad_requests(bad_requests);
+  out->set_retransmitted_chunks(retransmitted_chunks);
+  out->set_solves_in_progress(solves_in_progress);
+  auto& m = *out->mutable_refused();
+  for (std::size_t r = 0; r < dlc::protocol::kDropReasons; ++r) {
+    const auto reason = static_cast<dlc::protocol::DropReason>(r);
+    if (const auto n = refused.get(reason)) m[dlc::protocol::to_string(reason)] = n;
+  }
+}
+
 void Metrics::to_proto(dlc::v1::StatusResponse* out) const {
   out->set_datagrams_received(datagrams_received);
   out->set_datagrams_sent(datagrams_sent);
@@ -70,6 +90,7 @@ void Metrics::to_proto(dlc::v1::StatusResponse* out) const {
   }
   solve_ms.to_proto(out->mutable_solve_ms());
   service_ms.to_proto(out->mutable_service_ms());
+  for (const auto& r : robots) r->to_proto(&(*out->mutable_robots())[r->name]);
 }
 
 std::string Metrics::report() const {
@@ -108,6 +129,22 @@ std::string Metrics::report() const {
   };
   hist("solve", solve_ms);
   hist("service", service_ms);
+  for (const auto& r : robots) {
+    std::snprintf(buf, sizeof buf,
+                  "robot %s (key id %08x): datagrams received %llu, sent %llu; requests %llu, "
+                  "solves %llu, cache hits %llu, busy %llu, bad requests %llu; refused:",
+                  r->name.c_str(), r->key_id, (unsigned long long)r->datagrams_received,
+                  (unsigned long long)r->datagrams_sent, (unsigned long long)r->requests,
+                  (unsigned long long)r->solves, (unsigned long long)r->cache_hits,
+                  (unsigned long long)r->busy, (unsigned long long)r->bad_requests);
+    s += buf;
+    for (std::size_t k = 0; k < dlc::protocol::kDropReasons; ++k) {
+      const auto reason = static_cast<dlc::protocol::DropReason>(k);
+      if (const auto n = r->refused.get(reason))
+        s += " " + std::string(dlc::protocol::to_string(reason)) + "=" + std::to_string(n);
+    }
+    s += "\n";
+  }
   return s;
 }
 

@@ -69,6 +69,9 @@ std::string read_fields(const dlc::v1::PlanRequest& r, dlc::RequestFields* f) {
     if (!std::isfinite(g.heading())) return not_finite("terrain.heading");
     f->heading = g.heading();
   }
+  if (g.obstacles_size() > static_cast<int>(kMaxObstacles))
+    return "terrain.obstacles has " + std::to_string(g.obstacles_size()) + " rectangles; at most " +
+           std::to_string(kMaxObstacles) + " are planned around";
   for (int i = 0; i < g.obstacles_size(); ++i) {
     const dlc::v1::Rectangle& o = g.obstacles(i);
     const std::string at = "terrain.obstacles[" + std::to_string(i) + "]";

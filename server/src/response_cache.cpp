@@ -6,14 +6,14 @@ ResponseCache::ResponseCache(std::size_t max_entries, std::size_t max_bytes,
                              std::chrono::seconds ttl)
     : max_entries_(max_entries), max_bytes_(max_bytes), ttl_(ttl) {}
 
-void ResponseCache::erase(std::unordered_map<std::uint64_t, Slot>::iterator it) {
+void ResponseCache::erase(std::unordered_map<CacheKey, Slot, CacheKeyHash>::iterator it) {
   bytes_ -= it->second.response.bytes;
   lru_.erase(it->second.lru);
   map_.erase(it);
 }
 
-const CachedResponse* ResponseCache::find(std::uint64_t request_id, Clock::time_point now) {
-  const auto it = map_.find(request_id);
+CachedResponse* ResponseCache::find(const CacheKey& key, Clock::time_point now) {
+  const auto it = map_.find(key);
   if (it == map_.end()) return nullptr;
   if (now - it->second.response.stored > ttl_) {
     erase(it);
@@ -23,17 +23,17 @@ const CachedResponse* ResponseCache::find(std::uint64_t request_id, Clock::time_
   return &it->second.response;
 }
 
-void ResponseCache::put(std::uint64_t request_id, CachedResponse response, Clock::time_point now) {
-  if (const auto old = map_.find(request_id); old != map_.end()) erase(old);
+void ResponseCache::put(const CacheKey& key, CachedResponse response, Clock::time_point now) {
+  if (const auto old = map_.find(key); old != map_.end()) erase(old);
   response.bytes = 0;
   for (const auto& c : response.chunks) response.bytes += c.size();
   response.stored = now;
   if (max_entries_ == 0 || response.bytes > max_bytes_) return;
   while (!map_.empty() && (map_.size() >= max_entries_ || bytes_ + response.bytes > max_bytes_))
     erase(map_.find(lru_.back()));
-  lru_.push_front(request_id);
+  lru_.push_front(key);
   bytes_ += response.bytes;
-  map_.emplace(request_id, Slot{std::move(response), lru_.begin()});
+  map_.emplace(key, Slot{std::move(response), lru_.begin()});
 }
 
 void ResponseCache::expire(Clock::time_point now) {

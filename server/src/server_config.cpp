@@ -78,6 +78,20 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
       c->max_partial_bytes = get<std::size_t>(v, path, key) << 20;
     else if (key == "io_priority")
       c->io_priority = get<int>(v, path, key);
+    else if (key == "key_dir")
+      c->key_dir = get<std::string>(v, path, key);
+    else if (key == "max_partial_messages_per_key")
+      c->max_partial_messages_per_key = get<std::size_t>(v, path, key);
+    else if (key == "max_partial_kilobytes_per_key")
+      c->max_partial_bytes_per_key = get<std::size_t>(v, path, key) << 10;
+    else if (key == "max_solves_per_key")
+      c->max_solves_per_key = get<std::size_t>(v, path, key);
+    else if (key == "max_request_kilobytes")
+      c->max_request_bytes = get<std::size_t>(v, path, key) << 10;
+    else if (key == "freshness_window_s")
+      c->freshness_window = std::chrono::seconds(get<std::uint32_t>(v, path, key));
+    else if (key == "max_sessions_per_key")
+      c->max_sessions_per_key = get<std::size_t>(v, path, key);
     else
       throw ConfigError("config " + path + ": unknown key '" + key + "'");
   }
@@ -99,6 +113,15 @@ std::string validate(const ServerConfig& c) {
     return "default_deadline_ms exceeds max_deadline_ms";
   if (c.max_partial_messages < 1) return "max_partial_messages must be at least 1";
   if (c.io_priority < 0 || c.io_priority > 99) return "io_priority must be within [0, 99]";
+  if (!c.key_dir.empty() && !c.key_file.empty())
+    return "--key-dir (key_dir) and --key-file (key_file) exclude each other";
+  if (c.max_partial_messages_per_key < 1 || c.max_solves_per_key < 1 || c.max_sessions_per_key < 1)
+    return "max_partial_messages_per_key, max_solves_per_key and max_sessions_per_key must be at "
+           "least 1";
+  if (c.max_request_bytes < 1024 || c.max_request_bytes > (8u << 20))
+    return "max_request_kilobytes must be within [1, 8192]";
+  if (c.freshness_window.count() < 1 || c.freshness_window.count() > 3600)
+    return "freshness_window_s must be within [1, 3600]";
   if (!c.use_library && !c.library_dir.empty())
     return "--library (library_dir) and --no-library (use_library: false) exclude each other";
   std::error_code ec;

@@ -1,5 +1,6 @@
 // dlc_security_probe: attacks a running dlc_server the way a sender without the key can (wrong
-// key, flipped bits, replays, spoofed sender ids, truncated, oversized and random datagrams) and
+// key, flipped bits, replays, spoofed sessions and key ids, truncated, oversized and random
+// datagrams, dlc.v1 datagrams under a guessed key) and
 // measures what came back: on the attacker's socket, and from the server's own counters.
 //   dlc_security_probe --server HOST:PORT [--key-file F] [--garbage N] [--seed S] [--out DIR]
 // The key is used only to make the "captured" authentic datagrams an eavesdropper would see, and
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
   std::size_t garbage = 20000;
   std::uint64_t seed = 1;
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
-  app.add_option("--key-file", key_file, "pre-shared key (default: the client's default path)");
+  app.add_option("--key-file", key_file,
+                 "a robot key the server holds (default: the client's default path)");
   app.add_option("--garbage", garbage, "random datagrams of the flood (default 20000)");
   app.add_option("--seed", seed, "seed of the attack datagrams");
   app.add_option("--out", out_dir, "output directory");
@@ -90,7 +92,7 @@ int main(int argc, char** argv) {
   };
 
   // What an eavesdropper captured: a victim's status and plan requests, accepted by the server.
-  dlc::protocol::Sealer victim(options.key, dlc::protocol::random_sender_id());
+  dlc::protocol::Sealer victim(options.key);
   dlc::v1::PlanRequest plan;
   plan.set_motion("vertical_jump");
   plan.set_use_library(true);
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
         dlc::security::wrong_key(plan_payload, seed),
         dlc::security::flipped_bits(captured),
         dlc::security::replayed(captured, 50),
-        dlc::security::spoofed_sender(captured, victim.sender_id(), seed + 1),
+        dlc::security::spoofed_sender(captured, victim.session(), seed + 1),
         dlc::security::truncated(captured),
         dlc::security::oversized(captured, dlc::protocol::kDefaultMaxDatagram, seed + 2),
         dlc::security::garbage(garbage, seed + 3)};

@@ -1,5 +1,6 @@
 #pragma once
-// Authentication tags: libsodium crypto_auth (HMAC-SHA512-256) with a pre-shared 32-byte key.
+// Keys (32 bytes) and libsodium's crypto_auth tags (HMAC-SHA512-256): dlc.v2 seals with an AEAD
+// (framing.hpp); the HMAC tags remain for recognising and answering dlc.v1 clients (legacy_v1.hpp).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -18,23 +19,5 @@ bool verify_tag(const Key& key, const std::uint8_t* data, std::size_t size,
                 const std::uint8_t* tag);
 // A fresh random key.
 Key random_key();
-
-// The same tags as compute_tag / verify_tag for one key, with the key's two padded HMAC blocks
-// hashed once here instead of for every datagram (two SHA-512 blocks fewer per tag: ~13 % of a
-// 1400-byte datagram's).
-class TagKey {
- public:
-  explicit TagKey(const Key& key);
-  ~TagKey();  // wipes the keyed state
-  TagKey(const TagKey&) = default;
-  TagKey& operator=(const TagKey&) = default;
-  void tag(const std::uint8_t* data, std::size_t size, std::uint8_t* out) const;
-  // Constant-time comparison, as verify_tag.
-  bool verify(const std::uint8_t* data, std::size_t size, const std::uint8_t* tag) const;
-
- private:
-  static constexpr std::size_t kStateBytes = 416;  // crypto_auth_hmacsha512256_state
-  alignas(16) unsigned char keyed_[kStateBytes];
-};
 
 }  // namespace dlc::protocol

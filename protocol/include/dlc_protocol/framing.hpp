@@ -1,5 +1,9 @@
 #pragma once
-// Sealing (header + payload + tag) and opening (checks, tag, replay) of single datagrams.
+// Sealing (header + encrypted payload + tag) and opening (checks, decryption, freshness) of single
+// datagrams of protocol dlc.v2 (proto/README.md). The payload is encrypted with
+// XChaCha20-Poly1305 (libsodium crypto_aead_xchacha20poly1305_ietf) under the robot key's key for
+// the message's direction; the header is the associated data and its bytes [12, 36) the nonce.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -9,18 +13,22 @@
 
 #include "dlc_protocol/auth.hpp"
 #include "dlc_protocol/drop_counters.hpp"
+#include "dlc_protocol/freshness.hpp"
 #include "dlc_protocol/header.hpp"
-#include "dlc_protocol/replay_window.hpp"
+#include "dlc_protocol/robot_key.hpp"
 
 namespace dlc::protocol {
 
 using Bytes = std::vector<std::uint8_t>;
 
-// Builds authenticated datagrams for one sender id; sequences count up from first_sequence.
-// Thread-safe.
+// Builds datagrams under one robot key for one session; sequences count up from first_sequence,
+// timestamps are the wall clock plus clock_offset_us. Thread-safe.
 class Sealer {
  public:
-  Sealer(const Key& key, std::uint32_t sender_id, std::uint64_t first_sequence = 1);
+  explicit Sealer(const RobotKey& key, std::uint64_t session = 0, std::uint64_t first_sequence = 1);
+  explicit Sealer(const Key& key, std::uint64_t session = 0, std::uint64_t first_sequence = 1)
+      : Sealer(RobotKey(key, ""), session, first_sequence) {}
+  Sealer(const Sealer& other);
   Bytes seal(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
              std::uint16_t chunk_count, const std::uint8_t* payload, std::size_t size);
   Bytes seal(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
@@ -33,42 +41,57 @@ class Sealer {
   std::size_t seal_into(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
                         std::uint16_t chunk_count, const std::uint8_t* payload, std::size_t size,
                         std::uint8_t* out);
-  std::uint32_t sender_id() const { return sender_id_; }
+  std::uint64_t session() const { return session_; }
+  std::uint32_t key_id() const { return key_.id(); }
+  // Added to the wall clock for the timestamps (a robot sets it from the server's timestamps).
+  void set_clock_offset_us(std::int64_t offset) { clock_offset_us_.store(offset); }
+  std::int64_t clock_offset_us() const { return clock_offset_us_.load(); }
 
  private:
-  TagKey key_;
-  std::uint32_t sender_id_;
+  RobotKey key_;
+  std::uint64_t session_;
   std::mutex mutex_;
   std::uint64_t next_sequence_;
+  std::atomic<std::int64_t> clock_offset_us_{0};
 };
 
 struct Datagram {
   Header header;
-  std::string payload;
+  std::string payload;    // decrypted
+  std::uint32_t key = 0;  // index of the key on the opener's ring
 };
 
 struct OpenerOptions {
   std::size_t max_datagram = kDefaultMaxDatagram;
-  std::size_t replay_window = 1024;
-  std::size_t max_senders = 4096;
+  FreshnessOptions freshness;
 };
 
-// Checks an incoming datagram in this order: size, magic, version, type, length, tag, replay,
-// chunk index. Returns the datagram or counts the reason and returns nothing. Not thread-safe.
+// Checks an incoming datagram in this order: size, magic, version, type, flags and reserved,
+// length, request id, key id, tag (decryption), freshness (time, replay, sessions), chunk index.
+// Returns the datagram or counts the reason and returns nothing. Not thread-safe.
 class Opener {
  public:
-  explicit Opener(const Key& key, OpenerOptions options = {});
+  explicit Opener(const KeyRing& ring, OpenerOptions options = {});
+  explicit Opener(const Key& key, OpenerOptions options = {})
+      : Opener(KeyRing(RobotKey(key, "")), options) {}
   std::optional<Datagram> open(const std::uint8_t* data, std::size_t size, DropCounters& drops);
+  // When the last open() refused an authentic datagram (stale, replay, session limit, chunk
+  // index): the index of its key; otherwise -1. For counting refusals per robot.
+  int last_refused_key() const { return last_refused_key_; }
+  DropReason last_refused_reason() const { return last_refused_reason_; }
   const OpenerOptions& options() const { return options_; }
+  const KeyRing& ring() const { return ring_; }
 
  private:
-  TagKey key_;
+  KeyRing ring_;
   OpenerOptions options_;
-  ReplayGuard replay_;
+  FreshnessGuard freshness_;
+  int last_refused_key_ = -1;
+  DropReason last_refused_reason_ = DropReason::stale;
 };
 
-// A random non-zero 32-bit sender id.
-std::uint32_t random_sender_id();
+// A random non-zero 64-bit session.
+std::uint64_t random_session();
 // A random non-zero 64-bit request id.
 std::uint64_t random_request_id();
 

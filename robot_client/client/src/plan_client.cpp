@@ -26,10 +26,17 @@ double ms_between(std::chrono::steady_clock::time_point a,
 dlc::protocol::OpenerOptions opener_options(const ClientOptions& o) {
   dlc::protocol::OpenerOptions x;
   x.max_datagram = o.max_datagram;
+  // Answers are bound to a fresh random request id of this session; the robot's clock may be
+  // off, so it does not judge the server's timestamps (it learns its offset from them).
+  x.freshness.check_time = false;
+  x.freshness.max_sessions_per_key = 16;
   return x;
 }
 
 constexpr int kMaxMissingPerAck = 400;
+// A status request is first padded to one whole datagram: the server answers with at most 4 times
+// the bytes it received, and says how many it needs when that is not enough.
+constexpr std::size_t kStatusFirstRequestBytes = 1400;
 constexpr int kAcksWithoutProgress = 4;  // then resend the whole request (answered from cache)
 
 }  // namespace
@@ -37,7 +44,7 @@ constexpr int kAcksWithoutProgress = 4;  // then resend the whole request (answe
 PlanClient::PlanClient(const ClientOptions& options)
     : options_(options),
       socket_(io_),
-      sealer_(options.key, dlc::protocol::random_sender_id()),
+      sealer_(dlc::protocol::RobotKey(options.key, "")),
       opener_(options.key, opener_options(options)),
       slot_(options.max_datagram + 1),  // one byte more: longer datagrams are seen as oversize
       batch_(kReceiveBatch * slot_),
@@ -136,7 +143,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
   stats->attempts = 1;
   auto next_retry = start + retry;
   bool partial = false;
-  std::uint32_t server_sender = 0;
+  std::uint64_t server_sender = 0;
   auto last_chunk = start;
   int acks_without_progress = 0;
 
@@ -151,15 +158,17 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
         drops_.count(dlc::protocol::DropReason::unexpected_type);  // e.g. a late older answer
         continue;
       }
-      server_sender = d->header.sender_id;
+      server_sender = d->header.session;
+      sealer_.set_clock_offset_us(static_cast<std::int64_t>(d->header.timestamp_us) -
+                                  dlc::protocol::wall_clock_us());
       partial = true;
       last_chunk = Clock::now();
       if (stats->first_chunk_ms == 0) stats->first_chunk_ms = ms_between(start, last_chunk);
       stats->chunks = d->header.chunk_count;
-      const std::size_t held = reassembler.received(server_sender, reply_type, id);
+      const std::size_t held = reassembler.received(d->key, server_sender, reply_type, id);
       auto m = reassembler.add(*d, last_chunk, drops_);
       // Progress is a chunk not held before; a chunk sent again that was already here is none.
-      if (m || reassembler.received(server_sender, reply_type, id) > held)
+      if (m || reassembler.received(d->key, server_sender, reply_type, id) > held)
         acks_without_progress = 0;
       if (!m) continue;
       if (reply_type == MessageType::plan_response && retry_busy) {
@@ -186,7 +195,7 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
     }
     const auto t = Clock::now();
     if (partial && t >= last_chunk + options_.chunk_gap) {
-      const auto missing = reassembler.missing(server_sender, reply_type, id);
+      const auto missing = reassembler.missing(0, server_sender, reply_type, id);
       if (missing.empty() || acks_without_progress >= kAcksWithoutProgress) {
         // Lost track (evicted) or the acks bring nothing: ask for the whole response again, now.
         // The server has answered, so it holds the response in its cache and is not solving:
@@ -225,7 +234,10 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
                      ? "server busy until the timeout (" + std::to_string(stats->busy_answers) +
                            " busy answers)"
                      : "no complete answer within " + std::to_string(options_.timeout.count()) +
-                           " ms (" + std::to_string(stats->attempts) + " attempts)";
+                           " ms (" + std::to_string(stats->attempts) +
+                           " attempts; the server answers nothing to a key it does not hold or "
+                           "to a clock more than its freshness window, 10 s by default, off its "
+                           "own)";
   return std::nullopt;
 }
 
@@ -249,15 +261,34 @@ PlanExchange PlanClient::plan(dlc::v1::PlanRequest request) {
 
 StatusExchange PlanClient::status() {
   StatusExchange out;
-  dlc::v1::StatusRequest req;
-  req.set_request_id(dlc::protocol::random_request_id());
-  const auto bytes = exchange(MessageType::status_request, req.request_id(),
-                              req.SerializeAsString(), MessageType::status_response, &out, false);
-  if (!bytes) return out;
-  if (!out.response.ParseFromString(*bytes)) {
-    out.complete = false;
-    out.error = "the response does not parse as a StatusResponse";
+  std::size_t wanted = kStatusFirstRequestBytes;
+  for (int round = 0; round < 2; ++round) {
+    dlc::v1::StatusRequest req;
+    req.set_request_id(dlc::protocol::random_request_id());
+    // Pad so that the request's datagrams (each with kOverhead) hold about wanted bytes.
+    const std::size_t per = options_.max_datagram - dlc::protocol::kOverhead;
+    const std::size_t chunks = (wanted + options_.max_datagram - 1) / options_.max_datagram;
+    const std::size_t message = wanted > chunks * dlc::protocol::kOverhead
+                                    ? wanted - chunks * dlc::protocol::kOverhead
+                                    : per;
+    req.set_padding(std::string(message > 16 ? message - 16 : 0, '\0'));
+    StatusExchange attempt;
+    const auto bytes =
+        exchange(MessageType::status_request, req.request_id(), req.SerializeAsString(),
+                 MessageType::status_response, &attempt, false);
+    out = std::move(attempt);
+    if (!bytes) return out;
+    if (!out.response.ParseFromString(*bytes)) {
+      out.complete = false;
+      out.error = "the response does not parse as a StatusResponse";
+      return out;
+    }
+    if (out.response.status_request_bytes_needed() == 0) return out;
+    wanted = out.response.status_request_bytes_needed();
   }
+  out.complete = false;
+  out.error =
+      "the server still wanted a longer status request (" + std::to_string(wanted) + " bytes)";
   return out;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
-// The UDP plan server: one I/O thread (Asio) receives, authenticates, reassembles and answers;
-// plan requests go to a SolverPool; responses are cached by request id and chunks re-sent on
-// request. Nothing is ever sent to a datagram that failed authentication.
+// The UDP plan server (protocol dlc.v2): one I/O thread (Asio) receives, decrypts, checks
+// freshness, reassembles and answers; plan requests go to a SolverPool; responses are cached by
+// robot key and request id, and chunks re-sent to the robot that asked, within a send budget of
+// kSendBudgetFactor times the response. Nothing is ever sent to a datagram that failed
+// authentication or freshness. Every robot key has its own sealer (answers are sealed with the
+// asking robot's key), counters and bounds (partial messages, bytes held, solves in progress).
 #include <atomic>
 #include <boost/asio.hpp>
 #include <chrono>
@@ -10,10 +13,13 @@
 #include <string>
 #include <thread>
 #include <unordered_map>
+#include <unordered_set>
+#include <vector>
 
 #include "dlc.pb.h"
 #include "dlc_protocol/framing.hpp"
 #include "dlc_protocol/reassembler.hpp"
+#include "dlc_protocol/robot_key.hpp"
 #include "dlc_server/datagram_sender.hpp"
 #include "dlc_server/metrics.hpp"
 #include "dlc_server/planner_solver.hpp"
@@ -23,7 +29,16 @@
 
 namespace dlc::server {
 
-constexpr const char* kServerVersion = "dlc_server 0.1.0 (protocol dlc.v1)";
+constexpr const char* kServerVersion = "dlc_server 0.2.0 (protocol dlc.v2)";
+// The server sends for one plan request at most this many times the bytes of its response's
+// datagrams (the first answer, answers to retries and re-sent chunks together).
+constexpr std::size_t kSendBudgetFactor = 6;
+// A status answer is at most this many times the bytes of the status request's datagrams.
+constexpr std::size_t kStatusAnswerFactor = 4;
+// Chunk indices a ChunkAck may name (more are ignored, after removing duplicates).
+constexpr std::size_t kMaxMissingPerAck = 400;
+// dlc.v1 senders (sender ids) answered with the migration error, at most, per server run.
+constexpr std::size_t kMaxLegacyAnswers = 4096;
 // Asked for the socket's send and receive buffers: room for a burst of several whole plans
 // (a plan is ~100-160 datagrams of 1400 bytes).
 constexpr int kSocketBufferBytes = 4 << 20;
@@ -33,6 +48,9 @@ class PlanServer {
   // Binds the socket (throws std::runtime_error naming the address on failure) and starts the
   // solver threads. Call run() or start() to serve. check (optional) refuses bad requests before
   // they are queued.
+  PlanServer(const ServerConfig& config, const dlc::protocol::KeyRing& keys, SolveFn solve,
+             CheckFn check = {});
+  // One robot's key (named "robot").
   PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve,
              CheckFn check = {});
   ~PlanServer();
@@ -64,20 +82,31 @@ class PlanServer {
     std::uint64_t request_hash;
     Clock::time_point arrival;
   };
+  struct Robot {
+    dlc::protocol::Sealer sealer;  // the server's session, under this robot's key
+    std::size_t solves = 0;        // requests queued or solving
+  };
 
   void receive();
   void on_datagram(std::size_t n);
+  void on_legacy_datagram(std::size_t n);
   void on_message(const dlc::protocol::Message& m, const udp::endpoint& from);
   void on_plan_request(const dlc::protocol::Message& m, const udp::endpoint& from);
   void on_chunk_ack(const dlc::protocol::Message& m, const udp::endpoint& from);
   void on_status_request(const dlc::protocol::Message& m, const udp::endpoint& from);
-  void finish(std::uint64_t request_id, dlc::v1::PlanResponse response);
-  void reply(const udp::endpoint& to, std::uint64_t request_id, dlc::v1::PlanResponse response,
+  void finish(CacheKey key, dlc::v1::PlanResponse response);
+  void reply(const udp::endpoint& to, CacheKey key, dlc::v1::PlanResponse response,
              Clock::time_point arrival, bool cache, std::uint64_t request_hash);
-  // Seals and sends chunks (those of indices, or all), counting the datagrams sent.
-  void send_chunks(const udp::endpoint& to, dlc::protocol::MessageType type,
-                   std::uint64_t request_id, const std::vector<std::string>& chunks,
-                   const std::vector<std::uint16_t>* indices = nullptr);
+  // Seals (with the robot's key) and sends chunks (those of indices, or all), counting the
+  // datagrams sent; returns the bytes sent.
+  std::size_t send_chunks(const udp::endpoint& to, std::uint32_t robot,
+                          dlc::protocol::MessageType type, std::uint64_t request_id,
+                          const std::vector<std::string>& chunks,
+                          const std::vector<std::uint16_t>* indices = nullptr);
+  // Counts a refusal globally and for the robot.
+  void refuse(std::uint32_t robot, dlc::protocol::DropReason reason);
+  // Reassembler drops of the last add(), counted globally and for the robot.
+  void count_reassembly_drops(std::uint32_t robot);
   void tick();
 
   ServerConfig config_;
@@ -87,11 +116,17 @@ class PlanServer {
   udp::socket socket_;
   boost::asio::steady_timer timer_;
   std::unique_ptr<boost::asio::signal_set> signals_;
-  dlc::protocol::Sealer sealer_;
+  dlc::protocol::KeyRing keys_;
+  std::vector<Robot> robots_;  // by key index
   dlc::protocol::Opener opener_;
   dlc::protocol::Reassembler reassembler_;
+  dlc::protocol::DropCounters reassembly_drops_;  // of the last add(), then counted and reset
   ResponseCache cache_;
-  std::unordered_map<std::uint64_t, InFlight> in_flight_;
+  std::unordered_map<CacheKey, InFlight, CacheKeyHash> in_flight_;
+  // dlc.v1 migration answers: the v1 sender ids answered, and the v1 sequence of the next one.
+  std::unordered_set<std::uint32_t> legacy_answered_;
+  std::uint32_t legacy_sender_id_;
+  std::uint64_t legacy_sequence_ = 1;
   Metrics metrics_;
   // Recent solve time (ms, exponentially weighted over the last ~8 solves; 0 before the first):
   // a request whose deadline would pass in the queue ahead of it is answered busy at once.

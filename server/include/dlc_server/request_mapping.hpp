@@ -17,6 +17,9 @@ namespace dlc::server {
 // standing still measures of itself, not a different start.
 constexpr double kStartPositionTolerance = 0.02;  // m, x, y and z
 constexpr double kStartAngleTolerance = 0.05;     // rad, roll, pitch, yaw and each joint
+// Obstacle rectangles a request may carry: every fitness evaluation checks the flight against
+// each of them, so their number bounds the work of a solve.
+constexpr std::size_t kMaxObstacles = 64;
 
 struct MappedRequest {
   std::string motion;

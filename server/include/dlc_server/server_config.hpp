@@ -18,7 +18,8 @@ struct ServerConfig {
   std::string data_dir;             // library_data; empty = the build's default
   std::string library_dir;          // pre-motion library; empty = <data_dir>/premotion if present
   bool use_library = true;          // false: no library (every plan cold)
-  std::string key_file;             // empty = default_key_path()
+  std::string key_file;             // one robot's key; empty (and no key_dir) = default_key_path()
+  std::string key_dir;              // a key per robot, DIR/ROBOT.key (dlc_keys); excludes key_file
   std::size_t solver_threads = 1;   // concurrent solves
   std::size_t planner_threads = 0;  // fitness threads per solve; 0 = cores / solver_threads
   std::size_t queue = 8;            // requests waiting for a solver; more are answered busy
@@ -31,6 +32,14 @@ struct ServerConfig {
   std::chrono::milliseconds reassembly_timeout{2000};
   std::size_t max_partial_messages = 64;
   std::size_t max_partial_bytes = 16u << 20;
+  // Per robot key: partial messages and bytes the reassembler holds, requests queued or solving.
+  std::size_t max_partial_messages_per_key = 8;
+  std::size_t max_partial_bytes_per_key = 1u << 20;
+  std::size_t max_solves_per_key = 2;
+  std::size_t max_request_bytes = 64u << 10;  // a reassembled request message
+  // Accepted difference between a datagram's timestamp and the server's clock, either way.
+  std::chrono::seconds freshness_window{10};
+  std::size_t max_sessions_per_key = 1024;  // client sessions per key within the window
   // SCHED_FIFO priority of the I/O thread (1..99; 0 = normal scheduling): it then runs as soon as
   // a datagram arrives or a solve finishes, not when the machine's load gives it a time slice.
   // The solver threads keep normal scheduling.
@@ -41,7 +50,9 @@ struct ServerConfig {
 // ConfigError naming the file and the key). Keys: bind, port, data_dir, library_dir, use_library,
 // key_file, solver_threads, planner_threads, queue, default_deadline_ms, max_deadline_ms,
 // max_datagram, cache_entries, cache_megabytes, cache_ttl_s, reassembly_timeout_ms,
-// max_partial_messages, max_partial_megabytes, io_priority.
+// max_partial_messages, max_partial_megabytes, io_priority, key_dir, max_partial_messages_per_key,
+// max_partial_kilobytes_per_key, max_solves_per_key, max_request_kilobytes, freshness_window_s,
+// max_sessions_per_key.
 void apply_config_file(const std::string& path, ServerConfig* config);
 // Empty when the config is usable, otherwise what is wrong (bind address, ranges, directories).
 std::string validate(const ServerConfig& config);

@@ -30,7 +30,7 @@ Attack wrong_key(const Bytes& plan_request_payload, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Attack a{"wrong key", "plan and status requests sealed with a guessed key", {}};
   for (int k = 0; k < 4; ++k) {
-    dlc::protocol::Sealer sealer(random_key(rng), static_cast<std::uint32_t>(rng() | 1));
+    dlc::protocol::Sealer sealer(random_key(rng), rng() | 1);
     a.datagrams.push_back(sealer.seal(MessageType::plan_request, rng() | 1, 0, 1,
                                       plan_request_payload.data(), plan_request_payload.size()));
     a.datagrams.push_back(sealer.seal(MessageType::status_request, rng() | 1, 0, 1, nullptr, 0));
@@ -56,23 +56,34 @@ Attack replayed(const std::vector<Bytes>& captured, std::size_t times) {
   return a;
 }
 
-Attack spoofed_sender(const std::vector<Bytes>& captured, std::uint32_t victim_sender,
+Attack spoofed_sender(const std::vector<Bytes>& captured, std::uint64_t victim_session,
                       std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  Attack a{"spoofed sender id",
-           "captured requests under another sender id; forged ones under the victim's id far "
-           "ahead in sequence",
+  Attack a{"spoofed sender",
+           "captured requests under another session, another key id, a newer timestamp; forged "
+           "ones under the victim's key id and session far ahead in sequence",
            {}};
   for (const Bytes& d : captured) {
-    Header h = dlc::protocol::decode_header(d.data());
-    Bytes x = d;
-    h.sender_id ^= 0x5A5A5A5Au;
+    for (int variant = 0; variant < 3; ++variant) {
+      Header h = dlc::protocol::decode_header(d.data());
+      Bytes x = d;
+      if (variant == 0) h.session ^= 0x5A5A5A5A5A5A5A5Aull;
+      if (variant == 1) h.key_id ^= 0x5A5A5A5Au;
+      if (variant == 2) h.timestamp_us += 1000000;
+      dlc::protocol::encode_header(h, x.data());
+      a.datagrams.push_back(std::move(x));
+    }
+  }
+  const std::uint32_t victim_key_id =
+      captured.empty() ? 0 : dlc::protocol::decode_header(captured.front().data()).key_id;
+  dlc::protocol::Sealer forger(random_key(rng), victim_session, 1u << 20);
+  for (int k = 0; k < 8; ++k) {
+    Bytes x = forger.seal(MessageType::status_request, rng() | 1, 0, 1, nullptr, 0);
+    Header h = dlc::protocol::decode_header(x.data());
+    h.key_id = victim_key_id;
     dlc::protocol::encode_header(h, x.data());
     a.datagrams.push_back(std::move(x));
   }
-  dlc::protocol::Sealer forger(random_key(rng), victim_sender, 1u << 20);
-  for (int k = 0; k < 8; ++k)
-    a.datagrams.push_back(forger.seal(MessageType::status_request, rng() | 1, 0, 1, nullptr, 0));
   return a;
 }
 
@@ -133,8 +144,10 @@ Attack garbage(std::size_t count, std::uint64_t seed) {
     if (kind == 2) {
       Header h;
       h.type = static_cast<MessageType>(1 + rng() % 5);
-      h.sender_id = static_cast<std::uint32_t>(rng());
+      h.key_id = static_cast<std::uint32_t>(rng());
+      h.session = rng() | 1;
       h.sequence = rng();
+      h.timestamp_us = static_cast<std::uint64_t>(dlc::protocol::wall_clock_us());
       h.request_id = rng();
       h.chunk_count = static_cast<std::uint16_t>(1 + rng() % 4);
       h.chunk_index = static_cast<std::uint16_t>(rng() % h.chunk_count);

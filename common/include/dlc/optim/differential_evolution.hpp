@@ -54,8 +54,10 @@ struct DeParameters {
   // scale where < 1 means feasible. Use -infinity to always run the full budget.
   double stop_fitness = 1.0;
 
-  // Wall-clock limit, checked before each generation (a generation in progress is finished, so the
-  // overrun is at most one generation). Runs that stop here are not reproducible across machines.
+  // Wall-clock limit, checked before each generation and before each evaluation of a generation:
+  // once it has passed, the trials not yet evaluated are skipped, the evaluated ones take part in
+  // selection and the run stops (overrun: at most one evaluation per thread). Runs that stop here
+  // are not reproducible across machines.
   std::optional<std::chrono::steady_clock::time_point> deadline;
 
   // Record the best fitness after initialization and after each generation in DeResult::history

@@ -1,6 +1,8 @@
 #pragma once
-// The robot side of the dlc.v1 protocol: sends a request, reassembles the chunked response,
-// re-requests missing chunks and retries with backoff (proto/README.md, "Retransmission").
+// The robot side of the dlc.v2 protocol: sends a request sealed with the robot's key,
+// reassembles the chunked response, re-requests missing chunks and retries with backoff
+// (proto/README.md, "Retransmission"). Its timestamps follow the server's clock: every answer
+// sets the clock offset the next datagrams are stamped with.
 // One request at a time per PlanClient; use one client per thread.
 #include <boost/asio.hpp>
 #include <chrono>
@@ -75,7 +77,10 @@ class PlanClient {
   // The socket receive buffer the kernel granted (bytes, as getsockopt reports it) for the
   // kReceiveBufferBytes asked; capped by net.core.rmem_max. A whole plan arrives as one burst.
   std::size_t receive_buffer_bytes() const;
-  std::uint32_t sender_id() const { return sealer_.sender_id(); }
+  std::uint64_t session() const { return sealer_.session(); }
+  std::uint32_t key_id() const { return sealer_.key_id(); }
+  // Server clock minus this machine's, as learnt from the last answer (0 before the first).
+  std::int64_t clock_offset_us() const { return sealer_.clock_offset_us(); }
   // Why options.realtime_priority could not be had (empty when it could, or when it is 0).
   const std::string& realtime_error() const { return realtime_error_; }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Datagrams an attacker without the key can produce: from scratch, or from authentic datagrams it
-// captured on the network (which it can replay, cut, extend or alter, but not re-tag). Every one
+// captured on the network (which it can replay, cut, extend or alter, but not re-seal; it cannot
+// read their encrypted payload either). Every one
 // of them must be dropped by a receiver, and none may be answered (proto/README.md).
 #include <cstdint>
 #include <string>
@@ -24,10 +25,11 @@ Attack wrong_key(const Bytes& plan_request_payload, std::uint64_t seed);
 Attack flipped_bits(const std::vector<Bytes>& captured);
 // The captured datagrams again, byte for byte, as many times as given.
 Attack replayed(const std::vector<Bytes>& captured, std::size_t times);
-// The captured datagrams with another sender id written into the header (tag unchanged), and the
-// attacker's own datagrams claiming the victim's sender id with sequences far ahead (sealed with a
-// wrong key): neither may be accepted, nor move the victim's replay window.
-Attack spoofed_sender(const std::vector<Bytes>& captured, std::uint32_t victim_sender,
+// The captured datagrams with another session, key id or a newer timestamp written into the
+// header (tag unchanged), and the attacker's own datagrams claiming the victim's key id and session
+// with sequences far ahead (sealed with a wrong key): none may be accepted, nor move the victim's
+// replay window.
+Attack spoofed_sender(const std::vector<Bytes>& captured, std::uint64_t victim_session,
                       std::uint64_t seed);
 // Every proper prefix (0 .. size - 1 bytes) of each captured datagram.
 Attack truncated(const std::vector<Bytes>& captured);
