@@ -5,9 +5,11 @@ target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost:
                                         dlc_server_core dlc_client_core
                                         dlc_fault_campaign_core dlc_security_attacks
                                         Catch2::Catch2WithMain)
-target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                            DLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The loopback tests run the server and client binaries.
-add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program)
+add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program dlc_keys
+                 dlc_wire_example)
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)

@@ -18,3 +18,5 @@ add_subdirectory(fault_proxy)
 add_subdirectory(security_probe)
 # dlc_keys manages the per-robot key files.
 target_link_libraries(dlc_keys PRIVATE dlc_protocol)
+# dlc_wire_example prints proto/README.md's worked byte example.
+target_link_libraries(dlc_wire_example PRIVATE dlc_protocol dlc_proto)

@@ -22,6 +22,18 @@ Sealer::Sealer(const Sealer& other)
       next_sequence_(other.next_sequence_),
       clock_offset_us_(other.clock_offset_us_.load()) {}
 
+std::size_t seal_datagram(const RobotKey& key, Header h, const std::uint8_t* payload,
+                          std::size_t size, std::uint8_t* out) {
+  if (size > 0xFFFF) throw std::invalid_argument("datagram payload longer than 65535 bytes");
+  h.payload_length = static_cast<std::uint16_t>(size);
+  encode_header(h, out);
+  const Key& k = is_to_server(h.type) ? key.to_server() : key.to_robot();
+  crypto_aead_xchacha20poly1305_ietf_encrypt_detached(out + kHeaderSize, out + kHeaderSize + size,
+                                                      nullptr, payload, size, out, kHeaderSize,
+                                                      nullptr, out + kNonceOffset, k.data());
+  return kOverhead + size;
+}
+
 std::size_t Sealer::seal_into(MessageType type, std::uint64_t request_id, std::uint16_t chunk_index,
                               std::uint16_t chunk_count, const std::uint8_t* payload,
                               std::size_t size, std::uint8_t* out) {

@@ -55,6 +55,13 @@ class Sealer {
   std::atomic<std::int64_t> clock_offset_us_{0};
 };
 
+// Seals one datagram with the given header (its payload_length set from size; nothing else
+// checked): encodes the header, encrypts payload under key's key for the header type's direction
+// into out (kOverhead + size bytes). What Sealer does with its own session, sequence and clock;
+// for worked examples with fixed values.
+std::size_t seal_datagram(const RobotKey& key, Header header, const std::uint8_t* payload,
+                          std::size_t size, std::uint8_t* out);
+
 struct Datagram {
   Header header;
   std::string payload;    // decrypted
