@@ -27,7 +27,11 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
-start_loopback_server "$out/server.log" --threads 1 --queue "$queue" --no-library
+# K clients of one key are one robot, which dlc.v2 allows 2 requests queued or solving; this
+# benchmark loads the shared queue, so it lifts that per-robot bound.
+printf 'max_solves_per_key: 64\n' >"$out/server.yaml"
+start_loopback_server "$out/server.log" --threads 1 --queue "$queue" --no-library \
+  --config "$out/server.yaml"
 
 log_file="$out/requests.dlcrec"
 rm -f "$log_file"
