@@ -44,9 +44,12 @@ dlc::protocol::KeyRing two_robots() {
 }
 
 struct TwoRobotServer {
-  explicit TwoRobotServer(dlc::server::ServerConfig config = dlc_test::loopback_config())
+  explicit TwoRobotServer(dlc::server::ServerConfig config = dlc_test::loopback_config(),
+                          dlc::server::SolveFn solve = {})
       : server(config, two_robots(),
-               dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
+               solve
+                   ? solve
+                   : dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
                dlc::server::make_planner_checker(dlc_test::context())) {
     server.start();
   }
@@ -335,6 +338,42 @@ TEST_CASE("dlc.v2: one key flooding partial messages does not starve a second ke
   CHECK(s.robot(1).refused.get(DropReason::key_memory_bound) == 0);
   CHECK(s.server.metrics().drops.get(DropReason::memory_bound) == 0);
   CHECK(s.robot(1).solves == 1);
+}
+
+TEST_CASE("dlc.v2: a robot has at most 2 requests queued or solving; the other robot queues",
+          "[network][security]") {
+  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+    std::this_thread::sleep_for(400ms);
+    dlc::v1::PlanResponse r;
+    r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+    r.set_error("test solver");
+    return r;
+  };
+  TwoRobotServer s(dlc_test::loopback_config(), slow);
+  dlc::protocol::Sealer alpha(dlc_test::key_a());
+  Peer robot(s.server.port());
+  for (std::uint64_t id = 1; id <= 3; ++id)
+    robot.send(request_datagrams(alpha, dlc_test::vertical_jump_request(), 0x500 + id));
+  const auto got = robot.collect(150ms);
+  REQUIRE(got.size() == 1);  // the third, at once; the first two are queued or solving
+  dlc::protocol::Opener opener(dlc_test::key_a());
+  dlc::protocol::DropCounters drops;
+  const auto d = opener.open(got[0].data(), got[0].size(), drops);
+  REQUIRE(d);
+  CHECK(d->header.request_id == 0x503);
+  dlc::v1::PlanResponse busy;
+  REQUIRE(busy.ParseFromString(d->payload));
+  CHECK(busy.status() == dlc::v1::STATUS_BUSY);
+  CHECK_THAT(busy.error(), Catch::Matchers::Contains("robot 'alpha'"));
+  // Beta is not refused: it waits behind alpha's two and is planned.
+  dlc::client::PlanClient beta(dlc_test::client_options(s.server.port(), key_b()));
+  const auto ex = beta.plan(dlc_test::vertical_jump_request());
+  REQUIRE(ex.complete);
+  CHECK(ex.response.status() == dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);
+  CHECK(ex.busy_answers == 0);
+  CHECK(s.robot(0).busy == 1);
+  CHECK(s.robot(1).busy == 0);
+  CHECK(s.robot(0).solves == 2);
 }
 
 TEST_CASE("dlc.v2: a dlc.v1 client gets one error datagram naming the version",

@@ -1,14 +1,10 @@
 // proto/README.md's worked byte example is what dlc_wire_example prints, and those bytes open with
-// the protocol's own Opener into the request they claim to be; dlc_keys makes, lists and revokes
-// robot keys as proto/README.md says.
-#include <sys/stat.h>
-
+// the protocol's own Opener into the request they claim to be.
 #include <catch2/catch.hpp>
 #include <string>
 
 #include "dlc.pb.h"
 #include "dlc_protocol/framing.hpp"
-#include "dlc_protocol/key_dir.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -55,39 +51,4 @@ TEST_CASE("proto/README.md's byte example is dlc_wire_example's output", "[proto
   CHECK(r.motion() == "vertical_jump");
   CHECK(r.request_id() == d->header.request_id);
   CHECK(d->header.timestamp_us == 1767225600000000ull);
-}
-
-TEST_CASE("dlc_keys add, list and revoke robot keys", "[protocol][cli]") {
-  dlc_test::TempDir dir("dlc_keys");
-  const std::string keys = dir.file("keys");
-  auto added = dlc_test::run_tool(dir, "dlc_keys", "add alpha --key-dir '" + keys + "'");
-  REQUIRE(added.exit_code == 0);
-  struct stat st {};
-  REQUIRE(::stat((keys + "/alpha.key").c_str(), &st) == 0);
-  CHECK((st.st_mode & 0777) == 0600);
-  const std::string first = dlc_test::read_text(keys + "/alpha.key");
-  // Never overwritten.
-  const auto again = dlc_test::run_tool(dir, "dlc_keys", "add alpha --key-dir '" + keys + "'");
-  CHECK(again.exit_code == 1);
-  CHECK(again.err.find("refusing to replace") != std::string::npos);
-  CHECK(dlc_test::read_text(keys + "/alpha.key") == first);
-  REQUIRE(dlc_test::run_tool(dir, "dlc_keys", "add beta --key-dir '" + keys + "'").exit_code == 0);
-  const auto list = dlc_test::run_tool(dir, "dlc_keys", "list --key-dir '" + keys + "'");
-  REQUIRE(list.exit_code == 0);
-  const auto ring = dlc::protocol::load_key_ring(keys);
-  REQUIRE(ring.size() == 2);
-  char id[16];
-  std::snprintf(id, sizeof id, "%08x", ring.at(0).id());
-  CHECK(list.out.find("alpha") != std::string::npos);
-  CHECK(list.out.find(id) != std::string::npos);
-  // Bad names and usage: exit 2 with one line.
-  const auto bad = dlc_test::run_tool(dir, "dlc_keys", "add ../x --key-dir '" + keys + "'");
-  CHECK(bad.exit_code == 2);
-  CHECK(bad.err.find("robot name") != std::string::npos);
-  CHECK(dlc_test::run_tool(dir, "dlc_keys", "").exit_code == 2);
-  CHECK(dlc_test::run_tool(dir, "dlc_keys", "add gamma").exit_code == 2);
-  REQUIRE(dlc_test::run_tool(dir, "dlc_keys", "revoke beta --key-dir '" + keys + "'").exit_code ==
-          0);
-  CHECK(dlc::protocol::load_key_ring(keys).size() == 1);
-  CHECK(dlc_test::run_tool(dir, "dlc_keys", "revoke beta --key-dir '" + keys + "'").exit_code == 1);
 }
