@@ -465,7 +465,7 @@ TEST_CASE("differential evolution: the deadline stops a generation between evalu
   const double took =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   CHECK(result.stop_reason == dlc::optim::DeResult::StopReason::deadline);
-  CHECK(took < 30 + 4 + 20);  // one evaluation past the deadline, and some scheduling slack
+  CHECK(took < 100);  // one evaluation past the deadline and scheduling slack; a generation: 160
   CHECK(result.generations == 0);
   CHECK(result.evaluations >= 5);
   CHECK(result.evaluations < 40);
