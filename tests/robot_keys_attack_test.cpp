@@ -66,6 +66,8 @@ class Peer {
       : socket_(io_, udp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0)),
         server_(boost::asio::ip::make_address("127.0.0.1"), server_port) {
     socket_.non_blocking(true);
+    // Room for bursts of whole plans: what the kernel drops here the test would miss.
+    socket_.set_option(boost::asio::socket_base::receive_buffer_size(4 << 20));
   }
   void send(const Bytes& d) {
     boost::system::error_code ec;
@@ -241,7 +243,10 @@ TEST_CASE("dlc.v2: acks and retries from another port get nothing; missing is de
   robot.send(request_datagrams(alpha, request, id));
   const auto answer = robot.collect(1500ms);
   REQUIRE(answer.size() > 10);
-  const std::size_t response_bytes = total_bytes(answer);
+  const std::size_t chunks = dlc::protocol::decode_header(answer[0].data()).chunk_count;
+  // The response's datagram bytes as the server counted them (the socket here may have lost some).
+  const std::size_t response_bytes = s.robot(0).bytes_sent;
+  CHECK(total_bytes(answer) <= response_bytes);
 
   // The same key from another port: a ChunkAck naming chunk 0 1 300 times, and a retry.
   dlc::v1::ChunkAck flood;
@@ -262,7 +267,7 @@ TEST_CASE("dlc.v2: acks and retries from another port get nothing; missing is de
   // However often it asks, the server sends at most kSendBudgetFactor times the response.
   dlc::v1::ChunkAck all;
   all.set_request_id(id);
-  for (std::size_t i = 0; i < answer.size(); ++i) all.add_missing(static_cast<std::uint32_t>(i));
+  for (std::size_t i = 0; i < chunks; ++i) all.add_missing(static_cast<std::uint32_t>(i));
   std::size_t more = 0;
   for (int k = 0; k < 20; ++k) {
     robot.send(
@@ -271,8 +276,8 @@ TEST_CASE("dlc.v2: acks and retries from another port get nothing; missing is de
     more += total_bytes(robot.collect(40ms));
   }
   more += total_bytes(robot.collect(200ms));
-  CHECK(response_bytes + total_bytes(resent) + more <=
-        dlc::server::kSendBudgetFactor * response_bytes);
+  CHECK(s.robot(0).bytes_sent <= dlc::server::kSendBudgetFactor * response_bytes);
+  CHECK(total_bytes(answer) + total_bytes(resent) + more <= s.robot(0).bytes_sent);
   CHECK(more > 2 * response_bytes);  // the budget allowed real re-sends first
   CHECK(s.robot(0).refused.get(DropReason::send_budget) > 0);
   CHECK(s.server.metrics().solves == 1);
