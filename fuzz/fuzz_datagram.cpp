@@ -187,9 +187,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     dlc::protocol::Header h;
     const std::uint8_t choice = in.u8();
-    h.session = choice % 6;  // 0 is refused (bad_header)
-    h.key_id = choice >= 240 ? in.u32() : key_id;
-    h.flags = choice >= 248 ? in.u16() : 0;
+    h.session = choice < 250 ? 1 + choice % 5 : 0;  // 0 is refused (bad_header)
+    h.key_id = choice >= 240 && choice < 245 ? in.u32() : key_id;
+    h.flags = choice >= 245 && choice < 250 ? in.u16() : 0;
     h.timestamp_us = in.u64();
     switch (in.u8() % 4) {
       case dlc_fuzz::kSequenceRaw:

@@ -7,7 +7,7 @@
 
 namespace dlc_fuzz {
 
-// The pre-shared key of every fuzz target (the seeds carry datagrams sealed with it).
+// The robot key of every fuzz target (the seeds carry datagrams sealed with it).
 inline dlc::protocol::Key fuzz_key() {
   dlc::protocol::Key k;
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(11 * i + 5);
@@ -16,10 +16,13 @@ inline dlc::protocol::Key fuzz_key() {
 
 // fuzz_datagram: the opener's options, then operations until the input ends.
 //   options: u32 max_datagram (in_range kMinDatagram..2048), u8 window words (window = 64 * (1 +
-//            v % 16) sequences), u8 max senders (1 + v % 4)
+//            v % 16) sequences), u8 max sessions (1 + v % 4)
 //   op u8 % 2:
 //     kRawDatagram:    blob                  -- the bytes as received
-//     kSealedDatagram: u8 sender (1 + v % 5), u8 sequence mode (% 4: 0 raw u64 follows, 1 the
+//     kSealedDatagram: u8 sender (v < 240: session 1 + v % 5 under the fuzz key's key id; 240..244:
+//                      session 1 + v % 5 under a u32 key id that follows; 245..249: session
+//                      1 + v % 5 with u16 flags that follow; 250..255: session 0), u64 timestamp,
+//                      u8 sequence mode (% 4: 0 raw u64 follows, 1 the
 //                      sender's highest + int8 delta follows, 2 the sender's last accepted again,
 //                      3 zero), u8 type, u64 request id, u16 chunk index, u16 chunk count, blob
 //                      payload, u8 damage (% 8: 0 flip: u16 position, u8 mask; 1 truncate: u16

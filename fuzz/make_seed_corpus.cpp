@@ -58,7 +58,7 @@ void sealed(FuzzOutput& o, std::uint8_t sender_minus_one, std::uint8_t sequence_
             std::uint64_t sequence, std::uint8_t type, std::uint64_t request_id,
             std::uint16_t index, std::uint16_t count, const std::string& payload,
             std::uint8_t damage = dlc_fuzz::kDamageNone, std::uint16_t damage_arg = 0) {
-  o.u8(dlc_fuzz::kSealedDatagram).u8(sender_minus_one).u8(sequence_mode);
+  o.u8(dlc_fuzz::kSealedDatagram).u8(sender_minus_one).u64(1767225600000000ull).u8(sequence_mode);
   if (sequence_mode == dlc_fuzz::kSequenceRaw) o.u64(sequence);
   if (sequence_mode == dlc_fuzz::kSequenceNext) o.u8(static_cast<std::uint8_t>(sequence));
   o.u8(type).u64(request_id).u16(index).u16(count).blob(payload).u8(damage);
@@ -120,6 +120,7 @@ void datagram_seeds(const fs::path& dir) {
     sealed(o, 2, dlc_fuzz::kSequenceRaw, seq++, 1, 9, 0, 1, "abc", dlc_fuzz::kDamageVersion, 2);
     sealed(o, 2, dlc_fuzz::kSequenceRaw, seq++, 1, 9, 0, 1, std::string(400, 'o'));
     sealed(o, 2, dlc_fuzz::kSequenceRaw, seq++, 9, 9, 0, 1, "unknown type");
+    sealed(o, 251, dlc_fuzz::kSequenceRaw, seq++, 1, 9, 0, 1, "session 0");
     write(dir, "damaged", o.str());
   }
   {  // raw bytes: real sealed datagrams, then garbage, short and foreign ones
@@ -133,7 +134,8 @@ void datagram_seeds(const fs::path& dir) {
     raw(o, "");
     raw(o, "DLC");
     raw(o, "DLCP");
-    raw(o, std::string("DLCP\x01\x01", 6) + std::string(62, '\0'));
+    raw(o, std::string("DLCP\x01\x01", 6) + std::string(62, '\0'));  // dlc.v1
+    raw(o, std::string("DLCP\x02\x01", 6) + std::string(62, '\0'));
     raw(o, "GET / HTTP/1.1\r\nHost: robot\r\n\r\n");
     write(dir, "raw_bytes", o.str());
   }
