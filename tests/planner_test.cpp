@@ -144,11 +144,14 @@ TEST_CASE("A motion's min_population raises a smaller requested NP", "[planner]"
   params.population = 8;
   params.de.max_generations = 1;
   params.de.stop_fitness = -std::numeric_limits<double>::infinity();  // spend the budget
-  auto evaluations = [&](const std::string& motion) {
+  // One generation after the initial sample: NP evaluations each; an infeasible best effort is
+  // then chosen from the final population on the fine grid (NP more).
+  auto check_evaluations = [&](const std::string& motion, std::size_t np) {
     const dlc::Target target = ctx.catalogue.get(motion).default_target;
-    return dlc::plan_jump(ctx, motion, target, params, &dlc_test::pool()).stats.evaluations;
+    const dlc::Plan p = dlc::plan_jump(ctx, motion, target, params, &dlc_test::pool());
+    INFO(motion << (p.feasible ? " feasible" : " infeasible"));
+    CHECK(p.stats.evaluations == 2 * np + (p.feasible ? 0 : np));
   };
-  // One generation after the initial sample: NP evaluations each.
-  CHECK(evaluations("front_jump") == 2 * 8);
-  CHECK(evaluations("platform_backflip") == 2 * 48);
+  check_evaluations("front_jump", 8);
+  check_evaluations("platform_backflip", 48);
 }

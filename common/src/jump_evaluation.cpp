@@ -98,7 +98,7 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
   const Eigen::Vector3d turn = error.angle() * error.axis();  // trunk frame at the target
   const Eigen::Vector3d a = setup.plane.axis();
   ev.touchdown_attitude_error = (turn - turn.dot(a) * a).norm();
-  ev.touchdown_axis_error = td.theta - target.theta;
+  ev.touchdown_axis_error = turn.dot(a);
   constexpr double kMaxOffAxis = 0.15;  // rad
   if (ev.touchdown_attitude_error > kMaxOffAxis)
     v[4] += (ev.touchdown_attitude_error - kMaxOffAxis) / kMaxOffAxis;

@@ -1,6 +1,7 @@
 #include "dlc/jump_kinematics.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -440,7 +441,15 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
                                                        legs_mask, dt, previous.get());
     out->attitude_iterations = it + 1;
     if (!out->kinematics->ok()) return {};  // the evaluation grades how far the trunk got
-    const double error = out->kinematics->touchdown().theta - target;
+    // The error about the plane axis: of the trunk's rotation against the target's when near it
+    // (with the legs' momentum the trunk may also turn off the axis, and then ∫ a·ω dt is not
+    // quite its angle about a); the unwrapped angle while still far (a flip's turns).
+    const RobotState& td = out->kinematics->touchdown();
+    double error = td.theta - target;
+    if (std::abs(error) < 0.5) {
+      const Eigen::AngleAxisd turn(setup.plane.rotation(target).transpose() * td.trunk.R);
+      error = (turn.angle() * turn.axis()).dot(setup.plane.axis());
+    }
     if (std::abs(error) < tolerance) return {};
     const double rate = out->profile.takeoff.omega;
     // First step: in flight the trunk turns at (I_p Θ̇ − C)/A about a, so a change of the

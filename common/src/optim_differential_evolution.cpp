@@ -212,6 +212,7 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
 
   result.best = population.members[best];
   result.best_fitness = population.fitness[best];
+  result.population = std::move(population);
   return result;
 }
 

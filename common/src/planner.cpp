@@ -1,6 +1,7 @@
 #include "dlc/planner.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "dlc/optim/lhs.hpp"
 #include "dlc/optim/population.hpp"
@@ -105,7 +106,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   std::size_t generations = 0, evaluations = 0;
   std::vector<double> history;
   bool done = false;
-  optim::Population population;
+  optim::Population population, last_population;
   if (entry) {
     // D_res* first, on its own: near its target it is often good enough as it is, and then the
     // population is never drawn. Otherwise D_res* plus LHS around it; evolve repairs every member
@@ -137,6 +138,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     de_params.max_generations = std::min(epoch, budget - generations);
     const optim::DifferentialEvolution de(de_params);
     optim::DeResult run = de.evolve(problem, std::move(population), rng, pool);
+    last_population = run.population;
     generations += run.generations;
     evaluations += run.evaluations;
     history.insert(history.end(), run.history.begin() + (history.empty() ? 0 : 1),
@@ -163,6 +165,22 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
 
   EvaluationOptions fine;
   fine.dt = params.problem.final_dt;
+  if (result.best_fitness >= kFeasibleFitnessBound && !last_population.members.empty()) {
+    // No member passed the coarse screen, so the search ranked them by their coarse fitness; the
+    // fine grid can still find a small violation of a higher group in the coarse best (between
+    // its nodes). The member best on the fine grid is the best effort, and its violated group the
+    // reason reported.
+    double best_fine = std::numeric_limits<double>::infinity();
+    for (const optim::Vector& x : last_population.members) {
+      const double f = problem.evaluate(x, fine).fitness(motion.energy_ref);
+      if (f < best_fine) {
+        best_fine = f;
+        result.best = x;
+      }
+    }
+    evaluations += last_population.members.size();
+    result.evaluations = evaluations;
+  }
   WholeBodyJump jump;
   plan.evaluation = problem.evaluate(result.best, fine, &jump);
   plan.profile = jump.profile;

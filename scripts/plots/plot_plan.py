@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from matplotlib.gridspec import GridSpec, GridSpecFromSubplotSpec  # noqa: E402
 from matplotlib.patches import Patch, Polygon  # noqa: E402
 
-SCHEMA = "dlc.plan/1"
+SCHEMAS = ("dlc.plan/1", "dlc.plan/2")  # plan/2 names the trunk base_*, plan/1 com_*
 BODY_LENGTH = 0.38  # m, drawn body rectangle
 BODY_HEIGHT = 0.10  # m
 BODY_EVERY = 0.1  # s between drawn bodies
@@ -70,8 +70,9 @@ def load_plan(path):
         fail(path, "not valid JSON: {}".format(e))
     if not isinstance(doc, dict):
         fail(path, "top level is not a JSON object")
-    if doc.get("schema") != SCHEMA:
-        fail(path, "schema is {!r}, expected {!r}".format(doc.get("schema"), SCHEMA))
+    if doc.get("schema") not in SCHEMAS:
+        fail(path, "schema is {!r}, expected one of {!r}".format(doc.get("schema"), SCHEMAS))
+    pos_key, rpy_key = ("base_pos", "base_rpy") if doc["schema"] == "dlc.plan/2" else ("com_pos", "com_rpy")
     for key in ("motion", "target", "feasible", "phases", "robot", "samples"):
         if key not in doc:
             fail(path, "missing key '{}'".format(key))
@@ -93,12 +94,12 @@ def load_plan(path):
         where = "samples[{}]".format(i)
         if not isinstance(s, dict):
             fail(path, where + " is not an object")
-        for key in ("t", "com_pos", "com_rpy", "q", "tau"):
+        for key in ("t", pos_key, rpy_key, "q", "tau"):
             if key not in s:
                 fail(path, "{} has no '{}'".format(where, key))
         t[i] = _number(path, s["t"], where + ".t")
-        pos[i] = _array(path, s["com_pos"], (3,), where + ".com_pos")
-        rpy[i] = _array(path, s["com_rpy"], (3,), where + ".com_rpy")
+        pos[i] = _array(path, s[pos_key], (3,), where + "." + pos_key)
+        rpy[i] = _array(path, s[rpy_key], (3,), where + "." + rpy_key)
         if has_grf:
             grf[i] = _array(path, s["grf"], (4, 3), where + ".grf")
         q[i] = _array(path, s["q"], (12,), where + ".q")

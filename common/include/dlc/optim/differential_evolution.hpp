@@ -77,6 +77,7 @@ struct DeResult {
   } stop_reason = StopReason::max_generations;
   // Best fitness after init and after each generation (size generations + 1) if record_history.
   std::vector<double> history;
+  Population population;  // the final population, with its fitness
 };
 
 class DifferentialEvolution {
