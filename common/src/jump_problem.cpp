@@ -101,6 +101,11 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
 }
 
 double JumpProblem::fitness(const optim::Vector& x) const {
+  return screened_fitness(x, nullptr, nullptr);
+}
+
+double JumpProblem::screened_fitness(const optim::Vector& x, Evaluation* fine_evaluation,
+                                     WholeBodyJump* fine_jump) const {
   EvaluationOptions screen;
   screen.dt = options_.screen_dt;
   screen.margin.fraction = options_.screen_margin;
@@ -108,7 +113,9 @@ double JumpProblem::fitness(const optim::Vector& x) const {
   if (!coarse.feasible()) return coarse.fitness(motion_.energy_ref);
   EvaluationOptions fine;
   fine.dt = options_.final_dt;
-  return evaluate(x, fine).fitness(motion_.energy_ref);
+  const Evaluation ev = evaluate(x, fine, fine_jump);
+  if (fine_evaluation) *fine_evaluation = ev;
+  return ev.fitness(motion_.energy_ref);
 }
 
 }  // namespace dlc

@@ -107,13 +107,19 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   std::vector<double> history;
   bool done = false;
   optim::Population population, last_population;
+  // The library seed's fine evaluation, kept when the seed alone meets the stop criterion.
+  Evaluation seed_evaluation;
+  WholeBodyJump seed_jump;
+  bool seed_kept = false;
   if (entry) {
     // D_res* first, on its own: near its target it is often good enough as it is, and then the
     // population is never drawn. Otherwise D_res* plus LHS around it; evolve repairs every member
     // into the C-space (and evaluates D_res* once more, as a member).
     optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
     problem.repair(seed);
-    const double seed_fitness = problem.fitness(seed);
+    seed_evaluation.transformed = false;
+    const double seed_fitness =
+        problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
     evaluations = 1;
     if (seed_fitness <= params.de.stop_fitness) {
       result.best = seed;
@@ -121,6 +127,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
       result.stop_reason = optim::DeResult::StopReason::reached_target;
       if (params.de.record_history) history.push_back(seed_fitness);
       done = true;
+      seed_kept = seed_evaluation.transformed;
     } else {
       population.members = optim::latin_hypercube(
           neighbourhood(problem.bounds(), seed, params.warm_start.radius), np - 1, rng);
@@ -182,9 +189,10 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     result.evaluations = evaluations;
   }
   WholeBodyJump jump;
-  plan.evaluation = problem.evaluate(result.best, fine, &jump);
-  plan.profile = jump.profile;
-  plan.landing = jump.landing;
+  WholeBodyJump& kept = seed_kept ? seed_jump : jump;
+  plan.evaluation = seed_kept ? seed_evaluation : problem.evaluate(result.best, fine, &jump);
+  plan.profile = kept.profile;
+  plan.landing = kept.landing;
   plan.grid_dt = fine.dt;
   plan.violated_group = plan.evaluation.violated_group();
   plan.feasible = plan.violated_group == 0;

@@ -21,7 +21,7 @@ struct JumpProblemOptions {
   double final_dt = 0.002;
   // The trunk's angle about the plane axis at touchdown is iterated to the target within these
   // (rad): loosely while screening, tightly for the fine check.
-  double screen_attitude_tolerance = 1e-2;
+  double screen_attitude_tolerance = 5e-2;
   double final_attitude_tolerance = 1e-4;
 };
 
@@ -33,6 +33,10 @@ class JumpProblem final : public optim::Problem {
   std::size_t dimension() const override { return motion_.uses_apex() ? 11 : 12; }
   optim::Bounds bounds() const override { return bounds_; }
   double fitness(const optim::Vector& x) const override;
+  // The same, and when x passed the screen, its fine evaluation and jump (so that a caller that
+  // keeps x need not evaluate it again).
+  double screened_fitness(const optim::Vector& x, Evaluation* fine_evaluation,
+                          WholeBodyJump* fine_jump) const;
   void repair(optim::Vector& x) const override;
 
   JumpWaypoints decode(const optim::Vector& x) const;
