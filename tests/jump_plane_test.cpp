@@ -4,14 +4,13 @@
 // which must come back infeasible with the clearance group named.
 #include "dlc/jump_plane.hpp"
 
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include <Eigen/Dense>
-
 #include "dlc/kinematics.hpp"
-#include "dlc/whole_body.hpp"
 #include "dlc/planner.hpp"
+#include "dlc/whole_body.hpp"
 #include "test_support.hpp"
 
 namespace {

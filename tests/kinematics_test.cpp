@@ -1,13 +1,13 @@
 // Leg kinematics of the Mini Cheetah (DESIGN.md §2): FK/IK round trips over the joint ranges, the
 // workspace boundary, link lengths, frame and side-sign conventions, the Jacobian.
 #include "dlc/kinematics.hpp"
-#include "dlc/whole_body.hpp"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
+#include "dlc/whole_body.hpp"
 #include "test_support.hpp"
 
 namespace {

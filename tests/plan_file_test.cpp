@@ -294,10 +294,9 @@ PlanFile parse(const std::string& text) {
       d["stats"],
       {"solve_ms", "generations", "evaluations", "seed", "threads", "warm_start", "library_entry"},
       "stats");
-  require_keys(
-      d["robot"],
-      {"mass", "mu", "torque_limits", "velocity_limit", "joint_min", "joint_max", "links"},
-      "robot");
+  require_keys(d["robot"],
+               {"mass", "mu", "torque_limits", "velocity_limit", "joint_min", "joint_max", "links"},
+               "robot");
   REQUIRE(d["feasible"].is_boolean());
   REQUIRE(d["fitness"].is_number());
   REQUIRE((d["violated_group"].is_null() || d["violated_group"].is_string()));
@@ -636,8 +635,8 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   const double plane_inertia = a.dot(wb[0].A * a);
   CHECK(d["plane_inertia"].get<double>() == Approx(plane_inertia).epsilon(1e-6));
   // Outside a turned plane the forces turn the robot about a alone: h stays along a.
-  const bool turned_plane = std::abs(a.x()) < 1 - 1e-9 && std::abs(a.y()) < 1 - 1e-9 &&
-                            std::abs(a.z()) < 1 - 1e-9;
+  const bool turned_plane =
+      std::abs(a.x()) < 1 - 1e-9 && std::abs(a.y()) < 1 - 1e-9 && std::abs(a.z()) < 1 - 1e-9;
   if (!turned_plane) {
     Tally along;
     for (std::size_t i = 0; i < n; ++i) {
@@ -704,9 +703,9 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(err_h < 3e-2);
   // The waypoints of d_res are the whole robot's CoM (u, z) and momentum angle at t1/2, t1, t2.
   for (int w = 0; w < 3; ++w) {
-    INFO("waypoint " << w << ": (" << plane.u(at_waypoints[w].c) << ", "
-                     << at_waypoints[w].c.z() << ", " << theta_waypoints[w] << ") vs d_res ("
-                     << dres[3 * w] << ", " << dres[3 * w + 1] << ", " << dres[3 * w + 2] << ")");
+    INFO("waypoint " << w << ": (" << plane.u(at_waypoints[w].c) << ", " << at_waypoints[w].c.z()
+                     << ", " << theta_waypoints[w] << ") vs d_res (" << dres[3 * w] << ", "
+                     << dres[3 * w + 1] << ", " << dres[3 * w + 2] << ")");
     CHECK(std::abs(plane.u(at_waypoints[w].c) - dres[3 * w]) < 2e-3);
     CHECK(std::abs(at_waypoints[w].c.z() - dres[3 * w + 1]) < 2e-3);
     CHECK(std::abs(theta_waypoints[w] - dres[3 * w + 2]) < 5e-3);

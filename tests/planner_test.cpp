@@ -2,7 +2,6 @@
 // runs are reproducible from the seed whatever the thread count, and feasible plans are within the
 // limits when re-checked independently.
 #include "dlc/planner.hpp"
-#include "dlc/jump_problem.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "dlc/constraints.hpp"
 #include "dlc/jump_evaluation.hpp"
 #include "dlc/jump_kinematics.hpp"
+#include "dlc/jump_problem.hpp"
 #include "test_support.hpp"
 
 namespace {

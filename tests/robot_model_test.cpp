@@ -46,7 +46,8 @@ TEST_CASE("the robot description: one mass, physical tensors, the published roto
   const Eigen::Matrix3d& shank = m.published[static_cast<int>(dlc::LinkKind::shank)].inertia;
   CHECK(shank(2, 2) < 0.1 * shank(0, 0));
   for (const dlc::LinkInertia& l : m.links) {
-    const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(l.inertia).eigenvalues();
+    const Eigen::Vector3d p =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(l.inertia).eigenvalues();
     CHECK(p.minCoeff() > 0);
     CHECK(p[2] <= p[0] + p[1] + 1e-12);  // triangle inequality
   }
@@ -150,9 +151,8 @@ TEST_CASE("the planner's whole-robot CoM and angular momentum are MuJoCo's", "[r
     INFO("trial " << trial);
     dlc::TrunkState s;
     s.pos = Eigen::Vector3d(u(rng), u(rng), 0.3 + 0.2 * u(rng));
-    const Eigen::Quaterniond quat =
-        Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng))
-                                                               .normalized()));
+    const Eigen::Quaterniond quat = Eigen::Quaterniond(
+        Eigen::AngleAxisd(2.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
     s.R = quat.toRotationMatrix();
     s.vel = 2.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     s.omega = 5.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
@@ -175,7 +175,10 @@ TEST_CASE("the planner's whole-robot CoM and angular momentum are MuJoCo's", "[r
     }
     for (int leg = 0; leg < 4; ++leg)
       for (int j = 0; j < 3; ++j) {
-        const int id = mj.joint(std::string(kLegNames[leg]) + "_" + (j == 0 ? "abad" : j == 1 ? "hip" : "knee"));
+        const int id = mj.joint(std::string(kLegNames[leg]) + "_" +
+                                (j == 0   ? "abad"
+                                 : j == 1 ? "hip"
+                                          : "knee"));
         d->qpos[mj.m->jnt_qposadr[id]] = q[leg][j];
         d->qvel[mj.m->jnt_dofadr[id]] = qd[leg][j];
       }

@@ -10,9 +10,8 @@
 #include <vector>
 
 #include "dlc/jump_kinematics.hpp"
-#include "dlc/whole_body.hpp"
-#include "dlc/jump_kinematics.hpp"
 #include "dlc/jump_profile.hpp"
+#include "dlc/whole_body.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -272,8 +271,8 @@ TEST_CASE("Flight: ballistic translation, conserved whole-body angular momentum"
     CHECK(c.com.x() == Approx(x2 + vx2 * tau).margin(1e-9));
     CHECK(c.com.z() == Approx(z2 + vz2 * tau - 0.5 * g * tau * tau).margin(1e-9));
     CHECK(c.com_vel.z() == Approx(vz2 - g * tau).margin(1e-7));
-    trunk_rate_change =
-        std::max(trunk_rate_change, std::abs(s.trunk.omega.y() - kin.nodes(2).front().trunk.omega.y()));
+    trunk_rate_change = std::max(
+        trunk_rate_change, std::abs(s.trunk.omega.y() - kin.nodes(2).front().trunk.omega.y()));
   }
   CHECK(trunk_rate_change > 0.1);  // the legs do turn the trunk (rad/s)
   for (int k = 1; k < 50; ++k) {
@@ -361,8 +360,8 @@ TEST_CASE("Stance legs: feet fixed, joint velocities are the derivative of the j
   const dlc::RobotModel& m = ctx.model;
   const dlc::Plan& plan = dlc_test::default_plan("front_jump");
   REQUIRE(plan.evaluation.transformed);
-  const dlc::JumpKinematics kin(m, plan.setup, plan.profile, plan.landing,
-                                {true, true, true, true}, plan.grid_dt);
+  const dlc::JumpKinematics kin(m, plan.setup, plan.profile, plan.landing, {true, true, true, true},
+                                plan.grid_dt);
   REQUIRE(kin.ok());
   const JumpProfile& p = plan.profile;
   const double h = 1e-6;

@@ -1,7 +1,7 @@
 #include "dlc/jump_evaluation.hpp"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace dlc {
@@ -34,9 +34,8 @@ std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const Evaluation
   return mirrored ? sagittal : std::array<bool, kLegs>{true, true, true, true};
 }
 
-Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup,
-                         const WholeBodyJump& jump, const EvaluationOptions& options,
-                         double max_touchdown_pitch_rate) {
+Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const WholeBodyJump& jump,
+                         const EvaluationOptions& options, double max_touchdown_pitch_rate) {
   Evaluation ev;
   ev.transformed = true;
   const std::array<bool, kLegs> mask = evaluation_mask(setup, options);

@@ -95,8 +95,8 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
 PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
                         const LandingPose& landing) {
   const PlanarState& t = setup.target_plane;
-  const Eigen::Vector3d c = setup.plane.to_world(t.x, t.z) +
-                            setup.plane.rotation(t.theta) * com_offset(model, landing.q);
+  const Eigen::Vector3d c =
+      setup.plane.to_world(t.x, t.z) + setup.plane.rotation(t.theta) * com_offset(model, landing.q);
   return {setup.plane.u_of(c), c.z(), t.theta};
 }
 
@@ -226,8 +226,7 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
   RobotState& s = *out;
   s.t = t;
   s.phase = phase;
-  const StancePhase* ph =
-      phase == 0 ? &profile_.phase1 : (phase == 1 ? &profile_.phase2 : nullptr);
+  const StancePhase* ph = phase == 0 ? &profile_.phase1 : (phase == 1 ? &profile_.phase2 : nullptr);
   const double tau = ph ? t - ph->t0 : t - profile_.t2;
   s.com = ph ? ph->state(tau) : profile_.state(t);
   const Eigen::Vector3d a = setup_.plane.axis();
@@ -398,7 +397,8 @@ RobotState JumpKinematics::at(double t, int phase) const {
   const RobotState& n0 = nodes[k];
   const RobotState& n1 = nodes[k + 1];
   const double h = n1.t - n0.t, u = t - n0.t;
-  const Eigen::Vector3d turn = u * n0.trunk.omega + 0.5 * u * u / h * (n1.trunk.omega - n0.trunk.omega);
+  const Eigen::Vector3d turn =
+      u * n0.trunk.omega + 0.5 * u * u / h * (n1.trunk.omega - n0.trunk.omega);
   const Eigen::Matrix3d R = rotation_exp(turn) * n0.trunk.R;
   const double theta = n0.theta + setup_.plane.axis().dot(turn);
   const Eigen::Vector3d h_corr =

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "dlc/whole_body.hpp"
 #include "dlc/kinematics.hpp"
+#include "dlc/whole_body.hpp"
 
 // Derivation (sagittal plane, θ positive nose-down, lever arm r = foot − CoM). (x, z) is the whole
 // robot's CoM and θ its momentum angle, Iyy θ̇ = h_y with Iyy the standing robot's composite pitch

@@ -1,9 +1,9 @@
 #include "dlc/plan_file.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <Eigen/Geometry>
 #include <fstream>
 #include <stdexcept>
 
@@ -113,8 +113,7 @@ std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, 
   if (end < 0) return out;
   out.reserve(static_cast<std::size_t>(n) + 2);
   for (int k = 0; k <= n; ++k) out.push_back(make_sample(plan.setup.plane, kin.at(k * dt)));
-  if (kin.ok() && p.t3 - n * dt > 1e-9)
-    out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
+  if (kin.ok() && p.t3 - n * dt > 1e-9) out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
   return out;
 }
 

@@ -118,8 +118,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
     problem.repair(seed);
     seed_evaluation.transformed = false;
-    const double seed_fitness =
-        problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
+    const double seed_fitness = problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
     evaluations = 1;
     if (seed_fitness <= params.de.stop_fitness) {
       result.best = seed;

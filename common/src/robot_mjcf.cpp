@@ -36,13 +36,12 @@ std::string inertial(const LinkInertia& l) {
 std::string robot_mjcf(const RobotModel& m) {
   static const char* kLegNames[kLegs] = {"FR", "FL", "HR", "HL"};
   static const char* kJointNames[3] = {"abad", "hip", "knee"};
-  const double stand_height =
-      -(m.hip_location(FR) + foot_position(m, FR, m.stand_joints)).z();
+  const double stand_height = -(m.hip_location(FR) + foot_position(m, FR, m.stand_joints)).z();
   std::ostringstream x;
-  x << "<!-- " << m.name
-    << " for the DLC simulator. GENERATED from library_data/robots/" << m.name
+  x << "<!-- " << m.name << " for the DLC simulator. GENERATED from library_data/robots/" << m.name
     << ".yaml by `dlc_model mjcf`: edit that file, not this one (a test fails when they differ).\n"
-       "     Body x forward, y left, z up; legs FR, FL, HR, HL; joints abad (about x), hip and knee\n"
+       "     Body x forward, y left, z up; legs FR, FL, HR, HL; joints abad (about x), hip and "
+       "knee\n"
        "     (about -y); q = 0 hangs the leg straight down. The trunk body's origin is the robot\n"
        "     file's trunk origin; the feet are spheres centred on the kinematic foot point, so\n"
        "     scenes put the floor one foot radius below z = 0. Inertials are the published links\n"
@@ -71,9 +70,9 @@ std::string robot_mjcf(const RobotModel& m) {
     const double s = side_sign(leg);
     const Eigen::Vector3d hip = m.hip_location(leg);
     auto joint = [&](int j, const char* axis) {
-      return "<joint name=\"" + name + "_" + kJointNames[j] + "\" axis=\"" + axis +
-             "\" range=\"" + num(m.joint_min[j]) + " " + num(m.joint_max[j]) +
-             "\" limited=\"false\" armature=\"" + num(m.armature(j)) + "\"/>";
+      return "<joint name=\"" + name + "_" + kJointNames[j] + "\" axis=\"" + axis + "\" range=\"" +
+             num(m.joint_min[j]) + " " + num(m.joint_max[j]) + "\" limited=\"false\" armature=\"" +
+             num(m.armature(j)) + "\"/>";
     };
     x << "      <body name=\"" << name << "_abad\" pos=\"" << vec(hip.x(), hip.y(), hip.z())
       << "\">\n";
@@ -92,8 +91,8 @@ std::string robot_mjcf(const RobotModel& m) {
     x << "            " << inertial(m.link(LinkKind::shank, leg)) << "\n";
     x << "            <geom type=\"capsule\" fromto=\"0 0 0 0 0 " << num(-(m.l3 - m.foot_radius))
       << "\" size=\"" << num(m.shank_radius) << "\" rgba=\"0.6 0.6 0.6 1\"/>\n";
-    x << "            <geom name=\"" << name << "_foot\" type=\"sphere\" pos=\"0 0 "
-      << num(-m.l3) << "\" size=\"" << num(m.foot_radius) << "\" rgba=\"0.1 0.1 0.1 1\"/>\n";
+    x << "            <geom name=\"" << name << "_foot\" type=\"sphere\" pos=\"0 0 " << num(-m.l3)
+      << "\" size=\"" << num(m.foot_radius) << "\" rgba=\"0.1 0.1 0.1 1\"/>\n";
     x << "          </body>\n        </body>\n      </body>\n";
   }
   x << "    </body>\n  </worldbody>\n  <actuator>\n";

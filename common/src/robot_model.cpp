@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -89,8 +88,8 @@ LinkInertia combine(const LinkInertia& a, const LinkInertia& b) {
   // Parallel axis: I_c = I + m (|d|² 1 − d dᵀ) for each body's offset d from the new CoM.
   auto shifted = [&](const LinkInertia& l) {
     const Eigen::Vector3d d = l.com - out.com;
-    return Eigen::Matrix3d(l.inertia + l.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                                 d * d.transpose()));
+    return Eigen::Matrix3d(
+        l.inertia + l.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
   };
   out.inertia = shifted(a) + shifted(b);
   return out;
@@ -183,8 +182,7 @@ LinkInertia load_link(const YAML::Node& links, const std::string& key, const std
   // A rigid body's tensor is positive definite and its principal moments obey the triangle
   // inequality (each at most the sum of the other two).
   const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(l.inertia).eigenvalues();
-  if (!(p.minCoeff() > 0))
-    fail(path, "key '" + where + "inertia' is not positive definite");
+  if (!(p.minCoeff() > 0)) fail(path, "key '" + where + "inertia' is not positive definite");
   if (p[2] > p[0] + p[1] + 1e-12)
     fail(path, "key '" + where + "inertia' breaks the triangle inequality of principal moments");
   return l;
@@ -205,8 +203,9 @@ RobotModel load_robot_model(const std::string& path) {
   m.name = name.as<std::string>();
   YAML::Node planning = child(root, "planning", path, "");
   if (planning["mass"] || planning["inertia"])
-    fail(path, "keys 'planning.mass' and 'planning.inertia' are no longer read: the mass is the "
-               "sum of 'links' and 'rotors', the inertia the standing robot's composite");
+    fail(path,
+         "keys 'planning.mass' and 'planning.inertia' are no longer read: the mass is the "
+         "sum of 'links' and 'rotors', the inertia the standing robot's composite");
   m.gravity = number(planning, "gravity", path, "planning.");
   m.mu = number(planning, "friction_mu", path, "planning.");
   m.min_joint_height = number(planning, "min_joint_height", path, "planning.");
@@ -235,8 +234,8 @@ RobotModel load_robot_model(const std::string& path) {
     const std::string where = std::string("rotors.") + rotor_names[j] + ".";
     YAML::Node r = child(rotors, rotor_names[j], path, "rotors.");
     RotorSpec& spec = m.rotors[j];
-    spec.carrier = link_kind(child(r, "carrier", path, where).as<std::string>(), path,
-                             where + "carrier");
+    spec.carrier =
+        link_kind(child(r, "carrier", path, where).as<std::string>(), path, where + "carrier");
     spec.location = vec3(r, "location", path, where);
     const std::string axis = child(r, "axis", path, where).as<std::string>();
     if (axis != "x" && axis != "y" && axis != "z")

@@ -209,7 +209,7 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   const Eigen::Matrix3d& M = mirror_matrix();
   const int n_legs = in.sagittal_mirror ? 2 : kLegs;
   auto leg_of = [&](int i) { return in.sagittal_mirror ? 2 * i : i; };  // FR, HR when mirrored
-  std::array<LegMomentumTerms, kLegs> terms;  // per computed leg, pair sums when mirrored
+  std::array<LegMomentumTerms, kLegs> terms;     // per computed leg, pair sums when mirrored
   std::array<Eigen::Vector3d, kLegs> foot_body;  // stance foot from the trunk origin
   Totals s;
   Eigen::Vector3d rho = Eigen::Vector3d::Zero();
@@ -347,7 +347,8 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
       const int src = leg - 1;
       out.q[leg] = Eigen::Vector3d(-out.q[src][0], out.q[src][1], out.q[src][2]);
       out.qd[leg] = Eigen::Vector3d(-out.qd[src][0], out.qd[src][1], out.qd[src][2]);
-      if (in.stance[src]) out.J[leg] = M * out.J[src] * Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
+      if (in.stance[src])
+        out.J[leg] = M * out.J[src] * Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
     }
   }
   out.trunk.pos = b;

@@ -45,9 +45,9 @@ struct LegState {
 struct RobotState {
   double t = 0;
   int phase = 0;
-  CoMState com;        // planned, plane coordinates: CoM (u, z), momentum angle Θ and rates
-  TrunkState trunk;    // the trunk frame that realises it (world)
-  double theta = 0;    // the trunk's angle about the plane axis, unwrapped (∫ a·ω dt)
+  CoMState com;      // planned, plane coordinates: CoM (u, z), momentum angle Θ and rates
+  TrunkState trunk;  // the trunk frame that realises it (world)
+  double theta = 0;  // the trunk's angle about the plane axis, unwrapped (∫ a·ω dt)
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero(), com_vel_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d h = Eigen::Vector3d::Zero();  // angular momentum about the CoM, world
   double axis_inertia = 0;  // the locked inertia about the plane axis through the CoM
@@ -66,7 +66,8 @@ struct LandingPose {
 LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& motion,
                                  const JumpSetup& setup, double touchdown_vx = 0.0);
 // The whole robot's CoM (u, z in the plane) when the trunk is at the target in the landing pose.
-PlanarState landing_com(const RobotModel& model, const JumpSetup& setup, const LandingPose& landing);
+PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
+                        const LandingPose& landing);
 
 class JumpKinematics {
  public:

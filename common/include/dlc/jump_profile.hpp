@@ -129,7 +129,7 @@ struct StancePhase {
 
 struct JumpProfile {
   StancePhase phase1, phase2;
-  CoMState takeoff;  // state at t2
+  CoMState takeoff;         // state at t2
   PlanarState landing_com;  // the CoM at touchdown (u, z): where the ballistic flight ends
   double t1 = 0, t2 = 0, t3 = 0;
   double gravity = 9.81;

@@ -20,7 +20,7 @@ namespace dlc {
 // One leg's share of the centroidal quantities at joint angles q (trunk frame).
 struct LegMomentumTerms {
   double mass = 0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // Σ m_k r_k
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();    // Σ m_k r_k
   Eigen::Matrix3d origin_inertia = Eigen::Matrix3d::Zero();  // Σ I_k + m_k (|r|² 1 − r rᵀ)
   Eigen::Matrix3d G = Eigen::Matrix3d::Zero();  // Σ m_k J_k: d(first_moment)/dt = G q̇
   Eigen::Matrix3d K = Eigen::Matrix3d::Zero();  // angular momentum about the trunk origin = K q̇
@@ -31,8 +31,7 @@ std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& model, int leg,
 // momentum = false: mass, first moment and G only (cheaper; what a position solve needs).
 // foot_jacobian, when given, receives d foot / d q from the same frames.
 LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const Eigen::Vector3d& q,
-                                    bool momentum = true,
-                                    Eigen::Matrix3d* foot_jacobian = nullptr);
+                                    bool momentum = true, Eigen::Matrix3d* foot_jacobian = nullptr);
 // The same for the leg's mirror image in the trunk's x–z plane moving with the same q (the other
 // leg of a sagittal pair).
 LegMomentumTerms mirrored(const LegMomentumTerms& t);
@@ -46,7 +45,7 @@ struct TrunkState {
 };
 struct CentroidalState {
   Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // about the CoM, world
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();               // about the CoM, world
   Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
 };
 // Forward: c, ċ and h of the whole robot.
@@ -64,8 +63,8 @@ struct RecoveryInput {
   Eigen::Vector3d com, com_vel, h;  // world
   Eigen::Matrix3d R;                // trunk orientation (integrated by the caller)
   std::array<bool, kLegs> stance{};
-  std::array<Eigen::Vector3d, kLegs> feet{};        // world, stance legs
-  std::array<Eigen::Vector3d, kLegs> q{}, qd{};     // swing legs (and computed stance legs)
+  std::array<Eigen::Vector3d, kLegs> feet{};     // world, stance legs
+  std::array<Eigen::Vector3d, kLegs> q{}, qd{};  // swing legs (and computed stance legs)
   // Legs 1 and 3 (FL, HL) are the mirror images of 0 and 2: compute two legs and double them.
   bool sagittal_mirror = false;
   Eigen::Vector3d trunk_guess = Eigen::Vector3d::Zero();  // starting point of the Newton solve
@@ -75,7 +74,7 @@ struct RecoveryResult {
   double ik_excess = 0;  // graded unreachability of the stance feet (0 when ok)
   TrunkState trunk;
   std::array<Eigen::Vector3d, kLegs> q{}, qd{};
-  std::array<Eigen::Matrix3d, kLegs> J{};  // foot Jacobians (stance legs)
+  std::array<Eigen::Matrix3d, kLegs> J{};                    // foot Jacobians (stance legs)
   Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
 };
 RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
