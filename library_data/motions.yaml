@@ -37,8 +37,6 @@
 #             default 0): room for the difference between the planned and the flown trajectory
 # landing_foot_spread: m, landing feet touch down this much further out to the side than under
 #             their hips (optional; default 0)
-# flight_refine: the flight's momentum table this many times finer than two grid steps per point
-#             (optional; default 1), for a fast leg swing
 # min_population: DE population NP at least this for the motion (optional; default: the
 #             request's, 32), for a motion that plans cold over a wide range
 motions:
@@ -197,10 +195,6 @@ motions:
       tuck: 0.2
       hold: 0.2
       extend: 0.4
-    # The fast fold changes the roll rate quicker than the default flight table (4 ms) resolves:
-    # at 1 ms the exported roll agrees with an independent re-integration to 1.5 mrad (at 2 ms
-    # only to 5.6 mrad, over the 5 mrad tolerance).
-    flight_refine: 4
   desk_jump:
     description: front jump up onto a desk (the front jump with a landing ground up to 0.4 m higher)
     schedule: four_then_rear

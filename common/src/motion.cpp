@@ -195,11 +195,6 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         if (m.landing_foot_spread < 0 || m.landing_foot_spread > 0.2)
           fail(path, "'" + where + "landing_foot_spread' must be in [0, 0.2] m");
       }
-      if (n["flight_refine"]) {
-        m.flight_refine = n["flight_refine"].as<int>();
-        if (m.flight_refine < 1 || m.flight_refine > 8)
-          fail(path, "'" + where + "flight_refine' must be an integer from 1 to 8");
-      }
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");

@@ -83,10 +83,6 @@ struct MotionSpec {
   // m: the landing feet touch down this much further out to the side than under their hips, in
   // the body frame (a wider support for a landing that still rolls). 0 = under the hips.
   double landing_foot_spread = 0.0;
-  // The flight's momentum table (JumpProblem::evaluate) is this many times finer than the
-  // default of two grid steps per point: a fast leg swing changes the trunk's rate faster than
-  // the default table resolves. 1 = the default.
-  int flight_refine = 1;
   // DE population NP for this motion when the request asks for fewer (PlannerParameters::
   // population): a motion that plans cold (platform, no library entries) over a wide range needs
   // the wider first sample; 0 = the request's NP.
