@@ -21,7 +21,7 @@ struct JumpProblemOptions {
   double final_dt = 0.002;
   // The trunk's angle about the plane axis at touchdown is iterated to the target within these
   // (rad): loosely while screening, tightly for the fine check.
-  double screen_attitude_tolerance = 5e-2;
+  double screen_attitude_tolerance = 1e-2;
   double final_attitude_tolerance = 1e-4;
 };
 
