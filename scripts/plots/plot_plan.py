@@ -337,7 +337,7 @@ def make_figure(plan):
 
 def main():
     ap = argparse.ArgumentParser(
-        description="Plot a DLC jump plan (dlc.plan/1 JSON, see docs/plan-format.md) like Fig. 7 of "
+        description="Plot a DLC jump plan (dlc.plan/2 or /1 JSON, see docs/plan-format.md) like Fig. 7 of "
                     "the paper: CoM path and pitch, ground reaction forces, joint angles and joint "
                     "torques, with the contact phases shaded.")
     ap.add_argument("plan", metavar="PLAN.json", help="plan file written by dlc_plan --out or dlc_demo")
