@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot one DLC jump plan (dlc.plan/1 JSON) like Fig. 7 of the paper.
+"""Plot one DLC jump plan (dlc.plan/2 or /1 JSON) like Fig. 7 of the paper.
 
 Panels: (a) CoM path in the x-z plane with the body drawn every ~0.1 s, and pitch over
 time; (b) ground reaction forces of the front (FR) and rear (HR) legs; (c) hip and knee
