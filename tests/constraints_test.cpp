@@ -196,7 +196,7 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
 }
 
-TEST_CASE("fitness: a higher group always outweighs every lower one; feasible is below 1",
+TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is below 1",
           "[constraints]") {
   dlc::Evaluation feasible;
   feasible.transformed = true;

@@ -142,7 +142,7 @@ TEST_CASE("fault proxy: refuses settings that are not probabilities", "[fault]")
   CHECK_THAT(run.err, Catch::Contains("corrupt = 2 is not a probability"));
 }
 
-TEST_CASE("plan identity: equal plans, timings aside; any changed sample differs", "[fault]") {
+TEST_CASE("plan identity: equal plans, timings aside, any changed sample differs", "[fault]") {
   dlc::v1::PlanResponse a;
   a.set_request_id(1);
   a.set_status(dlc::v1::STATUS_OK);

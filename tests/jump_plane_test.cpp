@@ -109,7 +109,7 @@ TEST_CASE("Targets that fit no plane of the motion are refused with the reason",
   CHECK(dlc::resolve_jump_plane(front, t, std::nullopt, 0.0, &r, false).empty());
 }
 
-TEST_CASE("Each pair's resultant lies in the jump plane; a plane outside the feet is refused",
+TEST_CASE("Each pair's resultant lies in the jump plane, a plane outside the feet is refused",
           "[plane]") {
   const dlc::RobotModel& m = dlc_test::context().model;
   for (double heading : {0.0, 0.3, -0.4, kPi / 2, -kPi / 2, 1.2}) {

@@ -155,7 +155,7 @@ TEST_CASE("FK and IK are inverse over the joint ranges of all four legs", "[kine
   }
 }
 
-TEST_CASE("IK reachability matches the geometric workspace; far targets report an excess",
+TEST_CASE("IK reachability matches the geometric workspace, far targets report an excess",
           "[kinematics]") {
   const dlc::RobotModel& m = model();
   const double L = m.l1 + m.l4;

@@ -327,7 +327,7 @@ TEST_CASE("Warm start: a mirrored request uses the entry of the same plane targe
   CHECK(warm.stats.generations < cold.stats.generations);
 }
 
-TEST_CASE("Warm start: beyond the threshold the planner starts cold; the plan file says which",
+TEST_CASE("Warm start: beyond the threshold the planner starts cold, the plan file says which",
           "[library][planner]") {
   dlc::PremotionLibrary lib(shipped().header());
   lib.add(*shipped().find("front_jump/x0.600_z0.275"));

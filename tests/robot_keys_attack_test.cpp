@@ -232,7 +232,7 @@ TEST_CASE("dlc.v2: a captured request replayed after a restart or the window get
   expect_served(port, dlc_test::key_a());
 }
 
-TEST_CASE("dlc.v2: acks and retries from another port get nothing; missing is de-duplicated",
+TEST_CASE("dlc.v2: acks and retries from another port get nothing, missing is de-duplicated",
           "[network][security]") {
   TwoRobotServer s;
   dlc::protocol::Sealer alpha(dlc_test::key_a());
@@ -345,7 +345,7 @@ TEST_CASE("dlc.v2: one key flooding partial messages does not starve a second ke
   CHECK(s.robot(1).solves == 1);
 }
 
-TEST_CASE("dlc.v2: a robot has at most 2 requests queued or solving; the other robot queues",
+TEST_CASE("dlc.v2: a robot has at most 2 requests queued or solving, the other robot queues",
           "[network][security]") {
   auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
     std::this_thread::sleep_for(400ms);

@@ -245,7 +245,7 @@ TEST_CASE("feet on the desk top, on the floor and obstacle contacts are told apa
   }
 }
 
-TEST_CASE("a vertical jump next to a far-away obstacle lands; one under a ceiling does not",
+TEST_CASE("a vertical jump next to a far-away obstacle lands, one under a ceiling does not",
           "[sim]") {
   dlc_test::TempDir dir("sim_terrain");
   {
