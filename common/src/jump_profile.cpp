@@ -188,7 +188,6 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
     (pair == 0 ? s.pair_u_front : s.pair_u_rear) = s.share[i] * u[i] + s.share[j] * u[j];
   }
   const Eigen::Vector3d a = plane.axis();
-  s.pitch_axis = a.y() > 1.0 - 1e-9;
   // The composite inertia of the standing robot (joints locked), trunk frame = world frame here:
   // I_p = aᵀ A a is the momentum angle's inertia about the plane axis.
   s.body_inertia = locked_inertia(model, q);

@@ -67,8 +67,6 @@ struct JumpSetup {
   std::array<double, kLegs> share{};          // its share of its pair's force
   double pair_u_front = 0, pair_u_rear = 0;   // u of the pairs' resultants
   double inertia = 0;  // I_p: the standing robot's composite inertia about the plane axis (kg·m²)
-  // The plane axis is the body pitch axis, where the legs' flight momentum model applies.
-  bool pitch_axis = true;
   // A turned plane (not the sagittal or coronal plane, not a vertical axis): a is not a principal
   // axis of the body, and turning about a alone needs a moment with components off a,
   // I·(θ̈ a) + θ̇² a × (I a). JumpKinematics adds internal forces between the stance feet (zero
