@@ -63,6 +63,7 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
   s->set_energy(j.at("energy").get<double>());
   add_doubles(j.at("d_res"), s->mutable_d_res());
   s->set_robot_hash(j.at("robot_hash").get<std::string>());
+  s->set_plane_inertia(j.at("plane_inertia").get<double>());
 
   const json& g = j.at("terrain");
   auto* terrain = out.mutable_terrain();
@@ -103,6 +104,15 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
   legs->set_knee_offset_y(links.at("knee_offset_y").get<double>());
   legs->set_thigh(links.at("thigh").get<double>());
   legs->set_shank(links.at("shank").get<double>());
+  for (const auto& [name, link] : links.at("inertial").items()) {
+    auto* l = robot->add_links();
+    l->set_name(name);
+    l->set_mass(link.at("mass").get<double>());
+    add_doubles(link.at("com"), l->mutable_com());
+    add_doubles(link.at("inertia"), l->mutable_inertia());
+  }
+  add_doubles(links.at("armature"), robot->mutable_armature());
+  robot->set_foot_radius(links.at("foot_radius").get<double>());
 
   auto* tr = out.mutable_trajectory();
   tr->set_dt(j.at("dt").get<double>());
@@ -119,6 +129,10 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
     add_floats(js.at("base_rpy"), x->mutable_com_rpy());
     add_floats(js.at("base_omega"), x->mutable_com_omega());
     for (const json& foot : js.at("foot_pos")) add_floats(foot, x->mutable_foot_pos());
+    add_floats(js.at("com_pos"), x->mutable_whole_com_pos());
+    add_floats(js.at("com_vel"), x->mutable_whole_com_vel());
+    add_floats(js.at("h_ang"), x->mutable_h_ang());
+    for (const json& f : js.at("grf")) add_floats(f, x->mutable_grf());
   }
   return out;
 }
@@ -145,6 +159,13 @@ void check_sample_within_float32(const dlc::v1::Sample& s, const json& js, int i
   for (const json& foot : js.at("foot_pos"))
     for (const json& v : foot) feet.push_back(v);
   near(s.foot_pos(), feet, "foot_pos");
+  near(s.whole_com_pos(), js.at("com_pos"), "whole_com_pos");
+  near(s.whole_com_vel(), js.at("com_vel"), "whole_com_vel");
+  near(s.h_ang(), js.at("h_ang"), "h_ang");
+  json grf = json::array();
+  for (const json& f : js.at("grf"))
+    for (const json& v : f) grf.push_back(v);
+  near(s.grf(), grf, "grf");
   CHECK(s.contact_mask() == mask_of(js.at("contact")));
 }
 

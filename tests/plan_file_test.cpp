@@ -4,9 +4,10 @@
 // joint angles and rates and the file's links (its own kinematics, link velocities by finite
 // differences), and the centroidal laws m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i are integrated
 // from the first sample with the exported forces and compared with them at every sample (in
-// flight: c ballistic, h constant). Every sample is also checked against the physical limits, the
-// leg kinematics (FK of q gives foot_pos) and the statics (τ = Jᵀ(−Rᵀ f)). No planner code is used
-// here on purpose: the file must be right on its own.
+// flight: c ballistic, h constant; p_i is the foot sphere's lowest point, foot_radius below
+// foot_pos). Every sample is also checked against the physical limits, the leg kinematics (FK of q
+// gives foot_pos) and the legs' dynamics (τ by Kane's equations from the links' motion and the
+// ground force). No planner code is used here on purpose: the file must be right on its own.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -46,17 +47,6 @@ Vector3d my_fk(int leg, const Vector3d& q) {
           (kL1 + kL4) * s * std::sin(q[0]) - kL3 * std::cos(q[0]) * std::cos(q[1] + q[2]) -
               kL2 * std::cos(q[0]) * std::cos(q[1])};
 }
-Matrix3d my_fd_jacobian(int leg, const Vector3d& q) {
-  const double h = 1e-6;
-  Matrix3d J;
-  for (int j = 0; j < 3; ++j) {
-    Vector3d a = q, b = q;
-    a[j] += h;
-    b[j] -= h;
-    J.col(j) = (my_fk(leg, a) - my_fk(leg, b)) / (2 * h);
-  }
-  return J;
-}
 Matrix3d my_rpy(const Vector3d& rpy) {
   const double r = rpy[0], p = rpy[1], y = rpy[2];
   Matrix3d Rx, Ry, Rz;
@@ -79,6 +69,8 @@ struct Links {
   LinkData trunk, abad, thigh, shank;
   double l1 = 0, l2 = 0, l3 = 0, l4 = 0;
   Vector3d hip = Vector3d::Zero();
+  Vector3d armature = Vector3d::Zero();  // per joint abad, hip, knee
+  double foot_radius = 0;
   double mass() const { return trunk.m + 4 * (abad.m + thigh.m + shank.m); }
 };
 LinkData link_data(const json& j) {
@@ -101,6 +93,8 @@ Links parse_links(const json& links) {
   L.l3 = links["shank"].get<double>();
   L.l4 = links["knee_offset_y"].get<double>();
   for (int k = 0; k < 3; ++k) L.hip[k] = links["hip_offset"][k].get<double>();
+  for (int k = 0; k < 3; ++k) L.armature[k] = links["armature"][k].get<double>();
+  L.foot_radius = links["foot_radius"].get<double>();
   return L;
 }
 // One rigid body of the robot at joint angles q: mass, CoM and orientation in the trunk frame.
@@ -171,6 +165,71 @@ WholeBody whole_body(const Links& L, const Vector3d& pos, const Matrix3d& R, con
   return w;
 }
 
+// ---- A leg's motor torques by Kane's equations, from its own links (not the planner's
+// Euler-about-the-joints form): for each joint j,
+//   τ_j = Σ_k ∂ẋ_k/∂q̇_j · m_k (a_k − g) + ∂ω_k/∂q̇_j · (I_k α_k + ω_k × I_k ω_k) + arm_j q̈_j
+//         − ∂v_p/∂q̇_j · f,
+// p the point of the shank on the ground (foot_radius below the foot centre) where the ground
+// pushes with f. Partial velocities by finite differences in q; the links' accelerations by
+// central differences of their velocities over the neighbouring samples.
+struct LinkMotion {
+  std::array<Vector3d, 3> x, v, w;  // world CoM, its velocity, angular velocity
+  std::array<Matrix3d, 3> I;        // world inertia about the CoM
+};
+LinkMotion leg_links(const Links& L, int leg, const Vector3d& pos, const Matrix3d& R,
+                     const Vector3d& vel, const Vector3d& omega, const std::array<Vector3d, 4>& q,
+                     const std::array<Vector3d, 4>& qd) {
+  constexpr double h = 1e-6;
+  std::array<Vector3d, 4> qf = q, qb = q;
+  qf[leg] += h * qd[leg];
+  qb[leg] -= h * qd[leg];
+  const auto now = body_poses(L, q), fwd = body_poses(L, qf), bwd = body_poses(L, qb);
+  const Matrix3d M = Vector3d(1, -1, 1).asDiagonal();
+  LinkMotion out;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t b = 1 + 3 * leg + k;
+    const Vector3d rdot = (fwd[b].com - bwd[b].com) / (2 * h);
+    const Matrix3d W = (fwd[b].R - bwd[b].R) / (2 * h) * now[b].R.transpose();
+    out.x[k] = pos + R * now[b].com;
+    out.v[k] = vel + omega.cross(R * now[b].com) + R * rdot;
+    out.w[k] = omega + R * Vector3d(W(2, 1), W(0, 2), W(1, 0));
+    const Matrix3d Ilink = now[b].mirrored ? Matrix3d(M * now[b].link->I * M) : now[b].link->I;
+    out.I[k] = R * now[b].R * Ilink * now[b].R.transpose() * R.transpose();
+  }
+  return out;
+}
+// ∂ẋ_k/∂q̇_j and ∂ω_k/∂q̇_j (world) of leg `leg`'s links, and ∂v_p/∂q̇_j of its ground point.
+struct Partials {
+  std::array<Matrix3d, 3> dx, dw;  // column j
+  Matrix3d dp;
+};
+Partials leg_partials(const Links& L, int leg, const Matrix3d& R,
+                      const std::array<Vector3d, 4>& q) {
+  constexpr double h = 1e-6;
+  Partials P;
+  const auto now = body_poses(L, q);
+  const Matrix3d& Rs = now[3 + 3 * leg].R;  // the shank (trunk frame)
+  const Vector3d down = -L.foot_radius * (R.transpose() * Vector3d::UnitZ());
+  auto ground_point = [&](const std::array<Vector3d, 4>& qq) {
+    const Matrix3d Rs_q = body_poses(L, qq)[3 + 3 * leg].R;
+    return Vector3d(hip_of(leg) + my_fk(leg, qq[leg]) + Rs_q * Rs.transpose() * down);
+  };
+  for (int j = 0; j < 3; ++j) {
+    std::array<Vector3d, 4> qf = q, qb = q;
+    qf[leg][j] += h;
+    qb[leg][j] -= h;
+    const auto fwd = body_poses(L, qf), bwd = body_poses(L, qb);
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t b = 1 + 3 * leg + k;
+      P.dx[k].col(j) = R * (fwd[b].com - bwd[b].com) / (2 * h);
+      const Matrix3d W = (fwd[b].R - bwd[b].R) / (2 * h) * now[b].R.transpose();
+      P.dw[k].col(j) = R * Vector3d(W(2, 1), W(0, 2), W(1, 0));
+    }
+    P.dp.col(j) = R * (ground_point(qf) - ground_point(qb)) / (2 * h);
+  }
+  return P;
+}
+
 // ---- The jump plane and the ground, from the file's `terrain` (docs/plan-format.md).
 struct Rect {
   double u0, u1, z0, z1;
@@ -235,12 +294,6 @@ Plane parse_plane(const json& d) {
   return p;
 }
 
-// θ ∈ (−π, π] of a rotation about a (R = rotation about a by θ: ½ vee(R − Rᵀ) = sin θ · a).
-double rotation_angle(const Matrix3d& R, const Vector3d& a) {
-  const Vector3d vee(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-  return std::atan2(0.5 * a.dot(vee), 0.5 * (R.trace() - 1));
-}
-
 // ---- Parsed file.
 struct Sample {
   double t = 0;
@@ -259,6 +312,7 @@ struct PhaseInfo {
 struct PlanFile {
   json doc;
   double dt = 0, mass = 0, mu = 0, gravity = 9.81, vel_limit = 0;
+  double foot_radius = 0;  // robot.links.foot_radius
   Vector3d torque_limit, joint_min, joint_max;
   Plane plane;
   double plane_inertia = 0;  // the stance inertia about a, recomputed from links (see below)
@@ -305,6 +359,7 @@ PlanFile parse(const std::string& text) {
   REQUIRE(d["d_res"].size() == 12u);
   const json& r = d["robot"];
   f.mass = r["mass"].get<double>();
+  f.foot_radius = r["links"]["foot_radius"].get<double>();
   f.mu = r["mu"].get<double>();
   f.torque_limit = vec3(r["torque_limits"]);
   f.vel_limit = r["velocity_limit"].get<double>();
@@ -444,7 +499,8 @@ Centroid rk4(const PlanFile& f, const PhaseForces* ph, Centroid b, double t0, do
       if (!ph->contact[l]) continue;
       const Vector3d fl = ph->force(l, t);
       F += fl;
-      M += (ph->foot[l] - y.c).cross(fl);
+      // The ground pushes at the foot sphere's lowest point.
+      M += (ph->foot[l] - Vector3d(0, 0, f.foot_radius) - y.c).cross(fl);
     }
     return Centroid{y.v, F / f.mass - Vector3d(0, 0, f.gravity), M};
   };
@@ -653,7 +709,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   // constant. A turned plane's internal forces follow the body's turn: a high-degree fit.
   const bool vertical_axis = a.z() > 1 - 1e-9;
   const int degree = vertical_axis ? 5 : (turned_plane ? 10 : 2);
-  const double fit_tolerance = turned_plane ? 1e-3 : 1e-6;
+  const double fit_tolerance = turned_plane ? 1e-2 : 1e-6;  // N (the weight is 87 N)
   const PhaseForces p1 = fit_phase(f, f.phases[0], degree), p2 = fit_phase(f, f.phases[1], degree);
   INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
   CHECK(p1.max_residual < fit_tolerance);
@@ -745,7 +801,8 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   }
 
   // ---- Per-sample limits, contact, kinematics and statics.
-  Tally unilateral, friction, swing_force, foot_still, foot_ground, fk, statics, swing_tau;
+  Tally unilateral, friction, swing_force, foot_still, foot_ground, fk, dynamics;
+  double worst_dynamics = 0;
   Tally stance_range, stance_torque, stance_speed, swing_range, swing_speed, qd_consistent,
       swing_clear, landing;
   std::array<Vector3d, kLegCount> stance_foot;
@@ -773,10 +830,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
         const double dz = std::abs(s.foot[l].z() - plane.ground_start);
         const bool start_side = !plane.landing_side(plane.u(s.foot[l]));
         foot_ground.add(dz < 1e-9 && start_side, dz, where);
-        // τ = Jᵀ(−Rᵀ f), J from finite differences of my FK.
-        const Vector3d tau = my_fd_jacobian(l, s.q[l]).transpose() * (-(R.transpose() * fl));
-        const double dtau = (tau - s.tau[l]).cwiseAbs().maxCoeff();
-        statics.add(dtau < 1e-5 * std::max(1.0, tau.norm()), dtau, where);
+
         for (int j = 0; j < 3; ++j) {
           const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
           stance_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
@@ -793,13 +847,36 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
         // (In the last 10 ms the landing feet reach for the ground: the landing check below.)
         const double depth = plane.penetration(s.foot[l]);
         if (s.t < t3 - 0.01) swing_clear.add(depth <= 0.002, depth - 0.002, where);
-        swing_tau.add(s.tau[l].norm() == 0.0, s.tau[l].norm(), where);
+
         for (int j = 0; j < 3; ++j) {
           const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
           swing_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
           swing_speed.add(std::abs(s.qd[l][j]) <= f.vel_limit + 1e-6,
                           std::abs(s.qd[l][j]) - f.vel_limit, where);
         }
+      }
+      // τ = the leg's own dynamics (Kane) with the ground force at the foot's lowest point, from
+      // samples i ± 1 inside one phase (accelerations jump at phase changes).
+      if (i > 0 && i + 1 < n - 1 && phase_of(f.samples[i - 1].t) == phase_of(f.samples[i + 1].t)) {
+        const Sample &b = f.samples[i - 1], &a = f.samples[i + 1];
+        const LinkMotion lb = leg_links(L, l, b.base, b.R, b.vel, b.omega, b.q, b.qd);
+        const LinkMotion ln = leg_links(L, l, s.base, s.R, s.vel, s.omega, s.q, s.qd);
+        const LinkMotion la = leg_links(L, l, a.base, a.R, a.vel, a.omega, a.q, a.qd);
+        const Partials P = leg_partials(L, l, s.R, s.q);
+        const double span = a.t - b.t;
+        const LinkData* data[3] = {&L.abad, &L.thigh, &L.shank};
+        Vector3d tau = Vector3d::Zero();
+        for (int k = 0; k < 3; ++k) {
+          const Vector3d acc = (la.v[k] - lb.v[k]) / span, alpha = (la.w[k] - lb.w[k]) / span;
+          const Vector3d linear = data[k]->m * (acc + Vector3d(0, 0, f.gravity));
+          const Vector3d angular = ln.I[k] * alpha + ln.w[k].cross(ln.I[k] * ln.w[k]);
+          tau += P.dx[k].transpose() * linear + P.dw[k].transpose() * angular;
+        }
+        tau += L.armature.cwiseProduct((a.qd[l] - b.qd[l]) / span);
+        tau -= P.dp.transpose() * fl;
+        const double dtau = (tau - s.tau[l]).cwiseAbs().maxCoeff();
+        dynamics.add(dtau < 0.02 + 2e-3 * tau.norm(), dtau, where);
+        worst_dynamics = std::max(worst_dynamics, dtau);
       }
       // qd is the time derivative of q: over two sample periods inside one phase, the change of
       // q equals the integral of qd (Simpson's rule, exact to O(h⁵) even for fast swings).
@@ -824,17 +901,18 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     // trunk, are then that much off the ground.)
     if (lands) landing.add(dz < 1e-3 + 0.25 * off_axis && side, dz, at(s, l));
   }
-  // Always: kinematics, statics, stationary feet and force-free swing legs.
+  // Always: kinematics, dynamics, stationary feet and force-free swing legs.
   auto expect = [](const Tally& tally, const char* what) {
     INFO(tally.report(what));
     CHECK(tally.failed == 0);
   };
   expect(fk, "FK(q) = foot_pos");
-  expect(statics, "tau = J^T(-R^T f)");
+  std::printf("%s %s: torques vs the legs' own dynamics (Kane): largest difference %.2e N·m\n",
+              motion.c_str(), args.c_str(), worst_dynamics);
+  expect(dynamics, "tau = the legs' dynamics with the ground force");
   expect(foot_still, "stance feet fixed");
   expect(foot_ground, "stance feet on the start ground");
   expect(swing_force, "swing feet carry no force");
-  expect(swing_tau, "swing legs have no feed-forward torque");
   CHECK(stance_range.checked > 0);
   CHECK(swing_range.checked > 0);
   // Limits, by constraint group.

@@ -82,12 +82,22 @@ ControllerParameters test_params() {
   return p;
 }
 
-// Sensors that follow a reference sample exactly.
+// Sensors that follow a reference sample exactly: joints, and the IMU on the plan's body state
+// (gyro in the body frame).
 SensorData sensors_at(double time, const TrajectorySample& ref) {
   SensorData s;
   s.time = time;
   s.q = ref.q;
   s.qd = ref.qd;
+  s.rpy = ref.rpy;
+  const double cr = std::cos(ref.rpy[0]), sr = std::sin(ref.rpy[0]);
+  const double cp = std::cos(ref.rpy[1]), sp = std::sin(ref.rpy[1]);
+  const double cy = std::cos(ref.rpy[2]), sy = std::sin(ref.rpy[2]);
+  const double R[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                          {-sp, cp * sr, cp * cr}};
+  for (int a = 0; a < 3; ++a)
+    s.gyro[a] = R[0][a] * ref.omega[0] + R[1][a] * ref.omega[1] + R[2][a] * ref.omega[2];
   return s;
 }
 

@@ -62,6 +62,8 @@ TEST_CASE("the robot description: one mass, physical tensors, the published roto
 #ifdef DLC_HAVE_SIM
 namespace {
 
+const char* kLegNames[4] = {"FR", "FL", "HR", "HL"};
+
 struct MjModel {
   mjModel* m = nullptr;
   explicit MjModel(const std::string& path) {
@@ -73,6 +75,11 @@ struct MjModel {
   ~MjModel() { mj_deleteModel(m); }
   int body(const std::string& name) const { return mj_name2id(m, mjOBJ_BODY, name.c_str()); }
   int joint(const std::string& name) const { return mj_name2id(m, mjOBJ_JOINT, name.c_str()); }
+  // Joint j (0 abad, 1 hip, 2 knee) of leg FR, FL, HR, HL.
+  int leg_joint(int leg, int j) const {
+    static const char* kJoint[3] = {"abad", "hip", "knee"};
+    return joint(std::string(kLegNames[leg]) + "_" + kJoint[j]);
+  }
 };
 
 Eigen::Matrix3d full_inertia(const mjModel* m, int b) {
@@ -87,8 +94,6 @@ Eigen::Matrix3d full_inertia(const mjModel* m, int b) {
 Eigen::Vector3d v3(const double* p) {
   return {p[0], p[1], p[2]};
 }
-
-const char* kLegNames[4] = {"FR", "FL", "HR", "HL"};
 
 }  // namespace
 
@@ -175,10 +180,7 @@ TEST_CASE("the planner's whole-robot CoM and angular momentum are MuJoCo's", "[r
     }
     for (int leg = 0; leg < 4; ++leg)
       for (int j = 0; j < 3; ++j) {
-        const int id = mj.joint(std::string(kLegNames[leg]) + "_" +
-                                (j == 0   ? "abad"
-                                 : j == 1 ? "hip"
-                                          : "knee"));
+        const int id = mj.leg_joint(leg, j);
         d->qpos[mj.m->jnt_qposadr[id]] = q[leg][j];
         d->qvel[mj.m->jnt_dofadr[id]] = qd[leg][j];
       }
@@ -188,6 +190,94 @@ TEST_CASE("the planner's whole-robot CoM and angular momentum are MuJoCo's", "[r
     CHECK((v3(d->subtree_com + 3 * trunk) - c.com).norm() < 1e-9);
     CHECK((v3(d->subtree_linvel + 3 * trunk) - c.com_vel).norm() < 1e-9);
     CHECK((v3(d->subtree_angmom + 3 * trunk) - c.h).norm() < 1e-9);
+  }
+  mj_deleteData(d);
+}
+
+TEST_CASE("the legs' inverse dynamics are MuJoCo's", "[robot]") {
+  // Random moving states with random joint and trunk accelerations and a random force on each
+  // foot: MuJoCo's inverse dynamics (mj_inverse, joint rows, less the foot forces' share) against
+  // leg_inverse_dynamics, which differences the motion at t ± h.
+  const dlc::RobotModel& rm = dlc_test::context().model;
+  const MjModel mj(shipped_mjcf_path());
+  for (int i = 0; i < mj.m->nv; ++i) mj.m->dof_damping[i] = 0;  // no passive forces
+  mjData* d = mj_makeData(mj.m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto rand3 = [&](double scale) {
+    return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng));
+  };
+  constexpr double h = 1e-4;
+  for (int trial = 0; trial < 20; ++trial) {
+    INFO("trial " << trial);
+    dlc::TrunkState s;
+    s.pos = Eigen::Vector3d(u(rng), u(rng), 0.4);
+    s.R = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * u(rng), rand3(1.0).normalized()))
+              .toRotationMatrix();
+    s.vel = rand3(2.0);
+    s.omega = rand3(5.0);
+    const Eigen::Vector3d acc = rand3(20.0), alpha = rand3(100.0);  // world
+    std::array<Eigen::Vector3d, dlc::kLegs> q, qd, qdd, force;
+    for (int leg = 0; leg < 4; ++leg) {
+      q[leg] = Eigen::Vector3d(0.5 * u(rng), -0.8 + u(rng), 1.5 + 0.8 * u(rng));
+      qd[leg] = rand3(15.0);
+      qdd[leg] = rand3(300.0);
+      force[leg] = rand3(60.0);
+    }
+    mj_resetData(mj.m, d);
+    const Eigen::Quaterniond quat(s.R);
+    for (int k = 0; k < 3; ++k) d->qpos[k] = s.pos[k];
+    d->qpos[3] = quat.w();
+    d->qpos[4] = quat.x();
+    d->qpos[5] = quat.y();
+    d->qpos[6] = quat.z();
+    const Eigen::Vector3d w_body = s.R.transpose() * s.omega, alpha_body = s.R.transpose() * alpha;
+    for (int k = 0; k < 3; ++k) {
+      d->qvel[k] = s.vel[k];
+      d->qvel[3 + k] = w_body[k];
+      d->qacc[k] = acc[k];
+      d->qacc[3 + k] = alpha_body[k];
+    }
+    std::array<std::array<int, 3>, 4> dof{};
+    for (int leg = 0; leg < 4; ++leg)
+      for (int j = 0; j < 3; ++j) {
+        const int id = mj.leg_joint(leg, j);
+        dof[leg][j] = mj.m->jnt_dofadr[id];
+        d->qpos[mj.m->jnt_qposadr[id]] = q[leg][j];
+        d->qvel[dof[leg][j]] = qd[leg][j];
+        d->qacc[dof[leg][j]] = qdd[leg][j];
+      }
+    mj_inverse(mj.m, d);
+    REQUIRE(d->ncon == 0);
+    // The same motion a step h before and after (constant accelerations).
+    auto motion = [&](int leg, double dt) {
+      dlc::LegMotion x;
+      x.trunk.pos = s.pos + dt * s.vel + 0.5 * dt * dt * acc;
+      x.trunk.R = dlc::rotation_exp(dt * s.omega + 0.5 * dt * dt * alpha) * s.R;
+      x.trunk.vel = s.vel + dt * acc;
+      x.trunk.omega = s.omega + dt * alpha;
+      x.q = q[leg] + dt * qd[leg] + 0.5 * dt * dt * qdd[leg];
+      x.qd = qd[leg] + dt * qdd[leg];
+      return x;
+    };
+    for (int leg = 0; leg < 4; ++leg) {
+      INFO("leg " << kLegNames[leg]);
+      const int foot =
+          mj_name2id(mj.m, mjOBJ_GEOM, (std::string(kLegNames[leg]) + "_foot").c_str());
+      std::vector<double> jac(3 * mj.m->nv);
+      // The force acts at the sphere's lowest point (its contact with level ground).
+      double contact[3] = {d->geom_xpos[3 * foot], d->geom_xpos[3 * foot + 1],
+                           d->geom_xpos[3 * foot + 2] - mj.m->geom_size[3 * foot]};
+      mj_jac(mj.m, d, jac.data(), nullptr, contact, mj.m->geom_bodyid[foot]);
+      const Eigen::Vector3d tau = dlc::leg_inverse_dynamics(
+          rm, leg, motion(leg, -h), motion(leg, 0), motion(leg, h), h, h, force[leg]);
+      for (int j = 0; j < 3; ++j) {
+        const int v = dof[leg][j];
+        double jtf = 0;
+        for (int k = 0; k < 3; ++k) jtf += jac[k * mj.m->nv + v] * force[leg][k];
+        CHECK(tau[j] == Approx(d->qfrc_inverse[v] - jtf).margin(1e-4));
+      }
+    }
   }
   mj_deleteData(d);
 }

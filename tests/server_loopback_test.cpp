@@ -40,8 +40,8 @@ dlc::v1::PlanResponse slow_solve(const dlc::v1::PlanRequest&,
 
 }  // namespace
 
-// The largest |udp - offline| over the samples of the client's plan file (dlc.plan/1 as the wire
-// carries it: com_* is the trunk) and the planner's (dlc.plan/2: base_*), in units of the
+// The largest |udp - offline| over the samples of the client's plan file and the planner's (both
+// dlc.plan/2), in units of the
 // allowed error of each key: half the compact encoding's step when compact (proto/README.md,
 // "Compact trajectory"), else 0, plus float32 rounding and the plan file's shortest decimal of it
 // (together at most 2^-23 relative) either way. <= 1 passes.
@@ -55,11 +55,15 @@ double worst_error(const nlohmann::ordered_json& udp, const nlohmann::ordered_js
   const Key keys[] = {{"q", "q", 1e-5},
                       {"qd", "qd", 1e-4},
                       {"tau", "tau", 1e-4},
-                      {"com_pos", "base_pos", 1e-5},
-                      {"com_vel", "base_vel", 1e-4},
-                      {"com_rpy", "base_rpy", 1e-5},
-                      {"com_omega", "base_omega", 1e-4},
-                      {"foot_pos", "foot_pos", 1e-5}};
+                      {"base_pos", "base_pos", 1e-5},
+                      {"base_vel", "base_vel", 1e-4},
+                      {"base_rpy", "base_rpy", 1e-5},
+                      {"base_omega", "base_omega", 1e-4},
+                      {"foot_pos", "foot_pos", 1e-5},
+                      {"com_pos", "com_pos", 1e-5},
+                      {"com_vel", "com_vel", 1e-4},
+                      {"h_ang", "h_ang", 1e-5},
+                      {"grf", "grf", 1e-3}};
   double worst = 0;
   if (udp.at("samples").size() != offline.at("samples").size()) {
     *where = "sample counts differ";

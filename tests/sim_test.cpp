@@ -6,6 +6,8 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc_sim/jump_run.hpp"
+#include "dlc_sim/mujoco_robot.hpp"
+#include "dlc_sim/terrain_scene.hpp"
 #include "test_support.hpp"
 
 TEST_CASE("a planned vertical jump lands upright in the simulator", "[sim]") {
@@ -48,5 +50,67 @@ TEST_CASE("the simulator refuses a missing, truncated or foreign plan file as ba
   const std::string foreign = (dir / "foreign.json").string();
   std::ofstream(foreign) << "{\"schema\": \"dlc.plan/3\"}";
   CHECK_THROWS_WITH(dlc::sim::run_plan_file(foreign, {}), Catch::Contains("dlc.plan/1"));
+}
+namespace {
+
+// The robot standing on the scene's ground, its joints held at the stand pose by a stiff PD, its
+// trunk pushed forward (along x) by `push` N for `seconds`: the
+// largest horizontal travel of a foot centre.
+double foot_creep(dlc::sim::MujocoRobot& sim, double push, double seconds) {
+  const std::array<double, 3> stand{0.0, -0.8, 1.6};
+  dlc::robot::Joints q{};
+  for (int i = 0; i < 12; ++i) q[i] = stand[i % 3];
+  // Trunk height that puts the feet on the ground: the leg's reach at the stand pose.
+  const double l2 = 0.209, l3 = 0.195;
+  const double height = l2 * std::cos(-0.8) + l3 * std::cos(-0.8 + 1.6);
+  sim.set_state({0.0, 0.0, height}, {0.0, 0.0, 0.0}, q);
+  const mjModel* m = sim.model();
+  mjData* d = sim.data();
+  const int trunk = mj_name2id(m, mjOBJ_BODY, "trunk");
+  std::array<int, 4> feet{};
+  const char* names[4] = {"FR_foot", "FL_foot", "HR_foot", "HL_foot"};
+  for (int l = 0; l < 4; ++l) feet[l] = mj_name2id(m, mjOBJ_GEOM, names[l]);
+  auto settle = [&](double t_end, double force) {
+    while (d->time < t_end) {
+      const dlc::robot::SensorData s = sim.sense();
+      dlc::robot::Joints tau{};
+      for (int i = 0; i < 12; ++i) tau[i] = 80.0 * (q[i] - s.q[i]) - 2.0 * s.qd[i];
+      sim.apply(tau);
+      d->xfrc_applied[6 * trunk + 0] = force;
+      sim.step();
+    }
+  };
+  settle(0.5, 0.0);  // stand still first
+  std::array<std::array<double, 2>, 4> start{};
+  for (int l = 0; l < 4; ++l) start[l] = {d->geom_xpos[3 * feet[l]], d->geom_xpos[3 * feet[l] + 1]};
+  settle(0.5 + seconds, push);
+  double worst = 0;
+  for (int l = 0; l < 4; ++l)
+    worst = std::max(worst, std::hypot(d->geom_xpos[3 * feet[l]] - start[l][0],
+                                       d->geom_xpos[3 * feet[l] + 1] - start[l][1]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("feet pushed within the friction cone stay put in every scene", "[sim]") {
+  // Static friction: a forward push of 0.15 of the weight (a quarter of what the planner allows)
+  // (friction coefficient 0.8) must not move the feet. MuJoCo's soft friction creeps under a steady
+  // tangential force unless its friction is stiffer than its normal contact (elliptic cones,
+  // impratio > 1).
+  const double weight = dlc_test::context().model.mass * 9.81;
+  dlc::sim::MujocoRobot floor(dlc::sim::default_scene_path());
+  const double creep_floor = foot_creep(floor, 0.15 * weight, 1.0);
+  dlc::sim::Terrain flat;
+  dlc::sim::MujocoRobot generated(dlc::sim::load_scene_from_string(
+      dlc::sim::terrain_scene_xml(flat, dlc::sim::default_robot_model_path())));
+  const double creep_generated = foot_creep(generated, 0.15 * weight, 1.0);
+  std::printf("foot creep under a 0.15 mg push for 1 s: floor scene %.2e m, generated %.2e m\n",
+              creep_floor, creep_generated);
+  CHECK(creep_floor < 3e-3);  // 14 mm with the default soft, pyramidal friction
+  CHECK(creep_generated < 3e-3);
+  // Beyond the friction limit the feet do slide: the test can tell.
+  const double slide = foot_creep(floor, 1.2 * weight, 0.3);
+  CHECK(slide > 0.01);
 }
 #endif

@@ -41,11 +41,13 @@ PairForces forces_at(const StancePhase& ph, double tau) {
   return f;
 }
 
-// m ẍ = Fx, m z̈ = Fz − m g, Iyy θ̈ = Σ_pairs (r_z f_x − r_x f_z), r = foot − CoM.
+// m ẍ = Fx, m z̈ = Fz − m g, Iyy θ̈ = Σ_pairs (r_z f_x − r_x f_z), r = contact − CoM: the feet
+// are spheres, the ground pushes at their lowest point, foot_radius below the ground height of
+// their centres.
 State derivative(const dlc::RobotModel& m, const JumpSetup& setup, const StancePhase& ph,
                  double tau, const State& y) {
   const PairForces f = forces_at(ph, tau);
-  const double g0 = setup.terrain.ground_start;
+  const double g0 = setup.terrain.ground_start - m.foot_radius;
   const double torque = (g0 - y[1]) * f.fx_front - (setup.pair_u_front - y[0]) * f.fz_front +
                         (g0 - y[1]) * f.fx_rear - (setup.pair_u_rear - y[0]) * f.fz_rear;
   return {y[3],

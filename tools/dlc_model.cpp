@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string robot_path = dlc::default_robot_path();
   app.add_option("--robot", robot_path, "robot description YAML")->capture_default_str();
-  CLI::App* info = app.add_subcommand("info", "print masses, CoM, composite inertia and hash");
+  app.add_subcommand("info", "print masses, CoM, composite inertia and hash");
   CLI::App* mjcf = app.add_subcommand("mjcf", "write the MuJoCo model generated from the robot");
   std::string out;
   mjcf->add_option("--out", out, "file to write (atomically; default: standard output)");

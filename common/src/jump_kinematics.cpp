@@ -171,7 +171,7 @@ std::array<Eigen::Vector3d, kLegs> JumpKinematics::turning_forces(
   for (int leg = 0; leg < kLegs; ++leg) {
     const bool contact = setup_.leading[leg] ? ph.front_contact : ph.rear_contact;
     if (!contact) continue;
-    missing -= (setup_.feet[leg] - c).cross(planar[leg]);
+    missing -= (setup_.contacts[leg] - c).cross(planar[leg]);
     if (n < 2) stance[n] = leg;
     ++n;
   }
@@ -274,7 +274,9 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
     ls.qd = r.qd[leg];
     if (!mask_[leg]) continue;
     ls.force = f[leg];
-    ls.tau = ls.contact ? Eigen::Vector3d(r.J[leg].transpose() * (-(R.transpose() * f[leg])))
+    // The ground pushes at the foot sphere's lowest point.
+    ls.tau = ls.contact ? Eigen::Vector3d(contact_jacobian(model_, leg, ls.q, R).transpose() *
+                                          (-(R.transpose() * f[leg])))
                         : Eigen::Vector3d::Zero();
     const LegPoints pts = leg_points(model_, leg, ls.q);
     const Eigen::Vector3d base = r.trunk.pos + R * model_.hip_location(leg);
@@ -283,6 +285,42 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
     ls.foot = ls.contact ? setup_.feet[leg] : Eigen::Vector3d(base + R * pts.foot);
   }
   return true;
+}
+
+void JumpKinematics::add_leg_dynamics(int phase) {
+  std::vector<RobotState>& nodes = nodes_[phase];
+  const int n = static_cast<int>(nodes.size());
+  if (n < 2) return;
+  // Neighbours closer than this (a phase boundary just past a grid node) are skipped: their
+  // difference quotients would be rounding.
+  constexpr double kMinStep = 1e-4;
+  auto neighbour = [&](int k, int dir) {
+    int j = k + dir;
+    while (j >= 0 && j < n && std::abs(nodes[j].t - nodes[k].t) < kMinStep) j += dir;
+    return (j >= 0 && j < n) ? j : k;
+  };
+  std::vector<std::array<Eigen::Vector3d, kLegs>> extra(n);
+  for (int k = 0; k < n; ++k) {
+    const int a = neighbour(k, -1), b = neighbour(k, +1);
+    const double h_before = nodes[k].t - nodes[a].t, h_after = nodes[b].t - nodes[k].t;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      extra[k][leg].setZero();
+      if (!mask_[leg] || h_before + h_after <= 0) continue;
+      auto motion = [&](const RobotState& s) {
+        return LegMotion{s.trunk, s.legs[leg].q, s.legs[leg].qd};
+      };
+      // Without the foot force: its share, Jᵀ(−Rᵀ f), is in tau already.
+      extra[k][leg] =
+          leg_inverse_dynamics(model_, leg, motion(nodes[a]), motion(nodes[k]), motion(nodes[b]),
+                               h_before, h_after, Eigen::Vector3d::Zero());
+    }
+  }
+  for (int k = 0; k < n; ++k)
+    for (int leg = 0; leg < kLegs; ++leg) {
+      LegState& l = nodes[k].legs[leg];
+      l.tau_dynamics = extra[k][leg];
+      l.tau += extra[k][leg];
+    }
 }
 
 void JumpKinematics::integrate(double dt, int first_phase) {
@@ -322,20 +360,21 @@ void JumpKinematics::integrate(double dt, int first_phase) {
         R = rotation_exp(step * w) * R;
         theta += step * a.dot(w);
       }
-      if (setup_.turned && p < 2 && step > 0) {
-        // h = rigid-body momentum + ∫ (feet's moment − its rate): trapezoid on the grid.
+      if (setup_.turned && p < 2) {
+        // h = rigid-body momentum + ∫ (the forces' moment about the CoM − its rate): trapezoid
+        // on the grid.
         const StancePhase& ph = p == 0 ? profile_.phase1 : profile_.phase2;
         const double tau = t - ph.t0;
         const CoMState c = ph.state(tau);
         const std::array<Eigen::Vector3d, kLegs> f = forces(p, tau);
         Eigen::Vector3d moment = Eigen::Vector3d::Zero();
         for (int leg = 0; leg < kLegs; ++leg)
-          moment += (setup_.feet[leg] - com_world(c)).cross(f[leg]);
+          moment += (setup_.contacts[leg] - com_world(c)).cross(f[leg]);
         const Eigen::Matrix3d Rs = setup_.plane.rotation(c.pos.theta);
         const Eigen::Vector3d Ia = Rs * (setup_.body_inertia * (Rs.transpose() * a));
         const double alpha = ph.omega.derivative()(tau);
         const Eigen::Vector3d residual = moment - (alpha * Ia + c.omega * c.omega * a.cross(Ia));
-        if (k > 0) h_corr += 0.5 * step * (residual + residual_prev);
+        if (step > 0) h_corr += 0.5 * step * (residual + residual_prev);
         residual_prev = residual;
       }
       RobotState s;
@@ -359,6 +398,7 @@ void JumpKinematics::integrate(double dt, int first_phase) {
       nodes_[p].push_back(std::move(s));
       h_correction_[p].push_back(h_corr);
     }
+    add_leg_dynamics(p);
     if (p == 2) break;
     if (p == 0) {
       after_phase1_ = st;
@@ -406,6 +446,12 @@ RobotState JumpKinematics::at(double t, int phase) const {
   const Eigen::Vector3d offset =
       (n0.com_world - n0.trunk.pos) + u * (n0.com_vel_world - n0.trunk.vel);
   if (!solve(t, p, R, theta, h_corr, offset, &s)) return n0;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    LegState& l = s.legs[leg];
+    l.tau_dynamics = n0.legs[leg].tau_dynamics +
+                     (u / h) * (n1.legs[leg].tau_dynamics - n0.legs[leg].tau_dynamics);
+    l.tau += l.tau_dynamics;
+  }
   return s;
 }
 

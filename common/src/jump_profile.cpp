@@ -156,9 +156,11 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
         model.hip_location(leg) + foot_position(model, leg, model.stand_joints);
     stand_height = -rel.z();
     s.feet[leg] = Eigen::Vector3d(rel.x(), rel.y(), terrain.ground_start);
+    s.contacts[leg] = s.feet[leg] - Eigen::Vector3d(0.0, 0.0, model.foot_radius);
     u[leg] = plane.u_of(s.feet[leg]);
     n[leg] = plane.n_of(s.feet[leg]);
   }
+  s.contact_height = terrain.ground_start - model.foot_radius;
   s.start = {0.0, terrain.ground_start + stand_height, 0.0};
   // The whole robot's CoM in the stand (trunk level at the origin, every leg at stand_joints).
   std::array<Eigen::Vector3d, kLegs> q, qd;
@@ -325,7 +327,7 @@ std::string build_spin_profile(const RobotModel& model, const JumpSetup& setup,
   const double m = model.mass, g = model.gravity, I = setup.inertia;
   const double T1 = w.T1, T2 = w.T2;
   const PlanarState& target = setup.target_plane;
-  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
+  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.contact_height;
   JumpProfile& p = *out;
   auto level_split = [&](const Polynomial& x, const Polynomial& z, const Polynomial& fx,
                          const Polynomial& fz) {
@@ -415,7 +417,7 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   if (setup.plane.vertical_axis)
     return build_spin_profile(model, setup, w, landing_com, T3, takeoff_omega, out);
 
-  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.terrain.ground_start;
+  const double xf = setup.pair_u_front, xr = setup.pair_u_rear, g0 = setup.contact_height;
   // ---- Phase 1: four feet, start at rest.
   StancePhase& a = p.phase1;
   a.t0 = 0;

@@ -37,7 +37,7 @@ PlanSample make_sample(const JumpPlane& plane, const RobotState& s) {
     for (int k = 0; k < 3; ++k) {
       out.q[3 * leg + k] = l.q[k];
       out.qd[3 * leg + k] = l.qd[k];
-      out.tau[3 * leg + k] = l.contact ? l.tau[k] : 0.0;
+      out.tau[3 * leg + k] = l.tau[k];
     }
   }
   return out;
@@ -112,8 +112,9 @@ std::vector<PlanSample> plan_samples(const RobotModel& model, const Plan& plan, 
   const int n = static_cast<int>(std::floor(end / dt + 1e-9));
   if (end < 0) return out;
   out.reserve(static_cast<std::size_t>(n) + 2);
-  for (int k = 0; k <= n; ++k) out.push_back(make_sample(plan.setup.plane, kin.at(k * dt)));
-  if (kin.ok() && p.t3 - n * dt > 1e-9) out.push_back(make_sample(plan.setup.plane, kin.at(p.t3)));
+  auto add = [&](const RobotState& s) { out.push_back(make_sample(plan.setup.plane, s)); };
+  for (int k = 0; k <= n; ++k) add(kin.at(k * dt));
+  if (kin.ok() && p.t3 - n * dt > 1e-9) add(kin.at(p.t3));
   return out;
 }
 
@@ -206,6 +207,11 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
         {"inertia", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}}};
   }
   links["inertial"] = inertial;
+  // Rotor spin inertia × gear ratio² per joint (abad, hip, knee): in the torque of q̈.
+  links["armature"] = {model.armature(0), model.armature(1), model.armature(2)};
+  // The feet are spheres of this radius centred on foot_pos; the ground force acts at their
+  // lowest point.
+  links["foot_radius"] = model.foot_radius;
   std::array<Eigen::Vector3d, kLegs> stand;
   stand.fill(model.stand_joints);
   j["robot"] = {{"mass", model.mass},

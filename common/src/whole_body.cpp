@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <stdexcept>
 
 #include "dlc/kinematics.hpp"
 
@@ -54,6 +55,16 @@ LegFrames leg_frames(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
 }
 
 constexpr LinkKind kLegLinks[3] = {LinkKind::abad, LinkKind::thigh, LinkKind::shank};
+
+// The shank's angular velocity relative to the trunk per joint rate (trunk frame): the abad
+// axis x and the hip and knee hinge.
+Eigen::Matrix3d shank_spin_jacobian(const LegFrames& f) {
+  Eigen::Matrix3d W;
+  W.col(0) = Eigen::Vector3d::UnitX();
+  W.col(1) = f.hinge;
+  W.col(2) = f.hinge;
+  return W;
+}
 
 const Eigen::Matrix3d& mirror_matrix() {
   static const Eigen::Matrix3d M = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
@@ -358,6 +369,95 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   out.locked_inertia = R * A * R.transpose();
   out.ok = true;
   return out;
+}
+
+namespace {
+
+// The leg's links and joints in the world at one instant.
+struct LegWorld {
+  std::array<Eigen::Vector3d, 3> com, com_vel, omega;  // per link
+  std::array<Eigen::Matrix3d, 3> inertia;              // about the link CoM, world
+  std::array<double, 3> mass{};
+  std::array<Eigen::Vector3d, 3> joint, joint_vel, axis;  // per joint
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+};
+
+LegWorld leg_world(const RobotModel& m, int leg, const LegMotion& x) {
+  const LegFrames f = leg_frames(m, leg, x.q);
+  const Eigen::Matrix3d& R = x.trunk.R;
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
+  const std::array<Eigen::Vector3d, 3> axes = {ex, f.hinge, f.hinge};  // trunk frame
+  // Velocity of a trunk-frame point r carried by joints 0..last (trunk frame, relative).
+  auto carried = [&](const Eigen::Vector3d& r, int last) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    for (int i = 0; i <= last; ++i) v += x.qd[i] * axes[i].cross(r - f.O[i]);
+    return v;
+  };
+  auto world_vel = [&](const Eigen::Vector3d& r, const Eigen::Vector3d& rel) {
+    return Eigen::Vector3d(x.trunk.vel + x.trunk.omega.cross(R * r) + R * rel);
+  };
+  LegWorld w;
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();  // relative to the trunk, trunk frame
+  for (int k = 0; k < 3; ++k) {
+    const LinkInertia& link = m.link(kLegLinks[k], leg);
+    const Eigen::Vector3d r = f.O[k] + f.R[k] * link.com;
+    spin += x.qd[k] * axes[k];
+    w.mass[k] = link.mass;
+    w.com[k] = x.trunk.pos + R * r;
+    w.com_vel[k] = world_vel(r, carried(r, k));
+    w.omega[k] = x.trunk.omega + R * spin;
+    w.inertia[k] = R * f.R[k] * link.inertia * f.R[k].transpose() * R.transpose();
+    w.joint[k] = x.trunk.pos + R * f.O[k];
+    w.joint_vel[k] = world_vel(f.O[k], carried(f.O[k], k - 1));
+    w.axis[k] = R * axes[k];
+  }
+  w.foot = x.trunk.pos + R * (f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3));
+  return w;
+}
+
+// Angular momentum about joint j of the links beyond it.
+Eigen::Vector3d outboard_momentum(const LegWorld& w, int j) {
+  Eigen::Vector3d H = Eigen::Vector3d::Zero();
+  for (int k = j; k < 3; ++k)
+    H += w.inertia[k] * w.omega[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
+  return H;
+}
+
+}  // namespace
+
+Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMotion& before,
+                                     const LegMotion& now, const LegMotion& after, double h_before,
+                                     double h_after, const Eigen::Vector3d& foot_force) {
+  const double span = h_before + h_after;
+  if (!(span > 0)) throw std::invalid_argument("leg_inverse_dynamics: no time step");
+  const LegWorld w0 = leg_world(m, leg, before), w = leg_world(m, leg, now),
+                 w1 = leg_world(m, leg, after);
+  const Eigen::Vector3d g(0.0, 0.0, -m.gravity);
+  const Eigen::Vector3d contact = w.foot - m.foot_radius * Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d tau;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d H_rate = (outboard_momentum(w1, j) - outboard_momentum(w0, j)) / span;
+    Eigen::Vector3d P = Eigen::Vector3d::Zero(), gravity_moment = Eigen::Vector3d::Zero();
+    for (int k = j; k < 3; ++k) {
+      P += w.mass[k] * w.com_vel[k];
+      gravity_moment += (w.com[k] - w.joint[j]).cross(w.mass[k] * g);
+    }
+    const Eigen::Vector3d moment = H_rate + w.joint_vel[j].cross(P) - gravity_moment -
+                                   (contact - w.joint[j]).cross(foot_force);
+    const double qdd = (after.qd[j] - before.qd[j]) / span;
+    tau[j] = w.axis[j].dot(moment) + m.armature(j) * qdd;
+  }
+  return tau;
+}
+
+Eigen::Matrix3d contact_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q,
+                                 const Eigen::Matrix3d& R) {
+  Eigen::Matrix3d J;
+  leg_momentum_terms(m, leg, q, false, &J);
+  const Eigen::Vector3d z_body = R.transpose() * Eigen::Vector3d::UnitZ();
+  // The point r below the centre, carried by the shank: the centre's velocity plus the shank's
+  // turning about it, ω_rel × (−r z) = r [z]× ω_rel.
+  return J + m.foot_radius * skew(z_body) * shank_spin_jacobian(leg_frames(m, leg, q));
 }
 
 }  // namespace dlc

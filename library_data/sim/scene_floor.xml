@@ -2,7 +2,10 @@
      centred on the planner's foot point touches it at the planner's ground height z = 0. -->
 <mujoco model="mini_cheetah_floor">
   <include file="mini_cheetah.xml"/>
-  <option timestep="0.001" gravity="0 0 -9.81"/>
+  <!-- Elliptic friction cones with friction 10 times stiffer than the normal contact: MuJoCo's
+       soft friction otherwise lets a foot creep under a steady push well inside the friction
+       cone (1.4 cm in 1 s at 0.15 of the weight; 1.5 mm with these settings, tests/sim_test.cpp). -->
+  <option timestep="0.001" gravity="0 0 -9.81" cone="elliptic" impratio="10"/>
   <visual>
     <global offwidth="640" offheight="480"/>
     <quality shadowsize="2048"/>

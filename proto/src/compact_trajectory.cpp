@@ -26,7 +26,11 @@ const Access kAccess[kFields] = {
     {&Compact::com_vel, &Compact::mutable_com_vel, &Sample::mutable_com_vel},
     {&Compact::com_rpy, &Compact::mutable_com_rpy, &Sample::mutable_com_rpy},
     {&Compact::com_omega, &Compact::mutable_com_omega, &Sample::mutable_com_omega},
-    {&Compact::foot_pos, &Compact::mutable_foot_pos, &Sample::mutable_foot_pos}};
+    {&Compact::foot_pos, &Compact::mutable_foot_pos, &Sample::mutable_foot_pos},
+    {&Compact::whole_com_pos, &Compact::mutable_whole_com_pos, &Sample::mutable_whole_com_pos},
+    {&Compact::whole_com_vel, &Compact::mutable_whole_com_vel, &Sample::mutable_whole_com_vel},
+    {&Compact::h_ang, &Compact::mutable_h_ang, &Sample::mutable_h_ang},
+    {&Compact::grf, &Compact::mutable_grf, &Sample::mutable_grf}};
 
 const Packed& packed(const Compact& m, int f) {
   return (m.*kAccess[f].tokens)();

@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
                    "trajectory encoding asked for: compact (fixed-point, about 7 times fewer "
                    "datagrams; the default) or samples (float32, as clients before it)")
       ->check(CLI::IsMember({"compact", "samples"}));
-  plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/1 JSON)");
+  plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/2 JSON)");
   plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
   plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
       ->check(CLI::IsMember({"sim", "dry-run"}));

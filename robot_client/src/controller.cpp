@@ -122,13 +122,14 @@ std::pair<int, double> max_error(const Joints& a, const Joints& b) {
   return {worst, e};
 }
 
-// The feedback gains for a stance of exactly one pair of feet (legs FR, FL, HR, HL), or none.
-const StanceFeedbackGains* pair_feedback(const ControllerParameters& p,
-                                         const std::array<std::uint8_t, kLegs>& contact) {
+// The feedback gains for a stance of one pair of feet or all four (legs FR, FL, HR, HL), or none.
+const StanceFeedbackGains* stance_gains(const ControllerParameters& p,
+                                        const std::array<std::uint8_t, kLegs>& contact) {
   using Contact = std::array<std::uint8_t, kLegs>;
   if (contact == Contact{1, 0, 1, 0} || contact == Contact{0, 1, 0, 1})
     return &p.side_pair_feedback;
   if (contact == Contact{1, 1, 0, 0} || contact == Contact{0, 0, 1, 1}) return &p.end_pair_feedback;
+  if (contact == Contact{1, 1, 1, 1}) return &p.four_feet_feedback;
   return nullptr;
 }
 
@@ -263,10 +264,10 @@ JointCommand JumpController::update(const SensorData& s) {
             tau[m] = params_.kp_track[k] * (ref.q[m] - s.q[m]) +
                      params_.kd_track[k] * (ref.qd[m] - s.qd[m]) + ref.tau[m];
           }
-          // Only while one pair of feet pushes: there the body is least held, about the foot
-          // line and, for a side pair, about the long axis whose inertia is a quarter of the
-          // pitch inertia. Each kind of pair has its own gains (ControllerParameters).
-          const StanceFeedbackGains* gains = pair_feedback(params_, ref.contact);
+          // Each kind of stance has its own gains (ControllerParameters): one pair of feet holds
+          // the body least, about the foot line and, for a side pair, about the long axis whose
+          // inertia is a quarter of the pitch inertia.
+          const StanceFeedbackGains* gains = stance_gains(params_, ref.contact);
           if (gains && plan.has_stance_model()) {
             const Vec3 rpy_in_plan{s.rpy[0], s.rpy[1], s.rpy[2] - st.yaw_offset};
             const Joints fb = stance_feedback_torques(plan.geometry, *gains, plan.mass, s.q, s.qd,

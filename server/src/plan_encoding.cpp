@@ -47,6 +47,7 @@ void encode_summary(const dlc::RobotModel& model, const dlc::Plan& plan, dlc::v1
   s->set_energy(plan.evaluation.energy);
   for (const double d : plan.d_res.to_array()) s->add_d_res(d);
   s->set_robot_hash(model.hash());
+  s->set_plane_inertia(plan.setup.inertia);
 }
 
 void encode_terrain(const dlc::JumpSetup& setup, dlc::v1::Terrain* out) {
@@ -86,6 +87,18 @@ void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   legs->set_knee_offset_y(model.l4);
   legs->set_thigh(model.l2);
   legs->set_shank(model.l3);
+  for (int k = 0; k < kLinkKinds; ++k) {
+    const LinkInertia& l = model.links[k];
+    auto* link = out->add_links();
+    link->set_name(to_string(static_cast<LinkKind>(k)));
+    link->set_mass(l.mass);
+    add_doubles(l.com, link->mutable_com());
+    const Eigen::Matrix3d& I = l.inertia;
+    for (const double v : {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)})
+      link->add_inertia(v);
+  }
+  for (int j = 0; j < 3; ++j) out->add_armature(model.armature(j));
+  out->set_foot_radius(model.foot_radius);
 }
 
 void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
@@ -103,6 +116,12 @@ void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
   FloatField* feet = out->mutable_foot_pos();
   feet->Reserve(3 * kLegs);
   for (const Eigen::Vector3d& foot : in.foot_pos) add_floats(foot, feet);
+  add_floats(in.com_pos, out->mutable_whole_com_pos());
+  add_floats(in.com_vel, out->mutable_whole_com_vel());
+  add_floats(in.h_ang, out->mutable_h_ang());
+  FloatField* grf = out->mutable_grf();
+  grf->Reserve(3 * kLegs);
+  for (const Eigen::Vector3d& f : in.grf) add_floats(f, grf);
 }
 
 // The samples' numbers as doubles, in the compact encoding's channel order.
@@ -126,6 +145,10 @@ dlc::compact::Samples plain_samples(const std::vector<PlanSample>& samples) {
     put(s.base_rpy, 3);
     put(s.base_omega, 3);
     for (const Eigen::Vector3d& foot : s.foot_pos) put(foot, 3);
+    put(s.com_pos, 3);
+    put(s.com_vel, 3);
+    put(s.h_ang, 3);
+    for (const Eigen::Vector3d& f : s.grf) put(f, 3);
   }
   return out;
 }

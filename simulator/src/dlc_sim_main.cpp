@@ -71,6 +71,15 @@ int main(int argc, char** argv) {
           "obstacle contact %s\n",
           r.obstacle_contact ? (r.obstacle_hit_part + " on " + r.obstacle_hit).c_str() : "none");
     }
+    if (r.has_liftoff) {
+      const auto& c = r.liftoff_com_error;
+      const auto& v = r.liftoff_vel_error;
+      const auto& h = r.liftoff_h_error;
+      std::printf("lift-off error   CoM (%+.3f %+.3f %+.3f) m, CoM vel (%+.3f %+.3f %+.3f) m/s\n",
+                  c[0], c[1], c[2], v[0], v[1], v[2]);
+      std::printf("                 h (%+.3f %+.3f %+.3f) kg·m²/s, predicts a %.3f m miss\n", h[0],
+                  h[1], h[2], r.liftoff_predicted_miss);
+    }
     std::printf("tracking         rms %.3f rad, max %.3f rad\n", r.tracking_rms, r.tracking_max);
     double peak_hip = 0, peak_knee = 0, peak_abad = 0;
     for (int leg = 0; leg < 4; ++leg) {

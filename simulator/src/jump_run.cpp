@@ -23,7 +23,14 @@ struct PlanInfo {
   double takeoff_time = 0;
   std::array<double, 3> start_pos{}, start_rpy{};
   std::optional<Terrain> terrain;
+  // plan/2: the whole robot's planned CoM, CoM velocity and angular momentum at lift-off.
+  bool has_centroidal = false;
+  std::array<double, 3> liftoff_com{}, liftoff_com_vel{}, liftoff_h{};
 };
+
+std::array<double, 3> vec3(const nlohmann::json& a) {
+  return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};
+}
 
 // The start feet of a plan on a terrain must stand on ground_start: the samples are world frame,
 // so a plan from raised ground carries the ground height in its z values.
@@ -71,6 +78,17 @@ PlanInfo read_plan_info(const std::string& path) {
     for (int k = 0; k < 3; ++k) {
       p.start_pos[k] = s0.at(v2 ? "base_pos" : "com_pos").at(k).get<double>();
       p.start_rpy[k] = s0.at(v2 ? "base_rpy" : "com_rpy").at(k).get<double>();
+    }
+    if (v2) {
+      // The first sample at or after lift-off (samples are on a fixed grid).
+      for (const auto& sample : j.at("samples"))
+        if (sample.at("t").get<double>() >= p.takeoff_time - 1e-9) {
+          p.has_centroidal = true;
+          p.liftoff_com = vec3(sample.at("com_pos"));
+          p.liftoff_com_vel = vec3(sample.at("com_vel"));
+          p.liftoff_h = vec3(sample.at("h_ang"));
+          break;
+        }
     }
     try {
       p.terrain = terrain_of_plan(j);
@@ -237,6 +255,19 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
         err_count += robot::kJoints;
       }
     }
+    if (info.has_centroidal && !r.has_liftoff && t >= info.takeoff_time - 1e-9) {
+      const CentroidalState c = sim.centroidal();
+      r.has_liftoff = true;
+      for (int k = 0; k < 3; ++k) {
+        r.liftoff_com_error[k] = c.com[k] - info.liftoff_com[k];
+        r.liftoff_vel_error[k] = c.com_vel[k] - info.liftoff_com_vel[k];
+        r.liftoff_h_error[k] = c.h_ang[k] - info.liftoff_h[k];
+      }
+      const double flight = plan->duration() - info.takeoff_time;
+      r.liftoff_predicted_miss =
+          std::hypot(r.liftoff_com_error[0] + flight * r.liftoff_vel_error[0],
+                     r.liftoff_com_error[1] + flight * r.liftoff_vel_error[1]);
+    }
     const ContactState contacts = sim.contacts();
     const bool body_contact = contacts.body_on_terrain;
     r.body_touched_ground |= body_contact;
@@ -338,6 +369,13 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["landing_error_z"] = r.landing_error_z;
   j["touchdown_time"] = r.touchdown_time;
   j["planned_touchdown_time"] = r.planned_touchdown_time;
+  if (r.has_liftoff)
+    j["liftoff"] = {{"com_error", r.liftoff_com_error},
+                    {"com_vel_error", r.liftoff_vel_error},
+                    {"h_ang_error", r.liftoff_h_error},
+                    {"predicted_miss", r.liftoff_predicted_miss}};
+  else
+    j["liftoff"] = nullptr;
   j["peak_tau"] = r.peak_tau;
   j["tracking_rms"] = r.tracking_rms;
   j["tracking_max"] = r.tracking_max;

@@ -46,6 +46,7 @@ void MujocoRobot::init() {
     d_ = mj_makeData(m_);
     require_id(m_, mjOBJ_GEOM, "floor");
     trunk_geom_ = require_id(m_, mjOBJ_GEOM, "trunk");
+    trunk_body_ = m_->geom_bodyid[trunk_geom_];
     for (int leg = 0; leg < 4; ++leg) {
       foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(kLegNames[leg]) + "_foot");
       for (int j = 0; j < 3; ++j) {
@@ -144,6 +145,17 @@ BaseState MujocoRobot::base() const {
   }
   b.rpy = quat_to_rpy(d_->qpos + 3);
   return b;
+}
+
+CentroidalState MujocoRobot::centroidal() const {
+  mj_subtreeVel(m_, d_);  // fills subtree_linvel and subtree_angmom from the current state
+  CentroidalState c;
+  for (int k = 0; k < 3; ++k) {
+    c.com[k] = d_->subtree_com[3 * trunk_body_ + k];
+    c.com_vel[k] = d_->subtree_linvel[3 * trunk_body_ + k];
+    c.h_ang[k] = d_->subtree_angmom[3 * trunk_body_ + k];
+  }
+  return c;
 }
 
 ContactState MujocoRobot::contacts() const {

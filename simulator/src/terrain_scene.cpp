@@ -198,8 +198,10 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
     x << "none";
   x << ", " << t.obstacles.size() << " obstacle(s). -->\n"
     << "<mujoco model=\"mini_cheetah_terrain\">\n"
-    << "  <include file=\"" << xml_escape(robot_include) << "\"/>\n"
-    << "  <option timestep=\"0.001\" gravity=\"0 0 -9.81\"/>\n"
+    << "  <include file=\"" << xml_escape(robot_include)
+    << "\"/>\n"
+    // Stiff elliptic friction, as in scene_floor.xml: feet hold inside the friction cone.
+    << "  <option timestep=\"0.001\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"640\" offheight=\"480\"/>\n"
     << "    <quality shadowsize=\"2048\"/>\n"

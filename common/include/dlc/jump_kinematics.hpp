@@ -38,7 +38,10 @@ struct LegState {
   Eigen::Vector3d foot = Eigen::Vector3d::Zero();   // world
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // ground on foot, world
   Eigen::Vector3d q = Eigen::Vector3d::Zero(), qd = Eigen::Vector3d::Zero();
+  // Motor torques: Jᵀ(−Rᵀ f) for the ground force plus tau_dynamics, the legs' own dynamics
+  // (whole_body.hpp: leg_inverse_dynamics, from the neighbouring nodes of the phase).
   Eigen::Vector3d tau = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tau_dynamics = Eigen::Vector3d::Zero();
   Eigen::Vector3d hip = Eigen::Vector3d::Zero(), knee = Eigen::Vector3d::Zero();  // world
 };
 
@@ -103,6 +106,8 @@ class JumpKinematics {
     bool have_last = false, have_before = false;
   };
   void integrate(double dt, int first_phase);
+  // Adds the legs' own dynamics to the torques of a completed phase's nodes.
+  void add_leg_dynamics(int phase);
   bool in_contact(int phase, int leg) const;
   // The planned foot forces of a stance phase at local time tau (world).
   std::array<Eigen::Vector3d, kLegs> forces(int phase, double tau) const;

@@ -62,10 +62,14 @@ struct JumpSetup {
   double com_normal = 0;
   // The standing robot's CoM offset from the trunk origin, trunk frame.
   Eigen::Vector3d stand_com_offset = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, kLegs> feet{};  // world stance feet
-  std::array<bool, kLegs> leading{};          // the leg is in the "front" pair (larger u)
-  std::array<double, kLegs> share{};          // its share of its pair's force
-  double pair_u_front = 0, pair_u_rear = 0;   // u of the pairs' resultants
+  std::array<Eigen::Vector3d, kLegs> feet{};  // world stance feet: the foot spheres' centres
+  // Where the stance feet touch the ground and the forces act: foot_radius below the centres
+  // (the moment arms of the profile and of the turning forces). JumpKinematics rolls both.
+  std::array<Eigen::Vector3d, kLegs> contacts{};
+  double contact_height = 0;                 // their height
+  std::array<bool, kLegs> leading{};         // the leg is in the "front" pair (larger u)
+  std::array<double, kLegs> share{};         // its share of its pair's force
+  double pair_u_front = 0, pair_u_rear = 0;  // u of the pairs' resultants
   double inertia = 0;  // I_p: the standing robot's composite inertia about the plane axis (kg·m²)
   // A turned plane (not the sagittal or coronal plane, not a vertical axis): a is not a principal
   // axis of the body, and turning about a alone needs a moment with components off a,

@@ -74,10 +74,34 @@ struct RecoveryResult {
   double ik_excess = 0;  // graded unreachability of the stance feet (0 when ok)
   TrunkState trunk;
   std::array<Eigen::Vector3d, kLegs> q{}, qd{};
-  std::array<Eigen::Matrix3d, kLegs> J{};                    // foot Jacobians (stance legs)
+  std::array<Eigen::Matrix3d, kLegs> J{};  // foot (sphere centre) Jacobians, stance legs
   Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
 };
 RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
+
+// The Jacobian (trunk frame) of the point of the shank that touches level ground: foot_radius
+// below the foot sphere's centre (world down, trunk orientation R). The ground force acts there,
+// so a stance leg's torques are its transpose times −Rᵀ f.
+Eigen::Matrix3d contact_jacobian(const RobotModel& model, int leg, const Eigen::Vector3d& q,
+                                 const Eigen::Matrix3d& R);
+
+// One leg's motion at one instant: the trunk frame it hangs from and its joints.
+struct LegMotion {
+  TrunkState trunk;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero(), qd = Eigen::Vector3d::Zero();
+};
+// The motor torques (abad, hip, knee; positive about each joint's axis, as Jᵀ(−Rᵀf)) that move
+// the leg's three links as planned while the ground pushes the foot with `foot_force` (world; zero
+// in the air) at its contact point p (foot_radius below the foot centre): for the links beyond
+// joint j, with o_j the joint and a_j its axis (world),
+//   τ_j = a_j · (dH_j/dt + ȯ_j × P_j − Σ_k (c_k − o_j) × m_k g − (p − o_j) × f) + armature_j q̈_j
+// (Euler's law about a moving point; H_j, P_j: their angular momentum about o_j and momentum).
+// The rates come from the motion at t − h_before, t and t + h_after (either h may be 0 for a
+// one-sided difference at a phase boundary). Rotor spin enters as armature only, as in the
+// simulator's model.
+Eigen::Vector3d leg_inverse_dynamics(const RobotModel& model, int leg, const LegMotion& before,
+                                     const LegMotion& now, const LegMotion& after, double h_before,
+                                     double h_after, const Eigen::Vector3d& foot_force);
 
 // Rotation by the rotation vector w (Rodrigues).
 Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& w);

@@ -18,7 +18,7 @@ struct Field {
   int width;    // channels (elements per sample)
   double step;  // fixed-point step (SI unit of the field)
 };
-constexpr int kFields = 8;
+constexpr int kFields = 12;
 constexpr std::array<Field, kFields> kLayout{{{"q", 12, 1e-5},
                                               {"qd", 12, 1e-4},
                                               {"tau_ff", 12, 1e-4},
@@ -26,14 +26,22 @@ constexpr std::array<Field, kFields> kLayout{{{"q", 12, 1e-5},
                                               {"com_vel", 3, 1e-4},
                                               {"com_rpy", 3, 1e-5},
                                               {"com_omega", 3, 1e-4},
-                                              {"foot_pos", 12, 1e-5}}};
-// Channels per sample: the 60 values of q, qd, tau_ff, com_pos, com_vel, com_rpy, com_omega,
-// foot_pos in that order.
-constexpr int kChannels = 60;
+                                              {"foot_pos", 12, 1e-5},
+                                              {"whole_com_pos", 3, 1e-5},
+                                              {"whole_com_vel", 3, 1e-4},
+                                              {"h_ang", 3, 1e-5},
+                                              {"grf", 12, 1e-3}}};
+// Channels per sample: the 81 values of the fields above in that order.
+constexpr int kChannels = 81;
+static_assert([] {
+  int n = 0;
+  for (const Field& f : kLayout) n += f.width;
+  return n;
+}() == kChannels);
 // |value / step| must not exceed this (the integers are 32-bit).
 constexpr std::int64_t kMaxInteger = 2147483647;
 // Most samples a compact trajectory carries: about what the 8 MiB message bound allows as
-// samples (270 bytes each), 65 s at 500 Hz. Bounds the decoder's memory.
+// samples (about 360 bytes each), 65 s at 500 Hz. Bounds the decoder's memory.
 constexpr std::uint64_t kMaxSamples = 32768;
 
 // Samples as plain numbers: sample i's channel c is values[i * kChannels + c].

@@ -34,6 +34,15 @@ json array_of(const Repeated& r, std::size_t from = 0, std::size_t n = std::size
   return a;
 }
 
+// (w, x, y, z) of the Z-Y-X roll-pitch-yaw rotation.
+json quaternion_of_rpy(double roll, double pitch, double yaw) {
+  const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
+  const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
+  const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
+  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+          cr * cp * sy - sr * sp * cy};
+}
+
 json contact_array(std::uint32_t mask) {
   json a = json::array();
   for (int leg = 0; leg < kLegs; ++leg) a.push_back((mask >> leg) & 1u);
@@ -59,10 +68,18 @@ std::string check_sample(const dlc::v1::Sample& s, int i) {
     const google::protobuf::RepeatedField<float>& values;
     int n;
     const char* what;
-  } arrays[] = {{s.q(), kJoints, "q"},           {s.qd(), kJoints, "qd"},
-                {s.tau_ff(), kJoints, "tau_ff"}, {s.com_pos(), 3, "com_pos"},
-                {s.com_vel(), 3, "com_vel"},     {s.com_rpy(), 3, "com_rpy"},
-                {s.com_omega(), 3, "com_omega"}, {s.foot_pos(), 12, "foot_pos"}};
+  } arrays[] = {{s.q(), kJoints, "q"},
+                {s.qd(), kJoints, "qd"},
+                {s.tau_ff(), kJoints, "tau_ff"},
+                {s.com_pos(), 3, "com_pos"},
+                {s.com_vel(), 3, "com_vel"},
+                {s.com_rpy(), 3, "com_rpy"},
+                {s.com_omega(), 3, "com_omega"},
+                {s.foot_pos(), 12, "foot_pos"},
+                {s.whole_com_pos(), 3, "whole_com_pos"},
+                {s.whole_com_vel(), 3, "whole_com_vel"},
+                {s.h_ang(), 3, "h_ang"},
+                {s.grf(), 12, "grf"}};
   for (const auto& a : arrays) {
     bool ok = a.values.size() == a.n;
     for (int k = 0; ok && k < a.n; ++k) ok = std::isfinite(a.values.Get(k));
@@ -169,7 +186,7 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
     if (dlc::compact::expand_response(&expanded).empty()) return response_to_plan_json(expanded);
   }
   json j;
-  j["schema"] = "dlc.plan/1";
+  j["schema"] = "dlc.plan/2";
   j["motion"] = r.motion();
   const auto& t = r.target();
   j["target"] = {{"x", t.x()},
@@ -214,7 +231,7 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
                            {"contact", contact_array(p.contact_mask())}});
   const auto& lim = r.robot();
   j["robot"] = {{"mass", lim.mass()},
-                {"inertia", array_of(lim.inertia())},
+                {"standing_inertia", array_of(lim.inertia())},
                 {"mu", lim.mu()},
                 {"torque_limits", array_of(lim.torque_limits())},
                 {"velocity_limit", lim.velocity_limit()},
@@ -222,27 +239,48 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
                 {"joint_max", array_of(lim.joint_max())},
                 {"gravity", lim.gravity()}};
   if (lim.has_legs()) {
-    // The leg lengths the controller's stance feedback needs (a subset of dlc_plan's links).
+    // The robot's links as dlc_plan writes them (docs/plan-format.md).
     const auto& legs = lim.legs();
-    j["robot"]["links"] = {{"hip_offset", array_of(legs.hip_offset())},
-                           {"abad_link", legs.abad_link()},
-                           {"knee_offset_y", legs.knee_offset_y()},
-                           {"thigh", legs.thigh()},
-                           {"shank", legs.shank()}};
+    json links = {{"frames",
+                   "each link in its own frame about its CoM, for the left legs; right legs mirror "
+                   "y (com.y, Ixy, Iyz change sign); inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]"},
+                  {"hip_offset", array_of(legs.hip_offset())},
+                  {"abad_link", legs.abad_link()},
+                  {"knee_offset_y", legs.knee_offset_y()},
+                  {"thigh", legs.thigh()},
+                  {"shank", legs.shank()}};
+    json inertial = json::object();
+    for (const auto& l : lim.links())
+      inertial[l.name()] = {
+          {"mass", l.mass()}, {"com", array_of(l.com())}, {"inertia", array_of(l.inertia())}};
+    links["inertial"] = inertial;
+    links["armature"] = array_of(lim.armature());
+    links["foot_radius"] = lim.foot_radius();
+    j["robot"]["links"] = links;
   }
+  j["plane_inertia"] = s.plane_inertia();
   j["dt"] = r.trajectory().dt();
   j["samples"] = json::array();
   for (const auto& x : r.trajectory().samples()) {
     json js;
     js["t"] = x.t();
-    js["com_pos"] = array_of(x.com_pos());
-    js["com_rpy"] = array_of(x.com_rpy());
-    js["com_vel"] = array_of(x.com_vel());
-    js["com_omega"] = array_of(x.com_omega());
+    // The wire's com_* channels are the trunk frame: plan/2's base_*.
+    js["base_pos"] = array_of(x.com_pos());
+    js["base_rpy"] = array_of(x.com_rpy());
+    js["base_quat"] = quaternion_of_rpy(x.com_rpy(0), x.com_rpy(1), x.com_rpy(2));
+    js["base_vel"] = array_of(x.com_vel());
+    js["base_omega"] = array_of(x.com_omega());
+    js["com_pos"] = array_of(x.whole_com_pos());
+    js["com_vel"] = array_of(x.whole_com_vel());
+    js["h_ang"] = array_of(x.h_ang());
     js["contact"] = contact_array(x.contact_mask());
-    json feet = json::array();
-    for (int leg = 0; leg < kLegs; ++leg) feet.push_back(array_of(x.foot_pos(), 3 * leg, 3));
+    json feet = json::array(), grf = json::array();
+    for (int leg = 0; leg < kLegs; ++leg) {
+      feet.push_back(array_of(x.foot_pos(), 3 * leg, 3));
+      grf.push_back(array_of(x.grf(), 3 * leg, 3));
+    }
     js["foot_pos"] = feet;
+    js["grf"] = grf;
     js["q"] = array_of(x.q());
     js["qd"] = array_of(x.qd());
     js["tau"] = array_of(x.tau_ff());

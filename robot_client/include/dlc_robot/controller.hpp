@@ -34,16 +34,18 @@ struct ControllerParameters {
   // better but makes the robot stiff at impacts; the feed-forward torque does most of the work.
   std::array<double, 3> kp_track{40.0, 40.0, 40.0};  // N·m/rad
   std::array<double, 3> kd_track{1.0, 1.0, 1.0};     // N·m·s/rad
-  // Feedback while only one pair of feet pushes (stance_feedback.hpp), made by those two feet;
-  // none in four-foot stance (there it cost landings) or in flight. Needs a plan with the body
-  // state and leg geometry. Both pairs get a moment towards the plan's attitude and body rate: on
-  // one pair a roll-moment error of 1–2 N·m rolls the body off one foot by take-off.
-  // A side pair (FR+HR or FL+HL, the coronal jumps) also gets a force on the CoM towards the
-  // plan's CoM relative to the feet: across the foot line the CoM is an unheld pendulum.
+  // Feedback while the feet push (stance_feedback.hpp), made by the stance feet, none in flight.
+  // Needs a plan with the body state and leg geometry. The joint PD alone lets the body's velocity
+  // drift from the plan by 0.1–0.3 m/s by lift-off (the simulator's landing errors follow it), so
+  // every stance has a CoM velocity term. One pair of feet also gets a moment towards the plan's
+  // attitude and body rate: on one pair a roll-moment error of 1–2 N·m rolls the body off one
+  // foot by take-off. A side pair (FR+HR or FL+HL, the coronal jumps) also gets a CoM position
+  // term: across the foot line the CoM is an unheld pendulum.
   StanceFeedbackGains side_pair_feedback = side_pair_default_gains();
-  // An end pair (FR+FL or HR+HL, the last push of the sagittal and turned-plane jumps): the
-  // attitude term only; the CoM term took the back-flip's landings from 38 to 27–29 of 40.
+  // An end pair (FR+FL or HR+HL, the last push of the sagittal and turned-plane jumps).
   StanceFeedbackGains end_pair_feedback = end_pair_default_gains();
+  // All four feet (the first phase of every jump, the whole push of some).
+  StanceFeedbackGains four_feet_feedback = four_feet_default_gains();
   // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};

@@ -25,18 +25,26 @@ struct StanceFeedbackGains {
   double max_force = 40;  // N, bound on the net force change
 };
 
-// The shipped gains, chosen in the simulator on targets 1–40 and checked on 41–80 (docs/motions.md,
-// "Stance feedback"). End pair (front or rear): the attitude term, 100 N·m/rad, 5 N·m·s/rad.
+// The shipped gains, chosen in the simulator on targets 1–6 of every motion and reported on the
+// held-out targets 101–110 (docs/results/landing.md). End pair (front or rear): the attitude term,
+// 100 N·m/rad, 5 N·m·s/rad, and the CoM velocity term, 15 s⁻¹.
 inline StanceFeedbackGains end_pair_default_gains() {
   StanceFeedbackGains g;
   g.kp = 100;
   g.kd = 5;
+  g.kd_com = 15;
   return g;
 }
 // Side pair: the same attitude term and the CoM term, 100 s⁻², 15 s⁻¹.
 inline StanceFeedbackGains side_pair_default_gains() {
   StanceFeedbackGains g = end_pair_default_gains();
   g.kp_com = 100;
+  g.kd_com = 15;
+  return g;
+}
+// Four feet: the CoM velocity term alone, 15 s⁻¹ (the attitude is held by the four feet).
+inline StanceFeedbackGains four_feet_default_gains() {
+  StanceFeedbackGains g;
   g.kd_com = 15;
   return g;
 }

@@ -50,8 +50,15 @@ struct SimResult {
   double landing_error = 0;        // m, horizontal, base vs target at touchdown
   double landing_error_z = 0;      // m, base height minus target height at touchdown
   double planned_touchdown_time = 0, touchdown_time = -1;  // s; -1: no touchdown detected
-  robot::Joints peak_tau{};                                // N·m, per joint, over the whole run
-  double tracking_rms = 0, tracking_max = 0;               // rad, while the plan plays
+  // At the plan's lift-off (plan/2 files only; has_liftoff false otherwise): the simulated whole
+  // robot's CoM, CoM velocity and angular momentum minus the plan's, and the horizontal miss of
+  // the CoM at the planned touchdown that the CoM errors alone predict (ballistic flight).
+  // They split a landing error into what stance tracking caused and what happened after.
+  bool has_liftoff = false;
+  std::array<double, 3> liftoff_com_error{}, liftoff_vel_error{}, liftoff_h_error{};
+  double liftoff_predicted_miss = 0;
+  robot::Joints peak_tau{};                   // N·m, per joint, over the whole run
+  double tracking_rms = 0, tracking_max = 0;  // rad, while the plan plays
   bool torque_saturated = false;
   bool body_touched_ground = false;  // the trunk touched any terrain (floor, platform, obstacles)
   bool obstacle_contact = false;     // the body or a leg touched an obstacle

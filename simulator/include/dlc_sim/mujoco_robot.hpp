@@ -16,6 +16,12 @@ struct BaseState {
   std::array<double, 3> pos{}, rpy{}, vel{};
 };
 
+// The whole robot's centroidal state (ground truth, world frame): CoM, its velocity and the
+// angular momentum about it (MuJoCo's subtree quantities of the trunk).
+struct CentroidalState {
+  std::array<double, 3> com{}, com_vel{}, h_ang{};
+};
+
 // Ground-truth contacts of one instant. Terrain = every geom of the world body (floor, desk,
 // platform, obstacles); obstacles = the terrain geoms named "obstacle_*".
 struct ContactState {
@@ -44,7 +50,8 @@ class MujocoRobot {
 
   double time() const;
   double timestep() const;
-  BaseState base() const;  // ground truth
+  BaseState base() const;              // ground truth
+  CentroidalState centroidal() const;  // ground truth
   ContactState contacts() const;
   bool body_touches_ground() const { return contacts().body_on_terrain; }
   int feet_on_ground() const { return contacts().feet_on_ground; }  // on any terrain geom
@@ -60,7 +67,7 @@ class MujocoRobot {
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   void init();
-  int trunk_geom_ = -1;
+  int trunk_geom_ = -1, trunk_body_ = -1;
   std::array<int, 4> foot_geom_{};
   std::vector<char> terrain_geom_, obstacle_geom_;
   std::vector<int> geom_leg_;  // leg index of a robot geom, -1 for the trunk and the world

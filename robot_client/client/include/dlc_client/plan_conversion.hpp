@@ -1,5 +1,5 @@
 #pragma once
-// A received PlanResponse -> the robot's JointTrajectory (verified) and the dlc.plan/1 document.
+// A received PlanResponse -> the robot's JointTrajectory (verified) and the dlc.plan/2 document.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,8 +15,8 @@ namespace dlc::client {
 // PlanClient) is decoded first; one that does not decode is refused with the reason.
 std::string verify_response(const dlc::v1::PlanResponse& response,
                             dlc::robot::JointTrajectory* out);
-// The dlc.plan/1 document of a verified response (docs/plan-format.md). Not carried over the wire,
-// hence absent: robot.links and the samples' grf (no loader needs them).
+// The dlc.plan/2 document of a verified response (docs/plan-format.md), as dlc_plan writes it
+// (numbers through the wire's float32 samples).
 nlohmann::ordered_json response_to_plan_json(const dlc::v1::PlanResponse& response);
 const char* status_name(dlc::v1::Status status);
 
