@@ -314,6 +314,10 @@ TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot]") {
   // torque, and the landing controller takes over at touchdown.
   ControllerParameters p = test_params();
   p.torque_limit = Joints{};  // the plan's limits
+  // Without the stance feedback: it sees the feet roll (their ground points at rest), which the
+  // plan's fixed foot centres leave out, so even on the reference it is not exactly zero.
+  p.four_feet_feedback = p.end_pair_feedback = p.side_pair_feedback =
+      dlc::robot::StanceFeedbackGains{};
   JumpController c(p);
   c.publish(std::make_shared<const JointTrajectory>(tr));
   const double t0 = 100.0;

@@ -20,7 +20,8 @@ bool is_front(int leg) {
 bool LegGeometry::valid() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   return positive(abad_link) && std::isfinite(knee_offset_y) && positive(thigh) &&
-         positive(shank) && std::isfinite(hip_offset[0]) && std::isfinite(hip_offset[1]) &&
+         std::isfinite(foot_radius) && foot_radius >= 0 && positive(shank) &&
+         std::isfinite(hip_offset[0]) && std::isfinite(hip_offset[1]) &&
          std::isfinite(hip_offset[2]);
 }
 
@@ -41,6 +42,11 @@ Vec3 LegGeometry::foot_position(int leg, const Vec3& q, Mat3* J) const {
            {-side * s0 + h * c0, -s0 * x, -s0 * shank * s12},
            {side * c0 + h * s0, c0 * x, c0 * shank * s12}}};
   return {x, side * c0 + h * s0, side * s0 - h * c0};
+}
+
+Vec3 LegGeometry::shank_spin(const Vec3& q, const Vec3& qd) const {
+  const double hinge_rate = qd[1] + qd[2];
+  return {qd[0], -std::cos(q[0]) * hinge_rate, -std::sin(q[0]) * hinge_rate};
 }
 
 }  // namespace dlc::robot

@@ -65,11 +65,18 @@ Joints stance_feedback_torques(const LegGeometry& g, const StanceFeedbackGains& 
     const Vec3 abad = g.abad_position(leg);
     const Vec3 p = g.foot_position(leg, {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]}, &J[leg]);
     foot[leg] = times(R, {abad[0] + p[0], abad[1] + p[1], abad[2] + p[2]});
-    const Vec3 rel = times(R, times(J[leg], {qd[3 * leg], qd[3 * leg + 1], qd[3 * leg + 2]}));
-    const Vec3 spin = cross(omega, foot[leg]);
+    const Vec3 ql{q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]};
+    const Vec3 qdl{qd[3 * leg], qd[3 * leg + 1], qd[3 * leg + 2]};
+    // The foot rolls: the point at rest is the sphere's lowest, r below its centre, moving
+    // relative to the body with the centre plus the shank's turn about it.
+    const Vec3 down{0.0, 0.0, -g.foot_radius};  // world
+    const Vec3 rel_centre = times(R, times(J[leg], qdl));
+    const Vec3 roll = cross(times(R, g.shank_spin(ql, qdl)), down);
+    const Vec3 contact{foot[leg][0], foot[leg][1], foot[leg][2] - g.foot_radius};
+    const Vec3 spin = cross(omega, contact);
     for (int a = 0; a < 3; ++a) {
       dc[a] += (plan.com[a] - plan.feet[leg][a]) + foot[leg][a];  // planned − measured
-      dv[a] += plan.com_vel[a] + rel[a] + spin[a];
+      dv[a] += plan.com_vel[a] + rel_centre[a] + roll[a] + spin[a];
     }
   }
   if (stance == 0) return tau;

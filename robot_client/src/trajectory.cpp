@@ -234,6 +234,8 @@ JointTrajectory parse_plan(const json& j) {
     tr.geometry.knee_offset_y = number(*links, "knee_offset_y", path);
     tr.geometry.thigh = number(*links, "thigh", path);
     tr.geometry.shank = number(*links, "shank", path);
+    if (links->contains("foot_radius"))  // plan/2; plan/1 files take the feet as points
+      tr.geometry.foot_radius = number(*links, "foot_radius", path);
     if (!tr.geometry.valid()) fail(path, "the leg lengths must be positive numbers");
     tr.mass = number(robot, "mass", "robot");  // with the legs: the stance feedback's mass
     if (!(tr.mass > 0)) fail("robot.mass", "must be positive, got " + num(tr.mass));

@@ -10,12 +10,12 @@
 #include "dlc_sim/jump_run.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Simulate a dlc.plan/1 jump in MuJoCo with the robot controller"};
+  CLI::App app{"Simulate a dlc.plan/2 (or /1) jump in MuJoCo with the robot controller"};
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand("run", "run one plan file and judge the landing");
   std::string plan_path, out_dir;
   dlc::sim::RunOptions options;
-  run->add_option("plan", plan_path, "plan file (dlc.plan/1 JSON)")->required();
+  run->add_option("plan", plan_path, "plan file (dlc.plan/2 or /1 JSON)")->required();
   run->add_option("--out", out_dir, "write result.json (and filmstrip.png) here");
   run->add_option("--scene", options.scene,
                   "MJCF scene (default: generated from the plan's terrain, or "
@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
                   "CoM feedback stiffness on a side pair of feet, 1/s² (default 100; 0 0: off)");
   run->add_option("--com-kd", options.com_kd,
                   "CoM feedback damping on a side pair, 1/s (default 15)");
+  run->add_option("--stance-com-kd", options.stance_com_kd,
+                  "CoM velocity feedback on four feet and on a front or rear pair, 1/s "
+                  "(default 15; 0: off)");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
   try {

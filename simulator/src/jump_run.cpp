@@ -206,6 +206,8 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   }
   if (opt.com_kp >= 0) params.side_pair_feedback.kp_com = opt.com_kp;
   if (opt.com_kd >= 0) params.side_pair_feedback.kd_com = opt.com_kd;
+  if (opt.stance_com_kd >= 0)
+    params.four_feet_feedback.kd_com = params.end_pair_feedback.kd_com = opt.stance_com_kd;
   robot::JumpController controller(params);
   controller.publish(plan);
 

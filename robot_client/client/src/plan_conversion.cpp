@@ -148,6 +148,7 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
     tr.geometry.knee_offset_y = legs.knee_offset_y();
     tr.geometry.thigh = legs.thigh();
     tr.geometry.shank = legs.shank();
+    tr.geometry.foot_radius = lim.foot_radius();
     if (!tr.geometry.valid()) return "robot.legs: the leg lengths must be positive numbers";
     tr.mass = lim.mass();
     if (!(std::isfinite(tr.mass) && tr.mass > 0)) return "robot.mass must be positive with legs";

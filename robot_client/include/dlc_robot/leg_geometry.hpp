@@ -17,12 +17,18 @@ struct LegGeometry {
   double knee_offset_y = 0;  // extra y offset of the knee, m
   double thigh = 0;          // hip → knee, m
   double shank = 0;          // knee → foot, m
+  // The foot sphere's radius, m (0: unknown, the foot taken as a point). A stance foot rolls: the
+  // point of it on the ground, not its centre, is at rest.
+  double foot_radius = 0;
 
   bool valid() const;  // all lengths positive, every value finite
   // The leg's abad joint from the CoM, body frame (front +x, left +y).
   Vec3 abad_position(int leg) const;
   // Foot relative to the abad joint, body frame, and J = d foot / d q.
   Vec3 foot_position(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
+  // The shank's angular velocity relative to the body (body frame) at joint angles q, rates qd:
+  // abad about x, hip and knee about the hinge (−y turned by the abad angle).
+  Vec3 shank_spin(const Vec3& q, const Vec3& qd) const;
 };
 
 }  // namespace dlc::robot

@@ -31,6 +31,7 @@ struct RunOptions {
   double landing_hold = -1;                   // s; negative: the controller's default
   double attitude_kp = -1, attitude_kd = -1;  // one-pair attitude feedback; negative: default
   double com_kp = -1, com_kd = -1;            // side-pair CoM feedback (per unit mass)
+  double stance_com_kd = -1;  // four-feet and end-pair CoM velocity feedback; negative: default
 };
 
 struct TrajectoryPoint {
