@@ -1,4 +1,4 @@
-// Leg kinematics of the Mini Cheetah (DESIGN.md §2): FK/IK round trips over the joint ranges, the
+// Leg kinematics of the Mini Cheetah: FK/IK round trips over the joint ranges, the
 // workspace boundary, link lengths, frame and side-sign conventions, the Jacobian.
 #include "dlc/kinematics.hpp"
 
@@ -39,7 +39,7 @@ double leg_extension(const dlc::RobotModel& m, const Vector3d& q) {
 
 }  // namespace
 
-TEST_CASE("Robot model has the DESIGN.md geometry", "[kinematics]") {
+TEST_CASE("Robot model has the Mini Cheetah's geometry", "[kinematics]") {
   const dlc::RobotModel& m = model();
   CHECK(m.l1 == Approx(0.062));
   CHECK(m.l2 == Approx(0.209));

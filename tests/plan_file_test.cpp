@@ -1,5 +1,5 @@
 // Independent verification of exported plan files (dlc.plan/2). dlc_plan writes the file; this test
-// reads it back with nothing but the file's contents, the DESIGN.md leg formula and Newton–Euler:
+// reads it back with nothing but the file's contents, the Mini Cheetah's leg formula and Newton–Euler:
 // the whole robot's CoM c and angular momentum h are re-derived from each sample's trunk state,
 // joint angles and rates and the file's links (its own kinematics, link velocities by finite
 // differences), and the centroidal laws m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i are integrated
@@ -27,7 +27,7 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using nlohmann::json;
 
-// ---- Mini Cheetah leg geometry (DESIGN.md §2), independent of the planner's model code.
+// ---- Mini Cheetah leg geometry, independent of the planner's model code.
 constexpr double kL1 = 0.062, kL2 = 0.209, kL3 = 0.195, kL4 = 0.004;
 constexpr double kHipX = 0.19, kHipY = 0.049;
 constexpr int kLegCount = 4;
@@ -420,7 +420,7 @@ PlanFile parse(const std::string& text) {
   return f;
 }
 
-// Constraint group rank (DESIGN.md §4) of the file's violated_group name; 0 when unknown.
+// Constraint group rank of the file's violated_group name; 0 when unknown.
 int group_rank(const std::string& name) {
   if (name.find("reach") != std::string::npos) return 1;
   if (name.find("config") != std::string::npos) return 2;
@@ -434,7 +434,7 @@ int group_rank(const std::string& name) {
 }
 
 // ---- Per-phase force model fitted to the exported samples: each contact foot's force is a
-// polynomial of degree ≤ 2 in time during a stance phase (DESIGN.md §4).
+// polynomial of degree ≤ 2 in time during a stance phase (docs/planner.md).
 struct PhaseForces {
   double start = 0, end = 0;
   std::array<bool, kLegCount> contact{};
@@ -582,7 +582,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(f.mass == Approx(8.912).margin(1e-3));
   CHECK(f.dt == Approx(0.002));
   for (int j = 0; j < 3; ++j) CHECK(f.joint_min[j] < f.joint_max[j]);
-  // The file's leg geometry is the one of my FK (DESIGN.md §2).
+  // The file's leg geometry is the one of my FK.
   CHECK(links["abad_link"].get<double>() == Approx(kL1));
   CHECK(links["knee_offset_y"].get<double>() == Approx(kL4));
   CHECK(links["thigh"].get<double>() == Approx(kL2));

@@ -1,4 +1,4 @@
-// The variable transformation D_opt → force polynomials (DESIGN.md §4), checked against physics:
+// The variable transformation D_opt → force polynomials, checked against physics:
 // the forces, fed into an independent RK4 integration of the planar single-rigid-body dynamics,
 // must reproduce every waypoint and land on the target; the flight is ballistic; the stance
 // impulse obeys the linear momentum theorem.

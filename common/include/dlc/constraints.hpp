@@ -1,5 +1,5 @@
 #pragma once
-// The prioritised constraint groups of DESIGN.md §4, each a separate named piece that turns one
+// The prioritised constraint groups (docs/planner.md), each a separate named piece that turns one
 // robot state into a non-negative, dimensionless violation, plus the energy integrand. The
 // evaluator (jump_evaluation.hpp) samples the jump on a time grid and combines them.
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// The vertical plane a jump is planned in (DESIGN.md §3). The planar model works in plane
+// The vertical plane a jump is planned in (docs/planner.md). The planar model works in plane
 // coordinates s = (u, z, θ): u along the plane's horizontal direction e_u (from the start CoM),
 // z world height, θ the body's rotation about the plane axis a = e_z × e_u. The sagittal plane
 // is e_u = +x (a = +y, θ = pitch); the coronal plane is e_u = ±y (a = ∓x, θ = ∓roll). A turned

@@ -1,5 +1,5 @@
 #pragma once
-// Leg kinematics with the Cheetah-Software conventions (DESIGN.md §2): positions are of the foot
+// Leg kinematics with the Cheetah-Software conventions: positions are of the foot
 // relative to the leg's abad joint, in the body frame. q = (abad, hip, knee).
 #include <Eigen/Core>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The whole robot's centroidal quantities (DESIGN: trunk + 12 links, each link's inertia turning
+// The whole robot's centroidal quantities (trunk + 12 links, each link's inertia turning
 // with it) and their inverse, the trunk state that realises a planned CoM and angular momentum.
 //
 // With c the whole-robot CoM and h the angular momentum about c (world frame):
