@@ -275,9 +275,10 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
     if (!mask_[leg]) continue;
     ls.force = f[leg];
     // The ground pushes at the foot sphere's lowest point.
-    ls.tau = ls.contact ? Eigen::Vector3d(contact_jacobian(model_, leg, ls.q, R).transpose() *
-                                          (-(R.transpose() * f[leg])))
-                        : Eigen::Vector3d::Zero();
+    ls.tau = ls.contact
+                 ? Eigen::Vector3d(contact_jacobian(model_, leg, ls.q, R, r.J[leg]).transpose() *
+                                   (-(R.transpose() * f[leg])))
+                 : Eigen::Vector3d::Zero();
     const LegPoints pts = leg_points(model_, leg, ls.q);
     const Eigen::Vector3d base = r.trunk.pos + R * model_.hip_location(leg);
     ls.hip = base + R * pts.hip;

@@ -451,13 +451,11 @@ Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMoti
 }
 
 Eigen::Matrix3d contact_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q,
-                                 const Eigen::Matrix3d& R) {
-  Eigen::Matrix3d J;
-  leg_momentum_terms(m, leg, q, false, &J);
+                                 const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian) {
   const Eigen::Vector3d z_body = R.transpose() * Eigen::Vector3d::UnitZ();
   // The point r below the centre, carried by the shank: the centre's velocity plus the shank's
   // turning about it, ω_rel × (−r z) = r [z]× ω_rel.
-  return J + m.foot_radius * skew(z_body) * shank_spin_jacobian(leg_frames(m, leg, q));
+  return foot_jacobian + m.foot_radius * skew(z_body) * shank_spin_jacobian(leg_frames(m, leg, q));
 }
 
 }  // namespace dlc

@@ -81,9 +81,10 @@ RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
 
 // The Jacobian (trunk frame) of the point of the shank that touches level ground: foot_radius
 // below the foot sphere's centre (world down, trunk orientation R). The ground force acts there,
-// so a stance leg's torques are its transpose times −Rᵀ f.
+// so a stance leg's torques are its transpose times −Rᵀ f. foot_jacobian: the centre's, at q
+// (RecoveryResult::J).
 Eigen::Matrix3d contact_jacobian(const RobotModel& model, int leg, const Eigen::Vector3d& q,
-                                 const Eigen::Matrix3d& R);
+                                 const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian);
 
 // One leg's motion at one instant: the trunk frame it hangs from and its joints.
 struct LegMotion {
