@@ -103,7 +103,7 @@ PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
 JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
                                const JumpProfile& profile, const LandingPose& landing,
                                std::array<bool, kLegs> mask, double dt,
-                               const JumpKinematics* same_phase1)
+                               const JumpKinematics* same_phase1, LegDynamics leg_dynamics)
     : model_(model), setup_(setup), profile_(profile), landing_(landing), mask_(mask) {
   feet_centroid_.setZero();
   for (const Eigen::Vector3d& f : setup_.feet) feet_centroid_ += f / kLegs;
@@ -129,12 +129,14 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     h_correction_[0] = same_phase1->h_correction_[0];
     after_phase1_ = same_phase1->after_phase1_;
     phase1_complete_ = true;
+    completed_phases_ = 1;
     for (int leg = 0; leg < kLegs; ++leg)
       if (in_contact(0, leg) && !in_contact(1, leg)) swing_[leg] = same_phase1->swing_[leg];
     integrate(dt, 1);
-    return;
+  } else {
+    integrate(dt, 0);
   }
-  integrate(dt, 0);
+  if (leg_dynamics == LegDynamics::included) add_leg_dynamics();
 }
 
 Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
@@ -288,6 +290,12 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
   return true;
 }
 
+void JumpKinematics::add_leg_dynamics() {
+  if (dynamics_added_) return;
+  dynamics_added_ = true;
+  for (int p = 0; p < completed_phases_; ++p) add_leg_dynamics(p);
+}
+
 void JumpKinematics::add_leg_dynamics(int phase) {
   std::vector<RobotState>& nodes = nodes_[phase];
   const int n = static_cast<int>(nodes.size());
@@ -300,28 +308,28 @@ void JumpKinematics::add_leg_dynamics(int phase) {
     while (j >= 0 && j < n && std::abs(nodes[j].t - nodes[k].t) < kMinStep) j += dir;
     return (j >= 0 && j < n) ? j : k;
   };
-  std::vector<std::array<Eigen::Vector3d, kLegs>> extra(n);
-  for (int k = 0; k < n; ++k) {
-    const int a = neighbour(k, -1), b = neighbour(k, +1);
-    const double h_before = nodes[k].t - nodes[a].t, h_after = nodes[b].t - nodes[k].t;
-    for (int leg = 0; leg < kLegs; ++leg) {
-      extra[k][leg].setZero();
-      if (!mask_[leg] || h_before + h_after <= 0) continue;
-      auto motion = [&](const RobotState& s) {
-        return LegMotion{s.trunk, s.legs[leg].q, s.legs[leg].qd};
-      };
+  std::vector<LegSnapshot> snapshots(n);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    if (!mask_[leg]) continue;
+    for (int k = 0; k < n; ++k)
+      snapshots[k] = leg_snapshot(
+          model_, leg, LegMotion{nodes[k].trunk, nodes[k].legs[leg].q, nodes[k].legs[leg].qd});
+    // Each node's torque from its neighbours' snapshots; written after all are read.
+    std::vector<Eigen::Vector3d> extra(n, Eigen::Vector3d::Zero());
+    for (int k = 0; k < n; ++k) {
+      const int a = neighbour(k, -1), b = neighbour(k, +1);
+      const double h_before = nodes[k].t - nodes[a].t, h_after = nodes[b].t - nodes[k].t;
+      if (h_before + h_after <= 0) continue;
       // Without the foot force: its share, Jᵀ(−Rᵀ f), is in tau already.
-      extra[k][leg] =
-          leg_inverse_dynamics(model_, leg, motion(nodes[a]), motion(nodes[k]), motion(nodes[b]),
-                               h_before, h_after, Eigen::Vector3d::Zero());
+      extra[k] = leg_inverse_dynamics(model_, snapshots[a], snapshots[k], snapshots[b], h_before,
+                                      h_after, Eigen::Vector3d::Zero());
+    }
+    for (int k = 0; k < n; ++k) {
+      LegState& l = nodes[k].legs[leg];
+      l.tau_dynamics = extra[k];
+      l.tau += extra[k];
     }
   }
-  for (int k = 0; k < n; ++k)
-    for (int leg = 0; leg < kLegs; ++leg) {
-      LegState& l = nodes[k].legs[leg];
-      l.tau_dynamics = extra[k][leg];
-      l.tau += extra[k][leg];
-    }
 }
 
 void JumpKinematics::integrate(double dt, int first_phase) {
@@ -399,7 +407,7 @@ void JumpKinematics::integrate(double dt, int first_phase) {
       nodes_[p].push_back(std::move(s));
       h_correction_[p].push_back(h_corr);
     }
-    add_leg_dynamics(p);
+    completed_phases_ = p + 1;
     if (p == 2) break;
     if (p == 0) {
       after_phase1_ = st;
@@ -484,10 +492,14 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
   constexpr int kMaxIterations = 8;
   std::unique_ptr<JumpKinematics> previous;
   for (int it = 0; it < kMaxIterations; ++it) {
-    out->kinematics = std::make_unique<JumpKinematics>(model, setup, out->profile, out->landing,
-                                                       legs_mask, dt, previous.get());
+    out->kinematics =
+        std::make_unique<JumpKinematics>(model, setup, out->profile, out->landing, legs_mask, dt,
+                                         previous.get(), LegDynamics::deferred);
     out->attitude_iterations = it + 1;
-    if (!out->kinematics->ok()) return {};  // the evaluation grades how far the trunk got
+    if (!out->kinematics->ok()) {
+      out->kinematics->add_leg_dynamics();
+      return {};  // the evaluation grades how far the trunk got
+    }
     // The error about the plane axis: of the trunk's rotation against the target's when near it
     // (with the legs' momentum the trunk may also turn off the axis, and then ∫ a·ω dt is not
     // quite its angle about a); the unwrapped angle while still far (a flip's turns).
@@ -497,7 +509,10 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
       const Eigen::AngleAxisd turn(setup.plane.rotation(target).transpose() * td.trunk.R);
       error = (turn.angle() * turn.axis()).dot(setup.plane.axis());
     }
-    if (std::abs(error) < tolerance) return {};
+    if (std::abs(error) < tolerance) {
+      out->kinematics->add_leg_dynamics();
+      return {};
+    }
     const double rate = out->profile.takeoff.omega;
     // First step: in flight the trunk turns at (I_p Θ̇ − C)/A about a, so a change of the
     // take-off rate turns it by ∫ I_p / A dt more by touchdown.

@@ -371,18 +371,7 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   return out;
 }
 
-namespace {
-
-// The leg's links and joints in the world at one instant.
-struct LegWorld {
-  std::array<Eigen::Vector3d, 3> com, com_vel, omega;  // per link
-  std::array<Eigen::Matrix3d, 3> inertia;              // about the link CoM, world
-  std::array<double, 3> mass{};
-  std::array<Eigen::Vector3d, 3> joint, joint_vel, axis;  // per joint
-  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
-};
-
-LegWorld leg_world(const RobotModel& m, int leg, const LegMotion& x) {
+LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
   const LegFrames f = leg_frames(m, leg, x.q);
   const Eigen::Matrix3d& R = x.trunk.R;
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
@@ -396,7 +385,8 @@ LegWorld leg_world(const RobotModel& m, int leg, const LegMotion& x) {
   auto world_vel = [&](const Eigen::Vector3d& r, const Eigen::Vector3d& rel) {
     return Eigen::Vector3d(x.trunk.vel + x.trunk.omega.cross(R * r) + R * rel);
   };
-  LegWorld w;
+  LegSnapshot w;
+  std::array<Eigen::Matrix3d, 3> inertia;          // about the link CoM, world
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();  // relative to the trunk, trunk frame
   for (int k = 0; k < 3; ++k) {
     const LinkInertia& link = m.link(kLegLinks[k], leg);
@@ -406,37 +396,32 @@ LegWorld leg_world(const RobotModel& m, int leg, const LegMotion& x) {
     w.com[k] = x.trunk.pos + R * r;
     w.com_vel[k] = world_vel(r, carried(r, k));
     w.omega[k] = x.trunk.omega + R * spin;
-    w.inertia[k] = R * f.R[k] * link.inertia * f.R[k].transpose() * R.transpose();
+    inertia[k] = R * f.R[k] * link.inertia * f.R[k].transpose() * R.transpose();
     w.joint[k] = x.trunk.pos + R * f.O[k];
     w.joint_vel[k] = world_vel(f.O[k], carried(f.O[k], k - 1));
     w.axis[k] = R * axes[k];
   }
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Vector3d H = Eigen::Vector3d::Zero();
+    for (int k = j; k < 3; ++k)
+      H += inertia[k] * w.omega[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
+    w.outboard_momentum[j] = H;
+  }
   w.foot = x.trunk.pos + R * (f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3));
+  w.qd = x.qd;
   return w;
 }
 
-// Angular momentum about joint j of the links beyond it.
-Eigen::Vector3d outboard_momentum(const LegWorld& w, int j) {
-  Eigen::Vector3d H = Eigen::Vector3d::Zero();
-  for (int k = j; k < 3; ++k)
-    H += w.inertia[k] * w.omega[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
-  return H;
-}
-
-}  // namespace
-
-Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMotion& before,
-                                     const LegMotion& now, const LegMotion& after, double h_before,
+Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, const LegSnapshot& w0,
+                                     const LegSnapshot& w, const LegSnapshot& w1, double h_before,
                                      double h_after, const Eigen::Vector3d& foot_force) {
   const double span = h_before + h_after;
   if (!(span > 0)) throw std::invalid_argument("leg_inverse_dynamics: no time step");
-  const LegWorld w0 = leg_world(m, leg, before), w = leg_world(m, leg, now),
-                 w1 = leg_world(m, leg, after);
   const Eigen::Vector3d g(0.0, 0.0, -m.gravity);
   const Eigen::Vector3d contact = w.foot - m.foot_radius * Eigen::Vector3d::UnitZ();
   Eigen::Vector3d tau;
   for (int j = 0; j < 3; ++j) {
-    const Eigen::Vector3d H_rate = (outboard_momentum(w1, j) - outboard_momentum(w0, j)) / span;
+    const Eigen::Vector3d H_rate = (w1.outboard_momentum[j] - w0.outboard_momentum[j]) / span;
     Eigen::Vector3d P = Eigen::Vector3d::Zero(), gravity_moment = Eigen::Vector3d::Zero();
     for (int k = j; k < 3; ++k) {
       P += w.mass[k] * w.com_vel[k];
@@ -444,10 +429,17 @@ Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMoti
     }
     const Eigen::Vector3d moment = H_rate + w.joint_vel[j].cross(P) - gravity_moment -
                                    (contact - w.joint[j]).cross(foot_force);
-    const double qdd = (after.qd[j] - before.qd[j]) / span;
+    const double qdd = (w1.qd[j] - w0.qd[j]) / span;
     tau[j] = w.axis[j].dot(moment) + m.armature(j) * qdd;
   }
   return tau;
+}
+
+Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMotion& before,
+                                     const LegMotion& now, const LegMotion& after, double h_before,
+                                     double h_after, const Eigen::Vector3d& foot_force) {
+  return leg_inverse_dynamics(m, leg_snapshot(m, leg, before), leg_snapshot(m, leg, now),
+                              leg_snapshot(m, leg, after), h_before, h_after, foot_force);
 }
 
 Eigen::Matrix3d contact_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q,

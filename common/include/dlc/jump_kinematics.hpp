@@ -72,6 +72,10 @@ LandingPose compute_landing_pose(const RobotModel& model, const MotionSpec& moti
 PlanarState landing_com(const RobotModel& model, const JumpSetup& setup,
                         const LandingPose& landing);
 
+// Whether the torques include the legs' own dynamics from the start, or only once
+// add_leg_dynamics() is called (the attitude iteration's discarded rounds do not need them).
+enum class LegDynamics { included, deferred };
+
 class JumpKinematics {
  public:
   // legs_mask selects which legs get forces, torques and joint points (the fitness uses one leg
@@ -81,7 +85,8 @@ class JumpKinematics {
   // changes only the push), whose first-phase nodes are taken over instead of recomputed.
   JumpKinematics(const RobotModel& model, const JumpSetup& setup, const JumpProfile& profile,
                  const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1},
-                 double dt = 0.002, const JumpKinematics* same_phase1 = nullptr);
+                 double dt = 0.002, const JumpKinematics* same_phase1 = nullptr,
+                 LegDynamics leg_dynamics = LegDynamics::included);
   // False when a stance foot leaves its leg's reach: the grid stops there.
   bool ok() const { return ok_; }
   double failure_time() const { return failure_time_; }
@@ -93,6 +98,9 @@ class JumpKinematics {
   RobotState at(double t, int phase = -1) const;
   const std::array<LegSwing, kLegs>& swings() const { return swing_; }
   Eigen::Vector3d stance_foot(int leg) const;  // world position of a leg's stance foot
+  // Adds the legs' own dynamics (LegState::tau_dynamics) to the torques of every phase the grid
+  // completed, if not yet done (LegDynamics::deferred).
+  void add_leg_dynamics();
 
  private:
   // The integrator's state, kept at the end of the first phase for reuse.
@@ -137,6 +145,8 @@ class JumpKinematics {
   double failure_time_ = 0, reach_excess_ = 0;
   Integrator after_phase1_;
   bool phase1_complete_ = false;
+  int completed_phases_ = 0;  // phases whose grid reached their end
+  bool dynamics_added_ = false;
   Eigen::Vector3d feet_centroid_;  // yaw spin: tangential forces turn about it
   double feet_spread_ = 1;         // Σ |p_i − c̄|² over the stance feet (horizontal)
   // Inverse of Σ (|ρ_i|² 1 − ρ_i ρ_iᵀ), ρ_i = p_i − c̄: the four-foot forces μ × ρ_i (zero sum)

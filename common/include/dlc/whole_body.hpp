@@ -104,6 +104,24 @@ Eigen::Vector3d leg_inverse_dynamics(const RobotModel& model, int leg, const Leg
                                      const LegMotion& now, const LegMotion& after, double h_before,
                                      double h_after, const Eigen::Vector3d& foot_force);
 
+// A leg's links and joints in the world at one instant (from a LegMotion), with the angular
+// momentum about each joint of the links beyond it: what leg_inverse_dynamics needs of a
+// neighbouring instant. Along a grid each node's snapshot serves three difference quotients, so
+// it is computed once.
+struct LegSnapshot {
+  std::array<Eigen::Vector3d, 3> com, com_vel, omega;  // per link
+  std::array<double, 3> mass{};
+  std::array<Eigen::Vector3d, 3> joint, joint_vel, axis;  // per joint
+  std::array<Eigen::Vector3d, 3> outboard_momentum;       // about each joint
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();         // the foot sphere's centre
+  Eigen::Vector3d qd = Eigen::Vector3d::Zero();
+};
+LegSnapshot leg_snapshot(const RobotModel& model, int leg, const LegMotion& motion);
+Eigen::Vector3d leg_inverse_dynamics(const RobotModel& model, const LegSnapshot& before,
+                                     const LegSnapshot& now, const LegSnapshot& after,
+                                     double h_before, double h_after,
+                                     const Eigen::Vector3d& foot_force);
+
 // Rotation by the rotation vector w (Rodrigues).
 Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& w);
 
