@@ -113,9 +113,39 @@ double JumpProblem::screened_fitness(const optim::Vector& x, Evaluation* fine_ev
   if (!coarse.feasible()) return coarse.fitness(motion_.energy_ref);
   EvaluationOptions fine;
   fine.dt = options_.final_dt;
-  const Evaluation ev = evaluate(x, fine, fine_jump);
+  if (fine_jump) {
+    const Evaluation ev = evaluate(x, fine, fine_jump);
+    if (fine_evaluation) *fine_evaluation = ev;
+    return ev.fitness(motion_.energy_ref);
+  }
+  auto jump = std::make_unique<WholeBodyJump>();
+  const Evaluation ev = evaluate(x, fine, jump.get());
   if (fine_evaluation) *fine_evaluation = ev;
-  return ev.fitness(motion_.energy_ref);
+  const double f = ev.fitness(motion_.energy_ref);
+  keep_fine_result(x, ev, f, std::move(jump));
+  return f;
+}
+
+void JumpProblem::keep_fine_result(const optim::Vector& x, const Evaluation& evaluation,
+                                   double fitness, std::unique_ptr<WholeBodyJump> jump) const {
+  const std::lock_guard<std::mutex> lock(fine_mutex_);
+  // Ties keep the first stored; the search's result does not depend on which one is kept (a
+  // candidate not kept is evaluated again).
+  if (best_fine_.jump && !(fitness < best_fine_.fitness)) return;
+  best_fine_.x = x;
+  best_fine_.evaluation = evaluation;
+  best_fine_.fitness = fitness;
+  best_fine_.jump = std::move(jump);
+}
+
+bool JumpProblem::take_fine_result(const optim::Vector& x, Evaluation* evaluation,
+                                   std::unique_ptr<WholeBodyJump>* jump) const {
+  const std::lock_guard<std::mutex> lock(fine_mutex_);
+  if (!best_fine_.jump || best_fine_.x != x) return false;
+  *evaluation = best_fine_.evaluation;
+  *jump = std::move(best_fine_.jump);
+  best_fine_ = FineResult{};
+  return true;
 }
 
 }  // namespace dlc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 
 #include "dlc/optim/lhs.hpp"
 #include "dlc/optim/population.hpp"
@@ -187,9 +188,15 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     evaluations += last_population.members.size();
     result.evaluations = evaluations;
   }
-  WholeBodyJump jump;
-  WholeBodyJump& kept = seed_kept ? seed_jump : jump;
-  plan.evaluation = seed_kept ? seed_evaluation : problem.evaluate(result.best, fine, &jump);
+  // The kept jump: the library seed's, or the search's best (its fine evaluation kept by the
+  // problem), or evaluated here.
+  std::unique_ptr<WholeBodyJump> searched;
+  if (!seed_kept && !problem.take_fine_result(result.best, &plan.evaluation, &searched)) {
+    searched = std::make_unique<WholeBodyJump>();
+    plan.evaluation = problem.evaluate(result.best, fine, searched.get());
+  }
+  if (seed_kept) plan.evaluation = seed_evaluation;
+  const WholeBodyJump& kept = seed_kept ? seed_jump : *searched;
   plan.profile = kept.profile;
   plan.landing = kept.landing;
   plan.grid_dt = fine.dt;

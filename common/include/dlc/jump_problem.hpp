@@ -2,6 +2,7 @@
 // The jump as an optimisation problem (pagmo2 style): bounds from the C-space and T-space, repair
 // into the C-space, and the prioritised fitness. The DE algorithm knows nothing of jumps.
 #include <memory>
+#include <mutex>
 
 #include "dlc/cspace.hpp"
 #include "dlc/jump_evaluation.hpp"
@@ -46,6 +47,11 @@ class JumpProblem final : public optim::Problem {
   Evaluation evaluate(const optim::Vector& x, const EvaluationOptions& options,
                       WholeBodyJump* jump = nullptr) const;
 
+  // The fine evaluation of the best candidate that passed the screen so far, if it was x: the
+  // search has paid for it already (evaluation, and the jump moved out). False otherwise.
+  bool take_fine_result(const optim::Vector& x, Evaluation* evaluation,
+                        std::unique_ptr<WholeBodyJump>* jump) const;
+
   const JumpSetup& setup() const { return setup_; }
   const MotionSpec& motion() const { return motion_; }
   const JumpProblemOptions& options() const { return options_; }
@@ -59,6 +65,17 @@ class JumpProblem final : public optim::Problem {
   const CSpaceSet* cspace_;
   JumpProblemOptions options_;
   optim::Bounds bounds_;
+  // take_fine_result's store, written from the search's threads.
+  struct FineResult {
+    optim::Vector x;
+    Evaluation evaluation;
+    double fitness = 0;
+    std::unique_ptr<WholeBodyJump> jump;  // on the heap: its kinematics refer to its profile
+  };
+  void keep_fine_result(const optim::Vector& x, const Evaluation& evaluation, double fitness,
+                        std::unique_ptr<WholeBodyJump> jump) const;
+  mutable std::mutex fine_mutex_;
+  mutable FineResult best_fine_;
 };
 
 }  // namespace dlc
