@@ -464,29 +464,16 @@ RobotState JumpKinematics::at(double t, int phase) const {
   return s;
 }
 
-std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& motion,
-                                  const JumpSetup& setup, const JumpWaypoints& waypoints,
-                                  std::array<bool, kLegs> legs_mask, double dt, double tolerance,
-                                  WholeBodyJump* out) {
-  JumpWaypoints w = waypoints;
-  if (motion.uses_apex()) w.T3 = 0;  // recomputed from the apex
-  // The landing pose depends on the touchdown speed and the landing CoM on the pose: a fixed
-  // point that settles in two or three rounds (the feet's lead moves the CoM a little).
-  out->landing = compute_landing_pose(model, motion, setup, 0.0);
-  PlanarState com3 = landing_com(model, setup, out->landing);
-  double vx = 0;
-  for (int round = 0; round < 4; ++round) {
-    if (std::string e = build_jump_profile(model, motion, setup, w, com3, &out->profile);
-        !e.empty())
-      return e;
-    const double next_vx = out->profile.takeoff.vx;
-    if (round > 0 && std::abs(next_vx - vx) < 1e-4) break;
-    vx = next_vx;
-    out->landing = compute_landing_pose(model, motion, setup, vx);
-    com3 = landing_com(model, setup, out->landing);
-  }
-  // The take-off momentum rate that lands the trunk at the target angle: secant steps on
-  // θ(t3) − θ_target, nearly affine in it.
+namespace {
+
+// The take-off momentum rate that lands the trunk at the target angle: secant steps on
+// θ(t3) − θ_target, nearly affine in it, from out->profile's rate. Leaves out->kinematics set
+// on success or when the trunk leaves a leg's reach (the evaluation grades how far it got).
+std::string attitude_iteration(const RobotModel& model, const MotionSpec& motion,
+                               const JumpSetup& setup, const JumpWaypoints& w,
+                               const PlanarState& com3, std::array<bool, kLegs> legs_mask,
+                               double dt, double tolerance, LegDynamics leg_dynamics,
+                               WholeBodyJump* out) {
   const double target = setup.target_plane.theta;
   double prev_rate = 0, prev_error = 0;
   constexpr int kMaxIterations = 8;
@@ -495,22 +482,22 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
     out->kinematics =
         std::make_unique<JumpKinematics>(model, setup, out->profile, out->landing, legs_mask, dt,
                                          previous.get(), LegDynamics::deferred);
-    out->attitude_iterations = it + 1;
-    if (!out->kinematics->ok()) {
-      out->kinematics->add_leg_dynamics();
-      return {};  // the evaluation grades how far the trunk got
-    }
+    ++out->attitude_iterations;
+    const bool done_here = !out->kinematics->ok();
     // The error about the plane axis: of the trunk's rotation against the target's when near it
     // (with the legs' momentum the trunk may also turn off the axis, and then ∫ a·ω dt is not
     // quite its angle about a); the unwrapped angle while still far (a flip's turns).
-    const RobotState& td = out->kinematics->touchdown();
-    double error = td.theta - target;
-    if (std::abs(error) < 0.5) {
-      const Eigen::AngleAxisd turn(setup.plane.rotation(target).transpose() * td.trunk.R);
-      error = (turn.angle() * turn.axis()).dot(setup.plane.axis());
+    double error = 0;
+    if (!done_here) {
+      const RobotState& td = out->kinematics->touchdown();
+      error = td.theta - target;
+      if (std::abs(error) < 0.5) {
+        const Eigen::AngleAxisd turn(setup.plane.rotation(target).transpose() * td.trunk.R);
+        error = (turn.angle() * turn.axis()).dot(setup.plane.axis());
+      }
     }
-    if (std::abs(error) < tolerance) {
-      out->kinematics->add_leg_dynamics();
+    if (done_here || std::abs(error) < tolerance) {
+      if (leg_dynamics == LegDynamics::included) out->kinematics->add_leg_dynamics();
       return {};
     }
     const double rate = out->profile.takeoff.omega;
@@ -533,6 +520,45 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
     previous = std::move(out->kinematics);
   }
   return "attitude iteration did not converge";
+}
+
+}  // namespace
+
+std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& motion,
+                                  const JumpSetup& setup, const JumpWaypoints& waypoints,
+                                  std::array<bool, kLegs> legs_mask, double dt, double tolerance,
+                                  WholeBodyJump* out, double presolve_dt) {
+  JumpWaypoints w = waypoints;
+  if (motion.uses_apex()) w.T3 = 0;  // recomputed from the apex
+  // The landing pose depends on the touchdown speed and the landing CoM on the pose: a fixed
+  // point that settles in two or three rounds (the feet's lead moves the CoM a little).
+  out->landing = compute_landing_pose(model, motion, setup, 0.0);
+  PlanarState com3 = landing_com(model, setup, out->landing);
+  double vx = 0;
+  for (int round = 0; round < 4; ++round) {
+    if (std::string e = build_jump_profile(model, motion, setup, w, com3, &out->profile);
+        !e.empty())
+      return e;
+    const double next_vx = out->profile.takeoff.vx;
+    if (round > 0 && std::abs(next_vx - vx) < 1e-4) break;
+    vx = next_vx;
+    out->landing = compute_landing_pose(model, motion, setup, vx);
+    com3 = landing_com(model, setup, out->landing);
+  }
+  out->attitude_iterations = 0;
+  if (presolve_dt > dt) {
+    // The rate found on the coarse grid is close to the fine grid's, and its rounds cost a
+    // tenth: the fine iteration starts from it. Where the coarse grid fails, from the first guess.
+    const JumpProfile first_guess = out->profile;
+    const std::string e =
+        attitude_iteration(model, motion, setup, w, com3, legs_mask, presolve_dt,
+                           kPresolveAttitudeTolerance, LegDynamics::deferred, out);
+    const bool usable = e.empty() && out->kinematics->ok();
+    out->kinematics.reset();
+    if (!usable) out->profile = first_guess;
+  }
+  return attitude_iteration(model, motion, setup, w, com3, legs_mask, dt, tolerance,
+                            LegDynamics::included, out);
 }
 
 }  // namespace dlc

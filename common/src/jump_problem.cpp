@@ -87,9 +87,9 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
   WholeBodyJump& jump = jump_out ? *jump_out : local;
   const double tolerance =
       options.dt > 0.005 ? options_.screen_attitude_tolerance : options_.final_attitude_tolerance;
-  const std::string failure =
-      build_whole_body_jump(model_, motion_, setup_, decode(x), evaluation_mask(setup_, options),
-                            options.dt, tolerance, &jump);
+  const std::string failure = build_whole_body_jump(
+      model_, motion_, setup_, decode(x), evaluation_mask(setup_, options), options.dt, tolerance,
+      &jump, options.dt < options_.screen_dt ? options_.screen_dt : 0.0);
   if (!failure.empty() || !jump.kinematics) {
     Evaluation ev;
     ev.transformed = false;

@@ -167,9 +167,13 @@ struct WholeBodyJump {
   std::unique_ptr<JumpKinematics> kinematics;  // also set when the trunk leaves a leg's reach
   int attitude_iterations = 0;
 };
+// presolve_dt > dt: the iteration first runs on that coarser grid (to
+// kPresolveAttitudeTolerance), then on the grid of step dt from the rate found there.
+// attitude_iterations counts the rounds on both grids.
+constexpr double kPresolveAttitudeTolerance = 1e-3;
 std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& motion,
                                   const JumpSetup& setup, const JumpWaypoints& waypoints,
                                   std::array<bool, kLegs> legs_mask, double dt, double tolerance,
-                                  WholeBodyJump* out);
+                                  WholeBodyJump* out, double presolve_dt = 0);
 
 }  // namespace dlc
