@@ -274,6 +274,72 @@ TEST_CASE("dlc_library check fails on an entry the current model does not reprod
   CHECK_THAT(r.out, Contains("2 ok, 1 failed"));
 }
 
+TEST_CASE("Simulator results are saved with the entry and the warm start skips a failed one",
+          "[library]") {
+  dlc_test::TempDir dir("library_sim_fields");
+  dlc::PremotionLibrary lib(shipped().header());
+  // Two feasible front-jump entries, both near the first one's target.
+  std::vector<dlc::LibraryEntry> front;
+  for (const dlc::LibraryEntry& e : shipped().entries())
+    if (e.motion == "front_jump" && e.feasible) front.push_back(e);
+  REQUIRE(front.size() >= 2);
+  dlc::LibraryEntry near = front[0], far = front[1];
+  const dlc::Target at = near.target;
+  const double d_far = dlc::target_distance(far.target, at);
+  REQUIRE(d_far > 0);
+  REQUIRE(d_far < 0.1);
+  near.sim = dlc::LibrarySimCheck{false, 0.42};
+  far.sim = dlc::LibrarySimCheck{true, 0.031};
+  lib.add(near);
+  lib.add(far);
+  lib.save(dir.file("lib"));
+  const dlc::PremotionLibrary loaded = dlc::PremotionLibrary::load(dir.file("lib"), "");
+  REQUIRE(loaded.find(near.id)->sim);
+  CHECK_FALSE(loaded.find(near.id)->sim->landed);
+  CHECK(loaded.find(near.id)->sim->landing_error == 0.42);
+  CHECK(loaded.find(far.id)->sim->landed);
+  // The entry that landed serves although the one that did not is nearer...
+  CHECK(loaded.nearest("front_jump", at, 0.1)->id == far.id);
+  // ... and the failed one only when nothing else is within the threshold.
+  CHECK(loaded.nearest("front_jump", at, 0.5 * d_far)->id == near.id);
+  // An entry never run in the simulator counts as not known to fail.
+  dlc::PremotionLibrary unchecked(shipped().header());
+  near.sim.reset();
+  unchecked.add(near);
+  unchecked.add(far);
+  CHECK(unchecked.nearest("front_jump", at, 0.1)->id == near.id);
+}
+
+TEST_CASE("dlc_library check with --sim records the landing of every feasible entry and resumes",
+          "[library][cli][sim]") {
+  dlc_test::TempDir dir("library_sim_check");
+  const std::string lib_dir = dir.file("lib");
+  const auto built = dlc_test::run_tool(
+      dir, "dlc_library", "build --motions front_jump --step 0.3 --seed 3 --out " + lib_dir);
+  REQUIRE(built.exit_code == 0);
+  const auto r = dlc_test::run_tool(dir, "dlc_library", "check --sim " + lib_dir);
+  INFO(r.out << r.err);
+  CHECK_THAT(r.out, Contains("sim check: results recorded"));
+  const dlc::PremotionLibrary lib = dlc::PremotionLibrary::load(lib_dir, "");
+  std::size_t feasible = 0, landed = 0;
+  for (const dlc::LibraryEntry& e : lib.entries()) {
+    if (!e.feasible) continue;
+    ++feasible;
+    REQUIRE(e.sim);
+    CHECK(std::isfinite(e.sim->landing_error));
+    landed += e.sim->landed ? 1 : 0;
+  }
+  REQUIRE(feasible > 0);
+  // Exit 0 only when every feasible entry landed.
+  CHECK(r.exit_code == (landed == feasible ? 0 : 1));
+  // The entries keep their plan: the ordinary check still reproduces them.
+  CHECK(dlc_test::run_tool(dir, "dlc_library", "check " + lib_dir).exit_code == 0);
+  // Checked entries are not run again.
+  const auto again = dlc_test::run_tool(dir, "dlc_library", "check --sim " + lib_dir);
+  CHECK_THAT(again.out, Contains("0 feasible entries to run in the simulator (" +
+                                 std::to_string(feasible) + " checked before)"));
+}
+
 TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations than cold",
           "[library][planner]") {
   const dlc::PremotionLibrary& lib = shipped();

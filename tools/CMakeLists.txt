@@ -5,9 +5,12 @@ foreach(src ${DLC_TOOL_SOURCES})
   target_link_libraries(${name} PRIVATE dlc_common CLI11::CLI11)
 endforeach()
 # The demo also simulates when the (optional) simulator is built.
+# So does dlc_library check --sim.
 if(TARGET dlc_sim_core)
   target_link_libraries(dlc_demo PRIVATE dlc_sim_core)
   target_compile_definitions(dlc_demo PRIVATE DLC_HAVE_SIM=1)
+  target_link_libraries(dlc_library PRIVATE dlc_sim_core)
+  target_compile_definitions(dlc_library PRIVATE DLC_HAVE_SIM=1)
 endif()
 # dlc_demo --server asks a running dlc_server through the robot client library.
 target_link_libraries(dlc_demo PRIVATE dlc_client_core)

@@ -4,9 +4,16 @@
 //         [--resume] [--max-entries N]
 //   merge OUT IN1 IN2 ...
 //   check [DIR]        re-verifies every entry with the current robot model and planner
+//   check [DIR] --sim [--redo] [--threads N]
+//                      also runs every feasible entry's plan in the simulator and records
+//                      landed and landing error in the index (resumable: checked entries are
+//                      skipped unless --redo)
 //   info [DIR] [--json]
-// Exit codes: 0 done, 1 a library or data file is bad (check: any entry failed), 2 invalid input,
-// 130 build interrupted (the library holds every finished entry; continue with --resume).
+// Exit codes: 0 done, 1 a library or data file is bad (check: any entry failed; with --sim also
+// any feasible entry that did not land), 2 invalid input, 130 build or sim check interrupted (the
+// library holds every finished entry; continue with --resume, or run check --sim again).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -29,8 +36,12 @@
 #include "dlc/file_io.hpp"
 #include "dlc/library_grid.hpp"
 #include "dlc/optim/random.hpp"
+#include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
+#ifdef DLC_HAVE_SIM
+#include "dlc_sim/jump_run.hpp"
+#endif
 
 namespace {
 
@@ -403,6 +414,12 @@ std::uintmax_t dir_size(const std::string& dir) {
   return total;
 }
 
+struct SimCheckOptions {
+  bool enabled = false;
+  bool redo = false;  // re-run entries that already carry a result
+  unsigned threads = 0;
+};
+
 struct CheckFailure {
   std::string id, what;
 };
@@ -451,7 +468,129 @@ std::optional<std::string> check_entry(const dlc::PlannerContext& ctx, const dlc
   return std::nullopt;
 }
 
-int check(const dlc::PlannerContext& ctx, const std::string& dir) {
+#ifdef DLC_HAVE_SIM
+// Plans the entry's D_res at its target (no search) and runs the plan in the simulator.
+dlc::LibrarySimCheck simulate_entry(const dlc::PlannerContext& ctx, const dlc::LibraryEntry& e,
+                                    const std::string& work_dir) {
+  dlc::JumpRequest request;
+  request.target = e.target;
+  const dlc::Plan plan =
+      dlc::plan_from_waypoints(ctx, e.motion, request, e.d_res, dlc::PlannerParameters{});
+  std::string name = e.id;
+  std::replace(name.begin(), name.end(), '/', '_');
+  const std::string path = work_dir + "/" + name + ".json";
+  dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz));
+  const dlc::sim::SimResult r = dlc::sim::run_plan_file(path, dlc::sim::RunOptions{});
+  std::filesystem::remove(path);
+  return {r.landed, r.landing_error};
+}
+
+// Runs the feasible entries without a result (all with --redo) in the simulator, saving the
+// index every kCheckpointSeconds. Returns the number of feasible entries that did not land, or
+// -1 when interrupted.
+long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::PremotionLibrary* lib,
+               const SimCheckOptions& options) {
+  // The entries to run, copied: saving the index re-sorts the library's entries.
+  std::vector<dlc::LibraryEntry> pending;
+  std::size_t already = 0;
+  for (const dlc::LibraryEntry& e : lib->entries()) {
+    if (!e.feasible) continue;
+    if (options.redo || !e.sim)
+      pending.push_back(e);
+    else
+      ++already;
+  }
+  const std::string work =
+      (std::filesystem::temp_directory_path() / ("dlc_library_sim_" + std::to_string(::getpid())))
+          .string();
+  std::filesystem::create_directories(work);
+  std::printf("sim check    %zu feasible entries to run in the simulator (%zu checked before)\n",
+              pending.size(), already);
+  std::fflush(stdout);
+  std::mutex mutex;
+  std::vector<std::pair<dlc::LibraryEntry, dlc::LibrarySimCheck>> results;
+  std::string first_error;
+  std::atomic<std::size_t> next{0}, done{0};
+  const unsigned threads =
+      options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const auto start = std::chrono::steady_clock::now();
+  auto last_save = start, last_progress = start;
+  auto save = [&] {  // under mutex
+    for (auto& [e, sim] : results) {
+      e.sim = sim;
+      lib->put(std::move(e));
+    }
+    results.clear();
+    lib->save(dir);
+    last_save = std::chrono::steady_clock::now();
+  };
+  {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (std::size_t i; !g_stop_requested && (i = next++) < pending.size();) {
+          const dlc::LibraryEntry& entry = pending[i];
+          dlc::LibrarySimCheck sim;
+          std::string error;
+          try {
+            sim = simulate_entry(ctx, entry, work);
+          } catch (const std::exception& ex) {
+            error = entry.id + ": " + ex.what();
+          }
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (!error.empty()) {
+            if (first_error.empty()) first_error = error;
+            g_stop_requested = 1;
+            continue;
+          }
+          results.emplace_back(entry, sim);
+          const std::size_t n = ++done;
+          const auto now = std::chrono::steady_clock::now();
+          if (std::chrono::duration<double>(now - last_progress).count() >= kProgressSeconds ||
+              n == pending.size()) {
+            const double elapsed = std::chrono::duration<double>(now - start).count();
+            std::fprintf(stderr, "dlc_library: sim %zu/%zu, %.1f entries/s, ETA %.0f s\n", n,
+                         pending.size(), n / elapsed, (pending.size() - n) * elapsed / n);
+            last_progress = now;
+          }
+          if (std::chrono::duration<double>(now - last_save).count() >= kCheckpointSeconds) save();
+        }
+      });
+    for (std::thread& t : pool) t.join();
+  }
+  save();
+  std::filesystem::remove_all(work);
+  if (!first_error.empty()) throw std::runtime_error("sim check: " + first_error);
+  if (g_stop_requested) return -1;
+  // Per motion: checked, landed, median and largest landing error.
+  std::map<std::string, std::vector<const dlc::LibraryEntry*>> per_motion;
+  for (const dlc::LibraryEntry& e : lib->entries())
+    if (e.feasible && e.sim) per_motion[e.motion].push_back(&e);
+  long not_landed = 0;
+  std::printf("%-18s %8s %7s %10s %10s\n", "motion", "checked", "landed", "median m", "max m");
+  for (auto& [m, list] : per_motion) {
+    std::vector<double> err;
+    std::size_t landed = 0;
+    for (const dlc::LibraryEntry* e : list) {
+      err.push_back(e->sim->landing_error);
+      landed += e->sim->landed ? 1 : 0;
+    }
+    std::sort(err.begin(), err.end());
+    const double median = err.size() % 2 ? err[err.size() / 2]
+                                         : 0.5 * (err[err.size() / 2 - 1] + err[err.size() / 2]);
+    std::printf("%-18s %8zu %7zu %10.3f %10.3f\n", m.c_str(), list.size(), landed, median,
+                err.back());
+    not_landed += static_cast<long>(list.size() - landed);
+  }
+  for (const dlc::LibraryEntry& e : lib->entries())
+    if (e.feasible && e.sim && !e.sim->landed)
+      std::printf("NOT LANDED  entry '%s' (landing error %.3f m)\n", e.id.c_str(),
+                  e.sim->landing_error);
+  return not_landed;
+}
+#endif
+
+int check(const dlc::PlannerContext& ctx, const std::string& dir, const SimCheckOptions& sim) {
   const std::string index = dlc::PremotionLibrary::index_path(dir);
   const auto t0 = std::chrono::steady_clock::now();
   dlc::PremotionLibrary lib;
@@ -499,7 +638,23 @@ int check(const dlc::PlannerContext& ctx, const std::string& dir) {
   std::printf("check: %zu entries re-evaluated in %.0f ms (load %.0f ms): %zu ok, %zu failed\n",
               lib.size(), seconds_since(t1) * 1e3, load_ms, lib.size() - failures.size(),
               failures.size());
-  return failures.empty() ? 0 : 1;
+  if (!sim.enabled) return failures.empty() ? 0 : 1;
+  if (!failures.empty()) {
+    std::printf("sim check: not run, the entries above do not reproduce (rebuild the library)\n");
+    return 1;
+  }
+#ifdef DLC_HAVE_SIM
+  const long not_landed = sim_check(ctx, dir, &lib, sim);
+  if (not_landed < 0) {
+    std::printf("sim check: interrupted; the results so far are saved (run it again to go on)\n");
+    return 130;
+  }
+  std::printf("sim check: results recorded in %s; %ld feasible entries did not land\n",
+              display_path(index).c_str(), not_landed);
+  return not_landed == 0 ? 0 : 1;
+#else
+  throw UsageError("--sim needs the simulator, and this build has none (MuJoCo missing)");
+#endif
 }
 
 int info(const dlc::PlannerContext& ctx, const std::string& dir, bool json) {
@@ -622,6 +777,16 @@ int main(int argc, char** argv) {
   std::string check_dir = dlc::PremotionLibrary::default_dir();
   auto* check_cmd = app.add_subcommand("check", "re-verify every entry with the current model");
   check_cmd->add_option("dir", check_dir, "library directory (default: the shipped library)");
+  SimCheckOptions sim_check_options;
+  check_cmd->add_flag("--sim", sim_check_options.enabled,
+                      "also run every feasible entry's plan in the simulator and record landed "
+                      "and landing error in the index");
+  check_cmd->add_flag("--redo", sim_check_options.redo,
+                      "--sim: run entries that already carry a result again");
+  check_cmd
+      ->add_option("--threads", sim_check_options.threads,
+                   "--sim: simulations in parallel (default: all cores)")
+      ->check(CLI::Range(1u, 256u));
 
   std::string info_dir = dlc::PremotionLibrary::default_dir();
   bool info_json = false;
@@ -635,8 +800,8 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  // Only a build stops gracefully; the other commands end at the first Ctrl-C.
-  if (*build_cmd) {
+  // Only a build and a sim check stop gracefully; the other commands end at the first Ctrl-C.
+  if (*build_cmd || (*check_cmd && sim_check_options.enabled)) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
   }
@@ -644,7 +809,7 @@ int main(int argc, char** argv) {
     const dlc::PlannerContext ctx = dlc::PlannerContext::load(data_dir);
     if (*build_cmd) return build(ctx, b);
     if (*merge_cmd) return merge(ctx, merge_out, merge_in);
-    if (*check_cmd) return check(ctx, check_dir);
+    if (*check_cmd) return check(ctx, check_dir, sim_check_options);
     if (*info_cmd) return info(ctx, info_dir, info_json);
   } catch (const UsageError& e) {
     std::cerr << "dlc_library: " << e.what() << "\n";

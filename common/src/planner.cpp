@@ -1,6 +1,7 @@
 #include "dlc/planner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <memory>
 
@@ -46,6 +47,42 @@ optim::Bounds neighbourhood(const optim::Bounds& bounds, const optim::Vector& x,
   return box;
 }
 }  // namespace
+
+Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_name,
+                         const JumpRequest& request, const std::array<double, 12>& d_res,
+                         const PlannerParameters& params) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (!ctx.catalogue.contains(motion_name))
+    throw BadRequest("unknown motion '" + motion_name + "'");
+  const MotionSpec& motion = ctx.catalogue.get(motion_name);
+  JumpSetup setup;
+  if (std::string e = make_jump_setup(ctx.model, motion, request, &setup); !e.empty())
+    throw BadRequest(motion_name + ": " + e);
+  const JumpProblem problem(ctx.model, motion, setup,
+                            params.problem.use_cspace ? &ctx.cspace : nullptr, params.problem);
+  const optim::Vector x = problem.encode(JumpWaypoints::from_array(d_res));
+  EvaluationOptions fine;
+  fine.dt = params.problem.final_dt;
+  WholeBodyJump jump;
+  Plan plan;
+  plan.motion = motion_name;
+  plan.target = request.target;
+  plan.setup = setup;
+  plan.evaluation = problem.evaluate(x, fine, &jump);
+  plan.profile = jump.profile;
+  plan.landing = jump.landing;
+  plan.grid_dt = fine.dt;
+  plan.violated_group = plan.evaluation.violated_group();
+  plan.feasible = plan.violated_group == 0;
+  plan.fitness = plan.evaluation.fitness(motion.energy_ref);
+  plan.d_res = plan.evaluation.transformed ? plan.profile.waypoints : problem.decode(x);
+  plan.stats.evaluations = 1;
+  plan.stats.seed = params.seed;
+  plan.stats.stop_reason = "given_waypoints";
+  plan.stats.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  return plan;
+}
 
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const Target& target,
                const PlannerParameters& params, optim::ThreadPool* pool) {

@@ -182,7 +182,22 @@ class EntryLineParser {
     e.stats.attempts = integer();
     expect(", stop_reason: ");
     e.stats.stop_reason = quoted_string();
-    expect("}, sum: \"");
+    expect("}");
+    if (accept(", sim: {landed: ")) {
+      LibrarySimCheck sim;
+      if (accept("true"))
+        sim.landed = true;
+      else if (accept("false"))
+        sim.landed = false;
+      else
+        bad("'sim.landed' must be true or false");
+      expect(", landing_error: ");
+      sim.landing_error = number();
+      if (!(sim.landing_error >= 0)) bad("'sim.landing_error' must be a non-negative number");
+      expect("}");
+      e.sim = sim;
+    }
+    expect(", sum: \"");
     return e;  // the rest was verified by entry_line_ok
   }
 
@@ -252,6 +267,9 @@ std::string library_entry_line(const LibraryEntry& e) {
        ", evaluations: " + std::to_string(e.stats.evaluations) + ", seed: \"" +
        std::to_string(e.stats.seed) + "\", attempts: " + std::to_string(e.stats.attempts) +
        ", stop_reason: " + yaml_quoted(e.stats.stop_reason) + "}";
+  if (e.sim)
+    s += std::string(", sim: {landed: ") + (e.sim->landed ? "true" : "false") +
+         ", landing_error: " + num(e.sim->landing_error) + "}";
   return s + kEntrySumKey + fnv1a64_hex(s.data(), s.size()) + "\"}";
 }
 
@@ -300,19 +318,24 @@ const LibraryEntry* PremotionLibrary::nearest(const std::string& motion, const T
                                               double threshold, double* distance) const {
   const auto it = by_motion_.find(motion);
   if (it == by_motion_.end()) return nullptr;
-  const LibraryEntry* best = nullptr;
-  double best_d = threshold;
-  for (const std::size_t i : it->second) {
-    const LibraryEntry& e = entries_[i];
-    if (!e.feasible) continue;
-    const double d = target_distance(e.target, target);
-    if (d < best_d || (d == best_d && !best)) {
-      best = &e;
-      best_d = d;
+  for (const bool allow_sim_failures : {false, true}) {
+    const LibraryEntry* best = nullptr;
+    double best_d = threshold;
+    for (const std::size_t i : it->second) {
+      const LibraryEntry& e = entries_[i];
+      if (!e.feasible || (!allow_sim_failures && e.sim && !e.sim->landed)) continue;
+      const double d = target_distance(e.target, target);
+      if (d < best_d || (d == best_d && !best)) {
+        best = &e;
+        best_d = d;
+      }
+    }
+    if (best) {
+      if (distance) *distance = best_d;
+      return best;
     }
   }
-  if (best && distance) *distance = best_d;
-  return best;
+  return nullptr;
 }
 
 void PremotionLibrary::save(const std::string& dir) {

@@ -29,9 +29,17 @@ std::array<double, 3> quat_to_rpy(const double* q) {  // MuJoCo quaternion (w, x
 
 }  // namespace
 
+std::mutex& model_loader_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 MujocoRobot::MujocoRobot(const std::string& scene_xml) {
   char error[1000] = "";
-  m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
+  {
+    const std::lock_guard<std::mutex> lock(model_loader_mutex());
+    m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
+  }
   if (!m_) throw std::runtime_error("cannot load simulator scene " + scene_xml + ": " + error);
   init();
 }

@@ -5,8 +5,11 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
+
+#include "dlc_sim/mujoco_robot.hpp"
 
 namespace dlc::sim {
 namespace {
@@ -257,7 +260,11 @@ mjModel* load_scene_from_string(const std::string& xml) {
     throw std::runtime_error("cannot hold the generated scene in MuJoCo's virtual file system");
   std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
   char error[1000] = "";
-  mjModel* m = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mjModel* m = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(model_loader_mutex());
+    m = mj_loadXML(name, vfs.get(), error, sizeof error);
+  }
   mj_deleteVFS(vfs.get());
   if (!m)
     throw std::runtime_error(std::string("cannot load the generated terrain scene: ") + error);

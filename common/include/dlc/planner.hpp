@@ -103,4 +103,11 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const JumpR
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const Target& target,
                const PlannerParameters& params, optim::ThreadPool* pool);
 
+// The plan of given waypoints (D_res, JumpWaypoints::to_array()) without a search: the fine
+// evaluation of exactly that decision vector at the request's target, as plan_jump would have
+// exported it (a library entry replayed, for instance). Throws BadRequest like plan_jump.
+Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion,
+                         const JumpRequest& request, const std::array<double, 12>& d_res,
+                         const PlannerParameters& params);
+
 }  // namespace dlc

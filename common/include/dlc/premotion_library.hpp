@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,12 @@ struct LibraryEntryStats {
   std::string stop_reason;
 };
 
+// The entry's plan run in the simulator with the robot's controller (dlc_library check --sim).
+struct LibrarySimCheck {
+  bool landed = false;
+  double landing_error = 0;  // m, horizontal, trunk vs target at touchdown
+};
+
 struct LibraryEntry {
   std::string id;  // library_entry_id(motion, target)
   std::string motion;
@@ -45,6 +52,7 @@ struct LibraryEntry {
   int violated_group = 0;
   double energy = 0;  // J
   LibraryEntryStats stats;
+  std::optional<LibrarySimCheck> sim;  // absent until checked in the simulator
 };
 
 struct LibraryHeader {
@@ -92,6 +100,7 @@ class PremotionLibrary {
 
   // The feasible entry of the motion whose target is nearest to target (target_distance), if its
   // distance is <= threshold; nullptr otherwise. distance receives the distance when found.
+  // Entries whose plan did not land in the simulator serve only when no other is within reach.
   const LibraryEntry* nearest(const std::string& motion, const Target& target, double threshold,
                               double* distance = nullptr) const;
 

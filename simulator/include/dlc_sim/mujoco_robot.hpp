@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct ContactState {
   std::string obstacle, part;    // the first obstacle contact found: geom name, "body" or "FR leg"
   bool obstacle_contact() const { return obstacle_body || obstacle_leg; }
 };
+
+// Held around every mj_loadXML: MuJoCo's XML parser and compiler are not documented as
+// thread-safe, and runs in several threads (dlc_library check --sim) load scenes at once.
+std::mutex& model_loader_mutex();
 
 class MujocoRobot {
  public:
