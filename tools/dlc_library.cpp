@@ -4,7 +4,7 @@
 //         [--resume] [--max-entries N]
 //   merge OUT IN1 IN2 ...
 //   check [DIR]        re-verifies every entry with the current robot model and planner
-//   check [DIR] --sim [--redo] [--threads N]
+//   check [DIR] --sim [--redo] [--threads N] [--keep-plans DIR]
 //                      also runs every feasible entry's plan in the simulator and records
 //                      landed and landing error in the index (resumable: checked entries are
 //                      skipped unless --redo)
@@ -418,6 +418,7 @@ struct SimCheckOptions {
   bool enabled = false;
   bool redo = false;  // re-run entries that already carry a result
   unsigned threads = 0;
+  std::string keep_plans;  // directory for the plan files run (empty: a temporary one, removed)
 };
 
 struct CheckFailure {
@@ -481,7 +482,6 @@ dlc::LibrarySimCheck simulate_entry(const dlc::PlannerContext& ctx, const dlc::L
   const std::string path = work_dir + "/" + name + ".json";
   dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz));
   const dlc::sim::SimResult r = dlc::sim::run_plan_file(path, dlc::sim::RunOptions{});
-  std::filesystem::remove(path);
   return {r.landed, r.landing_error};
 }
 
@@ -500,9 +500,11 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
     else
       ++already;
   }
-  const std::string work =
-      (std::filesystem::temp_directory_path() / ("dlc_library_sim_" + std::to_string(::getpid())))
-          .string();
+  const std::string work = options.keep_plans.empty()
+                               ? (std::filesystem::temp_directory_path() /
+                                  ("dlc_library_sim_" + std::to_string(::getpid())))
+                                     .string()
+                               : options.keep_plans;
   std::filesystem::create_directories(work);
   std::printf("sim check    %zu feasible entries to run in the simulator (%zu checked before)\n",
               pending.size(), already);
@@ -559,7 +561,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
     for (std::thread& t : pool) t.join();
   }
   save();
-  std::filesystem::remove_all(work);
+  if (options.keep_plans.empty()) std::filesystem::remove_all(work);
   if (!first_error.empty()) throw std::runtime_error("sim check: " + first_error);
   if (g_stop_requested) return -1;
   // Per motion: checked, landed, median and largest landing error.
@@ -783,6 +785,9 @@ int main(int argc, char** argv) {
                       "and landing error in the index");
   check_cmd->add_flag("--redo", sim_check_options.redo,
                       "--sim: run entries that already carry a result again");
+  check_cmd->add_option("--keep-plans", sim_check_options.keep_plans,
+                        "--sim: keep the plan files run in this directory (dlc_sim run replays "
+                        "one)");
   check_cmd
       ->add_option("--threads", sim_check_options.threads,
                    "--sim: simulations in parallel (default: all cores)")
