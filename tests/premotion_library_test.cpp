@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
@@ -355,12 +356,18 @@ TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations tha
     const dlc::Plan warm = plan(motion, t, &lib, &dlc_test::pool());
     const dlc::Plan cold = plan(motion, t, nullptr, &dlc_test::pool());
     INFO(motion << " warm " << warm.stats.generations << " cold " << cold.stats.generations);
-    double d = 0;
-    const dlc::LibraryEntry* nearest = lib.nearest(motion, t, 0.05, &d);
-    REQUIRE(nearest);
+    // The seeds are the nearest entries, nearest first; the plan names the one that served (the
+    // first that passed alone, else the nearest, the neighbourhood's centre).
+    const auto seeds = lib.nearest_entries(motion, t, 0.05, dlc::WarmStart{}.seeds);
+    REQUIRE_FALSE(seeds.empty());
+    CHECK(seeds.front().first == lib.nearest(motion, t, 0.05));
+    const auto used = std::find_if(seeds.begin(), seeds.end(), [&](const auto& e) {
+      return e.first->id == warm.stats.library_entry;
+    });
+    REQUIRE(used != seeds.end());
     CHECK(warm.stats.warm_start);
-    CHECK(warm.stats.library_entry == nearest->id);
-    CHECK(warm.stats.library_distance == d);
+    CHECK(warm.stats.library_distance == used->second);
+    if (warm.stats.generations > 0) CHECK(used == seeds.begin());
     CHECK_FALSE(cold.stats.warm_start);
     CHECK(cold.stats.library_entry.empty());
     CHECK(warm.feasible);

@@ -117,58 +117,81 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
                                   : optim::uniform_random(problem.bounds(), n, rng);
   };
-  const LibraryEntry* entry = nullptr;
-  double entry_distance = 0;
+  // Library entries to seed from, in order of preference (the first: the neighbourhood's centre).
+  std::vector<std::pair<const LibraryEntry*, double>> candidates;
   if (params.warm_start.library) {
     // D_res is in plane coordinates, so an entry serves every plane with the same plane target:
     // the request's own target, and the same plane target in the base plane and in its mirror
     // (a side jump to the right, y = −0.3, starts from the entry of the jump to the left,
-    // y = 0.3; a turned jump from the one along the body axis). The nearest of them is used.
+    // y = 0.3; a turned jump from the one along the body axis). The nearest of them are used.
     const PlanarState& pt = setup.target_plane;
     std::vector<Target> lookups{target};
     for (bool mirrored : {false, true})
       if (!mirrored || motion.mirror)
         lookups.push_back(world_target(motion, base_plane(motion.plane, mirrored), mirrored, pt.x,
                                        pt.z, pt.theta, target.apex));
-    for (const Target& lookup : lookups) {
-      double d = 0;
-      const LibraryEntry* e =
-          params.warm_start.library->nearest(motion_name, lookup, params.warm_start.threshold, &d);
-      if (e && (!entry || d < entry_distance)) {
-        entry = e;
-        entry_distance = d;
+    const std::size_t n = std::max<std::size_t>(1, params.warm_start.seeds);
+    for (const Target& lookup : lookups)
+      for (const auto& c : params.warm_start.library->nearest_entries(
+               motion_name, lookup, params.warm_start.threshold, n)) {
+        auto same = [&](const auto& o) { return o.first == c.first; };
+        const auto it = std::find_if(candidates.begin(), candidates.end(), same);
+        if (it == candidates.end())
+          candidates.push_back(c);
+        else
+          it->second = std::min(it->second, c.second);
       }
-    }
+    auto failed = [](const LibraryEntry* e) { return e->sim && !e->sim->landed; };
+    std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
+      if (failed(a.first) != failed(b.first)) return failed(b.first);
+      if (a.second != b.second) return a.second < b.second;
+      return a.first->id < b.first->id;
+    });
+    if (candidates.size() > n) candidates.resize(n);
   }
+  const LibraryEntry* entry = candidates.empty() ? nullptr : candidates.front().first;
+  double entry_distance = candidates.empty() ? 0.0 : candidates.front().second;
   optim::DeResult result;
   std::size_t generations = 0, evaluations = 0;
   std::vector<double> history;
   bool done = false;
   optim::Population population, last_population;
-  // The library seed's fine evaluation, kept when the seed alone meets the stop criterion.
+  // A library seed's fine evaluation, kept when the seed alone meets the stop criterion.
   Evaluation seed_evaluation;
   WholeBodyJump seed_jump;
   bool seed_kept = false;
   if (entry) {
-    // D_res* first, on its own: near its target it is often good enough as it is, and then the
-    // population is never drawn. Otherwise D_res* plus LHS around it; evolve repairs every member
-    // into the C-space (and evaluates D_res* once more, as a member).
-    optim::Vector seed = problem.encode(JumpWaypoints::from_array(entry->d_res));
-    problem.repair(seed);
-    seed_evaluation.transformed = false;
-    const double seed_fitness = problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
-    evaluations = 1;
-    if (seed_fitness <= params.de.stop_fitness) {
-      result.best = seed;
-      result.best_fitness = seed_fitness;
-      result.stop_reason = optim::DeResult::StopReason::reached_target;
-      if (params.de.record_history) history.push_back(seed_fitness);
-      done = true;
-      seed_kept = seed_evaluation.transformed;
-    } else {
+    // The entries' D_res* first, each on its own: near its target one is often good enough as
+    // it is, and then the population is never drawn. Otherwise the nearest D_res* plus LHS around
+    // it, and the other seeds as members; evolve repairs every member into the C-space (and
+    // evaluates the seeds once more, as members).
+    std::vector<optim::Vector> seeds;
+    for (const auto& [e, d] : candidates) {
+      optim::Vector seed = problem.encode(JumpWaypoints::from_array(e->d_res));
+      problem.repair(seed);
+      seed_evaluation = Evaluation{};
+      seed_evaluation.transformed = false;
+      const double seed_fitness = problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
+      ++evaluations;
+      if (seed_fitness <= params.de.stop_fitness) {
+        result.best = seed;
+        result.best_fitness = seed_fitness;
+        result.stop_reason = optim::DeResult::StopReason::reached_target;
+        if (params.de.record_history) history.push_back(seed_fitness);
+        done = true;
+        seed_kept = seed_evaluation.transformed;
+        entry = e;
+        entry_distance = d;
+        break;
+      }
+      seeds.push_back(std::move(seed));
+    }
+    if (!done) {
       population.members = optim::latin_hypercube(
-          neighbourhood(problem.bounds(), seed, params.warm_start.radius), np - 1, rng);
-      population.members.push_back(seed);
+          neighbourhood(problem.bounds(), seeds.front(), params.warm_start.radius),
+          np - std::min(np - 1, seeds.size()), rng);
+      for (std::size_t k = 0; k < seeds.size() && k + 1 < np; ++k)
+        population.members.push_back(seeds[k]);
     }
   } else {
     population.members = draw(np);

@@ -314,28 +314,34 @@ std::map<std::string, std::size_t> PremotionLibrary::count_per_motion() const {
   return out;
 }
 
+std::vector<std::pair<const LibraryEntry*, double>> PremotionLibrary::nearest_entries(
+    const std::string& motion, const Target& target, double threshold, std::size_t n) const {
+  std::vector<std::pair<const LibraryEntry*, double>> out;
+  const auto it = by_motion_.find(motion);
+  if (it == by_motion_.end()) return out;
+  for (const std::size_t i : it->second) {
+    const LibraryEntry& e = entries_[i];
+    if (!e.feasible) continue;
+    const double d = target_distance(e.target, target);
+    if (d <= threshold) out.emplace_back(&e, d);
+  }
+  auto failed = [](const LibraryEntry* e) { return e->sim && !e->sim->landed; };
+  // Ties by id, so the order does not depend on the index's order.
+  std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
+    if (failed(a.first) != failed(b.first)) return failed(b.first);
+    if (a.second != b.second) return a.second < b.second;
+    return a.first->id < b.first->id;
+  });
+  if (out.size() > n) out.resize(n);
+  return out;
+}
+
 const LibraryEntry* PremotionLibrary::nearest(const std::string& motion, const Target& target,
                                               double threshold, double* distance) const {
-  const auto it = by_motion_.find(motion);
-  if (it == by_motion_.end()) return nullptr;
-  for (const bool allow_sim_failures : {false, true}) {
-    const LibraryEntry* best = nullptr;
-    double best_d = threshold;
-    for (const std::size_t i : it->second) {
-      const LibraryEntry& e = entries_[i];
-      if (!e.feasible || (!allow_sim_failures && e.sim && !e.sim->landed)) continue;
-      const double d = target_distance(e.target, target);
-      if (d < best_d || (d == best_d && !best)) {
-        best = &e;
-        best_d = d;
-      }
-    }
-    if (best) {
-      if (distance) *distance = best_d;
-      return best;
-    }
-  }
-  return nullptr;
+  const auto best = nearest_entries(motion, target, threshold, 1);
+  if (best.empty()) return nullptr;
+  if (distance) *distance = best.front().second;
+  return best.front().first;
 }
 
 void PremotionLibrary::save(const std::string& dir) {

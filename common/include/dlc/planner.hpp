@@ -31,6 +31,11 @@ struct WarmStart {
   // Measured (dlc_bench --table1, 40 targets ±0.05 m, library step 0.025 m): two-leg jump median
   // 58 ms at 0.2, 12 ms at 0.05, 4-8 ms at 0.02-0.03; at 0.01 a front jump got stuck (98 %).
   double radius = 0.03;
+  // Library entries within the threshold whose D_res* are tried alone, nearest first, before a
+  // population is drawn. Each costs one screen (well under a millisecond) when it fails, and
+  // near a grid target the second- or third-nearest entry often fits where the nearest does not
+  // (a population costs 10-50 ms).
+  std::size_t seeds = 3;
 };
 
 struct PlannerParameters {

@@ -103,6 +103,13 @@ class PremotionLibrary {
   // Entries whose plan did not land in the simulator serve only when no other is within reach.
   const LibraryEntry* nearest(const std::string& motion, const Target& target, double threshold,
                               double* distance = nullptr) const;
+  // Up to n feasible entries within the threshold in that order of preference (the entries not
+  // known to fail in the simulator by distance, then the others by distance), with their
+  // distances.
+  std::vector<std::pair<const LibraryEntry*, double>> nearest_entries(const std::string& motion,
+                                                                      const Target& target,
+                                                                      double threshold,
+                                                                      std::size_t n) const;
 
  private:
   void reindex();
