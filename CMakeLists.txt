@@ -35,6 +35,7 @@ if(DLC_FUZZ)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(common/cli)  # dlc_cli: the command-line conventions of every program
 add_subdirectory(proto)
 add_subdirectory(protocol)
 add_subdirectory(server)

@@ -15,5 +15,5 @@ target_link_libraries(dlc_sim_core PUBLIC dlc_robot mujoco::mujoco nlohmann_json
 target_compile_definitions(dlc_sim_core PUBLIC DLC_SIM_DEFAULT_DATA_DIR="${DLC_DATA_DIR}")
 
 add_executable(dlc_sim src/dlc_sim_main.cpp)
-target_link_libraries(dlc_sim PRIVATE dlc_sim_core CLI11::CLI11)
+target_link_libraries(dlc_sim PRIVATE dlc_sim_core dlc_cli)
 set(DLC_HAVE_SIM ON PARENT_SCOPE)

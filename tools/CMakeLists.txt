@@ -2,7 +2,7 @@ file(GLOB DLC_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${DLC_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE dlc_common CLI11::CLI11)
+  target_link_libraries(${name} PRIVATE dlc_common dlc_cli)
 endforeach()
 # The demo also simulates when the (optional) simulator is built.
 if(TARGET dlc_sim_core)

@@ -7,9 +7,9 @@ target_link_libraries(dlc_client_core PUBLIC dlc_protocol dlc_proto dlc_trajecto
                                              Threads::Threads)
 
 add_executable(dlc_client dlc_client_main.cpp)
-target_link_libraries(dlc_client PRIVATE dlc_client_core CLI11::CLI11)
+target_link_libraries(dlc_client PRIVATE dlc_client_core dlc_cli)
 add_executable(dlc_replay dlc_replay_main.cpp)
-target_link_libraries(dlc_replay PRIVATE dlc_client_core CLI11::CLI11)
+target_link_libraries(dlc_replay PRIVATE dlc_client_core dlc_cli)
 target_compile_definitions(dlc_replay PRIVATE DLC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 # --execute sim plays the plan in the simulator when it is built (as dlc_demo does).
 option(DLC_CLIENT_SIM "dlc_client --execute sim (links the simulator when it is built)" ON)

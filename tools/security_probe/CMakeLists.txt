@@ -6,4 +6,4 @@ target_include_directories(dlc_security_attacks PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(dlc_security_attacks PUBLIC dlc_protocol Boost::headers Threads::Threads)
 
 add_executable(dlc_security_probe dlc_security_probe_main.cpp)
-target_link_libraries(dlc_security_probe PRIVATE dlc_security_attacks dlc_client_core CLI11::CLI11)
+target_link_libraries(dlc_security_probe PRIVATE dlc_security_attacks dlc_client_core dlc_cli)

@@ -1,0 +1,17 @@
+# dlc_cli: what every program shares on its command line (strict number options, --version,
+# --help with defaults and exit codes, output path checks). Only CLI11 and the standard library,
+# so the robot-side programs link it without the planner.
+set(DLC_CLI_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(dlc_cli_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${DLC_CLI_GENERATED}/dlc_cli_build_commit.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/write_build_commit.cmake
+  BYPRODUCTS ${DLC_CLI_GENERATED}/dlc_cli_build_commit.hpp
+  VERBATIM)
+
+add_library(dlc_cli STATIC src/options.cpp src/output_paths.cpp src/version.cpp)
+add_dependencies(dlc_cli dlc_cli_build_commit)
+target_include_directories(dlc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                   PRIVATE ${DLC_CLI_GENERATED})
+target_compile_definitions(dlc_cli PRIVATE DLC_PROJECT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dlc_cli PUBLIC CLI11::CLI11)
