@@ -1,7 +1,6 @@
 // dlc_plan: plans one jump offline and writes the plan file.
 // Exit codes: 0 feasible plan, 3 only a best-effort infeasible plan (still written),
 // 2 invalid input, 1 internal error (e.g. missing data files).
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,9 +13,16 @@
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
 #include "dlc/request_fields.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "plan/sequence.hpp"
 
 namespace {
+// Far beyond any useful setting, but small enough that a typo cannot exhaust threads or memory.
+constexpr std::uint64_t kMaxThreads = 256;
+constexpr std::uint64_t kMaxPopulation = 100000;
+constexpr std::uint64_t kMaxGenerations = 1000000;
+
 std::string fmt_opt(const std::optional<double>& v) {
   return v ? std::to_string(*v) : std::string("-");
 }
@@ -24,6 +30,7 @@ std::string fmt_opt(const std::optional<double>& v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Plan a quadruped jump with DLC (DE + LHS + C-space)"};
+  dlc::cli::setup(app, "dlc_plan", "3 best-effort infeasible plan only (still written)");
   std::string motion;
   std::optional<double> x, y, z, roll, pitch, yaw, apex;
   std::uint64_t seed = 1;
@@ -31,26 +38,32 @@ int main(int argc, char** argv) {
   std::string out, data_dir = dlc::default_data_dir();
   dlc::PlannerParameters params;
   app.add_option("--motion", motion, "catalogue motion (library_data/motions.yaml)");
-  app.add_option("--x", x, "landing CoM x (m)");
-  app.add_option("--y", y, "landing CoM y (m)");
-  app.add_option("--z", z, "landing CoM height (m)");
-  app.add_option("--roll", roll, "landing roll (rad)");
-  app.add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)");
-  app.add_option("--yaw", yaw, "landing yaw (rad)");
-  app.add_option("--apex", apex, "apex CoM height (m), vertical_jump");
+  app.add_option("--x", x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--y", y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--z", z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--roll", roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
+  app.add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)")
+      ->transform(dlc::cli::finite_real());
+  app.add_option("--yaw", yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
+  app.add_option("--apex", apex, "apex CoM height (m), vertical_jump")
+      ->transform(dlc::cli::finite_real());
   std::optional<double> heading, ground_land, edge;
   std::string obstacles_file;
   app.add_option("--heading", heading,
                  "yaw of the jump plane (rad); default: the motion's plane, turned through the "
-                 "target when (x, y) is off it");
+                 "target when (x, y) is off it")
+      ->transform(dlc::cli::finite_real());
   app.add_option("--ground-land", ground_land,
-                 "landing ground height relative to the start ground (m); negative jumps down");
+                 "landing ground height relative to the start ground (m); negative jumps down")
+      ->transform(dlc::cli::finite_real());
   app.add_option("--edge", edge,
-                 "where the landing ground begins, along the jump plane from the start CoM (m)");
+                 "where the landing ground begins, along the jump plane from the start CoM (m)")
+      ->transform(dlc::cli::finite_real());
   std::optional<std::uint64_t> random_target;
   app.add_option("--random-target", random_target,
                  "draw the target (and a platform motion's landing height) uniformly from the "
-                 "motion's documented range with this seed; target flags given override it");
+                 "motion's documented range with this seed; target flags given override it")
+      ->transform(dlc::cli::seed());
   std::string sequence_file;
   app.add_option("--sequence", sequence_file,
                  "plan the jumps of a JSON sequence file in a row, each from where the previous "
@@ -63,26 +76,40 @@ int main(int argc, char** argv) {
                "the robot cannot do it) instead of refusing it");
   app.add_option("--obstacles", obstacles_file,
                  "JSON file of rectangles {u: [min, max], z: [min, max]} in the jump plane");
-  app.add_option("--seed", seed, "random seed (a fixed seed gives the same plan)");
-  app.add_option("--threads", threads, "fitness threads (default: all cores)");
-  app.add_option("--population", params.population, "DE population size NP");
-  app.add_option("--max-generations", params.de.max_generations, "DE generation budget");
+  app.add_option("--seed", seed, "random seed (a fixed seed gives the same plan)")
+      ->transform(dlc::cli::seed());
+  app.add_option("--threads", threads, "fitness threads (0: all cores)")
+      ->transform(dlc::cli::unsigned_in(0, kMaxThreads));
+  app.add_option("--population", params.population, "DE population size NP")
+      ->transform(dlc::cli::unsigned_in(4, kMaxPopulation));
+  app.add_option("--max-generations", params.de.max_generations, "DE generation budget")
+      ->transform(dlc::cli::unsigned_in(1, kMaxGenerations));
   app.add_option("--restart-generations", params.restart_generations,
                  "redraw the population (keeping the best) after this many generations without a "
-                 "feasible plan (0: never)");
+                 "feasible plan (0: never)")
+      ->transform(dlc::cli::unsigned_in(0, kMaxGenerations));
   std::string strategy = "current_to_best1bin";
-  app.add_option("--strategy", strategy, "DE strategy: rand1bin, best1bin, current_to_best1bin");
-  app.add_option("--F", params.de.F, "DE differential weight (initial value with jDE)");
-  app.add_option("--CR", params.de.CR, "DE crossover rate (initial value with jDE)");
+  app.add_option("--strategy", strategy, "DE strategy")
+      ->check(CLI::IsMember({"rand1bin", "best1bin", "current_to_best1bin"}));
+  app.add_option("--F", params.de.F, "DE differential weight (initial value with jDE)")
+      ->transform(dlc::cli::real_above(0, 2));
+  app.add_option("--CR", params.de.CR, "DE crossover rate (initial value with jDE)")
+      ->transform(dlc::cli::real_in(0, 1));
   bool no_jde = false;
   app.add_flag("--no-jde", no_jde, "fixed F and CR instead of self-adaptive jDE");
   std::optional<double> deadline_ms;
   app.add_option("--deadline-ms", deadline_ms,
-                 "stop the search after this long and return the best plan so far (flagged)");
-  app.add_option("--out", out, "write the plan file (dlc.plan/2 JSON)");
+                 "stop the search after this long and return the best plan so far (flagged)")
+      ->transform(dlc::cli::real_above(0, 3.6e6));
+  app.add_option("--out", out,
+                 "write the plan file (dlc.plan/2 JSON); with --sequence a directory (its files "
+                 "are replaced atomically)");
+  bool force = false;
+  app.add_flag("--force", force, "replace an existing --out plan file");
   app.add_option("--data-dir", data_dir, "library_data directory");
   std::optional<double> dt;
-  app.add_option("--dt", dt, "plan file sample period (s); default the robot's control period");
+  app.add_option("--dt", dt, "plan file sample period (s); default the robot's control period")
+      ->transform(dlc::cli::real_in(1e-4, 0.02));
   std::optional<std::string> library_dir;
   bool no_library = false;
   app.add_option("--library", library_dir,
@@ -90,14 +117,27 @@ int main(int argc, char** argv) {
                  "library_data/premotion, when present)");
   app.add_flag("--no-library", no_library, "cold start: LHS over the whole search space");
   app.add_option("--library-threshold", params.warm_start.threshold,
-                 "largest target distance of a usable library entry (default 0.05)");
+                 "largest target distance of a usable library entry")
+      ->transform(dlc::cli::real_in(0, 10));
   app.add_option("--library-radius", params.warm_start.radius,
-                 "LHS radius around the entry's D_res*, fraction of each bound (default 0.03)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+                 "LHS radius around the entry's D_res*, fraction of each bound")
+      ->transform(dlc::cli::real_above(0, 1));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (no_library && library_dir)
+    return dlc::cli::bad_input("dlc_plan", "--library and --no-library exclude each other");
+  if (!list_motions && motion.empty() && sequence_file.empty())
+    return dlc::cli::bad_input("dlc_plan", "--motion (or --sequence) is required");
+  if (!std::filesystem::is_directory(data_dir))
+    return dlc::cli::bad_input("dlc_plan", "--data-dir " + data_dir + " is not a directory");
+  if (library_dir && !std::filesystem::is_directory(*library_dir))
+    return dlc::cli::bad_input("dlc_plan", "--library " + *library_dir + " is not a directory");
+  if (!sequence_file.empty() && !std::filesystem::is_regular_file(sequence_file))
+    return dlc::cli::bad_input("dlc_plan", "--sequence " + sequence_file + ": no such file");
+  // The output is checked now, not after the search.
+  if (!out.empty()) {
+    const std::string err = sequence_file.empty() ? dlc::cli::check_output_file("--out", out, force)
+                                                  : dlc::cli::prepare_output_dir("--out", out);
+    if (!err.empty()) return dlc::cli::bad_input("dlc_plan", err);
   }
   dlc::PlannerContext ctx;
   try {
@@ -110,17 +150,9 @@ int main(int argc, char** argv) {
     for (const std::string& name : ctx.catalogue.names()) std::printf("%s\n", name.c_str());
     return 0;
   }
-  if (motion.empty() && sequence_file.empty()) {
-    std::cerr << "dlc_plan: --motion (or --sequence) is required\n";
-    return 2;
-  }
   // The library: the one asked for must load; the shipped one is used when it is there.
   dlc::PremotionLibrary library;
   std::string library_used;
-  if (no_library && library_dir) {
-    std::cerr << "dlc_plan: --library and --no-library exclude each other\n";
-    return 2;
-  }
   if (!no_library) {
     const std::string dir = library_dir.value_or(data_dir + "/premotion");
     if (library_dir || std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
@@ -134,19 +166,6 @@ int main(int argc, char** argv) {
       params.warm_start.library = &library;
     }
   }
-  if (!(params.warm_start.threshold >= 0) ||
-      !(params.warm_start.radius > 0 && params.warm_start.radius <= 1)) {
-    std::cerr << "dlc_plan: --library-threshold must be >= 0 and --library-radius in (0, 1]\n";
-    return 2;
-  }
-  if (dt && !(*dt >= 1e-4 && *dt <= 0.02)) {
-    std::cerr << "dlc_plan: --dt must be within [0.0001, 0.02] s\n";
-    return 2;
-  }
-  if (params.population < 4) {
-    std::cerr << "dlc_plan: --population must be at least 4\n";
-    return 2;
-  }
   params.seed = seed;
   params.de.self_adaptive = !no_jde;
   using Strategy = dlc::optim::DeParameters::Strategy;
@@ -154,28 +173,15 @@ int main(int argc, char** argv) {
     params.de.strategy = Strategy::rand1bin;
   else if (strategy == "best1bin")
     params.de.strategy = Strategy::best1bin;
-  else if (strategy == "current_to_best1bin")
+  else
     params.de.strategy = Strategy::current_to_best1bin;
-  else {
-    std::cerr << "dlc_plan: unknown --strategy '" << strategy << "'\n";
-    return 2;
-  }
-  if (!(params.de.F > 0 && params.de.F <= 2) || !(params.de.CR >= 0 && params.de.CR <= 1)) {
-    std::cerr << "dlc_plan: --F must be in (0, 2] and --CR in [0, 1]\n";
-    return 2;
-  }
   if (deadline_ms) {
-    if (!(*deadline_ms > 0 && *deadline_ms < 3.6e6)) {
-      std::cerr << "dlc_plan: --deadline-ms must be a positive number of milliseconds\n";
-      return 2;
-    }
     params.de.deadline = std::chrono::steady_clock::now() +
                          std::chrono::microseconds(static_cast<long long>(*deadline_ms * 1000));
   }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   dlc::optim::ThreadPool pool(threads);
   if (!sequence_file.empty()) {
-    if (!out.empty()) std::filesystem::create_directories(out);
     return dlc::plan_tool::run_sequence(ctx, params, pool, sequence_file, out,
                                         dt.value_or(1.0 / ctx.model.control_rate_hz), deadline_ms);
   }
