@@ -8,4 +8,4 @@ target_link_libraries(dlc_server_core PUBLIC dlc_common dlc_protocol dlc_proto d
                                              Threads::Threads yaml-cpp)
 
 add_executable(dlc_server src/main.cpp)
-target_link_libraries(dlc_server PRIVATE dlc_server_core CLI11::CLI11)
+target_link_libraries(dlc_server PRIVATE dlc_server_core dlc_cli)

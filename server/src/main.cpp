@@ -1,7 +1,6 @@
 // dlc_server: the UDP plan server (protocol dlc.v2, proto/README.md).
 // Exit codes: 0 clean shutdown (SIGINT/SIGTERM), 2 bad option or config, 1 start-up failure
 // (key file, data files, socket).
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +9,7 @@
 
 #include "dlc/premotion_library.hpp"
 #include "dlc/robot_model.hpp"
+#include "dlc_cli/options.hpp"
 #include "dlc_protocol/key_dir.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_protocol/realtime.hpp"
@@ -19,37 +19,50 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"DLC plan server: plans jumps for robots over encrypted UDP (protocol dlc.v2)"};
+  dlc::cli::setup(app, "dlc_server");
+  // Optional values keep the config file's settings unless a flag is given, so the defaults shown
+  // by --help are the config's.
+  const dlc::server::ServerConfig defaults;
   std::string config_file;
   std::optional<std::string> bind, data_dir, library_dir, key_file, key_dir;
   std::optional<std::uint16_t> port;
   std::optional<std::size_t> threads, queue;
   std::optional<int> io_priority;
   app.add_option("--config", config_file, "YAML config file (server.yaml); flags override it");
-  app.add_option("--bind", bind, "address to listen on (default 127.0.0.1)");
-  app.add_option("--port", port, "UDP port (default 7600; 0 = any free port)");
+  app.add_option("--bind", bind, "address to listen on (default " + defaults.bind + ")");
+  app.add_option("--port", port,
+                 "UDP port (default " + std::to_string(defaults.port) + "; 0 = any free port)")
+      ->transform(dlc::cli::unsigned_in(0, 65535));
   app.add_option("--data-dir", data_dir, "library_data directory (robot, motions, C-space)");
   app.add_option("--library", library_dir,
                  "pre-motion library directory for warm starts (default: the shipped "
                  "library_data/premotion, when present)");
   bool no_library = false;
   app.add_flag("--no-library", no_library, "no pre-motion library: every plan is cold");
-  app.add_option("--threads", threads, "solver threads, i.e. concurrent solves (default 1)");
+  app.add_option("--threads", threads,
+                 "solver threads, i.e. concurrent solves (default " +
+                     std::to_string(defaults.solver_threads) + ")")
+      ->transform(dlc::cli::unsigned_in(1, dlc::server::kMaxSolverThreads));
   app.add_option("--key-file", key_file,
-                 "one robot's key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key; "
-                 "created when missing)");
+                 "one robot's key (default $XDG_CONFIG_HOME/dlc/psk.key or ~/.config/dlc/psk.key, "
+                 "created on first start); a missing file in an existing directory is created, "
+                 "one in a missing directory only with --create-key");
+  bool create_key = false;
+  app.add_flag("--create-key", create_key,
+               "create the key file, and its missing directories (mode 0700), when it does not "
+               "exist; every robot then needs a copy of the new key");
   app.add_option("--key-dir", key_dir,
                  "a key per robot: every DIR/ROBOT.key (made with dlc_keys add ROBOT --key-dir "
                  "DIR); excludes --key-file");
-  app.add_option("--queue", queue, "requests that may wait for a solver (default 8)");
+  app.add_option("--queue", queue,
+                 "requests that may wait for a solver (default " + std::to_string(defaults.queue) +
+                     "); more are answered busy")
+      ->transform(dlc::cli::unsigned_in(1, dlc::server::kMaxQueue));
   app.add_option("--io-priority", io_priority,
                  "SCHED_FIFO priority (1-99) of the I/O thread, which receives, seals and sends "
-                 "the datagrams (needs CAP_SYS_NICE; default 0 = normal scheduling)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+                 "the datagrams (needs CAP_SYS_NICE; default 0 = normal scheduling)")
+      ->transform(dlc::cli::signed_in(0, 99));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   dlc::server::ServerConfig config;
   try {
     if (!config_file.empty()) dlc::server::apply_config_file(config_file, &config);
@@ -76,6 +89,24 @@ int main(int argc, char** argv) {
     config.planner_threads =
         std::max<std::size_t>(1, std::thread::hardware_concurrency() / config.solver_threads);
 
+  // A key file named on purpose (flag or config) in a directory that does not exist is most
+  // likely a mistyped path: creating it would start the server with a key no robot has.
+  const bool key_file_named = !config.key_file.empty();
+  if (create_key && !config.key_dir.empty())
+    return dlc::cli::bad_input("dlc_server",
+                               "--create-key makes a --key-file; with --key-dir add robot keys "
+                               "with dlc_keys add ROBOT --key-dir DIR");
+  if (config.key_dir.empty() && key_file_named && !create_key) {
+    const std::filesystem::path path(config.key_file);
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec)) &&
+        !std::filesystem::is_directory(dir, ec))
+      return dlc::cli::bad_input(
+          "dlc_server", "--key-file " + config.key_file + ": directory " + dir.string() +
+                            " does not exist (a mistyped path?); pass --create-key to create it "
+                            "and a new key, which every robot then needs a copy of");
+  }
   dlc::protocol::KeyRing keys;
   try {
     if (!config.key_dir.empty()) {

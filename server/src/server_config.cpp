@@ -20,6 +20,17 @@ T get(const YAML::Node& node, const std::string& path, const std::string& key) {
   }
 }
 
+// A size given in kilobytes or megabytes (unit_shift 10 or 20), refused above max_units before it
+// is scaled, so that a huge value cannot wrap around to a small one.
+std::size_t get_scaled(const YAML::Node& node, const std::string& path, const std::string& key,
+                       int unit_shift, std::size_t max_units) {
+  const auto units = get<std::size_t>(node, path, key);
+  if (units > max_units)
+    throw ConfigError("config " + path + ": key '" + key + "': " + std::to_string(units) +
+                      " is above the largest allowed, " + std::to_string(max_units));
+  return units << unit_shift;
+}
+
 }  // namespace
 
 void apply_config_file(const std::string& path, ServerConfig* c) {
@@ -67,7 +78,7 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
     else if (key == "cache_entries")
       c->cache_entries = get<std::size_t>(v, path, key);
     else if (key == "cache_megabytes")
-      c->cache_bytes = get<std::size_t>(v, path, key) << 20;
+      c->cache_bytes = get_scaled(v, path, key, 20, 16384);
     else if (key == "cache_ttl_s")
       c->cache_ttl = std::chrono::seconds(get<std::uint32_t>(v, path, key));
     else if (key == "reassembly_timeout_ms")
@@ -75,7 +86,7 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
     else if (key == "max_partial_messages")
       c->max_partial_messages = get<std::size_t>(v, path, key);
     else if (key == "max_partial_megabytes")
-      c->max_partial_bytes = get<std::size_t>(v, path, key) << 20;
+      c->max_partial_bytes = get_scaled(v, path, key, 20, 16384);
     else if (key == "io_priority")
       c->io_priority = get<int>(v, path, key);
     else if (key == "key_dir")
@@ -83,11 +94,11 @@ void apply_config_file(const std::string& path, ServerConfig* c) {
     else if (key == "max_partial_messages_per_key")
       c->max_partial_messages_per_key = get<std::size_t>(v, path, key);
     else if (key == "max_partial_kilobytes_per_key")
-      c->max_partial_bytes_per_key = get<std::size_t>(v, path, key) << 10;
+      c->max_partial_bytes_per_key = get_scaled(v, path, key, 10, std::size_t{16} << 20);
     else if (key == "max_solves_per_key")
       c->max_solves_per_key = get<std::size_t>(v, path, key);
     else if (key == "max_request_kilobytes")
-      c->max_request_bytes = get<std::size_t>(v, path, key) << 10;
+      c->max_request_bytes = get_scaled(v, path, key, 10, 8192);
     else if (key == "freshness_window_s")
       c->freshness_window = std::chrono::seconds(get<std::uint32_t>(v, path, key));
     else if (key == "max_sessions_per_key")
@@ -102,9 +113,13 @@ std::string validate(const ServerConfig& c) {
   boost::system::error_code address_error;
   boost::asio::ip::make_address(c.bind, address_error);
   if (address_error) return "bind address '" + c.bind + "' is not an IP address";
-  if (c.solver_threads < 1 || c.solver_threads > 256) return "threads must be within [1, 256]";
-  if (c.planner_threads > 256) return "planner_threads must be within [0, 256]";
-  if (c.queue > 100000) return "queue must be at most 100000";
+  if (c.solver_threads < 1 || c.solver_threads > kMaxSolverThreads)
+    return "threads must be within [1, " + std::to_string(kMaxSolverThreads) + "]";
+  if (c.planner_threads > kMaxSolverThreads)
+    return "planner_threads must be within [0, " + std::to_string(kMaxSolverThreads) + "]";
+  // A queue of 0 would answer every plan request busy.
+  if (c.queue < 1 || c.queue > kMaxQueue)
+    return "queue must be within [1, " + std::to_string(kMaxQueue) + "]";
   if (c.max_datagram < 132 || c.max_datagram > 65507)
     return "max_datagram must be within [132, 65507] bytes";
   if (c.default_deadline_ms < 1 || c.max_deadline_ms < 1)

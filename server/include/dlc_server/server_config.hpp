@@ -12,6 +12,11 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Upper bounds of the settings that start threads or hold requests: far above any useful value,
+// low enough that a typo cannot exhaust the machine.
+constexpr std::size_t kMaxSolverThreads = 256;
+constexpr std::size_t kMaxQueue = 100000;
+
 struct ServerConfig {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 7600;        // 0 = an ephemeral port (tests)
@@ -22,7 +27,7 @@ struct ServerConfig {
   std::string key_dir;              // a key per robot, DIR/ROBOT.key (dlc_keys); excludes key_file
   std::size_t solver_threads = 1;   // concurrent solves
   std::size_t planner_threads = 0;  // fitness threads per solve; 0 = cores / solver_threads
-  std::size_t queue = 8;            // requests waiting for a solver; more are answered busy
+  std::size_t queue = 8;            // requests waiting for a solver (>= 1); more are answered busy
   std::uint32_t default_deadline_ms = 2000;
   std::uint32_t max_deadline_ms = 10000;
   std::size_t max_datagram = 1400;
