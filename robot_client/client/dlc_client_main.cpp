@@ -6,7 +6,6 @@
 // Exit codes: 0 feasible plan (or status answered), 3 best-effort plan only (infeasible or
 // deadline; written when it passes the robot's checks), 2 invalid input or bad request, 4 no
 // complete answer (timeout or busy), 1 verification, key, file or simulator error.
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +14,8 @@
 #include <map>
 #include <optional>
 
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_client/obstacle_file.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
@@ -28,16 +29,8 @@
 
 namespace {
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << text;
-    if (!f.flush()) throw std::runtime_error("write error on " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
+// An hour: far beyond any deadline the server grants (10 s by default), a bound for typos.
+constexpr std::uint64_t kMaxTimeoutMs = 3600000;
 
 // Plays the plan through the robot controller with perfect tracking (sensors = the reference):
 // checks the controller accepts the plan and runs it to landing without a fault.
@@ -134,6 +127,9 @@ void print_status(const dlc::v1::StatusResponse& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"DLC robot client: request a jump plan from dlc_server"};
+  dlc::cli::setup(app, "dlc_client",
+                  "3 best-effort plan only (infeasible or deadline), 4 no complete answer (timeout "
+                  "or busy)");
   app.require_subcommand(1);
   std::string server, key_file, motion, out, record, execute, encoding = "compact";
   std::optional<double> x, y, z, roll, pitch, yaw, apex;
@@ -153,36 +149,45 @@ int main(int argc, char** argv) {
         "this robot's key (dlc_keys add ROBOT on the server; default $XDG_CONFIG_HOME/dlc/psk.key "
         "or ~/.config/dlc/psk.key)");
     cmd->add_option("--max-datagram", options.max_datagram,
-                    "largest datagram sent and accepted (bytes, default 1400; as the server's)")
-        ->check(CLI::Range(132, 65507));
+                    "largest datagram sent and accepted (bytes; as the server's)")
+        ->transform(dlc::cli::unsigned_in(132, 65507));
     cmd->add_option("--timeout-ms", timeout_ms,
-                    "give up after this long (default deadline + 5000 ms, status 3000 ms)");
+                    "give up after this long (0: deadline + 5000 ms, status 3000 ms)")
+        ->transform(dlc::cli::unsigned_in(0, kMaxTimeoutMs));
     cmd->add_option("--realtime-priority", options.realtime_priority,
                     "SCHED_FIFO priority (1-99) while waiting for and receiving the answer "
-                    "(needs CAP_SYS_NICE; default 0 = normal scheduling)")
-        ->check(CLI::Range(0, 99));
+                    "(needs CAP_SYS_NICE; 0 = normal scheduling)")
+        ->transform(dlc::cli::signed_in(0, 99));
   }
   plan_cmd->add_option("--motion", motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
       ->required();
-  plan_cmd->add_option("--x", x, "landing CoM x (m)");
-  plan_cmd->add_option("--y", y, "landing CoM y (m)");
-  plan_cmd->add_option("--z", z, "landing CoM height (m)");
-  plan_cmd->add_option("--roll", roll, "landing roll (rad)");
-  plan_cmd->add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)");
-  plan_cmd->add_option("--yaw", yaw, "landing yaw (rad)");
-  plan_cmd->add_option("--apex", apex, "apex CoM height (m), vertical_jump");
-  plan_cmd->add_option("--seed", seed, "planner seed (default 1)");
-  plan_cmd->add_option("--deadline-ms", deadline_ms, "planning deadline (0 = server default)");
-  plan_cmd->add_option("--heading", heading,
-                       "yaw of the jump plane (rad); default: the motion's plane, turned through "
-                       "the target when (x, y) is off it");
-  plan_cmd->add_option(
-      "--ground-land", ground_land,
-      "landing ground height relative to the start ground (m); negative jumps down. Without "
-      "--ground-land and --edge a platform motion (desk_jump, platform_backflip) gets its own");
-  plan_cmd->add_option(
-      "--edge", edge,
-      "where the landing ground begins, along the jump plane from the start CoM (m)");
+  plan_cmd->add_option("--x", x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--y", y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--z", z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--roll", roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--yaw", yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--apex", apex, "apex CoM height (m), vertical_jump")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--seed", seed, "planner seed (default 1)")->transform(dlc::cli::seed());
+  plan_cmd->add_option("--deadline-ms", deadline_ms, "planning deadline (0 = server default)")
+      ->transform(dlc::cli::unsigned_in(0, kMaxTimeoutMs));
+  plan_cmd
+      ->add_option("--heading", heading,
+                   "yaw of the jump plane (rad); default: the motion's plane, turned through "
+                   "the target when (x, y) is off it")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd
+      ->add_option(
+          "--ground-land", ground_land,
+          "landing ground height relative to the start ground (m); negative jumps down. Without "
+          "--ground-land and --edge a platform motion (desk_jump, platform_backflip) gets its own")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd
+      ->add_option("--edge", edge,
+                   "where the landing ground begins, along the jump plane from the start CoM (m)")
+      ->transform(dlc::cli::finite_real());
   plan_cmd->add_option("--obstacles", obstacles_file,
                        "JSON file of rectangles {u: [min, max], z: [min, max]} in the jump plane");
   auto* no_lib = plan_cmd->add_flag("--no-library", no_library,
@@ -200,33 +205,34 @@ int main(int argc, char** argv) {
                    "datagrams; the default) or samples (float32, as clients before it)")
       ->check(CLI::IsMember({"compact", "samples"}));
   plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/2 JSON)");
-  plan_cmd->add_option("--record", record, "append the request to this log (for dlc_replay)");
+  bool force = false;
+  plan_cmd->add_flag("--force", force, "replace an existing --out plan file");
+  plan_cmd->add_option("--record", record,
+                       "append the request to this request log (for dlc_replay); an existing "
+                       "file must be such a log");
   plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
       ->check(CLI::IsMember({"sim", "dry-run"}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
+    return dlc::cli::bad_input("dlc_client", "--server must be HOST:PORT, got '" + server + "'");
+  // Every output is checked before the request is sent, so an answer is never lost to a path.
+  if (!out.empty())
+    if (const std::string err = dlc::cli::check_output_file("--out", out, force); !err.empty())
+      return dlc::cli::bad_input("dlc_client", err);
+  if (execute == "sim" && out.empty())
+    return dlc::cli::bad_input("dlc_client",
+                               "--execute sim needs --out (the simulator reads the plan file)");
+#ifndef DLC_HAVE_SIM
+  if (execute == "sim")
+    return dlc::cli::bad_input("dlc_client",
+                               "built without the simulator (MuJoCo missing or "
+                               "DLC_CLIENT_SIM=OFF); use --execute dry-run");
+#endif
+  if (!record.empty()) {
+    std::string err = dlc::cli::check_output_file("--record", record, /*overwrite=*/true);
+    if (err.empty()) err = dlc::client::check_appendable_log("--record", record);
+    if (!err.empty()) return dlc::cli::bad_input("dlc_client", err);
   }
-  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
-    std::cerr << "dlc_client: --server must be HOST:PORT, got '" << server << "'\n";
-    return 2;
-  }
-  for (const auto& [name, v] : {std::pair{"x", x},
-                                {"y", y},
-                                {"z", z},
-                                {"roll", roll},
-                                {"pitch", pitch},
-                                {"yaw", yaw},
-                                {"apex", apex},
-                                {"heading", heading},
-                                {"ground-land", ground_land},
-                                {"edge", edge}})
-    if (v && !std::isfinite(*v)) {
-      std::cerr << "dlc_client: --" << name << " is not a finite number\n";
-      return 2;
-    }
   try {
     options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
                                                                 : key_file);
@@ -362,7 +368,7 @@ int main(int argc, char** argv) {
       traj->samples.size(), traj->dt, traj->duration());
   if (!out.empty()) {
     try {
-      write_text_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
+      dlc::cli::write_text_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
       dlc::robot::JointTrajectory check;
       if (const std::string err = dlc::robot::load_plan_file(out, &check); !err.empty())
         throw std::runtime_error(err);
@@ -377,10 +383,6 @@ int main(int argc, char** argv) {
     exec_rc = dry_run(traj);
   } else if (execute == "sim") {
 #ifdef DLC_HAVE_SIM
-    if (out.empty()) {
-      std::cerr << "dlc_client: --execute sim needs --out (the simulator reads the plan file)\n";
-      return 2;
-    }
     try {
       const auto res = dlc::sim::run_plan_file(out, dlc::sim::RunOptions{});
       std::printf("simulator       %s (%s), landing error %.3f m\n",

@@ -7,8 +7,10 @@
 // plans for two robots at once; the summary has a line per robot.
 // --encoding both sends every request twice in a row, with each trajectory encoding, and prints
 // the chunks and transport of each and their ratio.
-// Writes DIR/replay.csv (one row per request), DIR/summary.txt and DIR/latency_histogram.png.
-#include <CLI/CLI.hpp>
+// Writes DIR/replay.csv (one row per request, with the reason of each refusal or timeout),
+// DIR/summary.txt and DIR/latency_histogram.png; DIR is checked before the first request.
+// Exit codes: 0 every request answered and none refused, 1 failure, 2 bad input, 3 some requests
+// refused as bad requests (the summary gives each reason), 4 some requests not answered in time.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -22,6 +24,8 @@
 #include <sstream>
 #include <thread>
 
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
@@ -33,11 +37,29 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Bounds that keep a typo from running for days or from holding millions of rows in memory.
+constexpr double kMaxRatePerSecond = 1e6;
+constexpr double kMinRatePerSecond = 1e-3;
+constexpr double kMaxScheduleSeconds = 24 * 3600;
+constexpr std::size_t kMaxRequests = 1000000;
+
+// A CSV field: quoted, with inner quotes doubled, when it holds a comma, quote or line break.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return out + "\"";
+}
+
 struct Row {
   std::size_t index = 0;
   std::string motion, encoding, robot;
   double scheduled_ms = 0, sent_ms = 0, latency_ms = 0;
   std::string status = "timeout";
+  std::string reason;  // the server's error for a refusal, the client's for a timeout
   bool complete = false, verified = false;
   int attempts = 0, ack_requests = 0, busy_answers = 0;
   std::size_t chunks_requested = 0, chunks = 0, bytes = 0;
@@ -56,6 +78,9 @@ struct Row {
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a recorded request log against dlc_server and measure latency"};
+  dlc::cli::setup(app, "dlc_replay",
+                  "3 some requests refused as bad requests (reasons in the summary), 4 some "
+                  "requests not answered in time");
   std::vector<std::string> key_files;
   std::string server, log, rate = "recorded", out_dir = "out/replay", plot_script,
                            encoding = "compact";
@@ -70,49 +95,47 @@ int main(int argc, char** argv) {
   app.add_option("--log", log, "request log written by dlc_client --record")->required();
   app.add_option("--rate", rate,
                  "recorded (keep the recorded gaps), max (as fast as the concurrency allows) or "
-                 "N requests per second");
+                 "N requests per second, N in [0.001, 1e6]; the schedule may last at most 24 h");
   app.add_option("--concurrency", concurrency, "requests in flight at once (clients)")
-      ->check(CLI::Range(1, 256));
+      ->transform(dlc::cli::unsigned_in(1, 256));
   app.add_option("--repeat", repeat,
                  "replay the log N times in a row (pass p keeps the log's order; with --rate "
                  "recorded it starts one recorded span plus one mean gap after pass p-1)")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--out", out_dir, "output directory");
+      ->transform(dlc::cli::unsigned_in(1, kMaxRequests));
+  app.add_option("--out", out_dir,
+                 "output directory, created when missing (its replay.csv and summary.txt are "
+                 "replaced)");
   app.add_option("--realtime-priority", options.realtime_priority,
                  "SCHED_FIFO priority (1-99) of each client while it waits for and receives an "
-                 "answer (needs CAP_SYS_NICE; default 0 = normal scheduling)")
-      ->check(CLI::Range(0, 99));
+                 "answer (needs CAP_SYS_NICE; 0 = normal scheduling)")
+      ->transform(dlc::cli::signed_in(0, 99));
   app.add_option("--encoding", encoding,
                  "trajectory encoding asked for: compact (default), samples (float32, as old "
                  "clients) or both (every request twice in a row, once with each)")
       ->check(CLI::IsMember({"compact", "samples", "both"}));
   app.add_option("--max-datagram", options.max_datagram,
-                 "largest datagram sent and accepted (bytes, default 1400; as the server's)")
-      ->check(CLI::Range(132, 65507));
-  app.add_option("--timeout-ms", timeout_ms, "per-request timeout (default deadline + 5000 ms)");
+                 "largest datagram sent and accepted (bytes; as the server's)")
+      ->transform(dlc::cli::unsigned_in(132, 65507));
+  app.add_option("--timeout-ms", timeout_ms, "per-request timeout (0: deadline + 5000 ms)")
+      ->transform(dlc::cli::unsigned_in(0, 3600000));
   app.add_option("--plot-script", plot_script, "histogram script (default scripts/plot_replay.py)");
   app.add_flag("--no-plot", no_plot, "skip the PNG histogram");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
-    std::cerr << "dlc_replay: --server must be HOST:PORT\n";
-    return 2;
-  }
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
+    return dlc::cli::bad_input("dlc_replay", "--server must be HOST:PORT, got '" + server + "'");
   double per_second = 0;
   if (rate != "recorded" && rate != "max") {
-    try {
-      per_second = std::stod(rate);
-    } catch (...) {
-    }
-    if (!(per_second > 0 && std::isfinite(per_second))) {
-      std::cerr << "dlc_replay: --rate must be recorded, max or a positive number\n";
-      return 2;
-    }
+    const std::optional<double> r = dlc::cli::parse_finite(rate);
+    if (!r || *r < kMinRatePerSecond || *r > kMaxRatePerSecond)
+      return dlc::cli::bad_input("dlc_replay",
+                                 "--rate: expected recorded, max or a number of requests per "
+                                 "second in [0.001, 1e+06], got '" +
+                                     rate + "'");
+    per_second = *r;
   }
+  // The results directory is made and tried now: a replay must not end in a path error.
+  if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
+    return dlc::cli::bad_input("dlc_replay", err);
   std::vector<dlc::v1::RecordedRequest> records;
   std::vector<dlc::protocol::Key> keys;
   std::vector<std::string> robots;
@@ -127,12 +150,20 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_replay: " << e.what() << "\n";
     return 1;
   }
-  if (records.empty()) {
-    std::cerr << "dlc_replay: " << log << " holds no requests\n";
-    return 2;
-  }
-  const std::size_t n_log = records.size(), per_request = encoding == "both" ? 2 : 1,
-                    total = n_log * repeat * per_request;
+  if (records.empty()) return dlc::cli::bad_input("dlc_replay", log + " holds no requests");
+  const std::size_t n_log = records.size(), per_request = encoding == "both" ? 2 : 1;
+  if (n_log * per_request > kMaxRequests / repeat)
+    return dlc::cli::bad_input("dlc_replay", "--repeat " + std::to_string(repeat) + " would send " +
+                                                 std::to_string(n_log * per_request) + " x " +
+                                                 std::to_string(repeat) + " requests; at most " +
+                                                 std::to_string(kMaxRequests) + " per replay");
+  const std::size_t total = n_log * repeat * per_request;
+  if (per_second > 0 && static_cast<double>(total) / per_second > kMaxScheduleSeconds)
+    return dlc::cli::bad_input("dlc_replay",
+                               "--rate " + rate + " would spread " + std::to_string(total) +
+                                   " requests over " +
+                                   std::to_string(static_cast<double>(total) / per_second / 3600) +
+                                   " h; the schedule may last at most 24 h");
   std::vector<double> offset_ms(total, 0.0);
   std::vector<double> recorded_ms(n_log, 0.0);
   for (std::size_t i = 0; i < n_log; ++i)
@@ -213,6 +244,7 @@ int main(int argc, char** argv) {
       if (ex.complete) {
         const auto& r = ex.response;
         row.status = dlc::v1::Status_Name(r.status());
+        if (r.status() != dlc::v1::STATUS_OK) row.reason = r.error();
         row.solve_ms = r.summary().solve_ms();
         row.queue_ms = r.summary().queue_ms();
         row.server_ms = r.summary().server_ms();
@@ -226,8 +258,9 @@ int main(int argc, char** argv) {
         row.verified = dlc::client::verify_response(r, nullptr).empty();
         row.verify_ms =
             std::chrono::duration<double, std::milli>(Clock::now() - verify_start).count();
-      } else if (ex.busy_answers > 0) {
-        row.status = "busy_timeout";
+      } else {
+        if (ex.busy_answers > 0) row.status = "busy_timeout";
+        row.reason = ex.error;
       }
     }
   };
@@ -240,27 +273,30 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  std::filesystem::create_directories(out_dir);
   const std::string csv = out_dir + "/replay.csv";
-  {
-    std::ofstream f(csv);
-    f << "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
-         "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
-         "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms,overhead_"
-         "ms,encoding,bytes,robot\n";
+  std::string csv_text =
+      "index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,"
+      "ack_requests,chunks_requested,chunks,busy_answers,solve_ms,queue_ms,server_ms,encode_ms,"
+      "network_ms,first_chunk_ms,to_first_chunk_ms,rest_chunks_ms,decode_ms,verify_ms,overhead_"
+      "ms,encoding,bytes,robot,reason\n";
+  for (const Row& r : rows) {
     char buf[640];
-    for (const Row& r : rows) {
-      std::snprintf(buf, sizeof buf,
-                    "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                    "%.3f,%.3f,%.3f,%.3f,%.3f,%s,%zu,%s\n",
-                    r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
-                    r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
-                    r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms,
-                    r.server_ms, r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
-                    r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms, r.encoding.c_str(),
-                    r.bytes, r.robot.c_str());
-      f << buf;
-    }
+    std::snprintf(buf, sizeof buf,
+                  "%zu,%s,%.3f,%.3f,%.3f,%s,%d,%d,%d,%d,%zu,%zu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
+                  "%.3f,%.3f,%.3f,%.3f,%.3f,%s,%zu,%s,",
+                  r.index, r.motion.c_str(), r.scheduled_ms, r.sent_ms, r.latency_ms,
+                  r.status.c_str(), r.complete, r.verified, r.attempts, r.ack_requests,
+                  r.chunks_requested, r.chunks, r.busy_answers, r.solve_ms, r.queue_ms, r.server_ms,
+                  r.encode_ms, r.network_ms, r.first_chunk_ms, r.to_first_chunk_ms,
+                  r.rest_chunks_ms, r.decode_ms, r.verify_ms, r.overhead_ms, r.encoding.c_str(),
+                  r.bytes, r.robot.c_str());
+    csv_text += buf + csv_field(r.reason) + "\n";
+  }
+  std::string write_error;
+  try {
+    dlc::cli::write_text_atomically(csv, csv_text);
+  } catch (const std::exception& e) {
+    write_error = e.what();
   }
   std::vector<double> lat, solve, queue, encode, network, overhead, to_first, rest, decode, verify;
   std::size_t ok = 0, best_effort = 0, bad = 0, timeouts = 0, retries = 0, acks = 0, chunks_req = 0,
@@ -305,6 +341,18 @@ int main(int argc, char** argv) {
       "%zu timeouts\n",
       lat.size(), ok, best_effort, bad, timeouts);
   s << buf;
+  // Each refusal's reason, one line per distinct reason with the requests it refused.
+  std::map<std::string, std::vector<std::size_t>> refusals;
+  for (const Row& r : rows)
+    if (r.complete && r.status == "STATUS_BAD_REQUEST")
+      refusals[r.motion + ": " + r.reason].push_back(r.index);
+  for (const auto& [reason, indices] : refusals) {
+    std::string which;
+    for (std::size_t k = 0; k < indices.size() && k < 10; ++k)
+      which += (k ? ", " : "") + std::to_string(indices[k]);
+    if (indices.size() > 10) which += ", ...";
+    s << "refused         " << indices.size() << " x " << reason << " (request " << which << ")\n";
+  }
   std::snprintf(buf, sizeof buf,
                 "retransmission  %zu request retries, %zu chunk re-requests (%zu chunks), %zu busy "
                 "answers\n",
@@ -420,9 +468,11 @@ int main(int argc, char** argv) {
       << "\n";
   s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores; 1, 5, 15 min load averages)\n";
-  std::snprintf(buf, sizeof buf, "results         %s\n", csv.c_str());
-  s << buf;
-  if (!no_plot) {
+  if (write_error.empty())
+    s << "results         " << csv << "\n";
+  else
+    s << "results         NOT written: " << write_error << "\n";
+  if (!no_plot && write_error.empty()) {
     if (plot_script.empty()) plot_script = std::string(DLC_SCRIPTS_DIR) + "/plot_replay.py";
     const std::string png = out_dir + "/latency_histogram.png";
     const std::string cmd =
@@ -432,7 +482,22 @@ int main(int argc, char** argv) {
     else
       s << "histogram       not drawn (" << plot_script << " failed; needs python3-matplotlib)\n";
   }
-  std::ofstream(out_dir + "/summary.txt") << s.str();
+  // The summary reaches stdout even when the directory went away during the replay.
   std::printf("%s", s.str().c_str());
-  return timeouts == 0 ? 0 : 4;
+  try {
+    dlc::cli::write_text_atomically(out_dir + "/summary.txt", s.str());
+  } catch (const std::exception& e) {
+    if (write_error.empty()) write_error = e.what();
+  }
+  if (!write_error.empty()) {
+    std::cerr << "dlc_replay: " << write_error << "\n";
+    return dlc::cli::kExitFailure;
+  }
+  if (timeouts > 0) return 4;
+  if (bad > 0) {
+    std::cerr << "dlc_replay: " << bad << " of " << rows.size()
+              << " requests refused as bad requests (reasons above and in " << csv << ")\n";
+    return 3;
+  }
+  return 0;
 }

@@ -230,14 +230,27 @@ std::optional<std::string> PlanClient::exchange(MessageType type, std::uint64_t 
   }
   stats->timed_out = true;
   stats->latency_ms = ms_between(start, Clock::now());
-  stats->error = stats->busy_answers > 0 && !partial
-                     ? "server busy until the timeout (" + std::to_string(stats->busy_answers) +
-                           " busy answers)"
-                     : "no complete answer within " + std::to_string(options_.timeout.count()) +
-                           " ms (" + std::to_string(stats->attempts) +
-                           " attempts; the server answers nothing to a key it does not hold or "
-                           "to a clock more than its freshness window, 10 s by default, off its "
-                           "own)";
+  const std::string within = " within " + std::to_string(options_.timeout.count()) + " ms (" +
+                             std::to_string(stats->attempts) + " request datagram(s) sent to " +
+                             options_.host + ":" + std::to_string(options_.port) + ")";
+  if (stats->busy_answers > 0 && !partial)
+    stats->error =
+        "server busy until the timeout (" + std::to_string(stats->busy_answers) + " busy answers)";
+  else if (partial)
+    stats->error = "incomplete answer" + within + ": " + std::to_string(stats->chunks) +
+                   " chunks announced, not all arrived; usually datagrams lost on the way (a "
+                   "--max-datagram above what the network path carries, or a full socket "
+                   "buffer): try a smaller --max-datagram or a longer --timeout-ms";
+  else
+    // The server sends nothing back to what it cannot authenticate, so silence has one symptom
+    // for all of these.
+    stats->error = "no answer" + within +
+                   "; usual causes: nothing listening there (dlc_server not running, another "
+                   "port); the server bound to loopback (--bind 127.0.0.1 takes local clients "
+                   "only) or to another address; a key the server does not hold (wrong "
+                   "--key-file); clocks further apart than the server's freshness window (10 s "
+                   "by default); a --max-datagram larger than the server's or than the network "
+                   "path carries";
   return std::nullopt;
 }
 

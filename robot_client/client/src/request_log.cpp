@@ -1,6 +1,7 @@
 #include "dlc_client/request_log.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -62,6 +63,27 @@ std::vector<dlc::v1::RecordedRequest> read_records(const std::string& path) {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string check_appendable_log(const std::string& option, const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) return "";
+  const std::string what = option + " " + path;
+  if (!std::filesystem::is_regular_file(path, ec)) return what + " is not a regular file";
+  // Protobuf parses many byte strings, so a record must also name a motion, as every recorded
+  // request does.
+  std::vector<dlc::v1::RecordedRequest> records;
+  try {
+    records = read_records(path);
+  } catch (const std::exception& e) {
+    return what + " is not a request log (" + e.what() + "); give a new file or a log " +
+           "written by --record";
+  }
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (!records[i].has_request() || records[i].request().motion().empty())
+      return what + " is not a request log (record " + std::to_string(i) +
+             " holds no request); give a new file or a log written by --record";
+  return "";
 }
 
 }  // namespace dlc::client
