@@ -1,16 +1,25 @@
 // dlc_sim: runs a plan file in the MuJoCo Mini Cheetah with the robot's own controller.
 //   dlc_sim run PLAN.json [--out DIR] [--scene FILE] [--frames N]
 // Exit codes: 0 landed, 4 did not land, 2 bad input, 1 simulator error.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/jump_run.hpp"
+
+namespace {
+
+// Far above the controller's gains (tracking 40 N·m/rad, feedback 100), low enough to keep a typo
+// from being simulated as a plausible robot.
+constexpr double kMaxGain = 10000;
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulate a dlc.plan/2 (or /1) jump in MuJoCo with the robot controller"};
+  dlc::cli::setup(app, "dlc_sim", "4 did not land");
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand("run", "run one plan file and judge the landing");
   std::string plan_path, out_dir;
@@ -20,38 +29,52 @@ int main(int argc, char** argv) {
   run->add_option("--scene", options.scene,
                   "MJCF scene (default: generated from the plan's terrain, or "
                   "library_data/sim/scene_floor.xml when the plan has none)");
-  run->add_option("--kp-track", options.kp_track, "tracking stiffness, N·m/rad (all joints)");
-  run->add_option("--kd-track", options.kd_track, "tracking damping, N·m·s/rad");
-  run->add_option("--kp-land", options.kp_land, "landing stiffness, N·m/rad");
-  run->add_option("--kd-land", options.kd_land, "landing damping, N·m·s/rad");
-  run->add_option("--landing-hold", options.landing_hold,
-                  "s the legs hold the touchdown pose before folding to the stand");
-  run->add_option("--attitude-kp", options.attitude_kp,
-                  "attitude feedback stiffness while one pair of feet pushes, N·m/rad "
-                  "(default 100; 0 0: off)");
-  run->add_option("--attitude-kd", options.attitude_kd,
-                  "attitude feedback damping while one pair pushes, N·m·s/rad (default 5)");
-  run->add_option("--com-kp", options.com_kp,
-                  "CoM feedback stiffness on a side pair of feet, 1/s² (default 100; 0 0: off)");
-  run->add_option("--com-kd", options.com_kd,
-                  "CoM feedback damping on a side pair, 1/s (default 15)");
-  run->add_option("--stance-com-kd", options.stance_com_kd,
-                  "CoM velocity feedback on four feet and on a front or rear pair, 1/s "
-                  "(default 15; 0: off)");
+  // Unset gains keep the controller's defaults; a given one must be a finite, non-negative number.
+  struct Gain {
+    const char* flag;
+    double* value;
+    const char* what;
+    double max;
+  };
+  const Gain gains[] = {
+      {"--kp-track", &options.kp_track, "tracking stiffness, N·m/rad (all joints; default 40)",
+       kMaxGain},
+      {"--kd-track", &options.kd_track, "tracking damping, N·m·s/rad (default 1)", kMaxGain},
+      {"--kp-land", &options.kp_land, "landing stiffness, N·m/rad (default 25)", kMaxGain},
+      {"--kd-land", &options.kd_land, "landing damping, N·m·s/rad (default 3)", kMaxGain},
+      {"--landing-hold", &options.landing_hold,
+       "s the legs hold the touchdown pose before folding to the stand (default 0)", 10.0},
+      {"--attitude-kp", &options.attitude_kp,
+       "attitude feedback stiffness while one pair of feet pushes, N·m/rad (default 100; 0 0: "
+       "off)",
+       kMaxGain},
+      {"--attitude-kd", &options.attitude_kd,
+       "attitude feedback damping while one pair pushes, N·m·s/rad (default 5)", kMaxGain},
+      {"--com-kp", &options.com_kp,
+       "CoM feedback stiffness on a side pair of feet, 1/s² (default 100; 0 0: off)", kMaxGain},
+      {"--com-kd", &options.com_kd, "CoM feedback damping on a side pair, 1/s (default 15)",
+       kMaxGain},
+      {"--stance-com-kd", &options.stance_com_kd,
+       "CoM velocity feedback on four feet and on a front or rear pair, 1/s (default 15; 0: off)",
+       kMaxGain},
+  };
+  for (const Gain& g : gains)
+    run->add_option_function<double>(
+           g.flag, [value = g.value](double v) { *value = v; }, g.what)
+        ->transform(dlc::cli::real_in(0, g.max));
   int frames = 6;
-  run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (!std::filesystem::exists(plan_path)) {
-    std::cerr << "dlc_sim: no such plan file: " << plan_path << "\n";
-    return 2;
-  }
+  run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)")
+      ->transform(dlc::cli::unsigned_in(0, 64));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!std::filesystem::exists(plan_path))
+    return dlc::cli::bad_input("dlc_sim", "no such plan file: " + plan_path);
+  if (!options.scene.empty() && !std::filesystem::is_regular_file(options.scene))
+    return dlc::cli::bad_input("dlc_sim", "--scene " + options.scene + ": no such file");
+  if (!out_dir.empty())
+    if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
+      return dlc::cli::bad_input("dlc_sim", err);
   try {
     if (!out_dir.empty()) {
-      std::filesystem::create_directories(out_dir);
       options.scene_out = out_dir + "/scene.xml";  // written only when generated
       if (frames > 0) {
         options.filmstrip_frames = frames;
@@ -96,12 +119,7 @@ int main(int argc, char** argv) {
                 r.fault.c_str());
     if (!out_dir.empty()) {
       const std::string path = out_dir + "/result.json";
-      {
-        std::ofstream f(path + ".tmp");
-        f << dlc::sim::to_json(r).dump(1) << "\n";
-        if (!f) throw std::runtime_error("cannot write " + path);
-      }
-      std::filesystem::rename(path + ".tmp", path);
+      dlc::cli::write_text_atomically(path, dlc::sim::to_json(r).dump(1) + "\n");
       std::printf("result           %s\n", path.c_str());
       if (frames > 0 && r.filmstrip_error.empty())
         std::printf("filmstrip        %s\n", options.filmstrip_path.c_str());
