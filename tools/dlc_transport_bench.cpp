@@ -10,7 +10,7 @@
 // (with the expansion of a compact trajectory) and verify_response. Each part is timed for both
 // trajectory encodings (samples and compact, alternating), unless --encoding names one. Prints
 // p50/p90/p99/max per part and writes DIR/transport_bench.csv and DIR/summary.txt.
-#include <CLI/CLI.hpp>
+// Exit codes: 0 done, 1 failure, 2 bad input (including a log with no request the planner takes).
 #include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
@@ -26,6 +26,8 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/premotion_library.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_client/request_log.hpp"
 #include "dlc_client/run_stats.hpp"
@@ -108,42 +110,68 @@ class Receiver {
 
 }  // namespace
 
+int run(const std::string& log, const std::string& out_dir, std::size_t runs,
+        std::size_t max_datagram, const std::string& encoding);
+
 int main(int argc, char** argv) {
   CLI::App app{"Time the parts of a plan's way from the planner to the robot"};
+  dlc::cli::setup(app, "dlc_transport_bench");
   std::string log = dlc::default_data_dir() + "/recordings/sample.dlcrec",
               out_dir = "out/transport_bench";
   std::size_t runs = 50, max_datagram = dlc::protocol::kDefaultMaxDatagram;
   app.add_option("--log", log, "request log (dlc_client --record); default the sample recording");
-  app.add_option("--runs", runs, "timed runs of each part per plan")->check(CLI::Range(1, 100000));
-  app.add_option("--max-datagram", max_datagram, "largest datagram (bytes, default 1400)")
-      ->check(CLI::Range(132, 65507));
-  app.add_option("--out", out_dir, "output directory");
+  app.add_option("--runs", runs, "timed runs of each part per plan")
+      ->transform(dlc::cli::unsigned_in(1, 100000));
+  app.add_option("--max-datagram", max_datagram, "largest datagram (bytes)")
+      ->transform(dlc::cli::unsigned_in(132, 65507));
+  app.add_option("--out", out_dir,
+                 "output directory, created when missing (its files are replaced)");
   std::string encoding = "both";
   app.add_option("--encoding", encoding,
                  "trajectory encoding: samples (float32), compact (COMPACT_V1) or both, "
                  "alternating run by run (default)")
       ->check(CLI::IsMember({"samples", "compact", "both"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
+    return dlc::cli::bad_input("dlc_transport_bench", err);
+  try {
+    return run(log, out_dir, runs, max_datagram, encoding);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_transport_bench: " << e.what() << "\n";
+    return dlc::cli::kExitFailure;
+  }
+}
 
-  const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
-  const dlc::PremotionLibrary library =
-      dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
+int run(const std::string& log, const std::string& out_dir, std::size_t runs,
+        std::size_t max_datagram, const std::string& encoding) {
   std::vector<dlc::v1::RecordedRequest> records;
   try {
     records = dlc::client::read_records(log);
   } catch (const std::exception& e) {
-    std::cerr << "dlc_transport_bench: " << e.what() << "\n";
-    return 1;
+    return dlc::cli::bad_input("dlc_transport_bench", "--log: " + std::string(e.what()));
   }
-  const double dt = 1.0 / ctx.model.control_rate_hz;
-  dlc::optim::ThreadPool pool(2);
-  std::vector<dlc::Plan> plans;
+  if (records.empty())
+    return dlc::cli::bad_input("dlc_transport_bench", "--log " + log + " holds no requests");
+  const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
+  // Every request is mapped before any is planned, so a log the planner refuses stops here.
+  std::vector<dlc::server::MappedRequest> mapped;
   for (const auto& rec : records) {
-    const dlc::server::MappedRequest m = dlc::server::map_request(rec.request(), ctx);
+    dlc::server::MappedRequest m = dlc::server::map_request(rec.request(), ctx);
     if (!m.error.empty()) {
       std::cerr << "dlc_transport_bench: skipping a request: " << m.error << "\n";
       continue;
     }
+    mapped.push_back(std::move(m));
+  }
+  if (mapped.empty())
+    return dlc::cli::bad_input("dlc_transport_bench",
+                               "--log " + log + ": the planner refuses every request in it");
+  const dlc::PremotionLibrary library =
+      dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
+  const double dt = 1.0 / ctx.model.control_rate_hz;
+  dlc::optim::ThreadPool pool(2);
+  std::vector<dlc::Plan> plans;
+  for (const dlc::server::MappedRequest& m : mapped) {
     dlc::PlannerParameters params;
     params.seed = m.seed;
     if (m.use_library) params.warm_start.library = &library;
@@ -175,9 +203,7 @@ int main(int argc, char** argv) {
     encodings.emplace_back("compact", dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
   std::map<std::string, Results> results;
   const std::string load_before = dlc::client::load_average();
-  std::ofstream csv_rows;
-  std::filesystem::create_directories(out_dir);
-  csv_rows.open(out_dir + "/transport_bench.csv");
+  std::ostringstream csv_rows;
   csv_rows << "plan,motion,encoding,samples,bytes,chunks,run";
   for (const char* p : parts) csv_rows << "," << p << "_ms";
   csv_rows << "\n";
@@ -318,7 +344,8 @@ int main(int argc, char** argv) {
   s << "machine load    " << load_before << " before, " << dlc::client::load_average() << " after ("
     << std::thread::hardware_concurrency() << " cores)\n";
   s << "results         " << out_dir << "/transport_bench.csv\n";
-  std::ofstream(out_dir + "/summary.txt") << s.str();
   std::printf("%s", s.str().c_str());
+  dlc::cli::write_text_atomically(out_dir + "/transport_bench.csv", csv_rows.str());
+  dlc::cli::write_text_atomically(out_dir + "/summary.txt", s.str());
   return 0;
 }
