@@ -3,7 +3,6 @@
 // against all, and DE convergence histories. Writes bench.md, bench.json and convergence.csv to
 // --out-dir; finished runs go to a checkpoint there so --resume can continue an interrupted run.
 // Exit codes: 0 done, 1 internal error, 2 invalid input, 130 interrupted (resume with --resume).
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -29,6 +28,8 @@
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
 #include "dlc/target_sampling.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 
 namespace {
 
@@ -475,18 +476,22 @@ int run(const BenchOptions& options) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Benchmark the DLC jump planner: solve time, success, ablation, threads"};
+  dlc::cli::setup(app, "dlc_bench", "130 interrupted (continue with --resume)");
   BenchOptions options;
   app.add_option("--motions", options.motions, "'all' or a comma-separated list of motions")
       ->delimiter(',');
   auto* targets_option =
-      app.add_option("--targets", options.targets, "random targets per motion (default 20)")
-          ->check(CLI::PositiveNumber);
+      app.add_option("--targets", options.targets, "random targets per motion (--quick: 5)")
+          ->transform(dlc::cli::unsigned_in(1, 100000));
   app.add_option("--seed", options.seed,
-                 "benchmark seed (targets and planner seeds derive from it)");
-  app.add_option("--threads", options.threads, "planner threads (default: all cores)");
+                 "benchmark seed (targets and planner seeds derive from it)")
+      ->transform(dlc::cli::seed());
+  app.add_option("--threads", options.threads, "planner threads (0: all cores)")
+      ->transform(dlc::cli::unsigned_in(0, 256));
   app.add_flag("--ablation,!--no-ablation", options.ablation,
                "also run plain DE, + LHS and DLC on 1 thread (default on)");
-  app.add_option("--out-dir", options.out_dir, "output directory (default ./build/bench)");
+  app.add_option("--out-dir", options.out_dir,
+                 "output directory, created when missing (its results are replaced)");
   app.add_flag("--quick", options.quick, "smoke run: 5 targets, DLC and plain DE only");
   app.add_flag("--resume", options.resume, "skip runs already in the out dir's checkpoint");
   app.add_option("--data-dir", options.data_dir, "library_data directory");
@@ -498,16 +503,18 @@ int main(int argc, char** argv) {
                  "pre-motion library for --table1 (default: <data-dir>/premotion)");
   app.add_option("--perturbation", options.perturbation,
                  "--table1: largest offset of each length field from the entry's target, m")
-      ->check(CLI::Range(0.0, 1.0));
+      ->transform(dlc::cli::real_in(0.0, 1.0));
   app.add_option("--library-radius", options.radius,
                  "--table1: LHS radius around D_res*, fraction of each bound (default 0.03)")
-      ->check(CLI::Range(0.001, 1.0));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+      ->transform(dlc::cli::real_in(0.001, 1.0));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!std::filesystem::is_directory(options.data_dir))
+    return dlc::cli::bad_input("dlc_bench",
+                               "--data-dir " + options.data_dir + " is not a directory");
+  // Made and tried now: the results of hours of planning must not meet a path error.
+  if (const std::string err = dlc::cli::prepare_output_dir("--out-dir", options.out_dir);
+      !err.empty())
+    return dlc::cli::bad_input("dlc_bench", err);
   if (options.quick && targets_option->count() == 0) options.targets = kQuickTargets;
 
   std::signal(SIGINT, request_stop);
