@@ -7,7 +7,6 @@
 //   info [DIR] [--json]
 // Exit codes: 0 done, 1 a library or data file is bad (check: any entry failed), 2 invalid input,
 // 130 build interrupted (the library holds every finished entry; continue with --resume).
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -31,6 +30,8 @@
 #include "dlc/optim/random.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 
 namespace {
 
@@ -184,12 +185,24 @@ struct BuildOptions {
 };
 
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& s) {
-  std::size_t i = 0, n = 0;
-  char slash = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%zu%c%zu%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n == 0 ||
-      i == 0 || i > n)
-    throw UsageError("--shard must be i/N with 1 <= i <= N (got '" + s + "')");
-  return {i, n};
+  // Strict decimal on both sides: sscanf's %zu would read "1/-1" as shard 1 of 2^64 - 1.
+  const std::size_t slash = s.find('/');
+  const auto i = dlc::cli::parse_unsigned(s.substr(0, slash));
+  const auto n =
+      slash == std::string::npos ? std::nullopt : dlc::cli::parse_unsigned(s.substr(slash + 1));
+  if (!i || !n || *n == 0 || *i == 0 || *i > *n || *n > 100000)
+    throw UsageError("--shard must be i/N with 1 <= i <= N <= 100000 (got '" + s + "')");
+  return {*i, *n};
+}
+
+// Empty when dir may receive a library: refused when it is no directory or cannot be written,
+// and when it already holds one that neither --resume nor --force was given for.
+std::string check_library_out(const std::string& option, const std::string& dir, bool keep_allowed,
+                              bool force) {
+  if (!keep_allowed && !force && std::filesystem::exists(dlc::PremotionLibrary::index_path(dir)))
+    return option + " " + dir + " already holds a library; pass --force to replace it" +
+           (option == "--out" ? " or --resume to continue it" : "");
+  return dlc::cli::prepare_output_dir(option, dir);
 }
 
 int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
@@ -595,6 +608,9 @@ int info(const dlc::PlannerContext& ctx, const std::string& dir, bool json) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Build, merge, check and describe pre-motion libraries (dlc.library/1)"};
+  dlc::cli::setup(app, "dlc_library",
+                  "130 build interrupted (the library keeps every finished entry; continue with "
+                  "--resume)");
   app.require_subcommand(1);
   std::string data_dir = dlc::default_data_dir();
   app.add_option("--data-dir", data_dir, "library_data directory (robot, catalogue, C-space)");
@@ -603,21 +619,31 @@ int main(int argc, char** argv) {
   auto* build_cmd = app.add_subcommand("build", "solve a uniform grid of targets per motion");
   build_cmd->add_option("--motions", b.motions, "'all' or a comma-separated list")->delimiter(',');
   build_cmd->add_option("--out", b.out, "library directory (index.yaml)")->required();
-  build_cmd->add_option("--step", b.step,
-                        "grid step of the length fields, m (angles: step x 2 rad/m)");
-  build_cmd->add_option("--seed", b.seed, "build seed (each entry's planner seed derives from it)");
-  build_cmd->add_option("--threads", b.threads, "entries solved in parallel (default: all cores)");
+  build_cmd
+      ->add_option("--step", b.step, "grid step of the length fields, m (angles: step x 2 rad/m)")
+      ->transform(dlc::cli::real_in(0.01, 1.0));
+  build_cmd->add_option("--seed", b.seed, "build seed (each entry's planner seed derives from it)")
+      ->transform(dlc::cli::seed());
+  build_cmd->add_option("--threads", b.threads, "entries solved in parallel (0: all cores)")
+      ->transform(dlc::cli::unsigned_in(0, 256));
   build_cmd->add_option("--shard", b.shard,
                         "build slice i of N (1-based): grid targets k with k % N == i-1");
   build_cmd->add_flag("--resume", b.resume, "keep the entries already in --out, solve the rest");
-  build_cmd->add_option("--max-entries", b.max_entries,
-                        "solve at most this many new entries, then stop as if interrupted");
+  bool build_force = false;
+  build_cmd->add_flag("--force", build_force, "replace a library already in --out")
+      ->excludes("--resume");
+  build_cmd
+      ->add_option("--max-entries", b.max_entries,
+                   "solve at most this many new entries, then stop as if interrupted (0: no limit)")
+      ->transform(dlc::cli::unsigned_in(0, 100000000));
 
   std::string merge_out;
   std::vector<std::string> merge_in;
   auto* merge_cmd = app.add_subcommand("merge", "join libraries (e.g. shards) into OUT");
   merge_cmd->add_option("out", merge_out, "output library directory")->required();
   merge_cmd->add_option("inputs", merge_in, "input library directories")->required();
+  bool merge_force = false;
+  merge_cmd->add_flag("--force", merge_force, "replace a library already in OUT");
 
   std::string check_dir = dlc::PremotionLibrary::default_dir();
   auto* check_cmd = app.add_subcommand("check", "re-verify every entry with the current model");
@@ -629,12 +655,21 @@ int main(int argc, char** argv) {
   info_cmd->add_option("dir", info_dir, "library directory (default: the shipped library)");
   info_cmd->add_flag("--json", info_json, "machine-readable summary");
 
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!std::filesystem::is_directory(data_dir))
+    return dlc::cli::bad_input("dlc_library", "--data-dir " + data_dir + " is not a directory");
+  // Outputs are checked before hours of solving, not at the first checkpoint.
+  std::string out_error;
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (*build_cmd) {
+      parse_shard(b.shard);
+      out_error = check_library_out("--out", b.out, b.resume, build_force);
+    }
+  } catch (const UsageError& e) {
+    out_error = e.what();
   }
+  if (*merge_cmd) out_error = check_library_out("OUT", merge_out, false, merge_force);
+  if (!out_error.empty()) return dlc::cli::bad_input("dlc_library", out_error);
   // Only a build stops gracefully; the other commands end at the first Ctrl-C.
   if (*build_cmd) {
     std::signal(SIGINT, request_stop);
