@@ -6,11 +6,9 @@
 // With --server the jumps are asked of a running dlc_server through the robot client library
 // (each at the motion's default target on its default terrain, resolved by the server), the plan
 // files are the ones the client writes, and the table also gives each request's round trip.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -18,6 +16,8 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_protocol/host_port.hpp"
@@ -70,11 +70,7 @@ SimColumns simulate(const std::string& plan_path, const std::string& dir, bool e
   options.filmstrip_frames = 8;
   options.filmstrip_path = dir + "/filmstrip.png";
   const dlc::sim::SimResult r = dlc::sim::run_plan_file(plan_path, options);
-  {
-    std::ofstream f(dir + "/result.json.tmp");
-    f << dlc::sim::to_json(r).dump(1) << "\n";
-  }
-  std::filesystem::rename(dir + "/result.json.tmp", dir + "/result.json");
+  dlc::cli::write_text_atomically(dir + "/result.json", dlc::sim::to_json(r).dump(1) + "\n");
   char buf[64];
   c.landed = r.landed ? "yes" : "NO";
   std::snprintf(buf, sizeof buf, "%.3f", r.landing_error);
@@ -115,40 +111,40 @@ std::string fmt_ms(const std::optional<double>& ms) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Plan the demo jumps with DLC, simulate them and print a results table"};
+  dlc::cli::setup(app, "dlc_demo", "3 not every jump planned feasible");
   std::string out_dir = "out";
   std::uint64_t seed = 1;
   std::size_t threads = 0;
   bool no_sim = false, no_library = false;
   std::string server, key_file;
   std::uint32_t deadline_ms = 10000;
-  app.add_option("--out", out_dir, "output directory (plans/, sim/<motion>/)");
-  app.add_option("--seed", seed, "random seed");
-  app.add_option("--threads", threads, "fitness threads (default: all cores; local planning)");
+  app.add_option("--out", out_dir,
+                 "output directory (plans/, sim/<motion>/), created when missing; its files are "
+                 "replaced");
+  app.add_option("--seed", seed, "random seed")->transform(dlc::cli::seed());
+  app.add_option("--threads", threads, "fitness threads (0: all cores; local planning)")
+      ->transform(dlc::cli::unsigned_in(0, 256));
   app.add_flag("--no-sim", no_sim, "plan only");
   app.add_option("--server", server, "ask this dlc_server (HOST:PORT) instead of planning here");
   app.add_option("--key-file", key_file, "the server's pre-shared key (with --server)");
   app.add_flag("--no-library", no_library,
                "with --server: cold starts (default: warm starts from the server's library)");
   app.add_option("--deadline-ms", deadline_ms,
-                 "with --server: planning deadline per jump (default 10000, the server caps it)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+                 "with --server: planning deadline per jump (the server caps it)")
+      ->transform(dlc::cli::unsigned_in(1, 3600000));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   const bool remote = !server.empty();
   dlc::client::ClientOptions options;
   if (remote) {
-    if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
-      std::cerr << "dlc_demo: --server must be HOST:PORT, got '" << server << "'\n";
-      return 2;
-    }
-    if (key_file.empty()) {
-      std::cerr << "dlc_demo: --server needs --key-file (the server's key)\n";
-      return 2;
-    }
+    if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
+      return dlc::cli::bad_input("dlc_demo", "--server must be HOST:PORT, got '" + server + "'");
+    if (key_file.empty())
+      return dlc::cli::bad_input("dlc_demo", "--server needs --key-file (the server's key)");
     options.timeout = std::chrono::milliseconds(deadline_ms + 5000);
   }
+  if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir + "/plans");
+      !err.empty())
+    return dlc::cli::bad_input("dlc_demo", err);
   try {
     const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -160,7 +156,6 @@ int main(int argc, char** argv) {
     } else {
       pool = std::make_unique<dlc::optim::ThreadPool>(threads);
     }
-    std::filesystem::create_directories(out_dir + "/plans");
     std::printf(
         "| motion | target | feasible | solve ms | round trip ms | landed | landing error m | "
         "peak torque N·m | simulator verdict |\n|---|---|---|---|---|---|---|---|---|\n");
