@@ -4,7 +4,6 @@
 //                   [--delay-ms D] [--jitter-ms J] [--corrupt P] [--seed S]
 // Runs until SIGINT/SIGTERM, then prints its counters. Exit 0, or 2 for bad flags, 1 when it
 // cannot bind or resolve.
-#include <CLI/CLI.hpp>
 #include <boost/asio.hpp>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <memory>
 #include <thread>
 
+#include "dlc_cli/options.hpp"
 #include "dlc_fault/fault_proxy.hpp"
 #include "dlc_protocol/host_port.hpp"
 
@@ -31,33 +31,39 @@ void print_counts(const dlc::fault::ProxyCounts& c) {
 
 int main(int argc, char** argv) {
   CLI::App app{"UDP fault proxy: loss, duplication, reordering, delay and corruption, seeded"};
+  dlc::cli::setup(app, "dlc_fault_proxy");
   dlc::fault::ProxyOptions options;
   dlc::fault::FaultSettings faults;
   std::string server;
   unsigned stats_interval_s = 0;
   app.add_option("--listen", options.listen_port, "UDP port to listen on (0 = any free port)")
-      ->required();
+      ->required()
+      ->transform(dlc::cli::unsigned_in(0, 65535));
   app.add_option("--bind", options.listen_address, "address to listen on (default 127.0.0.1)");
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
-  app.add_option("--loss", faults.loss, "probability that a datagram is dropped");
-  app.add_option("--duplicate", faults.duplicate, "probability that a datagram is sent twice");
+  app.add_option("--loss", faults.loss, "probability that a datagram is dropped")
+      ->transform(dlc::cli::real_in(0, 1));
+  app.add_option("--duplicate", faults.duplicate, "probability that a datagram is sent twice")
+      ->transform(dlc::cli::real_in(0, 1));
   app.add_option("--reorder", faults.reorder,
                  "probability that a datagram is held back --reorder-ms, so later ones overtake "
-                 "it");
-  app.add_option("--reorder-ms", faults.reorder_ms, "hold-back of a reordered datagram (ms)");
-  app.add_option("--delay-ms", faults.delay_ms, "delay of every datagram (ms)");
-  app.add_option("--jitter-ms", faults.jitter_ms, "extra uniform delay in [0, J] ms");
+                 "it")
+      ->transform(dlc::cli::real_in(0, 1));
+  app.add_option("--reorder-ms", faults.reorder_ms, "hold-back of a reordered datagram (ms)")
+      ->transform(dlc::cli::real_in(0, 60000));
+  app.add_option("--delay-ms", faults.delay_ms, "delay of every datagram (ms)")
+      ->transform(dlc::cli::real_in(0, 60000));
+  app.add_option("--jitter-ms", faults.jitter_ms, "extra uniform delay in [0, J] ms")
+      ->transform(dlc::cli::real_in(0, 60000));
   app.add_option("--corrupt", faults.corrupt,
-                 "probability that one bit at a random position is flipped");
-  app.add_option("--seed", options.seed, "seed of the decision stream (default 1)");
+                 "probability that one bit at a random position is flipped")
+      ->transform(dlc::cli::real_in(0, 1));
+  app.add_option("--seed", options.seed, "seed of the decision stream")
+      ->transform(dlc::cli::seed());
   app.add_option("--stats-interval", stats_interval_s,
-                 "print the counters every S seconds (0 = only at exit)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+                 "print the counters every S seconds (0 = only at exit)")
+      ->transform(dlc::cli::unsigned_in(0, 86400));
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (!dlc::protocol::parse_host_port(server, &options.server_host, &options.server_port)) {
     std::cerr << "dlc_fault_proxy: --server must be HOST:PORT, got '" << server << "'\n";
     return 2;

@@ -6,7 +6,6 @@
 // The key is used only to make the "captured" authentic datagrams an eavesdropper would see, and
 // to read the server's status between attacks. Exit 0 when no attack got a single byte back and
 // the server still serves, 6 when one did, 1 on setup errors.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,8 @@
 #include <map>
 #include <thread>
 
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/host_port.hpp"
@@ -56,26 +57,26 @@ struct Row {
 
 int main(int argc, char** argv) {
   CLI::App app{"Security probe: unauthenticated datagrams against dlc_server"};
+  dlc::cli::setup(app, "dlc_security_probe",
+                  "6 an unauthenticated sender got bytes back, or the server stopped serving");
   std::string server, key_file, out_dir = "out/security_probe";
   std::size_t garbage = 20000;
   std::uint64_t seed = 1;
   app.add_option("--server", server, "HOST:PORT of dlc_server")->required();
   app.add_option("--key-file", key_file,
                  "a robot key the server holds (default: the client's default path)");
-  app.add_option("--garbage", garbage, "random datagrams of the flood (default 20000)");
-  app.add_option("--seed", seed, "seed of the attack datagrams");
-  app.add_option("--out", out_dir, "output directory");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+  app.add_option("--garbage", garbage, "random datagrams of the flood")
+      ->transform(dlc::cli::unsigned_in(0, 10000000));
+  app.add_option("--seed", seed, "seed of the attack datagrams")->transform(dlc::cli::seed());
+  app.add_option("--out", out_dir, "output directory, created when missing (its file is replaced)");
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   dlc::client::ClientOptions options;
-  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port)) {
-    std::cerr << "dlc_security_probe: --server must be HOST:PORT, got '" << server << "'\n";
-    return 2;
-  }
+  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
+    return dlc::cli::bad_input("dlc_security_probe",
+                               "--server must be HOST:PORT, got '" + server + "'");
+  // Made and tried before the probe, whose results must not meet a path error.
+  if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
+    return dlc::cli::bad_input("dlc_security_probe", err);
   options.timeout = std::chrono::milliseconds(3000);
   try {
     options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
@@ -209,9 +210,14 @@ int main(int argc, char** argv) {
                 (long long)total_server_sent,
                 served.complete ? "answered" : ("NOT answered (" + served.error + ")").c_str());
   table += buf;
-  std::filesystem::create_directories(out_dir);
-  std::ofstream(out_dir + "/security_probe.md") << table;
-  std::printf("%s\nresults in %s/security_probe.md\n", table.c_str(), out_dir.c_str());
+  std::printf("%s\n", table.c_str());
+  try {
+    dlc::cli::write_text_atomically(out_dir + "/security_probe.md", table);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_security_probe: " << e.what() << "\n";
+    return dlc::cli::kExitFailure;
+  }
+  std::printf("results in %s/security_probe.md\n", out_dir.c_str());
   if (leaked || !served.complete) {
     std::fprintf(
         stderr, "dlc_security_probe: %s\n",
