@@ -35,5 +35,5 @@ if(NOT DLC_FUZZ)
   # The seed-corpus generator: dlc_fuzz_seeds fuzz/corpus
   add_executable(dlc_fuzz_seeds make_seed_corpus.cpp)
   target_include_directories(dlc_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dlc_fuzz_seeds PRIVATE dlc_server_core)
+  target_link_libraries(dlc_fuzz_seeds PRIVATE dlc_server_core dlc_cli)
 endif()

@@ -16,6 +16,8 @@
 #include "dlc.pb.h"
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/framing.hpp"
@@ -341,13 +343,16 @@ void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 || argv[1][0] == '-') {  // -h, --help: not a directory to write into
-    std::cerr << "usage: dlc_fuzz_seeds OUT_DIR   (the committed corpus: dlc_fuzz_seeds "
-                 "fuzz/corpus)\n";
-    return 2;
-  }
+  CLI::App app{"Write the seed corpus of the fuzz targets, OUT_DIR/<target>/<name>"};
+  dlc::cli::setup(app, "dlc_fuzz_seeds");
+  std::string out_dir;
+  app.add_option("OUT_DIR", out_dir, "where to write (the committed corpus: fuzz/corpus)")
+      ->required();
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (const std::string err = dlc::cli::prepare_output_dir("OUT_DIR", out_dir); !err.empty())
+    return dlc::cli::bad_input("dlc_fuzz_seeds", err);
   try {
-    const fs::path out = argv[1];
+    const fs::path out = out_dir;
     const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
     datagram_seeds(out / "datagram");
     reassembler_seeds(out / "reassembler");

@@ -1,28 +1,32 @@
 // dlc_cspace: generates the C-space tables (one per contact mode) for a robot model.
 //   dlc_cspace [--robot FILE] [--out DIR]
-#include <CLI/CLI.hpp>
+// Exit codes: 0 done, 1 failure, 2 bad input.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "dlc/cspace.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Generate the configuration-space tables of every contact mode"};
+  dlc::cli::setup(app, "dlc_cspace");
   std::string robot_path = dlc::default_robot_path();
   std::string out_dir;
   app.add_option("--robot", robot_path, "robot model YAML");
-  app.add_option("--out", out_dir, "output directory (default: library_data/cspace/<robot>)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  app.add_option(
+      "--out", out_dir,
+      "output directory (default: library_data/cspace/<robot>); its tables are replaced");
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!std::filesystem::is_regular_file(robot_path))
+    return dlc::cli::bad_input("dlc_cspace", "--robot " + robot_path + ": no such file");
   try {
     const dlc::RobotModel model = dlc::load_robot_model(robot_path);
     if (out_dir.empty()) out_dir = dlc::CSpaceSet::default_dir(model);
-    std::filesystem::create_directories(out_dir);
+    if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
+      return dlc::cli::bad_input("dlc_cspace", err);
     for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal, dlc::PlaneKind::yaw})
       for (auto mode : {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair,
                         dlc::ContactMode::front_pair}) {

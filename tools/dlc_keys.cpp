@@ -4,10 +4,10 @@
 //   dlc_keys revoke ROBOT --key-dir DIR  removes DIR/ROBOT.key (the server refuses the robot
 //                                        from its next start)
 // Exit codes: 0 done, 2 bad usage or robot name, 1 a key file or directory problem.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 
+#include "dlc_cli/options.hpp"
 #include "dlc_protocol/key_dir.hpp"
 #include "dlc_protocol/robot_key.hpp"
 
@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       "Manage the per-robot keys of dlc_server: one file DIR/ROBOT.key per robot, loaded by "
       "dlc_server --key-dir DIR; copy a robot's file to it (scp -p) and give it to dlc_client "
       "--key-file"};
+  dlc::cli::setup(app, "dlc_keys");
   app.require_subcommand(1);
   std::string dir, robot;
   auto* add = app.add_subcommand("add", "create DIR/ROBOT.key with a new random key");
@@ -26,18 +27,10 @@ int main(int argc, char** argv) {
   for (auto* cmd : {add, list, revoke})
     cmd->add_option("--key-dir", dir, "the key directory (created 0700 by add when missing)")
         ->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  if (!list->parsed()) {
-    if (const std::string err = dlc::protocol::check_robot_name(robot); !err.empty()) {
-      std::cerr << "dlc_keys: " << err << "\n";
-      return 2;
-    }
-  }
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (!list->parsed())
+    if (const std::string err = dlc::protocol::check_robot_name(robot); !err.empty())
+      return dlc::cli::bad_input("dlc_keys", err);
   try {
     if (add->parsed()) {
       const dlc::protocol::Key key = dlc::protocol::add_robot_key(dir, robot);

@@ -3,7 +3,6 @@
 //   dlc_model mjcf  [--robot FILE] [--out FILE] write the simulator's MJCF (default: stdout)
 //   dlc_model  check [--robot FILE] [--mjcf FILE] exit 1 when the shipped MJCF is not the generated
 // Exit codes: 0 ok, 1 the MJCF differs or cannot be written, 2 bad input.
-#include <CLI/CLI.hpp>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +13,8 @@
 #include "dlc/kinematics.hpp"
 #include "dlc/robot_mjcf.hpp"
 #include "dlc/whole_body.hpp"
+#include "dlc_cli/options.hpp"
+#include "dlc_cli/output_paths.hpp"
 
 namespace {
 
@@ -25,9 +26,10 @@ std::string default_mjcf_path(const dlc::RobotModel& m) {
 
 int main(int argc, char** argv) {
   CLI::App app{"The robot description (library_data/robots) and the MJCF generated from it"};
+  dlc::cli::setup(app, "dlc_model", "1 also: the MJCF differs (check)");
   app.require_subcommand(1);
   std::string robot_path = dlc::default_robot_path();
-  app.add_option("--robot", robot_path, "robot description YAML")->capture_default_str();
+  app.add_option("--robot", robot_path, "robot description YAML");
   app.add_subcommand("info", "print masses, CoM, composite inertia and hash");
   CLI::App* mjcf = app.add_subcommand("mjcf", "write the MuJoCo model generated from the robot");
   std::string out;
@@ -35,11 +37,13 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "compare a MJCF file with the generated one");
   std::string mjcf_path;
   check->add_option("--mjcf", mjcf_path, "MJCF file (default: library_data/sim/<robot>.xml)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  // The documented regeneration writes over the shipped MJCF, so --out replaces a file (through a
+  // temporary file and a rename); its directory is checked before the model is loaded.
+  if (!out.empty())
+    if (const std::string err = dlc::cli::check_output_file("--out", out, /*overwrite=*/true);
+        !err.empty())
+      return dlc::cli::bad_input("dlc_model", err);
   dlc::RobotModel model;
   try {
     model = dlc::load_robot_model(robot_path);

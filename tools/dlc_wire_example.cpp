@@ -3,11 +3,11 @@
 // timestamp, every step a client author has to reproduce, in hex. A test compares the README's
 // block with this program's output, so the example cannot drift from the code.
 //   dlc_wire_example          prints the Markdown block
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
 #include "dlc.pb.h"
+#include "dlc_cli/options.hpp"
 #include "dlc_protocol/framing.hpp"
 #include "dlc_protocol/robot_key.hpp"
 
@@ -41,12 +41,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Print the worked byte example of one dlc.v2 PlanRequest datagram (proto/README.md): fixed "
       "key, session, sequence and timestamp, so the bytes are always the same"};
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+  dlc::cli::setup(app, "dlc_wire_example");
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   dlc::protocol::Key key;
   for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(i + 1);
   const dlc::protocol::RobotKey robot(key, "example");
