@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project builds with, only those that are missing.
 # Used by ./dlc and by the Dockerfiles, so a machine and an image get the same set.
+#   scripts/install_deps.sh           installs what is missing
+#   scripts/install_deps.sh --check   lists what is missing, installs nothing (exit 1 if any)
 set -euo pipefail
+check_only=0
+case "${1:-}" in
+  "") ;;
+  --check) check_only=1 ;;
+  *) echo "usage: scripts/install_deps.sh [--check]" >&2; exit 2 ;;
+esac
 packages=(
   build-essential cmake ca-certificates pkg-config
   # server and robot client: protobuf schema, libsodium tags, Asio (header-only Boost)
@@ -19,6 +27,10 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
+fi
+if [ "$check_only" = 1 ]; then
+  echo "missing: ${missing[*]}"
+  exit 1
 fi
 echo "installing: ${missing[*]}"
 sudo_cmd=()

@@ -3,16 +3,18 @@ file(GLOB DLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 add_executable(dlc_tests ${DLC_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_protocol.cpp)
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
                                         dlc_server_core dlc_client_core
-                                        dlc_fault_campaign_core dlc_security_attacks
+                                        dlc_fault_campaign_core dlc_security_attacks dlc_cli
                                         Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                             DLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The loopback tests run the server and client binaries.
+# The loopback and command-line tests run the programs.
 add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program dlc_keys
-                 dlc_wire_example)
+                 dlc_wire_example dlc_plan dlc_bench dlc_library dlc_demo dlc_cspace dlc_model
+                 dlc_transport_bench dlc_fault_campaign dlc_security_probe dlc_fuzz_seeds)
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)
+  add_dependencies(dlc_tests dlc_sim)
   target_link_libraries(dlc_tests PRIVATE dlc_sim_core)
   target_compile_definitions(dlc_tests PRIVATE DLC_HAVE_SIM=1)
 endif()
@@ -23,3 +25,10 @@ add_test(NAME library_sigkill
                  --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/library_sigkill)
 set_tests_properties(library_sigkill PROPERTIES PROCESSORS 2 TIMEOUT 600)
+# The Dockerfiles, checked without a Docker engine: syntax, exec-form CMD, RUN steps and their
+# scripts linted, COPY sources against .dockerignore, multi-stage images whose final stage has the
+# runtime package of every library its programs need (scripts/check_dockerfiles.py).
+add_test(NAME dockerfiles
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_dockerfiles.py
+                 --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(dockerfiles PROPERTIES TIMEOUT 120)
