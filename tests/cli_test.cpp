@@ -67,12 +67,19 @@ TEST_CASE("dlc_plan rejects invalid input with exit code 2 and a message", "[cli
     // Nothing is planned, so no plan file appears.
     CHECK_FALSE(std::filesystem::exists(out));
   }
-  // Missing data: an internal error, not "invalid input".
-  const dlc_test::ToolRun r = dlc_test::run_tool(
+  // A --data-dir that is no directory is a bad option; one without the data files an internal
+  // error, not "invalid input".
+  dlc_test::ToolRun r = dlc_test::run_tool(
       dir, "dlc_plan", "--motion front_jump --data-dir " + dir.file("no_such_dir"));
   INFO("stderr: " << r.err);
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Contains("no_such_dir"));
+  std::filesystem::create_directories(dir.file("empty_data"));
+  r = dlc_test::run_tool(dir, "dlc_plan",
+                         "--motion front_jump --data-dir " + dir.file("empty_data"));
+  INFO("stderr: " << r.err);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Contains("empty_data"));
 }
 
 TEST_CASE("dlc_plan plans the default front jump, exit 0, and writes the plan file", "[cli]") {

@@ -78,15 +78,17 @@ TEST_CASE("key file: refused unless private, of the right length and not a place
   CHECK_THROWS_WITH(read_key_file(dir.file("link.key")), Catch::Contains("chmod 600"));
 }
 
-TEST_CASE("key file: dlc_server creates a missing key 0600 in a 0700 directory",
+TEST_CASE("key file: dlc_server --create-key creates a missing key 0600 in a 0700 directory",
           "[security][key][cli]") {
   dlc_test::TempDir dir("key_create");
   const std::string key = dir.file("config/dlc/psk.key");
   // The server creates the key before it loads anything; it is stopped once the key is there.
+  // Without --create-key a key file in a missing directory is refused (cli_bad_input_test.cpp).
   const std::string err = dir.file("server.err");
   const std::string cmd = std::string("'") + DLC_BIN_DIR + "/dlc_server' --port 0 --no-library " +
-                          "--key-file '" + key + "' 2>'" + err + "' </dev/null & pid=$!; " +
-                          "for i in $(seq 100); do [ -e '" + key + "' ] && break; sleep 0.05; " +
+                          "--create-key --key-file '" + key + "' 2>'" + err + "' </dev/null & " +
+                          "pid=$!; " + "for i in $(seq 100); do [ -e '" + key +
+                          "' ] && break; sleep 0.05; " +
                           "done; sleep 0.1; kill -TERM $pid; { wait $pid; } 2>/dev/null";
   REQUIRE(std::system(cmd.c_str()) != -1);
   INFO(dlc_test::read_text(err));

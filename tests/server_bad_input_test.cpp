@@ -396,10 +396,11 @@ TEST_CASE("bad input: dlc_plan refuses non-finite numbers and absurd deadlines, 
       {"--motion front_jump --pitch inf", "finite"},
       {"--motion vertical_jump --apex -inf", "finite"},
       {"--motion front_jump --heading nan", "finite"},
-      {"--motion front_jump --deadline-ms 0", "--deadline-ms must be a positive number"},
-      {"--motion front_jump --deadline-ms -5", "--deadline-ms must be a positive number"},
-      {"--motion front_jump --deadline-ms nan", "--deadline-ms must be a positive number"},
-      {"--motion front_jump --deadline-ms 1e12", "--deadline-ms must be a positive number"},
+      {"--motion front_jump --deadline-ms 0", "--deadline-ms: expected a number in (0, 3600000]"},
+      {"--motion front_jump --deadline-ms -5", "--deadline-ms: expected a number in (0, 3600000]"},
+      {"--motion front_jump --deadline-ms nan", "--deadline-ms: expected a number in (0, 3600000]"},
+      {"--motion front_jump --deadline-ms 1e12",
+       "--deadline-ms: expected a number in (0, 3600000]"},
   };
   const std::string out = dir.file("plan.json");
   for (const auto& [args, mention] : cases) {

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     if (!r || *r < kMinRatePerSecond || *r > kMaxRatePerSecond)
       return dlc::cli::bad_input("dlc_replay",
                                  "--rate: expected recorded, max or a number of requests per "
-                                 "second in [0.001, 1e+06], got '" +
+                                 "second in [0.001, 1000000], got '" +
                                      rate + "'");
     per_second = *r;
   }

@@ -21,7 +21,7 @@ std::optional<T> parse_integer(const std::string& text) {
 
 std::string format_real(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
+  std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
 
