@@ -26,7 +26,7 @@ run() {
       local plan="$work/$label/${motion}_$k.json"
       mkdir -p "$work/$label"
       DLC_DATA_DIR="$data" "$bin/dlc_plan" --motion "$motion" --random-target "$k" --seed "$k" \
-        --out "$plan" >/dev/null 2>&1 || true
+        --force --out "$plan" >/dev/null 2>&1 || true
       if [ ! -s "$plan" ]; then
         printf '%s\t%s\tno-plan\tnan\n' "$motion" "$k" >>"$tsv"
         continue

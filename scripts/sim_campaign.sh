@@ -20,7 +20,7 @@ for motion in $motions; do
   for i in $(seq "$first" $((first + n - 1))); do
     plan="$out/${motion}_$i.json"
     target="$(build/bin/dlc_plan --motion "$motion" --random-target "$i" --seed "$i" \
-      ${extra[@]+"${extra[@]}"} --out "$plan" | grep '^target' | sed 's/^target *//' || true)"
+      ${extra[@]+"${extra[@]}"} --force --out "$plan" | grep '^target' | sed 's/^target *//' || true)"
     result="$(build/bin/dlc_sim run "$plan" --frames 0 ${SIM_FLAGS:-} --out "$out/${motion}_$i" || true)"
     verdict="$(grep '^landed' <<<"$result" | sed 's/^landed *//')"
     err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"

@@ -35,7 +35,7 @@ for motion in $motions; do
         printf "%.4f %.4f %.4f %.4f\n", psi, d * cos(psi), d * sin(psi), zz }')
     plan="$out/${motion}_$i.json"
     log="$(build/bin/dlc_plan --motion "$motion" --x "$x" --y "$y" --z "$z" --seed "$i" \
-      --beyond-range --out "$plan" 2>&1 || true)"
+      --beyond-range --force --out "$plan" 2>&1 || true)"
     feasible="$(grep '^feasible' <<<"$log" | awk '{print $2}')"
     [[ "$feasible" == yes ]] && planned=$((planned + 1))
     if [[ -f "$plan" ]]; then
