@@ -174,7 +174,7 @@ TEST_CASE("cli: bad options are refused with exit 2 and one line naming the opti
       {"dlc_plan", "--motion front_jump --seed -1", {"--seed", "wrap"}},
       {"dlc_plan", "--motion front_jump --population 32abc", {"--population", "[4, 100000]"}},
       {"dlc_plan", "--motion front_jump --x 0x10", {"--x", "finite"}},
-      {"dlc_plan", "--motion front_jump --max-generations 0", {"--max-generations"}},
+      {"dlc_plan", "--motion front_jump --max-generations 2000000", {"--max-generations"}},
       {"dlc_plan", "--motion front_jump --data-dir /nonexistent", {"--data-dir", "not a dir"}},
       {"dlc_server", "--queue 0", {"--queue", "[1, 100000]"}},
       {"dlc_server", "--threads 100000", {"--threads", "[1, 256]"}},

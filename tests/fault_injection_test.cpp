@@ -139,7 +139,7 @@ TEST_CASE("fault proxy: refuses settings that are not probabilities", "[fault]")
   const auto run =
       dlc_test::run_tool(dir, "dlc_fault_proxy", "--listen 0 --server 127.0.0.1:9 --corrupt 2");
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("corrupt = 2 is not a probability"));
+  CHECK_THAT(run.err, Catch::Contains("--corrupt: expected a number in [0, 1], got '2'"));
 }
 
 TEST_CASE("plan identity: equal plans, timings aside, any changed sample differs", "[fault]") {

@@ -232,10 +232,15 @@ TEST_CASE("dlc_library: resumed, sharded and merged, and full builds give the sa
   const dlc::PremotionLibrary joined = dlc::PremotionLibrary::load(merged, hash);
   check_same_entries(a, joined);
   CHECK(joined.header().complete);
-  // Merging a library with itself keeps one entry per id.
+  // Merging a library with itself keeps one entry per id. OUT holds a library now: it is
+  // replaced only with --force.
+  const auto again =
+      dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + full + " " + s1);
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.err, Contains("already holds a library"));
   REQUIRE(
-      dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + full + " " + s1).exit_code ==
-      0);
+      dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + full + " " + s1 + " --force")
+          .exit_code == 0);
   CHECK(dlc::PremotionLibrary::load(merged, hash).size() == 4);
 
   // check re-verifies every entry; info summarises.
@@ -255,7 +260,8 @@ TEST_CASE("dlc_library: resumed, sharded and merged, and full builds give the sa
   dlc::PremotionLibrary foreign = dlc::PremotionLibrary::load(s2, hash);
   foreign.header().robot_model_hash = "0123456789abcdef";
   foreign.save(s2);
-  const auto bad = dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + s1 + " " + s2);
+  const auto bad =
+      dlc_test::run_tool(dir, "dlc_library", "merge " + merged + " " + s1 + " " + s2 + " --force");
   CHECK(bad.exit_code == 1);
   CHECK_THAT(bad.err, Contains("0123456789abcdef"));
 }
@@ -379,8 +385,10 @@ TEST_CASE("dlc_plan: --library warm-starts, --no-library does not, a bad library
   r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --library " + dir.file("lib"));
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Contains(dir.file("lib/index.yaml")));
+  // A --library that is no directory is a bad option.
   r = dlc_test::run_tool(dir, "dlc_plan", "--motion front_jump --library " + dir.file("none"));
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("--library " + dir.file("none") + " is not a directory"));
 }
 
 TEST_CASE("dlc_library build: SIGINT leaves a valid library with the finished entries",

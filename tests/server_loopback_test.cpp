@@ -554,7 +554,7 @@ TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server stil
   // NaN is refused by the client itself (and by the server: see the loopback test above).
   run = dlc_test::run_tool(dir, "dlc_client", base + "--motion front_jump --x nan");
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("not a finite number"));
+  CHECK_THAT(run.err, Catch::Contains("--x: expected a finite number, got 'nan'"));
   const std::uint64_t bad = s.server.metrics().bad_requests;
   CHECK(bad == 2);
   // Still serving.

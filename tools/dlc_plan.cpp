@@ -82,8 +82,9 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::unsigned_in(0, kMaxThreads));
   app.add_option("--population", params.population, "DE population size NP")
       ->transform(dlc::cli::unsigned_in(4, kMaxPopulation));
-  app.add_option("--max-generations", params.de.max_generations, "DE generation budget")
-      ->transform(dlc::cli::unsigned_in(1, kMaxGenerations));
+  app.add_option("--max-generations", params.de.max_generations,
+                 "DE generation budget (0: the initial population only)")
+      ->transform(dlc::cli::unsigned_in(0, kMaxGenerations));
   app.add_option("--restart-generations", params.restart_generations,
                  "redraw the population (keeping the best) after this many generations without a "
                  "feasible plan (0: never)")
