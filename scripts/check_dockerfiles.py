@@ -230,6 +230,8 @@ def main():
                         if not re.match(r"lib(mujoco|png16|EGL)\.", l)]
             else:
                 libs = needed_libraries(binary)
+            # A sanitizer build (scripts/sanitize.sh) links its runtime, which no image build has.
+            libs = [l for l in libs if not re.match(r"lib(asan|ubsan|lsan|tsan)\.", l)]
             for lib in libs:
                 pkg = package_of(lib, binary)
                 if not check(pkg is not None, f"{name}: {prog} needs {lib}, a Debian package's"):

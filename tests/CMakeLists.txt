@@ -10,7 +10,11 @@ target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT
 # The loopback and command-line tests run the programs.
 add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program dlc_keys
                  dlc_wire_example dlc_plan dlc_bench dlc_library dlc_demo dlc_cspace dlc_model
-                 dlc_transport_bench dlc_fault_campaign dlc_security_probe dlc_fuzz_seeds)
+                 dlc_transport_bench dlc_fault_campaign dlc_security_probe)
+if(NOT DLC_FUZZ)  # fuzz/ builds the seed generator only then
+  add_dependencies(dlc_tests dlc_fuzz_seeds)
+  target_compile_definitions(dlc_tests PRIVATE DLC_HAVE_FUZZ_SEEDS=1)
+endif()
 include(Catch)
 catch_discover_tests(dlc_tests)
 if(TARGET dlc_sim_core)

@@ -27,7 +27,10 @@ const std::vector<std::string>& all_programs() {
       "dlc_plan",        "dlc_server",         "dlc_client",         "dlc_replay",
       "dlc_bench",       "dlc_library",        "dlc_demo",           "dlc_cspace",
       "dlc_keys",        "dlc_model",          "dlc_wire_example",   "dlc_transport_bench",
-      "dlc_fault_proxy", "dlc_fault_campaign", "dlc_security_probe", "dlc_fuzz_seeds",
+      "dlc_fault_proxy", "dlc_fault_campaign", "dlc_security_probe",
+#ifdef DLC_HAVE_FUZZ_SEEDS
+      "dlc_fuzz_seeds",
+#endif
 #ifdef DLC_HAVE_SIM
       "dlc_sim",
 #endif
