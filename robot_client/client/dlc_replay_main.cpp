@@ -185,6 +185,13 @@ int main(int argc, char** argv) {
       offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }
 
+  try {
+    dlc::client::ClientOptions o = options;
+    o.key = keys[0];
+    dlc::client::PlanClient probe(o);  // resolves --server before the first request
+  } catch (const std::exception& e) {
+    return dlc::cli::bad_input("dlc_replay", e.what());
+  }
   const std::string load_before = dlc::client::load_average();
   std::vector<Row> rows(total);
   std::atomic<std::size_t> next{0};

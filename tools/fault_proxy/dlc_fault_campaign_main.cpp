@@ -88,6 +88,11 @@ int main(int argc, char** argv) {
   }
   if (set.empty()) return dlc::cli::bad_input("dlc_fault_campaign", "--motions names no motion");
 
+  try {
+    dlc::client::PlanClient probe(options.client);  // resolves --server before any work
+  } catch (const std::exception& e) {
+    return dlc::cli::bad_input("dlc_fault_campaign", e.what());
+  }
   std::vector<dlc::v1::PlanResponse> references;
   try {
     references = dlc::fault::fetch_references(options.client, set);

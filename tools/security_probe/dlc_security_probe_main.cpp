@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "dlc_cli/options.hpp"
@@ -85,7 +86,13 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_security_probe: " << e.what() << "\n";
     return 1;
   }
-  dlc::client::PlanClient observer(options);
+  std::unique_ptr<dlc::client::PlanClient> observer_client;
+  try {
+    observer_client = std::make_unique<dlc::client::PlanClient>(options);
+  } catch (const std::exception& e) {  // the --server address does not resolve
+    return dlc::cli::bad_input("dlc_security_probe", e.what());
+  }
+  dlc::client::PlanClient& observer = *observer_client;
   auto status = [&]() {
     const auto st = observer.status();
     if (!st.complete) throw std::runtime_error("status request failed: " + st.error);
