@@ -78,21 +78,31 @@ TEST_CASE("key file: refused unless private, of the right length and not a place
   CHECK_THROWS_WITH(read_key_file(dir.file("link.key")), Catch::Contains("chmod 600"));
 }
 
+namespace {
+
+// Starts dlc_server with args, stops it once key exists (it creates the key before it loads
+// anything) and returns its stderr.
+std::string start_until_key_exists(const dlc_test::TempDir& dir, const std::string& args,
+                                   const std::string& key) {
+  const std::string err = dir.file("server.err");
+  const std::string cmd = std::string("'") + DLC_BIN_DIR + "/dlc_server' --port 0 --no-library " +
+                          args + " 2>'" + err + "' </dev/null & pid=$!; for i in $(seq 100); do " +
+                          "[ -e '" + key + "' ] && break; sleep 0.05; done; sleep 0.1; " +
+                          "kill -TERM $pid; { wait $pid; } 2>/dev/null";
+  REQUIRE(std::system(cmd.c_str()) != -1);
+  return dlc_test::read_text(err);
+}
+
+}  // namespace
+
 TEST_CASE("key file: dlc_server --create-key creates a missing key 0600 in a 0700 directory",
           "[security][key][cli]") {
   dlc_test::TempDir dir("key_create");
-  const std::string key = dir.file("config/dlc/psk.key");
-  // The server creates the key before it loads anything; it is stopped once the key is there.
   // Without --create-key a key file in a missing directory is refused (cli_bad_input_test.cpp).
-  const std::string err = dir.file("server.err");
-  const std::string cmd = std::string("'") + DLC_BIN_DIR + "/dlc_server' --port 0 --no-library " +
-                          "--create-key --key-file '" + key + "' 2>'" + err + "' </dev/null & " +
-                          "pid=$!; " + "for i in $(seq 100); do [ -e '" + key +
-                          "' ] && break; sleep 0.05; " +
-                          "done; sleep 0.1; kill -TERM $pid; { wait $pid; } 2>/dev/null";
-  REQUIRE(std::system(cmd.c_str()) != -1);
-  INFO(dlc_test::read_text(err));
-  CHECK_THAT(dlc_test::read_text(err), Catch::Contains("created new key file " + key));
+  const std::string key = dir.file("config/dlc/psk.key");
+  const std::string err = start_until_key_exists(dir, "--create-key --key-file '" + key + "'", key);
+  INFO(err);
+  CHECK_THAT(err, Catch::Contains("created new key file " + key));
   struct stat st {};
   REQUIRE(::stat(key.c_str(), &st) == 0);
   CHECK((st.st_mode & 07777) == 0600);
@@ -101,6 +111,17 @@ TEST_CASE("key file: dlc_server --create-key creates a missing key 0600 in a 070
   const auto created = read_key_file(key);  // a key the programs accept ...
   CHECK(created != dlc::protocol::Key{});
   CHECK(dlc_test::read_text(key).size() == 65);  // ... as 64 hex digits and a newline
+}
+
+TEST_CASE("key file: dlc_server creates a missing key in an existing directory on first start",
+          "[security][key][cli]") {
+  // The scripts' and the documentation's flow: a fresh key file in a directory made for it.
+  dlc_test::TempDir dir("key_first_start");
+  const std::string key = dir.file("psk.key");
+  const std::string err = start_until_key_exists(dir, "--key-file '" + key + "'", key);
+  INFO(err);
+  CHECK_THAT(err, Catch::Contains("created new key file " + key));
+  CHECK(read_key_file(key) != dlc::protocol::Key{});
 }
 
 TEST_CASE("key file: server, client and replay refuse the same files, exit 1",
