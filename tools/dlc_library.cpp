@@ -4,7 +4,7 @@
 //         [--resume] [--max-entries N]
 //   merge OUT IN1 IN2 ...
 //   check [DIR]        re-verifies every entry with the current robot model and planner
-//   check [DIR] --sim [--redo] [--threads N] [--keep-plans DIR]
+//   check [DIR] --sim [--redo] [--replan N] [--threads N] [--keep-plans DIR]
 //                      also runs every feasible entry's plan in the simulator and records
 //                      landed and landing error in the index (resumable: checked entries are
 //                      skipped unless --redo)
@@ -154,6 +154,25 @@ std::uint64_t entry_seed(std::uint64_t build_seed, const std::string& id, std::s
   return dlc::optim::Rng::derive_seed(per_entry, attempt);
 }
 
+// The library entry of a planner run (stats.attempts left at 1).
+dlc::LibraryEntry entry_of_plan(const std::string& id, const dlc::Plan& plan) {
+  dlc::LibraryEntry e;
+  e.id = id;
+  e.motion = plan.motion;
+  e.target = plan.target;
+  e.d_res = plan.d_res.to_array();
+  e.fitness = plan.fitness;
+  e.feasible = plan.feasible;
+  e.violated_group = plan.violated_group;
+  e.energy = plan.evaluation.energy;
+  e.stats.solve_ms = plan.stats.solve_ms;
+  e.stats.generations = plan.stats.generations;
+  e.stats.evaluations = plan.stats.evaluations;
+  e.stats.seed = plan.stats.seed;
+  e.stats.stop_reason = plan.stats.stop_reason;
+  return e;
+}
+
 // Solves one grid target: up to kAttempts seeded planner runs, the first feasible one kept (else
 // the lowest fitness). Serial planner (the build parallelises over entries).
 dlc::LibraryEntry solve_entry(const dlc::PlannerContext& ctx, const GridTarget& g,
@@ -164,21 +183,8 @@ dlc::LibraryEntry solve_entry(const dlc::PlannerContext& ctx, const GridTarget& 
     params.seed = entry_seed(build_seed, g.id, attempt);
     const dlc::Plan plan = dlc::plan_jump(ctx, g.motion, g.target, params, nullptr);
     if (attempt == 0 || (plan.feasible && !best.feasible) ||
-        (plan.feasible == best.feasible && plan.fitness < best.fitness)) {
-      best.id = g.id;
-      best.motion = g.motion;
-      best.target = g.target;
-      best.d_res = plan.d_res.to_array();
-      best.fitness = plan.fitness;
-      best.feasible = plan.feasible;
-      best.violated_group = plan.violated_group;
-      best.energy = plan.evaluation.energy;
-      best.stats.solve_ms = plan.stats.solve_ms;
-      best.stats.generations = plan.stats.generations;
-      best.stats.evaluations = plan.stats.evaluations;
-      best.stats.seed = plan.stats.seed;
-      best.stats.stop_reason = plan.stats.stop_reason;
-    }
+        (plan.feasible == best.feasible && plan.fitness < best.fitness))
+      best = entry_of_plan(g.id, plan);
     best.stats.attempts = attempt + 1;
     if (best.feasible) break;
   }
@@ -433,6 +439,7 @@ struct SimCheckOptions {
   bool redo = false;  // re-run entries that already carry a result
   unsigned threads = 0;
   std::string keep_plans;  // directory for the plan files run (empty: a temporary one, removed)
+  std::size_t replan = 0;  // planner seeds tried for an entry that does not land
 };
 
 struct CheckFailure {
@@ -484,14 +491,10 @@ std::optional<std::string> check_entry(const dlc::PlannerContext& ctx, const dlc
 }
 
 #ifdef DLC_HAVE_SIM
-// Plans the entry's D_res at its target (no search) and runs the plan in the simulator.
-dlc::LibrarySimCheck simulate_entry(const dlc::PlannerContext& ctx, const dlc::LibraryEntry& e,
-                                    const std::string& work_dir) {
-  dlc::JumpRequest request;
-  request.target = e.target;
-  const dlc::Plan plan =
-      dlc::plan_from_waypoints(ctx, e.motion, request, e.d_res, dlc::PlannerParameters{});
-  std::string name = e.id;
+// Runs a plan in the simulator (through a plan file in work_dir named after the entry).
+dlc::LibrarySimCheck simulate_plan(const dlc::PlannerContext& ctx, const dlc::Plan& plan,
+                                   const std::string& id, const std::string& work_dir) {
+  std::string name = id;
   std::replace(name.begin(), name.end(), '/', '_');
   const std::string path = work_dir + "/" + name + ".json";
   dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 1.0 / ctx.model.control_rate_hz));
@@ -499,7 +502,35 @@ dlc::LibrarySimCheck simulate_entry(const dlc::PlannerContext& ctx, const dlc::L
   return {r.landed, r.landing_error};
 }
 
-// Runs the feasible entries without a result (all with --redo) in the simulator, saving the
+// The entry's D_res planned at its target (no search) and run in the simulator. When it does not
+// land and replan > 0: up to replan further planner seeds (the build's attempt numbers after its
+// own, cold), and the first feasible plan that lands replaces the entry.
+dlc::LibraryEntry simulate_entry(const dlc::PlannerContext& ctx, const dlc::LibraryEntry& e,
+                                 std::uint64_t build_seed, std::size_t replan,
+                                 const std::string& work_dir) {
+  dlc::JumpRequest request;
+  request.target = e.target;
+  const dlc::Plan plan =
+      dlc::plan_from_waypoints(ctx, e.motion, request, e.d_res, dlc::PlannerParameters{});
+  dlc::LibraryEntry out = e;
+  out.sim = simulate_plan(ctx, plan, e.id, work_dir);
+  for (std::size_t k = 0; k < replan && !out.sim->landed && !g_stop_requested; ++k) {
+    dlc::PlannerParameters params;
+    const std::size_t attempt = std::max(e.stats.attempts, kAttempts) + k;
+    params.seed = entry_seed(build_seed, e.id, attempt);
+    const dlc::Plan candidate = dlc::plan_jump(ctx, e.motion, e.target, params, nullptr);
+    if (!candidate.feasible) continue;
+    const dlc::LibrarySimCheck sim = simulate_plan(ctx, candidate, e.id, work_dir);
+    if (!sim.landed) continue;
+    out = entry_of_plan(e.id, candidate);
+    out.stats.attempts = attempt + 1;
+    out.sim = sim;
+  }
+  return out;
+}
+
+// Runs the feasible entries without a result (all with --redo; with --replan also those that did
+// not land) in the simulator, saving the
 // index every kCheckpointSeconds. Returns the number of feasible entries that did not land, or
 // -1 when interrupted.
 long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::PremotionLibrary* lib,
@@ -509,7 +540,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
   std::size_t already = 0;
   for (const dlc::LibraryEntry& e : lib->entries()) {
     if (!e.feasible) continue;
-    if (options.redo || !e.sim)
+    if (options.redo || !e.sim || (options.replan > 0 && !e.sim->landed))
       pending.push_back(e);
     else
       ++already;
@@ -524,7 +555,8 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
               pending.size(), already);
   std::fflush(stdout);
   std::mutex mutex;
-  std::vector<std::pair<dlc::LibraryEntry, dlc::LibrarySimCheck>> results;
+  std::vector<dlc::LibraryEntry> results;
+  const std::uint64_t build_seed = lib->header().seeds.empty() ? 1 : lib->header().seeds.front();
   std::string first_error;
   std::atomic<std::size_t> next{0}, done{0};
   const unsigned threads =
@@ -532,10 +564,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
   const auto start = std::chrono::steady_clock::now();
   auto last_save = start, last_progress = start;
   auto save = [&] {  // under mutex
-    for (auto& [e, sim] : results) {
-      e.sim = sim;
-      lib->put(std::move(e));
-    }
+    for (dlc::LibraryEntry& e : results) lib->put(std::move(e));
     results.clear();
     lib->save(dir);
     last_save = std::chrono::steady_clock::now();
@@ -546,10 +575,10 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
       pool.emplace_back([&] {
         for (std::size_t i; !g_stop_requested && (i = next++) < pending.size();) {
           const dlc::LibraryEntry& entry = pending[i];
-          dlc::LibrarySimCheck sim;
+          dlc::LibraryEntry checked;
           std::string error;
           try {
-            sim = simulate_entry(ctx, entry, work);
+            checked = simulate_entry(ctx, entry, build_seed, options.replan, work);
           } catch (const std::exception& ex) {
             error = entry.id + ": " + ex.what();
           }
@@ -559,7 +588,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
             g_stop_requested = 1;
             continue;
           }
-          results.emplace_back(entry, sim);
+          results.push_back(std::move(checked));
           const std::size_t n = ++done;
           const auto now = std::chrono::steady_clock::now();
           if (std::chrono::duration<double>(now - last_progress).count() >= kProgressSeconds ||
@@ -812,6 +841,11 @@ int main(int argc, char** argv) {
                       "and landing error in the index");
   check_cmd->add_flag("--redo", sim_check_options.redo,
                       "--sim: run entries that already carry a result again");
+  check_cmd
+      ->add_option("--replan", sim_check_options.replan,
+                   "--sim: for an entry that does not land, try up to this many more planner "
+                   "seeds and keep the first feasible plan that lands")
+      ->transform(dlc::cli::unsigned_in(0, 100));
   check_cmd->add_option("--keep-plans", sim_check_options.keep_plans,
                         "--sim: keep the plan files run in this directory (dlc_sim run replays "
                         "one)");
