@@ -95,7 +95,7 @@ TEST_CASE("The shipped library loads and covers every motion of the catalogue", 
     CHECK(per_motion.count(m) == 1);
     CHECK(per_motion.at(m) == dlc::library_grid(ctx.catalogue.get(m), lib.header().step).size());
   }
-  std::size_t feasible = 0;
+  std::size_t feasible = 0, landed = 0;
   for (const dlc::LibraryEntry& e : lib.entries()) {
     INFO(e.id);
     REQUIRE(ctx.catalogue.contains(e.motion));
@@ -103,8 +103,13 @@ TEST_CASE("The shipped library loads and covers every motion of the catalogue", 
     CHECK(spec.validate(e.target).empty());
     CHECK(dlc::library_entry_id(spec, e.target) == e.id);
     feasible += e.feasible ? 1 : 0;
+    // Every feasible entry has been run in the simulator (dlc_library check --sim after a
+    // rebuild), so the warm start knows which ones land.
+    if (e.feasible) CHECK(e.sim.has_value());
+    if (e.feasible && e.sim) landed += e.sim->landed ? 1 : 0;
   }
   CHECK(feasible >= 0.98 * static_cast<double>(lib.size()));
+  CHECK(landed >= 0.98 * static_cast<double>(feasible));
 }
 
 TEST_CASE("The grid of a motion follows its catalogue range", "[library]") {
@@ -345,6 +350,11 @@ TEST_CASE("dlc_library check with --sim records the landing of every feasible en
   const auto again = dlc_test::run_tool(dir, "dlc_library", "check --sim " + lib_dir);
   CHECK_THAT(again.out, Contains("0 feasible entries to run in the simulator (" +
                                  std::to_string(feasible) + " checked before)"));
+  // Re-planning the entries that do not land keeps a library that reproduces.
+  const auto replanned =
+      dlc_test::run_tool(dir, "dlc_library", "check --sim --redo --replan 2 " + lib_dir);
+  CHECK((replanned.exit_code == 0 || replanned.exit_code == 1));
+  CHECK(dlc_test::run_tool(dir, "dlc_library", "check " + lib_dir).exit_code == 0);
 }
 
 TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations than cold",
