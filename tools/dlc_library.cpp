@@ -564,6 +564,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
   const auto start = std::chrono::steady_clock::now();
   auto last_save = start, last_progress = start;
   auto save = [&] {  // under mutex
+    if (results.empty()) return;  // nothing new: the index stays as it is, timestamp included
     for (dlc::LibraryEntry& e : results) lib->put(std::move(e));
     results.clear();
     lib->save(dir);
