@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "dlc_robot/rolling_contact.hpp"
 #include "joint_names.hpp"
 
 namespace dlc::robot {
@@ -193,7 +194,9 @@ bool JumpController::start(const SensorData& now) {
                         " is outside the plan's joint range [" + num(plan->joint_min[k]) + ", " +
                         num(plan->joint_max[k]) + "]");
     }
-    st.playing = std::move(plan);
+    st.playing = params_.rolling_feet && plan->has_stance_model()
+                     ? std::make_shared<const JointTrajectory>(with_rolling_feet(*plan))
+                     : std::move(plan);
     st.limit = effective_limit(params_.torque_limit, st.playing.get());
     st.t0 = now.time;
     st.yaw_offset = now.rpy[2] - st.playing->samples.front().rpy[2];

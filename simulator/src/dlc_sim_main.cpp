@@ -62,10 +62,16 @@ int main(int argc, char** argv) {
     run->add_option_function<double>(
            g.flag, [value = g.value](double v) { *value = v; }, g.what)
         ->transform(dlc::cli::real_in(0, g.max));
+  bool rolling_feet = false;
+  run->add_flag(
+      "--rolling-feet", rolling_feet,
+      "experimental: the stance legs' joints follow the feet's rolling so the trunk keeps "
+      "the plan's path (ControllerParameters::rolling_feet)");
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)")
       ->transform(dlc::cli::unsigned_in(0, 64));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  options.rolling_feet = rolling_feet;
   if (!std::filesystem::exists(plan_path))
     return dlc::cli::bad_input("dlc_sim", "no such plan file: " + plan_path);
   if (!options.scene.empty() && !std::filesystem::is_regular_file(options.scene))

@@ -208,6 +208,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   if (opt.com_kd >= 0) params.side_pair_feedback.kd_com = opt.com_kd;
   if (opt.stance_com_kd >= 0)
     params.four_feet_feedback.kd_com = params.end_pair_feedback.kd_com = opt.stance_com_kd;
+  params.rolling_feet = opt.rolling_feet;
   robot::JumpController controller(params);
   controller.publish(plan);
 

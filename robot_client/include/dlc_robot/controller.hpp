@@ -46,6 +46,12 @@ struct ControllerParameters {
   StanceFeedbackGains end_pair_feedback = end_pair_default_gains();
   // All four feet (the first phase of every jump, the whole push of some).
   StanceFeedbackGains four_feet_feedback = four_feet_default_gains();
+  // Play the plan with rolling stance feet (rolling_contact.hpp): the stance legs' joints follow
+  // the feet's rolling so the trunk keeps the plan's path. Needs the plan's body state and leg
+  // geometry with a foot radius; without them the plan's joints are played as they are. Off by
+  // default: on the simulator's tuning targets it made the landings that succeed more precise but
+  // lost others (every side-flip, and plans refused for corrected joint rates past the limit).
+  bool rolling_feet = false;
   // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};

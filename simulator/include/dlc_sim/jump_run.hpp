@@ -32,6 +32,7 @@ struct RunOptions {
   double attitude_kp = -1, attitude_kd = -1;  // one-pair attitude feedback; negative: default
   double com_kp = -1, com_kd = -1;            // side-pair CoM feedback (per unit mass)
   double stance_com_kd = -1;  // four-feet and end-pair CoM velocity feedback; negative: default
+  bool rolling_feet = false;  // the controller plays the plan with rolling stance feet
 };
 
 struct TrajectoryPoint {

@@ -1,0 +1,106 @@
+#include "dlc_robot/rolling_contact.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "rotation_math.hpp"
+
+namespace dlc::robot {
+
+using namespace rotation_math;
+
+namespace {
+
+constexpr double kFade = 0.1;  // s
+
+// x with J x = b (Cramer's rule); false when J is singular.
+bool solve3(const Mat3& J, const Vec3& b, Vec3* x) {
+  const Vec3 c0{J[0][0], J[1][0], J[2][0]}, c1{J[0][1], J[1][1], J[2][1]},
+      c2{J[0][2], J[1][2], J[2][2]};
+  auto dot = [](const Vec3& a, const Vec3& v) { return a[0] * v[0] + a[1] * v[1] + a[2] * v[2]; };
+  const double det = dot(c0, cross(c1, c2));
+  if (!(std::abs(det) > 1e-12)) return false;
+  *x = {dot(b, cross(c1, c2)) / det, dot(c0, cross(b, c2)) / det, dot(c0, cross(c1, b)) / det};
+  return true;
+}
+
+Vec3 leg_joints(const Joints& q, int leg) {
+  return {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]};
+}
+
+}  // namespace
+
+JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
+  const double r = plan.geometry.foot_radius;
+  if (!plan.has_stance_model() || !(r > 0) || plan.samples.size() < 2) return plan;
+  JointTrajectory out = plan;
+  const std::size_t n = plan.samples.size();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    // The joint change per sample (zero outside stance), for the rates afterwards.
+    std::vector<Vec3> dq(n, Vec3{});
+    Vec3 d{}, v_prev{};
+    bool in_stance = false;
+    // After lift-off the correction fades out over kFade, so the swing starts without a step.
+    Vec3 dq_liftoff{};
+    double t_liftoff = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+      const TrajectorySample& s = plan.samples[k];
+      if (!s.contact[leg]) {
+        if (in_stance && k > 0) {
+          dq_liftoff = dq[k - 1];
+          t_liftoff = plan.samples[k - 1].t;
+        }
+        in_stance = false;
+        const double u = t_liftoff >= 0 ? (s.t - t_liftoff) / kFade : 1.0;
+        if (u < 1.0)
+          for (int j = 0; j < 3; ++j) {
+            dq[k][j] = (1.0 - u) * dq_liftoff[j];
+            out.samples[k].q[3 * leg + j] += dq[k][j];
+          }
+        continue;
+      }
+      const Mat3 R = from_rpy(s.rpy);
+      const Vec3 q = leg_joints(s.q, leg), qd = leg_joints(s.qd, leg);
+      const Vec3 spin = times(R, plan.geometry.shank_spin(q, qd));
+      const Vec3 w{s.omega[0] + spin[0], s.omega[1] + spin[1], s.omega[2] + spin[2]};
+      const Vec3 v = cross(w, {0.0, 0.0, r});  // the centre's velocity over the point at rest
+      if (!in_stance) {
+        d = {0.0, 0.0, 0.0};  // a stance starts where the plan puts the foot
+        in_stance = true;
+      } else {
+        const double h = s.t - plan.samples[k - 1].t;
+        for (int a = 0; a < 3; ++a) d[a] += 0.5 * h * (v[a] + v_prev[a]);
+      }
+      v_prev = v;
+      // The leg reaches for the moved centre: p(q') = p(q) + Rᵀ d (body frame, from the abad).
+      const Vec3 shift = transpose_times(R, d);
+      const Vec3 p0 = plan.geometry.foot_position(leg, q);
+      const Vec3 goal{p0[0] + shift[0], p0[1] + shift[1], p0[2] + shift[2]};
+      Vec3 qn = q;
+      for (int it = 0; it < 4; ++it) {
+        Mat3 J{};
+        const Vec3 p = plan.geometry.foot_position(leg, qn, &J);
+        Vec3 step{};
+        if (!solve3(J, {goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]}, &step)) break;
+        for (int j = 0; j < 3; ++j) qn[j] += step[j];
+      }
+      TrajectorySample& o = out.samples[k];
+      for (int j = 0; j < 3; ++j) {
+        dq[k][j] = qn[j] - q[j];
+        o.q[3 * leg + j] = qn[j];
+      }
+      for (int a = 0; a < 3; ++a) o.feet[leg][a] += d[a];
+    }
+    // Rates: the plan's plus the change of the correction (central differences inside, one-sided
+    // at the ends of the samples; zero where the correction is zero on both sides).
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t a = k > 0 ? k - 1 : k, b = k + 1 < n ? k + 1 : k;
+      const double span = plan.samples[b].t - plan.samples[a].t;
+      if (!(span > 0)) continue;
+      for (int j = 0; j < 3; ++j) out.samples[k].qd[3 * leg + j] += (dq[b][j] - dq[a][j]) / span;
+    }
+  }
+  return out;
+}
+
+}  // namespace dlc::robot
