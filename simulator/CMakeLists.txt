@@ -10,6 +10,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(dlc_sim_core STATIC src/mujoco_robot.cpp src/jump_run.cpp src/filmstrip.cpp
                                  src/terrain_scene.cpp)
 target_include_directories(dlc_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dlc_sim_core PRIVATE dlc_cli)
 target_link_libraries(dlc_sim_core PUBLIC dlc_robot mujoco::mujoco nlohmann_json::nlohmann_json
                                           PNG::PNG OpenGL::EGL)
 target_compile_definitions(dlc_sim_core PUBLIC DLC_SIM_DEFAULT_DATA_DIR="${DLC_DATA_DIR}")

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
 
@@ -166,13 +167,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     if (!opt.scene_out.empty()) {
       const auto dir = std::filesystem::absolute(opt.scene_out).parent_path();
       const std::string include = std::filesystem::relative(robot_model, dir).string();
-      const std::string tmp = opt.scene_out + ".tmp";
-      {
-        std::ofstream f(tmp);
-        f << terrain_scene_xml(terrain, include);
-        if (!f) throw std::runtime_error("cannot write " + tmp);
-      }
-      std::filesystem::rename(tmp, opt.scene_out);
+      cli::write_text_atomically(opt.scene_out, terrain_scene_xml(terrain, include));
       scene_used = opt.scene_out;
     } else {
       scene_used = "generated from the plan's terrain";

@@ -6,19 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "dlc_cli/output_paths.hpp"
+
 namespace dlc::bench {
 
 inline void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc | std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  cli::write_text_atomically(path, text);
 }
 
 }  // namespace dlc::bench

@@ -67,7 +67,8 @@ std::string prepare_output_dir(const std::string& option, const std::string& pat
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  // A fixed name beside the target: the next write replaces a temp file a kill left behind.
+  const std::string tmp = path + ".tmp";
   const auto fail = [&](const std::string& step, int error) {
     ::unlink(tmp.c_str());
     throw std::runtime_error("cannot write " + path + " (" + step + "): " + std::strerror(error));
