@@ -1,10 +1,10 @@
 // Independent verification of exported plan files (dlc.plan/2). dlc_plan writes the file; this test
-// reads it back with nothing but the file's contents, the Mini Cheetah's leg formula and Newton–Euler:
-// the whole robot's CoM c and angular momentum h are re-derived from each sample's trunk state,
-// joint angles and rates and the file's links (its own kinematics, link velocities by finite
-// differences), and the centroidal laws m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i are integrated
-// from the first sample with the exported forces and compared with them at every sample (in
-// flight: c ballistic, h constant; p_i is the foot sphere's lowest point, foot_radius below
+// reads it back with nothing but the file's contents, the Mini Cheetah's leg formula and
+// Newton–Euler: the whole robot's CoM c and angular momentum h are re-derived from each sample's
+// trunk state, joint angles and rates and the file's links (its own kinematics, link velocities by
+// finite differences), and the centroidal laws m c̈ = Σf + m g and ḣ = Σ (p_i − c) × f_i are
+// integrated from the first sample with the exported forces and compared with them at every sample
+// (in flight: c ballistic, h constant; p_i is the foot sphere's lowest point, foot_radius below
 // foot_pos). Every sample is also checked against the physical limits, the leg kinematics (FK of q
 // gives foot_pos) and the legs' dynamics (τ by Kane's equations from the links' motion and the
 // ground force). No planner code is used here on purpose: the file must be right on its own.
@@ -545,7 +545,8 @@ std::string at(const Sample& s, int leg) {
   return o.str();
 }
 
-// Runs dlc_plan for a motion (at its default target, or with `args`) and verifies the written file.
+// Runs dlc_plan for a motion (at its default target, or with `args`), requires a feasible plan and
+// verifies the written file.
 void verify_plan_file(const std::string& motion, const std::string& args = "") {
   dlc_test::TempDir dir("planfile_" + motion);
   const std::string out = dir.file(motion + ".json");
@@ -561,6 +562,10 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(d["motion"] == motion);
   const bool feasible = d["feasible"].get<bool>();
   CHECK(feasible == (run.exit_code == 0));
+  // Every target checked here (the catalogue's defaults and a few range ends) is one the planner
+  // must solve: an infeasible plan is a failure, not a warning (the checks below still say which
+  // groups hold).
+  CHECK(feasible);
   const std::string violated = feasible ? "" : d["violated_group"].get<std::string>();
   // Groups ranked above the violated one are satisfied; a feasible plan satisfies all.
   const int rank = feasible ? 6 : group_rank(violated);
@@ -941,62 +946,62 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
 
 }  // namespace
 
-TEST_CASE("Exported front_jump plan re-integrates and respects every limit", "[planfile]") {
+TEST_CASE("Exported front_jump plan re-integrates and respects every limit", "[planfile][cli]") {
   verify_plan_file("front_jump");
 }
 
-TEST_CASE("Exported vertical_jump plan re-integrates and respects every limit", "[planfile]") {
+TEST_CASE("Exported vertical_jump plan re-integrates and respects every limit", "[planfile][cli]") {
   verify_plan_file("vertical_jump");
 }
 
-TEST_CASE("Exported backflip plan re-integrates (limits checked if feasible)", "[planfile]") {
+TEST_CASE("Exported backflip plan re-integrates and respects every limit", "[planfile][cli]") {
   verify_plan_file("backflip");
 }
 
-TEST_CASE("Exported two_leg_jump plan re-integrates (limits checked if feasible)", "[planfile]") {
+TEST_CASE("Exported two_leg_jump plan re-integrates and respects every limit", "[planfile][cli]") {
   verify_plan_file("two_leg_jump");
 }
 
-TEST_CASE("Exported rear_jump plan re-integrates and respects every limit", "[planfile]") {
+TEST_CASE("Exported rear_jump plan re-integrates and respects every limit", "[planfile][cli]") {
   verify_plan_file("rear_jump");
 }
 
 TEST_CASE("Exported side_jump plan (coronal plane) re-integrates about the roll axis",
-          "[planfile]") {
+          "[planfile][cli]") {
   verify_plan_file("side_jump");
 }
 
 TEST_CASE("Exported side_flip plan (coronal plane, mirrored) re-integrates about the roll axis",
-          "[planfile]") {
+          "[planfile][cli]") {
   verify_plan_file("side_flip");
 }
 
 TEST_CASE("Exported side_flip plans at the ends of the range re-integrate (fast fold in flight)",
-          "[planfile]") {
+          "[planfile][cli]") {
   verify_plan_file("side_flip", "--y 0.3 --z 0.2 --roll 6.283185307179586");
   verify_plan_file("side_flip", "--y -0.3 --z 0.3");
 }
 
-TEST_CASE("Exported desk_jump plan lands on the higher ground beyond the edge", "[planfile]") {
+TEST_CASE("Exported desk_jump plan lands on the higher ground beyond the edge", "[planfile][cli]") {
   verify_plan_file("desk_jump");
 }
 
 TEST_CASE("Exported platform_backflip plan lands on the lower ground behind the edge",
-          "[planfile]") {
+          "[planfile][cli]") {
   verify_plan_file("platform_backflip");
 }
 
 TEST_CASE("Exported front_jump plan in a plane turned by 0.3 rad re-integrates about its axis",
-          "[planfile]") {
+          "[planfile][cli]") {
   // The target on the plane of heading 0.3: (0.45, 0.45 tan 0.3).
   verify_plan_file("front_jump", "--heading 0.3 --x 0.45 --y 0.139201");
 }
 
 TEST_CASE("Exported yaw_spin plan re-integrates about the vertical and turns by its target",
-          "[planfile]") {
+          "[planfile][cli]") {
   verify_plan_file("yaw_spin");
 }
 
-TEST_CASE("Exported window_jump plan keeps its feet out of the window's wall", "[planfile]") {
+TEST_CASE("Exported window_jump plan keeps its feet out of the window's wall", "[planfile][cli]") {
   verify_plan_file("window_jump");
 }

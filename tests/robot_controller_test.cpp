@@ -272,7 +272,7 @@ TEST_CASE("JointTrajectory::validate refuses unplayable data and names the probl
   CHECK(edge.validate().empty());
 }
 
-TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot]") {
+TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot][cli]") {
   dlc_test::TempDir dir("robot_plan");
   const std::string path = dir.file("p.json");
   const dlc_test::ToolRun r =

@@ -20,7 +20,7 @@ std::string readme_block() {
 
 }  // namespace
 
-TEST_CASE("proto/README.md's byte example is dlc_wire_example's output", "[protocol][docs]") {
+TEST_CASE("proto/README.md's byte example is dlc_wire_example's output", "[protocol][docs][cli]") {
   dlc_test::TempDir dir("wire_example");
   const auto run = dlc_test::run_tool(dir, "dlc_wire_example", "");
   REQUIRE(run.exit_code == 0);
