@@ -16,6 +16,9 @@
   </asset>
   <worldbody>
     <light pos="0 -1 3" dir="0 0.3 -1" diffuse="0.8 0.8 0.8"/>
-    <geom name="floor" type="plane" pos="0 0 -0.019" size="5 5 0.1" material="grid" contype="1" conaffinity="1" friction="0.8 0.02 0.01"/>
+    <!-- solref 5 ms (MuJoCo's default: 20 ms), priority 1 so the floor's settings govern its
+         contacts: at the default a foot loaded with 100 N sank 7.5 mm and its contact point crept
+         at up to 0.15 m/s at the end of a push (simulator/src/terrain_scene.cpp, kTerrainContact). -->
+    <geom name="floor" type="plane" pos="0 0 -0.019" size="5 5 0.1" material="grid" contype="1" conaffinity="1" friction="0.8 0.02 0.01" solref="0.005 1" priority="1"/>
   </worldbody>
 </mujoco>
