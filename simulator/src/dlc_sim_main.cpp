@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       {"--com-kd", &options.com_kd, "CoM feedback damping on a side pair, 1/s (default 15)",
        kMaxGain},
       {"--stance-com-kd", &options.stance_com_kd,
-       "CoM velocity feedback on four feet and on a front or rear pair, 1/s (default 15; 0: off)",
+       "CoM velocity feedback on four feet and on a front or rear pair, 1/s (default 45; 0: off)",
        kMaxGain},
   };
   for (const Gain& g : gains)

@@ -25,14 +25,15 @@ struct StanceFeedbackGains {
   double max_force = 40;  // N, bound on the net force change
 };
 
-// The shipped gains, chosen in the simulator on targets 1–6 of every motion and reported on the
+// The shipped gains, chosen in the simulator on targets 1–8 of every motion and reported on the
 // held-out targets 101–110 (docs/results/landing.md). End pair (front or rear): the attitude term,
-// 100 N·m/rad, 5 N·m·s/rad, and the CoM velocity term, 15 s⁻¹.
+// 100 N·m/rad, 5 N·m·s/rad, and the CoM velocity term, 45 s⁻¹ (with the simulator's stiff terrain
+// contact the landings were as precise at 45 as at 60, less at 15 or 30).
 inline StanceFeedbackGains end_pair_default_gains() {
   StanceFeedbackGains g;
   g.kp = 100;
   g.kd = 5;
-  g.kd_com = 15;
+  g.kd_com = 45;
   return g;
 }
 // Side pair: the same attitude term and the CoM term, 100 s⁻², 15 s⁻¹.
@@ -42,10 +43,10 @@ inline StanceFeedbackGains side_pair_default_gains() {
   g.kd_com = 15;
   return g;
 }
-// Four feet: the CoM velocity term alone, 15 s⁻¹ (the attitude is held by the four feet).
+// Four feet: the CoM velocity term alone, 45 s⁻¹ (the attitude is held by the four feet).
 inline StanceFeedbackGains four_feet_default_gains() {
   StanceFeedbackGains g;
-  g.kd_com = 15;
+  g.kd_com = 45;
   return g;
 }
 
