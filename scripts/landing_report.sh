@@ -8,6 +8,8 @@
 #   scripts/landing_report.sh [N=10] [OUT=docs/results/landing.md]
 #   BEFORE_BIN=/path/to/old/bin BEFORE_DATA=/path/to/old/library_data scripts/landing_report.sh 10
 # BEFORE_LABEL names the earlier build in the table's header (its commit).
+# The tuning targets instead of the held-out ones, with a controller option on trial:
+#   FIRST=1 SIM_ARGS="--stance-com-kd 30" WORK=build/tuning scripts/landing_report.sh 8 build/tuning.md
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-10}"
@@ -32,7 +34,10 @@ run() {
         continue
       fi
       local result
-      result="$(DLC_DATA_DIR="$data" "$bin/dlc_sim" run "$plan" --frames 0 2>&1 || true)"
+      local sim_args=()
+      # SIM_ARGS: extra dlc_sim run options for this build's runs (a controller setting on trial).
+      if [ "$label" = after ] && [ -n "${SIM_ARGS:-}" ]; then read -r -a sim_args <<<"$SIM_ARGS"; fi
+      result="$(DLC_DATA_DIR="$data" "$bin/dlc_sim" run "$plan" --frames 0 ${sim_args[@]+"${sim_args[@]}"} 2>&1 || true)"
       local verdict err
       verdict="$(grep '^landed' <<<"$result" | awk '{print $2}')"
       err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"
@@ -93,6 +98,10 @@ lines = [
     "* landing error: horizontal distance of the trunk from the target at touchdown, over the "
     "jumps that landed",
 ]
+if os.environ.get("SIM_ARGS"):
+    lines.append("* this build's runs with `dlc_sim run %s`" % os.environ["SIM_ARGS"])
+if first != "101":
+    lines.append("* K from %s: not the held-out targets" % first)
 if before:
     lines.append("* before: %s" % (before_label or "the earlier build given as BEFORE_BIN"))
 lines += ["", "| motion | landed | median error m | max error m |", "|---|---|---|---|"]
