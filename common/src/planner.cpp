@@ -46,6 +46,21 @@ optim::Bounds neighbourhood(const optim::Bounds& bounds, const optim::Vector& x,
   }
   return box;
 }
+// The plan's result fields from the fine evaluation of x and its jump: the verdict, the profile
+// and landing it exports, and D_res (the profile's waypoints, or x where no profile exists).
+void keep_evaluation(const JumpProblem& problem, const optim::Vector& x,
+                     const Evaluation& evaluation, const WholeBodyJump& jump, double grid_dt,
+                     Plan* plan) {
+  plan->evaluation = evaluation;
+  plan->profile = jump.profile;
+  plan->landing = jump.landing;
+  plan->grid_dt = grid_dt;
+  plan->violated_group = evaluation.violated_group();
+  plan->feasible = plan->violated_group == 0;
+  plan->fitness = evaluation.fitness(problem.motion().energy_ref);
+  plan->d_res = evaluation.transformed ? plan->profile.waypoints : problem.decode(x);
+}
+
 }  // namespace
 
 Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_name,
@@ -68,14 +83,7 @@ Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_na
   plan.motion = motion_name;
   plan.target = request.target;
   plan.setup = setup;
-  plan.evaluation = problem.evaluate(x, fine, &jump);
-  plan.profile = jump.profile;
-  plan.landing = jump.landing;
-  plan.grid_dt = fine.dt;
-  plan.violated_group = plan.evaluation.violated_group();
-  plan.feasible = plan.violated_group == 0;
-  plan.fitness = plan.evaluation.fitness(motion.energy_ref);
-  plan.d_res = plan.evaluation.transformed ? plan.profile.waypoints : problem.decode(x);
+  keep_evaluation(problem, x, problem.evaluate(x, fine, &jump), jump, fine.dt, &plan);
   plan.stats.evaluations = 1;
   plan.stats.seed = params.seed;
   plan.stats.stop_reason = "given_waypoints";
@@ -141,12 +149,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
         else
           it->second = std::min(it->second, c.second);
       }
-    auto failed = [](const LibraryEntry* e) { return e->sim && !e->sim->landed; };
-    std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
-      if (failed(a.first) != failed(b.first)) return failed(b.first);
-      if (a.second != b.second) return a.second < b.second;
-      return a.first->id < b.first->id;
-    });
+    std::sort(candidates.begin(), candidates.end(), preferred_seed);
     if (candidates.size() > n) candidates.resize(n);
   }
   const LibraryEntry* entry = candidates.empty() ? nullptr : candidates.front().first;
@@ -256,15 +259,8 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     plan.evaluation = problem.evaluate(result.best, fine, searched.get());
   }
   if (seed_kept) plan.evaluation = seed_evaluation;
-  const WholeBodyJump& kept = seed_kept ? seed_jump : *searched;
-  plan.profile = kept.profile;
-  plan.landing = kept.landing;
-  plan.grid_dt = fine.dt;
-  plan.violated_group = plan.evaluation.violated_group();
-  plan.feasible = plan.violated_group == 0;
-  plan.fitness = plan.evaluation.fitness(motion.energy_ref);
-  plan.d_res = plan.profile.waypoints;
-  if (!plan.evaluation.transformed) plan.d_res = problem.decode(result.best);
+  keep_evaluation(problem, result.best, plan.evaluation, seed_kept ? seed_jump : *searched, fine.dt,
+                  &plan);
   plan.history = result.history;
   plan.stats.generations = result.generations;
   plan.stats.evaluations = result.evaluations;

@@ -160,12 +160,7 @@ class EntryLineParser {
     expect("], fitness: ");
     e.fitness = number();
     expect(", feasible: ");
-    if (accept("true"))
-      e.feasible = true;
-    else if (accept("false"))
-      e.feasible = false;
-    else
-      bad("'feasible' must be true or false");
+    e.feasible = boolean("feasible");
     expect(", violated_group: ");
     e.violated_group = static_cast<int>(integer());
     expect(", energy: ");
@@ -185,12 +180,7 @@ class EntryLineParser {
     expect("}");
     if (accept(", sim: {landed: ")) {
       LibrarySimCheck sim;
-      if (accept("true"))
-        sim.landed = true;
-      else if (accept("false"))
-        sim.landed = false;
-      else
-        bad("'sim.landed' must be true or false");
+      sim.landed = boolean("sim.landed");
       expect(", landing_error: ");
       sim.landing_error = number();
       if (!(sim.landing_error >= 0)) bad("'sim.landing_error' must be a non-negative number");
@@ -224,6 +214,11 @@ class EntryLineParser {
     }
     expect("\"");
     return out;
+  }
+  bool boolean(const char* key) {
+    if (accept("true")) return true;
+    if (accept("false")) return false;
+    bad(std::string("'") + key + "' must be true or false");
   }
   double number() {
     for (const auto& [lit, v] : {std::pair<const char*, double>{".nan", std::nan("")},
@@ -314,6 +309,14 @@ std::map<std::string, std::size_t> PremotionLibrary::count_per_motion() const {
   return out;
 }
 
+bool preferred_seed(const std::pair<const LibraryEntry*, double>& a,
+                    const std::pair<const LibraryEntry*, double>& b) {
+  auto failed = [](const LibraryEntry* e) { return e->sim && !e->sim->landed; };
+  if (failed(a.first) != failed(b.first)) return failed(b.first);
+  if (a.second != b.second) return a.second < b.second;
+  return a.first->id < b.first->id;
+}
+
 std::vector<std::pair<const LibraryEntry*, double>> PremotionLibrary::nearest_entries(
     const std::string& motion, const Target& target, double threshold, std::size_t n) const {
   std::vector<std::pair<const LibraryEntry*, double>> out;
@@ -325,13 +328,7 @@ std::vector<std::pair<const LibraryEntry*, double>> PremotionLibrary::nearest_en
     const double d = target_distance(e.target, target);
     if (d <= threshold) out.emplace_back(&e, d);
   }
-  auto failed = [](const LibraryEntry* e) { return e->sim && !e->sim->landed; };
-  // Ties by id, so the order does not depend on the index's order.
-  std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
-    if (failed(a.first) != failed(b.first)) return failed(b.first);
-    if (a.second != b.second) return a.second < b.second;
-    return a.first->id < b.first->id;
-  });
+  std::sort(out.begin(), out.end(), preferred_seed);
   if (out.size() > n) out.resize(n);
   return out;
 }

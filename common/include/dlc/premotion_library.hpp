@@ -119,6 +119,12 @@ class PremotionLibrary {
   std::map<std::string, std::vector<std::size_t>> by_motion_;
 };
 
+// The warm start's order of preference between two candidate entries (entry, target distance):
+// entries not known to fail in the simulator first, then the nearer, then by id (so the order does
+// not depend on the index's order).
+bool preferred_seed(const std::pair<const LibraryEntry*, double>& a,
+                    const std::pair<const LibraryEntry*, double>& b);
+
 // One entry as its index line (without the leading "  - "), checksum included; exposed for tests.
 std::string library_entry_line(const LibraryEntry& entry);
 
