@@ -28,6 +28,30 @@ void quintic(const Eigen::Vector3d& q0, const Eigen::Vector3d& v0, const Eigen::
   *qd = v0 + 3 * c3 * s2 + 4 * c4 * s3 + 5 * c5 * s2 * s2;
 }
 
+// A phase's nodes take 0.1–0.5 MB and a search builds thousands of grids: taking fresh pages
+// from the allocator for each (and handing them back) costs more than the nodes' arithmetic.
+// Each thread keeps a few buffers of the grids it discarded for the next ones.
+constexpr std::size_t kPooledNodeBuffers = 8;  // per thread: bounds the memory kept
+
+std::vector<std::vector<RobotState>>& node_buffer_pool() {
+  thread_local std::vector<std::vector<RobotState>> pool;
+  return pool;
+}
+
+std::vector<RobotState> take_node_buffer() {
+  std::vector<std::vector<RobotState>>& pool = node_buffer_pool();
+  if (pool.empty()) return {};
+  std::vector<RobotState> buffer = std::move(pool.back());
+  pool.pop_back();
+  buffer.clear();
+  return buffer;
+}
+
+void return_node_buffer(std::vector<RobotState>&& buffer) {
+  std::vector<std::vector<RobotState>>& pool = node_buffer_pool();
+  if (buffer.capacity() > 0 && pool.size() < kPooledNodeBuffers) pool.push_back(std::move(buffer));
+}
+
 }  // namespace
 
 void LegSwing::at(double t, Eigen::Vector3d* q, Eigen::Vector3d* qd) const {
@@ -122,6 +146,7 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
   // so do the forces): two legs carry the whole robot's recovery.
   sagittal_mirror_ = setup_.mirror_mask() == std::array<bool, kLegs>{true, false, true, false};
   for (int leg = 0; leg < kLegs; ++leg) swing_[leg].q_land = landing_.q[leg];
+  for (std::vector<RobotState>& n : nodes_) n = take_node_buffer();
   if (same_phase1 && same_phase1->phase1_complete_) {
     // The first phase depends only on the waypoints: take it over, with the legs that lift off
     // at its end.
@@ -137,6 +162,10 @@ JumpKinematics::JumpKinematics(const RobotModel& model, const JumpSetup& setup,
     integrate(dt, 0);
   }
   if (leg_dynamics == LegDynamics::included) add_leg_dynamics();
+}
+
+JumpKinematics::~JumpKinematics() {
+  for (std::vector<RobotState>& n : nodes_) return_node_buffer(std::move(n));
 }
 
 Eigen::Vector3d JumpKinematics::stance_foot(int leg) const {
@@ -276,16 +305,15 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
     ls.qd = r.qd[leg];
     if (!mask_[leg]) continue;
     ls.force = f[leg];
+    const LegFrames frames = r.has_frames[leg] ? r.frames[leg] : leg_frames(model_, leg, ls.q);
     // The ground pushes at the foot sphere's lowest point.
     ls.tau = ls.contact
-                 ? Eigen::Vector3d(contact_jacobian(model_, leg, ls.q, R, r.J[leg]).transpose() *
+                 ? Eigen::Vector3d(contact_jacobian(model_, frames, R, r.J[leg]).transpose() *
                                    (-(R.transpose() * f[leg])))
                  : Eigen::Vector3d::Zero();
-    const LegPoints pts = leg_points(model_, leg, ls.q);
-    const Eigen::Vector3d base = r.trunk.pos + R * model_.hip_location(leg);
-    ls.hip = base + R * pts.hip;
-    ls.knee = base + R * pts.knee;
-    ls.foot = ls.contact ? setup_.feet[leg] : Eigen::Vector3d(base + R * pts.foot);
+    ls.hip = r.trunk.pos + R * frames.O[1];
+    ls.knee = r.trunk.pos + R * frames.O[2];
+    ls.foot = ls.contact ? setup_.feet[leg] : Eigen::Vector3d(r.trunk.pos + R * frames.foot);
   }
   return true;
 }
@@ -308,7 +336,9 @@ void JumpKinematics::add_leg_dynamics(int phase) {
     while (j >= 0 && j < n && std::abs(nodes[j].t - nodes[k].t) < kMinStep) j += dir;
     return (j >= 0 && j < n) ? j : k;
   };
-  std::vector<LegSnapshot> snapshots(n);
+  // Scratch kept by the thread, for the reason of the node buffers above.
+  thread_local std::vector<LegSnapshot> snapshots;
+  snapshots.resize(n);
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!mask_[leg]) continue;
     for (int k = 0; k < n; ++k)
@@ -469,11 +499,13 @@ namespace {
 // The take-off momentum rate that lands the trunk at the target angle: secant steps on
 // θ(t3) − θ_target, nearly affine in it, from out->profile's rate. Leaves out->kinematics set
 // on success or when the trunk leaves a leg's reach (the evaluation grades how far it got).
+// slope: in, d(error)/d(rate) for the first step (0: estimated from the flight); out, the last
+// secant's.
 std::string attitude_iteration(const RobotModel& model, const MotionSpec& motion,
                                const JumpSetup& setup, const JumpWaypoints& w,
                                const PlanarState& com3, std::array<bool, kLegs> legs_mask,
                                double dt, double tolerance, LegDynamics leg_dynamics,
-                               WholeBodyJump* out) {
+                               WholeBodyJump* out, double* slope) {
   const double target = setup.target_plane.theta;
   double prev_rate = 0, prev_error = 0;
   constexpr int kMaxIterations = 8;
@@ -503,14 +535,20 @@ std::string attitude_iteration(const RobotModel& model, const MotionSpec& motion
     const double rate = out->profile.takeoff.omega;
     // First step: in flight the trunk turns at (I_p Θ̇ − C)/A about a, so a change of the
     // take-off rate turns it by ∫ I_p / A dt more by touchdown.
-    double gain = 0;
-    const std::vector<RobotState>& flight = out->kinematics->nodes(2);
-    for (std::size_t k = 1; k < flight.size(); ++k)
-      gain += 0.5 * (flight[k].t - flight[k - 1].t) * setup.inertia *
-              (1.0 / flight[k].axis_inertia + 1.0 / flight[k - 1].axis_inertia);
+    // A slope measured on another grid (the presolve's last secant) is closer than that.
+    double gain = *slope;
+    if (!(gain > 0)) {
+      gain = 0;
+      const std::vector<RobotState>& flight = out->kinematics->nodes(2);
+      for (std::size_t k = 1; k < flight.size(); ++k)
+        gain += 0.5 * (flight[k].t - flight[k - 1].t) * setup.inertia *
+                (1.0 / flight[k].axis_inertia + 1.0 / flight[k - 1].axis_inertia);
+    }
     double next = rate - error / std::max(gain, 1e-3);
-    if (it > 0 && std::abs(error - prev_error) > 1e-12)
+    if (it > 0 && std::abs(error - prev_error) > 1e-12) {
+      *slope = (error - prev_error) / (rate - prev_rate);
       next = rate - error * (rate - prev_rate) / (error - prev_error);
+    }
     if (!std::isfinite(next)) return "attitude iteration diverged";
     prev_rate = rate;
     prev_error = error;
@@ -546,19 +584,23 @@ std::string build_whole_body_jump(const RobotModel& model, const MotionSpec& mot
     com3 = landing_com(model, setup, out->landing);
   }
   out->attitude_iterations = 0;
+  double slope = 0;  // d(touchdown angle error)/d(take-off rate), once measured
   if (presolve_dt > dt) {
     // The rate found on the coarse grid is close to the fine grid's, and its rounds cost a
     // tenth: the fine iteration starts from it. Where the coarse grid fails, from the first guess.
     const JumpProfile first_guess = out->profile;
     const std::string e =
         attitude_iteration(model, motion, setup, w, com3, legs_mask, presolve_dt,
-                           kPresolveAttitudeTolerance, LegDynamics::deferred, out);
+                           kPresolveAttitudeTolerance, LegDynamics::deferred, out, &slope);
     const bool usable = e.empty() && out->kinematics->ok();
     out->kinematics.reset();
-    if (!usable) out->profile = first_guess;
+    if (!usable) {
+      out->profile = first_guess;
+      slope = 0;
+    }
   }
   return attitude_iteration(model, motion, setup, w, com3, legs_mask, dt, tolerance,
-                            LegDynamics::included, out);
+                            LegDynamics::included, out, &slope);
 }
 
 }  // namespace dlc

@@ -34,26 +34,6 @@ Eigen::Matrix3d rot_minus_y(double a) {
   return R;
 }
 
-// The frames of one leg's links in the trunk frame (robot file: links).
-struct LegFrames {
-  std::array<Eigen::Matrix3d, 3> R;  // abad, thigh, shank
-  std::array<Eigen::Vector3d, 3> O;  // their origins: abad, hip, knee joints
-  Eigen::Vector3d hinge;             // hip and knee axis (−y turned by the abad angle)
-};
-
-LegFrames leg_frames(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
-  const double s = side_sign(leg);
-  LegFrames f;
-  f.R[0] = rot_x(q[0]);
-  f.R[1] = f.R[0] * rot_minus_y(q[1]);
-  f.R[2] = f.R[1] * rot_minus_y(q[2]);
-  f.O[0] = m.hip_location(leg);
-  f.O[1] = f.O[0] + f.R[0] * Eigen::Vector3d(0.0, s * m.l1, 0.0);
-  f.O[2] = f.O[1] + f.R[1] * Eigen::Vector3d(0.0, s * m.l4, -m.l2);
-  f.hinge = f.R[0] * Eigen::Vector3d(0.0, -1.0, 0.0);
-  return f;
-}
-
 constexpr LinkKind kLegLinks[3] = {LinkKind::abad, LinkKind::thigh, LinkKind::shank};
 
 // The shank's angular velocity relative to the trunk per joint rate (trunk frame): the abad
@@ -73,6 +53,20 @@ const Eigen::Matrix3d& mirror_matrix() {
 
 }  // namespace
 
+LegFrames leg_frames(const RobotModel& m, int leg, const Eigen::Vector3d& q) {
+  const double s = side_sign(leg);
+  LegFrames f;
+  f.R[0] = rot_x(q[0]);
+  f.R[1] = f.R[0] * rot_minus_y(q[1]);
+  f.R[2] = f.R[0] * rot_minus_y(q[1] + q[2]);  // the hip and knee share their axis
+  f.O[0] = m.hip_location(leg);
+  f.O[1] = f.O[0] + f.R[0] * Eigen::Vector3d(0.0, s * m.l1, 0.0);
+  f.O[2] = f.O[1] + f.R[1] * Eigen::Vector3d(0.0, s * m.l4, -m.l2);
+  f.foot = f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3);
+  f.hinge = f.R[0] * Eigen::Vector3d(0.0, -1.0, 0.0);
+  return f;
+}
+
 Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& w) {
   const double a = w.norm();
   if (a < 1e-12) return Eigen::Matrix3d::Identity() + skew(w);
@@ -90,15 +84,18 @@ std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& m, int leg,
 
 LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const Eigen::Vector3d& q,
                                     bool momentum, Eigen::Matrix3d* foot_jacobian) {
-  const LegFrames f = leg_frames(m, leg, q);
+  return leg_momentum_terms(m, leg, leg_frames(m, leg, q), momentum, foot_jacobian);
+}
+
+LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const LegFrames& f, bool momentum,
+                                    Eigen::Matrix3d* foot_jacobian) {
   LegMomentumTerms t;
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
   if (foot_jacobian) {
     // The foot Jacobian from the same frames: each joint turns the foot about its axis.
-    const Eigen::Vector3d foot = f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3);
-    foot_jacobian->col(0) = ex.cross(foot - f.O[0]);
-    foot_jacobian->col(1) = f.hinge.cross(foot - f.O[1]);
-    foot_jacobian->col(2) = f.hinge.cross(foot - f.O[2]);
+    foot_jacobian->col(0) = ex.cross(f.foot - f.O[0]);
+    foot_jacobian->col(1) = f.hinge.cross(f.foot - f.O[1]);
+    foot_jacobian->col(2) = f.hinge.cross(f.foot - f.O[2]);
   }
   for (int k = 0; k < 3; ++k) {
     const LinkInertia& link = m.link(kLegLinks[k], leg);
@@ -226,7 +223,9 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   Eigen::Vector3d rho = Eigen::Vector3d::Zero();
   auto pair_terms = [&](int leg, const Eigen::Vector3d& q, bool momentum,
                         Eigen::Matrix3d* J = nullptr) {
-    LegMomentumTerms t = leg_momentum_terms(m, leg, q, momentum, J);
+    out.frames[leg] = leg_frames(m, leg, q);
+    out.has_frames[leg] = true;
+    LegMomentumTerms t = leg_momentum_terms(m, leg, out.frames[leg], momentum, J);
     if (in.sagittal_mirror) {
       const LegMomentumTerms o = mirrored(t);
       t.mass += o.mass;
@@ -407,7 +406,7 @@ LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
       H += inertia[k] * w.omega[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
     w.outboard_momentum[j] = H;
   }
-  w.foot = x.trunk.pos + R * (f.O[2] + f.R[2] * Eigen::Vector3d(0.0, 0.0, -m.l3));
+  w.foot = x.trunk.pos + R * f.foot;
   w.qd = x.qd;
   return w;
 }
@@ -444,10 +443,15 @@ Eigen::Vector3d leg_inverse_dynamics(const RobotModel& m, int leg, const LegMoti
 
 Eigen::Matrix3d contact_jacobian(const RobotModel& m, int leg, const Eigen::Vector3d& q,
                                  const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian) {
+  return contact_jacobian(m, leg_frames(m, leg, q), R, foot_jacobian);
+}
+
+Eigen::Matrix3d contact_jacobian(const RobotModel& m, const LegFrames& frames,
+                                 const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian) {
   const Eigen::Vector3d z_body = R.transpose() * Eigen::Vector3d::UnitZ();
   // The point r below the centre, carried by the shank: the centre's velocity plus the shank's
   // turning about it, ω_rel × (−r z) = r [z]× ω_rel.
-  return foot_jacobian + m.foot_radius * skew(z_body) * shank_spin_jacobian(leg_frames(m, leg, q));
+  return foot_jacobian + m.foot_radius * skew(z_body) * shank_spin_jacobian(frames);
 }
 
 }  // namespace dlc

@@ -87,6 +87,9 @@ class JumpKinematics {
                  const LandingPose& landing, std::array<bool, kLegs> legs_mask = {1, 1, 1, 1},
                  double dt = 0.002, const JumpKinematics* same_phase1 = nullptr,
                  LegDynamics leg_dynamics = LegDynamics::included);
+  ~JumpKinematics();  // hands the node storage to the thread's next grid
+  JumpKinematics(const JumpKinematics&) = delete;
+  JumpKinematics& operator=(const JumpKinematics&) = delete;
   // False when a stance foot leaves its leg's reach: the grid stops there.
   bool ok() const { return ok_; }
   double failure_time() const { return failure_time_; }

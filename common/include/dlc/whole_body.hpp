@@ -17,6 +17,15 @@
 
 namespace dlc {
 
+// The frames of one leg's links in the trunk frame at joint angles q (robot file: links).
+struct LegFrames {
+  std::array<Eigen::Matrix3d, 3> R;  // abad, thigh, shank
+  std::array<Eigen::Vector3d, 3> O;  // their origins: abad, hip, knee joints
+  Eigen::Vector3d foot;              // the foot sphere's centre
+  Eigen::Vector3d hinge;             // hip and knee axis (−y turned by the abad angle)
+};
+LegFrames leg_frames(const RobotModel& model, int leg, const Eigen::Vector3d& q);
+
 // One leg's share of the centroidal quantities at joint angles q (trunk frame).
 struct LegMomentumTerms {
   double mass = 0;
@@ -31,6 +40,9 @@ std::array<Eigen::Vector3d, 3> leg_link_coms(const RobotModel& model, int leg,
 // momentum = false: mass, first moment and G only (cheaper; what a position solve needs).
 // foot_jacobian, when given, receives d foot / d q from the same frames.
 LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const Eigen::Vector3d& q,
+                                    bool momentum = true, Eigen::Matrix3d* foot_jacobian = nullptr);
+// The same from the leg's frames (computed once where several quantities need them).
+LegMomentumTerms leg_momentum_terms(const RobotModel& model, int leg, const LegFrames& frames,
                                     bool momentum = true, Eigen::Matrix3d* foot_jacobian = nullptr);
 // The same for the leg's mirror image in the trunk's x–z plane moving with the same q (the other
 // leg of a sagittal pair).
@@ -75,6 +87,9 @@ struct RecoveryResult {
   TrunkState trunk;
   std::array<Eigen::Vector3d, kLegs> q{}, qd{};
   std::array<Eigen::Matrix3d, kLegs> J{};  // foot (sphere centre) Jacobians, stance legs
+  // The frames at q of the legs the recovery computed (with sagittal_mirror, FR and HR only).
+  std::array<LegFrames, kLegs> frames{};
+  std::array<bool, kLegs> has_frames{};
   Eigen::Matrix3d locked_inertia = Eigen::Matrix3d::Zero();  // about the CoM, world
 };
 RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
@@ -84,6 +99,8 @@ RecoveryResult recover_trunk(const RobotModel& model, const RecoveryInput& in);
 // so a stance leg's torques are its transpose times −Rᵀ f. foot_jacobian: the centre's, at q
 // (RecoveryResult::J).
 Eigen::Matrix3d contact_jacobian(const RobotModel& model, int leg, const Eigen::Vector3d& q,
+                                 const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian);
+Eigen::Matrix3d contact_jacobian(const RobotModel& model, const LegFrames& frames,
                                  const Eigen::Matrix3d& R, const Eigen::Matrix3d& foot_jacobian);
 
 // One leg's motion at one instant: the trunk frame it hangs from and its joints.
