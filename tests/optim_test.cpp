@@ -385,6 +385,33 @@ TEST_CASE("DE stops as soon as stop_fitness is reached", "[optim]") {
   CHECK(init_only.stop_reason == DeResult::StopReason::reached_target);
 }
 
+TEST_CASE("DE can stop within a generation at the same member for any thread count", "[optim]") {
+  const Sphere sphere(10, 5.0);
+  DeParameters params;
+  params.max_generations = 3000;
+  params.stop_fitness = 1e-2;
+  const DeResult whole = run_de(sphere, params, 30, 5, nullptr);
+  params.stop_within_generation = true;
+  ThreadPool three(3);
+  const DeResult serial = run_de(sphere, params, 30, 5, nullptr);
+  const DeResult threaded = run_de(sphere, params, 30, 5, &three);
+  CHECK(serial.stop_reason == DeResult::StopReason::reached_target);
+  CHECK(serial.best_fitness <= 1e-2);
+  // The same trials as the whole-generation run up to the one that reaches the target: the same
+  // generation, fewer evaluations.
+  CHECK(serial.generations == whole.generations);
+  CHECK(serial.evaluations < whole.evaluations);
+  CHECK(serial.evaluations > whole.evaluations - 30);
+  CHECK(threaded.best == serial.best);
+  CHECK(threaded.evaluations == serial.evaluations);
+  CHECK(threaded.generations == serial.generations);
+
+  // A target the first member meets: one evaluation, whatever the threads.
+  params.stop_fitness = 1e300;
+  CHECK(run_de(sphere, params, 30, 5, nullptr).evaluations == 1);
+  CHECK(run_de(sphere, params, 30, 5, &three).evaluations == 1);
+}
+
 TEST_CASE("DE honours the deadline", "[optim]") {
   const Sphere sphere(5, 5.0);
   DeParameters params;

@@ -1,6 +1,8 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -26,28 +28,55 @@ std::size_t draw_distinct(Rng& rng, std::size_t n, std::initializer_list<std::si
   }
 }
 
-// Evaluates the trials like evaluate(), except that once the deadline has passed the trials not
-// started yet are skipped (evaluated[i] = 0): a generation of slow evaluations cannot overrun the
-// deadline by more than one evaluation per thread. Returns the number evaluated.
-std::size_t evaluate_until(const Problem& problem, Population& trials,
-                           std::vector<unsigned char>& evaluated, ThreadPool* pool,
-                           const std::optional<std::chrono::steady_clock::time_point>& deadline) {
-  const std::size_t n = trials.members.size();
-  trials.fitness.resize(n);
+// Evaluates the members like evaluate(), with two early stops:
+// * once the deadline has passed the members not started yet are skipped: a generation of slow
+//   evaluations cannot overrun the deadline by more than one evaluation per thread;
+// * stop_within_generation: the first member (in index order) at or below stop_fitness ends the
+//   evaluation, and the members after it count as skipped even where a thread has evaluated them
+//   already. A member is skipped only behind one that reached the target, so every member
+//   before the first such one is evaluated, whatever the threads' order: the same members for
+//   any number of threads.
+// Skipped members keep evaluated[i] = 0 and fitness +inf.
+struct EvaluationRun {
+  std::size_t count = 0;      // members evaluated
+  bool reached_stop = false;  // a member reached stop_fitness (stop_within_generation)
+};
+EvaluationRun evaluate_until(const Problem& problem, Population& members,
+                             std::vector<unsigned char>& evaluated, ThreadPool* pool,
+                             const DeParameters& p,
+                             std::optional<std::chrono::steady_clock::time_point> deadline) {
+  const std::size_t n = members.members.size();
+  members.fitness.assign(n, std::numeric_limits<double>::infinity());
   evaluated.assign(n, 0);
+  std::atomic<std::size_t> first_reached{n};
   const auto body = [&](std::size_t i) {
+    if (i > first_reached.load(std::memory_order_relaxed)) return;
     if (deadline && std::chrono::steady_clock::now() >= *deadline) return;
-    trials.fitness[i] = problem.fitness(trials.members[i]);
+    const double f = problem.fitness(members.members[i]);
+    members.fitness[i] = f;
     evaluated[i] = 1;
+    if (p.stop_within_generation && f <= p.stop_fitness) {
+      std::size_t seen = first_reached.load(std::memory_order_relaxed);
+      while (i < seen && !first_reached.compare_exchange_weak(seen, i)) {
+      }
+    }
   };
   if (pool) {
     pool->parallel_for(n, body);
   } else {
     for (std::size_t i = 0; i < n; ++i) body(i);
   }
-  std::size_t count = 0;
-  for (const unsigned char e : evaluated) count += e;
-  return count;
+  EvaluationRun run;
+  const std::size_t last = first_reached.load();
+  run.reached_stop = last < n;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > last) {
+      evaluated[i] = 0;
+      members.fitness[i] = std::numeric_limits<double>::infinity();
+    }
+    run.count += evaluated[i];
+  }
+  return run;
 }
 
 }  // namespace
@@ -88,10 +117,12 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
   }
 
   DeResult result;
+  std::vector<unsigned char> evaluated;
   if (population.fitness.empty()) {
     for (Vector& x : population.members) problem.repair(x);
-    evaluate(problem, population, pool);
-    result.evaluations += np;
+    // (The deadline applies from the first generation on: every run has an initial population.)
+    result.evaluations +=
+        evaluate_until(problem, population, evaluated, pool, p, std::nullopt).count;
   }
 
   std::vector<double> member_f(np, p.F);
@@ -99,7 +130,6 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
   std::vector<double> trial_f(np);
   std::vector<double> trial_cr(np);
   Population trials;
-  std::vector<unsigned char> evaluated;
   trials.members.assign(np, Vector(dim));
   trials.fitness.assign(np, 0.0);
 
@@ -184,9 +214,10 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
       problem.repair(trial);
     }
 
-    const std::size_t done = evaluate_until(problem, trials, evaluated, pool, p.deadline);
-    result.evaluations += done;
-    if (done < np) {  // the deadline came within the generation: keep what was evaluated
+    const EvaluationRun run = evaluate_until(problem, trials, evaluated, pool, p, p.deadline);
+    result.evaluations += run.count;
+    if (run.count < np && !run.reached_stop) {
+      // The deadline came within the generation: keep what was evaluated.
       for (std::size_t i = 0; i < np; ++i)
         if (evaluated[i] && not_worse(trials.fitness[i], population.fitness[i])) {
           std::swap(population.members[i], trials.members[i]);
@@ -196,6 +227,8 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
       result.stop_reason = Stop::deadline;
       break;
     }
+    // A generation cut short by the stop criterion counts (its skipped trials have fitness +inf
+    // and replace nobody).
     ++result.generations;
 
     for (std::size_t i = 0; i < np; ++i) {

@@ -164,13 +164,31 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   WholeBodyJump seed_jump;
   bool seed_kept = false;
   if (entry) {
-    // The entries' D_res* first, each on its own: near its target one is often good enough as
-    // it is, and then the population is never drawn. Otherwise the nearest D_res* plus LHS around
-    // it, and the other seeds as members; evolve repairs every member into the C-space (and
-    // evaluates the seeds once more, as members).
+    // The entries' blend and D_res* first, each on its own: near its target one is often good
+    // enough as it is, and then the population is never drawn. Otherwise the first of them plus
+    // LHS around it, and the others as members; evolve repairs every member into the C-space
+    // (and evaluates the seeds once more, as members).
     std::vector<optim::Vector> seeds;
-    for (const auto& [e, d] : candidates) {
-      optim::Vector seed = problem.encode(JumpWaypoints::from_array(e->d_res));
+    std::vector<std::pair<const LibraryEntry*, double>> tries = candidates;
+    std::vector<optim::Vector> encoded;
+    for (const auto& [e, d] : candidates)
+      encoded.push_back(problem.encode(JumpWaypoints::from_array(e->d_res)));
+    if (params.warm_start.blend && candidates.size() >= 2) {
+      optim::Vector blended(encoded.front().size(), 0.0);
+      double total = 0;
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const double w = 1.0 / (candidates[k].second + 1e-3);
+        for (std::size_t j = 0; j < blended.size(); ++j) blended[j] += w * encoded[k][j];
+        total += w;
+      }
+      for (double& v : blended) v /= total;
+      // Reported as the nearest entry's warm start.
+      tries.insert(tries.begin(), candidates.front());
+      encoded.insert(encoded.begin(), std::move(blended));
+    }
+    for (std::size_t k = 0; k < tries.size(); ++k) {
+      const auto& [e, d] = tries[k];
+      optim::Vector seed = std::move(encoded[k]);
       problem.repair(seed);
       seed_evaluation = Evaluation{};
       seed_evaluation.transformed = false;

@@ -112,23 +112,25 @@ LegMomentumTerms leg_momentum_terms(const RobotModel& m, int leg, const LegFrame
       continue;
     }
     const Eigen::Matrix3d I = f.R[k] * link.inertia * f.R[k].transpose();
-    // CoM velocity J q̇ and link spin W q̇ relative to the trunk.
-    Eigen::Matrix3d J = Eigen::Matrix3d::Zero(), W = Eigen::Matrix3d::Zero();
+    // CoM velocity J q̇ and link spin W q̇ relative to the trunk; W's columns are the joint axes
+    // x, hinge, hinge up to the link, so K's columns I W + m [r]× J are written out per column.
+    const Eigen::Vector3d mr = link.mass * r;
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
     J.col(0) = ex.cross(r - f.O[0]);
-    W.col(0) = ex;
+    t.K.col(0) += I.col(0) + mr.cross(J.col(0));
     if (k >= 1) {
+      const Eigen::Vector3d I_hinge = I * f.hinge;
       J.col(1) = f.hinge.cross(r - f.O[1]);
-      W.col(1) = f.hinge;
-    }
-    if (k == 2) {
-      J.col(2) = f.hinge.cross(r - f.O[2]);
-      W.col(2) = f.hinge;
+      t.K.col(1) += I_hinge + mr.cross(J.col(1));
+      if (k == 2) {
+        J.col(2) = f.hinge.cross(r - f.O[2]);
+        t.K.col(2) += I_hinge + mr.cross(J.col(2));
+      }
     }
     t.mass += link.mass;
-    t.first_moment += link.mass * r;
+    t.first_moment += mr;
     t.origin_inertia += I + point_inertia(link.mass, r);
     t.G += link.mass * J;
-    t.K += I * W + link.mass * skew(r) * J;
   }
   return t;
 }
@@ -385,8 +387,9 @@ LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
     return Eigen::Vector3d(x.trunk.vel + x.trunk.omega.cross(R * r) + R * rel);
   };
   LegSnapshot w;
-  std::array<Eigen::Matrix3d, 3> inertia;          // about the link CoM, world
+  std::array<Eigen::Vector3d, 3> spin_momentum;    // I_k ω_k about the link CoM, world
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();  // relative to the trunk, trunk frame
+  const Eigen::Vector3d omega_body = R.transpose() * x.trunk.omega;
   for (int k = 0; k < 3; ++k) {
     const LinkInertia& link = m.link(kLegLinks[k], leg);
     const Eigen::Vector3d r = f.O[k] + f.R[k] * link.com;
@@ -395,7 +398,9 @@ LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
     w.com[k] = x.trunk.pos + R * r;
     w.com_vel[k] = world_vel(r, carried(r, k));
     w.omega[k] = x.trunk.omega + R * spin;
-    inertia[k] = R * f.R[k] * link.inertia * f.R[k].transpose() * R.transpose();
+    // R R_k I R_kᵀ Rᵀ ω as products with vectors (the link's own frame in the middle).
+    spin_momentum[k] =
+        R * (f.R[k] * (link.inertia * (f.R[k].transpose() * (omega_body + spin))));
     w.joint[k] = x.trunk.pos + R * f.O[k];
     w.joint_vel[k] = world_vel(f.O[k], carried(f.O[k], k - 1));
     w.axis[k] = R * axes[k];
@@ -403,7 +408,7 @@ LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
   for (int j = 0; j < 3; ++j) {
     Eigen::Vector3d H = Eigen::Vector3d::Zero();
     for (int k = j; k < 3; ++k)
-      H += inertia[k] * w.omega[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
+      H += spin_momentum[k] + w.mass[k] * (w.com[k] - w.joint[j]).cross(w.com_vel[k]);
     w.outboard_momentum[j] = H;
   }
   w.foot = x.trunk.pos + R * f.foot;

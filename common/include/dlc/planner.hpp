@@ -35,11 +35,25 @@ struct WarmStart {
   // population is drawn. Each costs one screen (well under a millisecond) when it fails, and
   // near a grid target the second- or third-nearest entry often fits where the nearest does not
   // (a population costs 10-50 ms).
-  std::size_t seeds = 3;
+  std::size_t seeds = 4;
+  // Before them, their blend: the D_res* averaged with weights 1 / (distance + 1 mm), which
+  // between grid points is closer to the target's solution than any one entry. Of 40 targets
+  // ±0.05 m from entries, nearest D_res* alone was feasible for 11-16 (front jump, back-flip,
+  // two-leg jump), the blend for 20-24, the blend or one of the four for 27-32.
+  bool blend = true;
 };
 
+// The DE as the planner runs it: stop at the first feasible plan (fitness < 1), checked member
+// by member, so that a warm start whose first members are feasible skips the rest.
+inline optim::DeParameters planner_de_parameters() {
+  optim::DeParameters de;
+  de.stop_fitness = 1.0;
+  de.stop_within_generation = true;
+  return de;
+}
+
 struct PlannerParameters {
-  optim::DeParameters de;  // DE knobs; stop_fitness defaults to "first feasible plan"
+  optim::DeParameters de = planner_de_parameters();  // DE knobs
   // Population size NP. Larger explores more per generation (more robust on hard targets) but
   // each generation costs NP evaluations. Measured on 20 random targets per motion: NP 16 failed
   // 11/60 back-flip/two-leg/front jumps, NP 32 failed 2/60, NP 40 1/60 at ~1.3x the time of 32.

@@ -50,9 +50,18 @@ struct DeParameters {
   std::size_t max_generations = 300;
 
   // Stop as soon as the best fitness is <= this (checked after the initial evaluation and after
-  // every generation). The main lever for solve time when "good enough" is known, e.g. a fitness
-  // scale where < 1 means feasible. Use -infinity to always run the full budget.
+  // every generation, or every member, see stop_within_generation). The main lever for solve time
+  // when "good enough" is known, e.g. a fitness scale where < 1 means feasible. Use -infinity to
+  // always run the full budget.
   double stop_fitness = 1.0;
+
+  // false: the stop criterion is checked between generations only, so every generation (and the
+  // initial population) is evaluated in full. true: the run also ends at the first member, in
+  // index order, whose fitness reaches it (the rest of its generation counts as not evaluated).
+  // Saves most of a generation when the target is reached early, as from a warm start near a
+  // solution; the result is the same for any number of threads (members after that one may have
+  // been evaluated by other threads already; their results are dropped).
+  bool stop_within_generation = false;
 
   // Wall-clock limit, checked before each generation and before each evaluation of a generation:
   // once it has passed, the trials not yet evaluated are skipped, the evaluated ones take part in
