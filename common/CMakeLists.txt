@@ -1,8 +1,17 @@
-# The planner core: no networking, no knowledge of the server's files.
-file(GLOB DLC_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(dlc_common STATIC ${DLC_COMMON_SOURCES})
-target_include_directories(dlc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# dlc::planner (target dlc_common): the planner core. No networking, no knowledge of the server's
+# files.
+add_library(dlc_common STATIC
+  src/constraints.cpp src/cspace.cpp src/file_io.cpp src/jump_evaluation.cpp
+  src/jump_kinematics.cpp src/jump_plane.cpp src/jump_problem.cpp src/jump_profile.cpp
+  src/kinematics.cpp src/library_grid.cpp src/motion.cpp src/optim_differential_evolution.cpp
+  src/optim_lhs.cpp src/optim_population.cpp src/optim_problem.cpp src/optim_random.cpp
+  src/optim_thread_pool.cpp src/plan_file.cpp src/planner.cpp src/premotion_library.cpp
+  src/request_fields.cpp src/robot_mjcf.cpp src/robot_model.cpp src/target_sampling.cpp
+  src/terrain.cpp src/whole_body.cpp)
+add_library(dlc::planner ALIAS dlc_common)
+set_target_properties(dlc_common PROPERTIES EXPORT_NAME planner)
+target_include_directories(dlc_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dlc_common PRIVATE dlc_cli)
 target_link_libraries(dlc_common PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                                         Threads::Threads)
-target_compile_definitions(dlc_common PUBLIC DLC_DEFAULT_DATA_DIR="${DLC_DATA_DIR}")

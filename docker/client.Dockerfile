@@ -1,5 +1,6 @@
-# Robot client image: dlc_client and dlc_replay built without the simulator (no MuJoCo in the
-# binary); the image that runs them holds those two programs and their runtime libraries only.
+# Robot client image: dlc_client and dlc_replay from the robot-only build (DLC_ROBOT_ONLY: no
+# planner, simulator, Eigen or MuJoCo); the image that runs them holds those two programs and their
+# runtime libraries only.
 # The key is the server's: mount it read-only with mode 0600.
 #   docker build -f docker/client.Dockerfile -t dlc-client .
 #   docker run --rm --network host -v "$HOME/.config/dlc:/config/dlc:ro" dlc-client \
@@ -7,9 +8,9 @@
 FROM debian:12-slim AS build
 WORKDIR /src
 COPY scripts/install_deps.sh scripts/install_deps.sh
-RUN ./scripts/install_deps.sh && rm -rf /var/lib/apt/lists/*
+RUN ./scripts/install_deps.sh --robot && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DDLC_CLIENT_SIM=OFF \
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DDLC_ROBOT_ONLY=ON \
  && cmake --build build -j "$(nproc)" --target dlc_client dlc_replay
 
 FROM debian:12-slim

@@ -223,9 +223,12 @@ def main():
             binary = os.path.join(bin_dir, prog)
             if not check(os.path.isfile(binary), f"{name}: {prog} was built in {bin_dir}"):
                 continue
-            # The image's build configures the client without the simulator: so must the check.
-            if prog == "dlc_client" and "DLC_CLIENT_SIM=OFF" in " ".join(
-                    a for s in build_stages.values() for _, k, a in s["instrs"] if k == "RUN"):
+            # The image's build configures the client without the simulator (robot-only, or
+            # DLC_CLIENT_SIM=OFF): so must the check.
+            run_lines = " ".join(
+                a for s in build_stages.values() for _, k, a in s["instrs"] if k == "RUN")
+            if prog == "dlc_client" and ("DLC_CLIENT_SIM=OFF" in run_lines
+                                         or "DLC_ROBOT_ONLY=ON" in run_lines):
                 libs = [l for l in needed_libraries(binary)
                         if not re.match(r"lib(mujoco|png16|EGL)\.", l)]
             else:

@@ -13,59 +13,19 @@ mkdir -p "$out"
 run_dir="$(mktemp -d "$out/.server.XXXXXX")"  # mode 0700: the key file and the server's log
 key="$run_dir/psk.key"
 log="$out/server.log"
-server_pid=""
-
-stop_server() {
-  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
-  server_pid=""
-}
+# shellcheck source=scripts/loopback_server.sh
+. scripts/loopback_server.sh
 cleanup() {
-  stop_server
+  stop_loopback_server || true
   rm -rf "$run_dir"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-fail_start() {
-  echo "demo: dlc_server did not start: $1" >&2
-  if [ -s "$log" ]; then
-    echo "demo: its log ($log):" >&2
-    sed 's/^/  /' "$log" >&2
-  fi
-  exit 1
-}
-
 # shellcheck disable=SC2086  # the extra flags are meant to split
-"$bin/dlc_server" --bind 127.0.0.1 --port 0 --key-file "$key" ${DLC_DEMO_SERVER_FLAGS:-} \
-  2>"$log" &
-server_pid=$!
-
-port=""
-for _ in $(seq 1 200); do  # up to 20 s for the data files and the library to load
-  port="$(sed -n 's/^dlc_server: listening on 127\.0\.0\.1:\([0-9]*\) .*/\1/p' "$log")"
-  [ -n "$port" ] && break
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    rc=0
-    wait "$server_pid" || rc=$?
-    server_pid=""
-    fail_start "it exited with status $rc"
-  fi
-  sleep 0.1
-done
-[ -n "$port" ] || fail_start "no 'listening' line after 20 s"
-answered=0
-for _ in $(seq 1 20); do
-  if "$bin/dlc_client" status --server "127.0.0.1:$port" --key-file "$key" --timeout-ms 500 \
-    >/dev/null 2>&1; then
-    answered=1
-    break
-  fi
-  kill -0 "$server_pid" 2>/dev/null || fail_start "it exited after binding 127.0.0.1:$port"
-done
-[ "$answered" = 1 ] || fail_start "no answer to a status request on 127.0.0.1:$port"
+start_loopback_server "$bin" "$log" "$key" ${DLC_DEMO_SERVER_FLAGS:-}
+port="$LOOPBACK_PORT"
+server_pid="$LOOPBACK_PID"
 echo "demo: dlc_server on 127.0.0.1:$port (pid $server_pid, log $log)"
 
 status=0
@@ -73,9 +33,7 @@ status=0
 
 peak_rss="$(awk '/^VmHWM:/ {printf "%.1f MB", $2 / 1024}' "/proc/$server_pid/status" 2>/dev/null || true)"
 server_rc=0
-kill -TERM "$server_pid"
-wait "$server_pid" || server_rc=$?
-server_pid=""
+stop_loopback_server || server_rc=$?
 if [ "$server_rc" != 0 ]; then
   echo "demo: dlc_server exited with status $server_rc on SIGTERM (log $log)" >&2
   [ "$status" != 0 ] || status=1

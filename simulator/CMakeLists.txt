@@ -9,11 +9,13 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 
 add_library(dlc_sim_core STATIC src/mujoco_robot.cpp src/jump_run.cpp src/filmstrip.cpp
                                  src/terrain_scene.cpp)
-target_include_directories(dlc_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+add_library(dlc::sim ALIAS dlc_sim_core)
+set_target_properties(dlc_sim_core PROPERTIES EXPORT_NAME sim)
+target_include_directories(dlc_sim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dlc_sim_core PRIVATE dlc_cli)
 target_link_libraries(dlc_sim_core PUBLIC dlc_robot mujoco::mujoco nlohmann_json::nlohmann_json
                                           PNG::PNG OpenGL::EGL)
-target_compile_definitions(dlc_sim_core PUBLIC DLC_SIM_DEFAULT_DATA_DIR="${DLC_DATA_DIR}")
 
 add_executable(dlc_sim src/dlc_sim_main.cpp)
 target_link_libraries(dlc_sim PRIVATE dlc_sim_core dlc_cli)

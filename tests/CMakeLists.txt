@@ -1,6 +1,15 @@
 # One Catch2 binary for all unit tests: a Catch2 main is expensive to compile.
-file(GLOB DLC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(dlc_tests ${DLC_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/test_protocol.cpp)
+set(DLC_TEST_SOURCES
+  cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp constraints_test.cpp
+  cspace_test.cpp data_safety_test.cpp datagram_sender_test.cpp fault_injection_test.cpp
+  host_port_test.cpp jump_plane_test.cpp key_dir_test.cpp key_file_test.cpp kinematics_test.cpp
+  library_data_test.cpp optim_test.cpp plan_encoding_test.cpp plan_file_test.cpp planner_test.cpp
+  premotion_library_test.cpp protocol_fuzz_findings_test.cpp realtime_test.cpp
+  robot_controller_test.cpp robot_keys_attack_test.cpp robot_model_test.cpp
+  rolling_contact_test.cpp security_test.cpp server_bad_input_test.cpp server_loopback_test.cpp
+  server_requests_test.cpp sim_terrain_test.cpp sim_test.cpp stance_feedback_test.cpp
+  transformation_test.cpp wire_example_test.cpp test_protocol.cpp)
+add_executable(dlc_tests ${DLC_TEST_SOURCES})
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
                                         dlc_server_core dlc_client_core
                                         dlc_fault_campaign_core dlc_security_attacks dlc_cli
@@ -53,3 +62,33 @@ add_test(NAME dockerfiles
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_dockerfiles.py
                  --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(dockerfiles PROPERTIES TIMEOUT 120 LABELS integration)
+# The robot computer's build (scripts/robot_build.sh, ./dlc robot) from this tree, in a build
+# directory of its own: configured without the planner's and simulator's packages, and one real
+# request against this build's server (scripts/robot_build_check.sh).
+add_test(NAME robot_only_build
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/robot_build_check.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_CURRENT_BINARY_DIR}/robot_only_build)
+set_tests_properties(robot_only_build PROPERTIES PROCESSORS 2 TIMEOUT 900 LABELS "integration;slow")
+# The installed package: this build installed to a temporary prefix, then tests/package_consumer
+# (a project outside the tree that does find_package(dlc)) configured, built and run against it.
+set(DLC_PACKAGE_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/package/prefix)
+add_test(NAME package_install
+         COMMAND sh -c "rm -rf \"$1\" && \"$2\" --install \"$3\" --prefix \"$1\" >/dev/null" sh
+                 ${DLC_PACKAGE_PREFIX} ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(package_install PROPERTIES FIXTURES_SETUP dlc_package TIMEOUT 300
+                                                LABELS integration)
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer
+                 ${CMAKE_CURRENT_BINARY_DIR}/package/consumer
+                 --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_PREFIX_PATH=${DLC_PACKAGE_PREFIX} -DCMAKE_BUILD_TYPE=Release
+                 --test-command ${CMAKE_CURRENT_BINARY_DIR}/package/consumer/plan_and_load
+                                ${CMAKE_CURRENT_BINARY_DIR}/package/consumer/plan.json)
+set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED dlc_package TIMEOUT 600
+                                                 LABELS integration)
+# An installed program finds the installed data (share/dlc/library_data), not the source tree's.
+add_test(NAME package_installed_data
+         COMMAND sh -c "env -u DLC_DATA_DIR \"$1/bin/dlc_plan\" --help | grep -F -- \"$1/share/dlc/library_data\""
+                 sh ${DLC_PACKAGE_PREFIX})
+set_tests_properties(package_installed_data PROPERTIES FIXTURES_REQUIRED dlc_package TIMEOUT 60
+                                                       LABELS integration)

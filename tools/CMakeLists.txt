@@ -1,7 +1,8 @@
-file(GLOB DLC_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(src ${DLC_TOOL_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+# One program per file; each links the planner and the command-line conventions.
+set(DLC_TOOLS dlc_bench dlc_cspace dlc_demo dlc_keys dlc_library dlc_model dlc_plan
+              dlc_transport_bench dlc_wire_example)
+foreach(name ${DLC_TOOLS})
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE dlc_common dlc_cli)
 endforeach()
 # The demo also simulates when the (optional) simulator is built.

@@ -1,5 +1,7 @@
 #include "dlc/robot_model.hpp"
 
+#include "dlc_cli/data_dir.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -295,8 +297,7 @@ RobotModel load_robot_model(const std::string& path) {
 }
 
 std::string default_data_dir() {
-  if (const char* env = std::getenv("DLC_DATA_DIR"); env && *env) return env;
-  return DLC_DEFAULT_DATA_DIR;
+  return cli::default_data_dir();
 }
 
 std::string default_robot_path() {

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <thread>
 
+#include "dlc_cli/data_dir.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
@@ -480,7 +481,7 @@ int main(int argc, char** argv) {
   else
     s << "results         NOT written: " << write_error << "\n";
   if (!no_plot && write_error.empty()) {
-    if (plot_script.empty()) plot_script = std::string(DLC_SCRIPTS_DIR) + "/plot_replay.py";
+    if (plot_script.empty()) plot_script = dlc::cli::default_scripts_dir() + "/plot_replay.py";
     const std::string png = out_dir + "/latency_histogram.png";
     const std::string cmd =
         "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + png + "' >/dev/null 2>&1";

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "dlc_cli/data_dir.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
@@ -146,8 +147,7 @@ FilmstripView filmstrip_view(const Terrain& t) {
 }  // namespace
 
 std::string default_scene_path() {
-  const char* env = std::getenv("DLC_DATA_DIR");
-  return std::string(env && *env ? env : DLC_SIM_DEFAULT_DATA_DIR) + "/sim/scene_floor.xml";
+  return cli::default_data_dir() + "/sim/scene_floor.xml";
 }
 
 SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "dlc_cli/data_dir.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
 
 namespace dlc::sim {
@@ -252,10 +253,8 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
 }
 
 std::string default_robot_model_path() {
-  const char* env = std::getenv("DLC_DATA_DIR");
   const std::filesystem::path p =
-      std::filesystem::path(env && *env ? env : DLC_SIM_DEFAULT_DATA_DIR) / "sim" /
-      "mini_cheetah.xml";
+      std::filesystem::path(cli::default_data_dir()) / "sim" / "mini_cheetah.xml";
   return std::filesystem::absolute(p).lexically_normal().string();
 }
 

@@ -87,7 +87,8 @@ LinkInertia combine(const LinkInertia& a, const LinkInertia& b);
 
 // Loads and validates a robot file; throws std::runtime_error naming the file and the key.
 RobotModel load_robot_model(const std::string& path);
-// library_data directory: $DLC_DATA_DIR if set, else the source tree's library_data.
+// library_data directory at run time (dlc_cli/data_dir.hpp: $DLC_DATA_DIR, the installed
+// share/dlc, or the source tree's).
 std::string default_data_dir();
 std::string default_robot_path();
 
