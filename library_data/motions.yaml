@@ -55,6 +55,7 @@ motions:
     range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
+    liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
   window_jump:
     description: forward jump through a window in a wall 0.44 m ahead (opening 0.12-0.52 m, planned with 2.5 cm clearance; the paper's 0.3 m is not reached)
     schedule: four_then_four  # both pairs push to the end: the body leaves level, not nose-up
@@ -89,6 +90,7 @@ motions:
     # 0.55 m window 18 of 20, and with this fold in this 0.40 m window 20 of 20 (38 of 40). Smaller
     # openings plan too rarely: 0.38 m 55 %, 0.35 and 0.30 m none (docs/motions.md).
     obstacle_clearance: 0.025
+    liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
   rear_jump:
     description: backward jump, front legs push last (the front jump mirrored)
     schedule: four_then_front

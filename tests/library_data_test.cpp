@@ -158,3 +158,20 @@ TEST_CASE("motion catalogue: a bad min_population is refused naming the key", "[
                    Catch::Contains(path));
   }
 }
+
+TEST_CASE("motion catalogue: a bad liftoff_lead is refused naming the key", "[library_data]") {
+  const std::string original = read_file(dlc::MotionCatalogue::default_path());
+  const std::size_t motion = original.find("  window_jump:");
+  const std::size_t at = original.find("    liftoff_lead: ", motion);
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = original.find('\n', at);
+  for (const char* bad :
+       {"    liftoff_lead: -0.001", "    liftoff_lead: 0.5", "    liftoff_lead: soon"}) {
+    std::string text = original;
+    text.replace(at, end - at, bad);
+    const std::string path = temp_file("bad_lead_catalogue.yaml", text);
+    CHECK_THAT(
+        error_of([&] { dlc::MotionCatalogue::load(path); }),
+        Catch::Contains("window_jump") && Catch::Contains("liftoff_lead") && Catch::Contains(path));
+  }
+}

@@ -10,6 +10,7 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/premotion_library.hpp"
+#include "dlc_client/plan_conversion.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -114,6 +115,8 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
   add_doubles(links.at("armature"), robot->mutable_armature());
   robot->set_foot_radius(links.at("foot_radius").get<double>());
 
+  out.mutable_controller()->set_liftoff_lead_s(
+      j.at("controller").at("liftoff_lead_s").get<double>());
   auto* tr = out.mutable_trajectory();
   tr->set_dt(j.at("dt").get<double>());
   for (const json& js : j.at("samples")) {
@@ -245,4 +248,35 @@ TEST_CASE("Direct encoding equals the plan file's: infeasible best effort and a 
       plan_for("front_jump", dlc::default_request(ctx.catalogue.get("front_jump")), 300, &library);
   REQUIRE(warm.stats.warm_start);
   check_same_encoding(warm);
+}
+
+TEST_CASE("The motion's lift-off lead reaches the robot through the plan file and the wire",
+          "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const double dt = 1.0 / ctx.model.control_rate_hz;
+  for (const std::string motion : {"window_jump", "backflip"}) {
+    INFO(motion);
+    const double lead = ctx.catalogue.get(motion).liftoff_lead;
+    dlc::JumpRequest request;
+    request.target = ctx.catalogue.get(motion).default_target;
+    const dlc::Plan plan = plan_for(motion, request);
+    REQUIRE(plan.feasible);  // a playable plan: the robot side verifies it
+    CHECK(plan.liftoff_lead == lead);
+    const json doc = dlc::plan_to_json(ctx.model, plan, dt);
+    CHECK(doc.at("controller").at("liftoff_lead_s").get<double>() == lead);
+    dlc::v1::PlanResponse response;
+    dlc::server::encode_plan(ctx.model, plan, dt, &response);
+    response.set_schema_version(1);
+    response.set_status(dlc::v1::STATUS_OK);
+    dlc::robot::JointTrajectory played;
+    const std::string err = dlc::client::verify_response(response, &played);
+    INFO(err);
+    REQUIRE(err.empty());
+    CHECK(played.liftoff_lead_s == lead);
+    CHECK(dlc::client::response_to_plan_json(response).at("controller").at("liftoff_lead_s") ==
+          lead);
+  }
+  // The catalogue gives the long forward jumps a lead and the flips none.
+  CHECK(ctx.catalogue.get("window_jump").liftoff_lead > 0);
+  CHECK(ctx.catalogue.get("backflip").liftoff_lead == 0);
 }

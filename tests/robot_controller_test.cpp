@@ -408,6 +408,17 @@ TEST_CASE("load_plan_file refuses broken files with the file and key named", "[r
        edited([](auto& k) { k["samples"][0]["contact"][1] = 2; }),
        {"samples[0].contact[1]"}},
       {"feasible not a bool", edited([](auto& k) { k["feasible"] = "yes"; }), {"feasible"}},
+      {"lift-off lead too long",
+       edited([](auto& k) {
+         k["controller"] = {{"liftoff_lead_s", 0.5}};
+       }),
+       {"controller.liftoff_lead_s", "0.5"}},
+      {"negative lift-off lead",
+       edited([](auto& k) {
+         k["controller"] = {{"liftoff_lead_s", -0.001}};
+       }),
+       {"controller.liftoff_lead_s"}},
+      {"controller not an object", edited([](auto& k) { k["controller"] = 3; }), {"controller"}},
   };
   int k = 0;
   for (const Case& c : cases) {
@@ -545,6 +556,52 @@ TEST_CASE("JumpController: tracking torque is kp·e + kd·ė + ff, clamped at th
     CHECK(cmd.saturated);
     for (int j = 0; j < kJoints; ++j) CHECK(std::abs(cmd.tau[j]) <= 2.0);
   }
+}
+
+TEST_CASE("JumpController: a leg plays its swing the plan's lift-off lead before lift-off",
+          "[robot]") {
+  // sine_plan: every foot leaves the ground at sample 50 (t = 0.1 s).
+  JointTrajectory tr = sine_plan();
+  const double liftoff = tr.samples[50].t;
+  for (const double lead : {0.0, 0.004}) {
+    tr.liftoff_lead_s = lead;
+    const auto plan = std::make_shared<const JointTrajectory>(tr);
+    const ControllerParameters p = test_params();  // liftoff_lead_s < 0: the plan's
+    REQUIRE(p.liftoff_lead_s < 0);
+    JumpController c(p);
+    c.publish(plan);
+    REQUIRE(c.start(sensors_at(0.0, plan->samples[0])));
+    for (double tp = 0.002; tp < liftoff - 0.0015; tp += 0.002)
+      c.update(sensors_at(tp, plan->at(tp)));
+    // 1 ms before lift-off the robot stands where the plan is then.
+    const double tp = liftoff - 0.001;
+    const TrajectorySample now = plan->at(tp), ahead = plan->at(tp + lead);
+    REQUIRE(now.contact[0] == 1);
+    const JointCommand cmd = c.update(sensors_at(tp, now));
+    INFO("lead " << lead);
+    REQUIRE(cmd.mode == ControllerMode::tracking);
+    for (int j = 0; j < kJoints; ++j) {
+      INFO("joint " << j);
+      // With the lead the reference is the swing `lead` ahead; without, the stance now.
+      const TrajectorySample& ref = lead > 0 ? ahead : now;
+      const double expected = p.kp_track[j % 3] * (ref.q[j] - now.q[j]) +
+                              p.kd_track[j % 3] * (ref.qd[j] - now.qd[j]) + ref.tau[j];
+      CHECK(cmd.tau[j] == Approx(expected).margin(1e-9));
+    }
+  }
+  // The parameters' lead, when set, wins over the plan's.
+  tr.liftoff_lead_s = 0.004;
+  ControllerParameters p = test_params();
+  p.liftoff_lead_s = 0.0;
+  const auto plan = std::make_shared<const JointTrajectory>(tr);
+  JumpController c(p);
+  c.publish(plan);
+  REQUIRE(c.start(sensors_at(0.0, plan->samples[0])));
+  for (double tp = 0.002; tp < liftoff - 0.0015; tp += 0.002)
+    c.update(sensors_at(tp, plan->at(tp)));
+  const TrajectorySample now = plan->at(liftoff - 0.001);
+  const JointCommand cmd = c.update(sensors_at(liftoff - 0.001, now));
+  for (int j = 0; j < kJoints; ++j) CHECK(cmd.tau[j] == Approx(now.tau[j]).margin(1e-9));
 }
 
 TEST_CASE("JumpController: faults switch to safe damping τ = −kd·q̇ until reset()", "[robot]") {

@@ -189,6 +189,11 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         if (!(m.obstacle_clearance >= 0 && m.obstacle_clearance < 0.2))
           fail(path, "'" + where + "obstacle_clearance' must be in [0, 0.2) m");
       }
+      if (n["liftoff_lead"]) {
+        m.liftoff_lead = number(n["liftoff_lead"], path, where + "liftoff_lead");
+        if (!(m.liftoff_lead >= 0 && m.liftoff_lead <= 0.02))
+          fail(path, "'" + where + "liftoff_lead' must be in [0, 0.02] s");
+      }
       if (n["landing_foot_spread"]) {
         m.landing_foot_spread =
             number(n["landing_foot_spread"], path, where + "landing_foot_spread");

@@ -228,6 +228,8 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
                 {"links", links}};
   // The inertia the stance dynamics turn the trunk with about the plane axis (JumpSetup::inertia).
   j["plane_inertia"] = setup.inertia;
+  // How the robot plays it (the motion's catalogue row): its legs' swing starts this early.
+  j["controller"] = {{"liftoff_lead_s", plan.liftoff_lead}};
   j["dt"] = dt;
   j["samples"] = json::array();
   for (const PlanSample& sample : plan_samples(model, plan, dt))

@@ -81,6 +81,7 @@ Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_na
   WholeBodyJump jump;
   Plan plan;
   plan.motion = motion_name;
+  plan.liftoff_lead = motion.liftoff_lead;
   plan.target = request.target;
   plan.setup = setup;
   keep_evaluation(problem, x, problem.evaluate(x, fine, &jump), jump, fine.dt, &plan);
@@ -248,6 +249,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
 
   Plan plan;
   plan.motion = motion_name;
+  plan.liftoff_lead = motion.liftoff_lead;
   plan.target = target;
   plan.setup = setup;
 

@@ -277,6 +277,19 @@ JointCommand JumpController::update(const SensorData& s) {
                                                       rpy_in_plan, s.gyro, ref);
             for (int m = 0; m < kJoints; ++m) tau[m] += fb[m];
           }
+          const double lead =
+              params_.liftoff_lead_s >= 0 ? params_.liftoff_lead_s : plan.liftoff_lead_s;
+          if (lead > 0 && t_plan + lead < plan.duration()) {
+            const TrajectorySample ahead = plan.at(t_plan + lead);
+            for (int leg = 0; leg < kLegs; ++leg) {
+              if (!ref.contact[leg] || ahead.contact[leg]) continue;
+              for (int m = 3 * leg; m < 3 * leg + 3; ++m) {
+                const int k = m % 3;
+                tau[m] = params_.kp_track[k] * (ahead.q[m] - s.q[m]) +
+                         params_.kd_track[k] * (ahead.qd[m] - s.qd[m]) + ahead.tau[m];
+              }
+            }
+          }
         }
       } else {
         // Touchdown: hand over to the landing controller, starting from the plan's last pose and

@@ -213,6 +213,15 @@ JointTrajectory parse_plan(const json& j) {
   tr.feasible = feasible.get<bool>();
 
   tr.dt = number(j, "dt", "");
+  if (const auto controller = j.find("controller"); controller != j.end()) {
+    if (!controller->is_object()) fail("controller", "expected an object");
+    if (controller->contains("liftoff_lead_s")) {
+      tr.liftoff_lead_s = number(*controller, "liftoff_lead_s", "controller");
+      if (!(tr.liftoff_lead_s >= 0 && tr.liftoff_lead_s <= kMaxLiftoffLead))
+        fail("controller.liftoff_lead_s",
+             "must be in [0, " + num(kMaxLiftoffLead) + "] s, got " + num(tr.liftoff_lead_s));
+    }
+  }
 
   const json& robot = member(j, "robot", "");
   if (!robot.is_object()) fail("robot", "expected an object");

@@ -177,6 +177,7 @@ void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
     p->set_contact_mask(contact_mask(ph.contact));
   }
   encode_robot(model, out->mutable_robot());
+  out->mutable_controller()->set_liftoff_lead_s(plan.liftoff_lead);
   auto* trajectory = out->mutable_trajectory();
   trajectory->set_dt(dt);
   const std::vector<PlanSample> samples = plan_samples(model, plan, dt);

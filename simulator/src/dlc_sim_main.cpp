@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
       {"--stance-com-kd", &options.stance_com_kd,
        "CoM velocity feedback on four feet and on a front or rear pair, 1/s (default 45; 0: off)",
        kMaxGain},
+      {"--liftoff-lead", &options.liftoff_lead,
+       "s a leg plays its swing before its planned lift-off (default: the plan's "
+       "controller.liftoff_lead_s)",
+       0.02},
   };
   for (const Gain& g : gains)
     run->add_option_function<double>(

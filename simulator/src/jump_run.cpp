@@ -204,6 +204,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   if (opt.stance_com_kd >= 0)
     params.four_feet_feedback.kd_com = params.end_pair_feedback.kd_com = opt.stance_com_kd;
   params.rolling_feet = opt.rolling_feet;
+  if (opt.liftoff_lead >= 0) params.liftoff_lead_s = opt.liftoff_lead;
   robot::JumpController controller(params);
   controller.publish(plan);
 

@@ -80,6 +80,11 @@ struct MotionSpec {
   // m kept between the robot (body box, leg points) and the obstacles, beyond contact: room for
   // the difference between the planned and the flown trajectory (constraint group 5).
   double obstacle_clearance = 0.0;
+  // s: how long before a leg's planned lift-off the robot plays its swing (the plan file's
+  // controller.liftoff_lead_s). A loaded contact takes milliseconds to unload, so a leg released
+  // at the planned instant still pushes and the robot flies higher and further than planned; the
+  // long forward jumps need the lead, a flip's last push does not.
+  double liftoff_lead = 0.0;
   // m: the landing feet touch down this much further out to the side than under their hips, in
   // the body frame (a wider support for a landing that still rolls). 0 = under the hips.
   double landing_foot_spread = 0.0;

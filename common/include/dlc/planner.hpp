@@ -93,7 +93,8 @@ struct Plan {
   JumpProfile profile;
   JumpSetup setup;
   LandingPose landing;
-  double grid_dt = 0.002;  // the trunk's integration grid of the evaluation (and of the export)
+  double grid_dt = 0.002;   // the trunk's integration grid of the evaluation (and of the export)
+  double liftoff_lead = 0;  // s, the motion's (MotionSpec::liftoff_lead): for the robot's player
   JumpWaypoints d_res;
   PlanStats stats;
   std::vector<double> history;  // best fitness per generation (when recorded)

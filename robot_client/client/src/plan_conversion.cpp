@@ -153,6 +153,10 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
     tr.mass = lim.mass();
     if (!(std::isfinite(tr.mass) && tr.mass > 0)) return "robot.mass must be positive with legs";
   }
+  tr.liftoff_lead_s = r.controller().liftoff_lead_s();
+  if (!(tr.liftoff_lead_s >= 0 && tr.liftoff_lead_s <= dlc::robot::kMaxLiftoffLead))
+    return "controller.liftoff_lead_s must be in [0, " +
+           std::to_string(dlc::robot::kMaxLiftoffLead) + "] s";
   tr.has_body_state = true;  // every sample carries com_* and foot_pos (check_sample)
   const auto& samples = r.trajectory().samples();
   tr.samples.reserve(samples.size());
@@ -260,6 +264,7 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
     j["robot"]["links"] = links;
   }
   j["plane_inertia"] = s.plane_inertia();
+  j["controller"] = {{"liftoff_lead_s", r.controller().liftoff_lead_s()}};
   j["dt"] = r.trajectory().dt();
   j["samples"] = json::array();
   for (const auto& x : r.trajectory().samples()) {

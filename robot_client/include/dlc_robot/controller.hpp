@@ -52,6 +52,11 @@ struct ControllerParameters {
   // default: on the simulator's tuning targets it made the landings that succeed more precise but
   // lost others (every side-flip, and plans refused for corrected joint rates past the limit).
   bool rolling_feet = false;
+  // A leg that lifts off within this many seconds plays its swing already (joints, rates and
+  // feed-forward of the plan that far ahead): the ground contact takes some milliseconds to
+  // unload, and a leg still pushing at the planned lift-off adds impulse the plan does not have.
+  // Negative: the plan's (JointTrajectory::liftoff_lead_s, from the motion's catalogue row).
+  double liftoff_lead_s = -1.0;
   // Landing: soft gains absorb the impact; the targets move from the plan's last pose to the
   // stand pose through a first-order filter.
   std::array<double, 3> kp_land{25.0, 25.0, 25.0};

@@ -25,6 +25,9 @@ struct TrajectorySample {
   std::array<Vec3, kLegs> feet{};
 };
 
+// The largest swing lead a plan may ask for (s): more would release a leg mid-push.
+constexpr double kMaxLiftoffLead = 0.02;
+
 struct JointTrajectory {
   std::string motion;
   double dt = 0.002;
@@ -34,6 +37,9 @@ struct JointTrajectory {
   double velocity_limit = 0;
   Joints joint_min{}, joint_max{};
   bool feasible = false;
+  // s: each leg plays its swing this long before its planned lift-off (the plan file's
+  // controller.liftoff_lead_s; absent: 0). ControllerParameters::liftoff_lead_s overrides it.
+  double liftoff_lead_s = 0;
   // Optional (older plan files lack them): the planned trunk state per sample (samples[].base_*
   // or plan/1 com_*, and foot_pos), the leg geometry (robot.links) and the mass. With
   // them the controller adds its stance feedback (stance_feedback.hpp); without, it plays the

@@ -33,6 +33,7 @@ struct RunOptions {
   double com_kp = -1, com_kd = -1;            // side-pair CoM feedback (per unit mass)
   double stance_com_kd = -1;  // four-feet and end-pair CoM velocity feedback; negative: default
   bool rolling_feet = false;  // the controller plays the plan with rolling stance feet
+  double liftoff_lead = -1;   // ControllerParameters::liftoff_lead_s; negative: default
 };
 
 struct TrajectoryPoint {
