@@ -84,6 +84,7 @@ motions:
       extend: 0.25
       pose: [0.0, -1.6, 2.65]
     energy_ref: 50
+    restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
     # The simulated robot flies 1-3 cm higher and lands 5-20 cm shorter than the rigid-body plan
     # (its feet creep backwards in the push): with plans that only just clear the wall (0.12-0.52 m
     # window, no clearance, the robot's tuck pose) 8 of 20 landed; with 2.5 cm clearance in a 0.09-
@@ -183,6 +184,7 @@ motions:
     range: {u: [-0.3, 0.3], z: [0.2, 0.3], theta: [-6.283185307179586, -6.283185307179586]}
     default: {y: 0.0, z: 0.26, roll: -6.283185307179586}
     energy_ref: 80
+    restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
     max_touchdown_pitch_rate: 10.0
     # A flip lands still rolling at up to 10 rad/s, and the multibody robot's roll at touchdown
     # is off the plan's by up to ±0.5 rad (more when under-rotating): under the hips (0.23 m apart)

@@ -175,3 +175,21 @@ TEST_CASE("motion catalogue: a bad liftoff_lead is refused naming the key", "[li
         Catch::Contains("window_jump") && Catch::Contains("liftoff_lead") && Catch::Contains(path));
   }
 }
+
+TEST_CASE("motion catalogue: a bad restart_generations is refused naming the key",
+          "[library_data]") {
+  const std::string original = read_file(dlc::MotionCatalogue::default_path());
+  const std::size_t motion = original.find("  window_jump:");
+  const std::size_t at = original.find("    restart_generations: ", motion);
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = original.find('\n', at);
+  for (const char* bad : {"    restart_generations: 5", "    restart_generations: 60.5",
+                          "    restart_generations: often"}) {
+    std::string text = original;
+    text.replace(at, end - at, bad);
+    const std::string path = temp_file("bad_restart_catalogue.yaml", text);
+    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
+               Catch::Contains("window_jump") && Catch::Contains("restart_generations") &&
+                   Catch::Contains(path));
+  }
+}

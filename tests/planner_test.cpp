@@ -155,3 +155,31 @@ TEST_CASE("A motion's min_population raises a smaller requested NP", "[planner]"
   check_evaluations("front_jump", 8);
   check_evaluations("platform_backflip", 48);
 }
+
+TEST_CASE("A motion's restart_generations restarts the search unless the request sets one",
+          "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  REQUIRE(ctx.catalogue.get("window_jump").restart_generations == 60);
+  REQUIRE(ctx.catalogue.get("window_jump").min_population == 0);
+  REQUIRE(ctx.catalogue.get("front_jump").restart_generations == 0);
+  dlc::PlannerParameters params;
+  params.population = 8;
+  params.de.max_generations = 130;
+  params.de.stop_fitness = -std::numeric_limits<double>::infinity();  // spend the budget
+  // Every epoch starts from a fresh population (NP evaluations: NP - 1 drawn, the best kept and
+  // evaluated again); each generation costs NP; an infeasible best effort is then chosen from the
+  // last population on the fine grid (NP more).
+  auto check_epochs = [&](const std::string& motion, std::size_t epochs) {
+    const dlc::Target target = ctx.catalogue.get(motion).default_target;
+    const dlc::Plan p = dlc::plan_jump(ctx, motion, target, params, &dlc_test::pool());
+    INFO(motion << (p.feasible ? " feasible" : " infeasible") << ", restart "
+                << params.restart_generations);
+    CHECK(p.stats.generations == 130);
+    CHECK(p.stats.evaluations == epochs * 8 + 130 * 8 + (p.feasible ? 0 : 8));
+  };
+  check_epochs("window_jump", 3);    // the catalogue's 60: restarts at generations 60 and 120
+  params.restart_generations = 100;  // the request's own: one restart
+  check_epochs("window_jump", 2);
+  params.restart_generations = 0;
+  check_epochs("front_jump", 1);  // none in the catalogue
+}

@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::unsigned_in(0, kMaxGenerations));
   app.add_option("--restart-generations", params.restart_generations,
                  "redraw the population (keeping the best) after this many generations without a "
-                 "feasible plan (0: never)")
+                 "feasible plan (0: the motion's catalogue value, else never)")
       ->transform(dlc::cli::unsigned_in(0, kMaxGenerations));
   std::string strategy = "current_to_best1bin";
   app.add_option("--strategy", strategy, "DE strategy")

@@ -203,6 +203,12 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
       if (n["max_touchdown_pitch_rate"])
         m.max_touchdown_pitch_rate =
             number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");
+      if (n["restart_generations"]) {
+        const double g = number(n["restart_generations"], path, where + "restart_generations");
+        if (!(g >= 10 && g <= 1000 && g == std::floor(g)))
+          fail(path, "'" + where + "restart_generations' must be an integer from 10 to 1000");
+        m.restart_generations = static_cast<std::size_t>(g);
+      }
       if (n["min_population"]) {
         const double np = number(n["min_population"], path, where + "min_population");
         if (!(np >= 4 && np <= 1024 && np == std::floor(np)))

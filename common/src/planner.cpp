@@ -221,7 +221,9 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
 
   // Epochs of DE; each after the first starts from the best so far plus a fresh sample.
   const std::size_t budget = params.de.max_generations;
-  const std::size_t epoch = params.restart_generations > 0 ? params.restart_generations : budget;
+  const std::size_t restart =
+      params.restart_generations > 0 ? params.restart_generations : motion.restart_generations;
+  const std::size_t epoch = restart > 0 ? restart : budget;
   while (!done) {
     optim::DeParameters de_params = params.de;
     de_params.max_generations = std::min(epoch, budget - generations);

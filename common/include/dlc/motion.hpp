@@ -92,6 +92,10 @@ struct MotionSpec {
   // population): a motion that plans cold (platform, no library entries) over a wide range needs
   // the wider first sample; 0 = the request's NP.
   std::size_t min_population = 0;
+  // Restart the DE after this many generations without a feasible plan (PlannerParameters::
+  // restart_generations) when the request does not set its own: a motion whose search stalls on
+  // an infeasible pocket more often than it needs long runs; 0 = never.
+  std::size_t restart_generations = 0;
 
   bool uses_apex() const { return range_apex.has_value(); }
   // A platform or window motion: planned for its own terrain or obstacles, so it has no entries in

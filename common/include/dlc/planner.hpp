@@ -63,8 +63,8 @@ struct PlannerParameters {
   // Restart: when no feasible plan is found within this many generations, keep the best member
   // and redraw the rest (fresh LHS), until de.max_generations is spent in total. A population
   // that has collapsed onto an infeasible pocket rarely leaves it; a restart costs one
-  // population's evaluations. 0 = never restart (the default: at the default budget, restarts
-  // every 40 or 80 generations measured no better success than none).
+  // population's evaluations, and cuts short a search that needed longer. 0: the motion's
+  // catalogue restart_generations (the window jump and the side-flip restart at 60), else never.
   std::size_t restart_generations = 0;
   JumpProblemOptions problem;
   std::uint64_t seed = 1;
