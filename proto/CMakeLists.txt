@@ -9,7 +9,7 @@ target_link_libraries(dlc_proto PUBLIC protobuf::libprotobuf)
 target_compile_options(dlc_proto PRIVATE -Wno-unused-parameter)
 set_target_properties(dlc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# dlc_trajectory_codec: TRAJECTORY_ENCODING_COMPACT_V1 (README.md, "Compact trajectory"), shared by
+# dlc_trajectory_codec: TRAJECTORY_ENCODING_COMPACT_V1 (proto/README.md, "Compact trajectory"), shared by
 # the server (encoding) and the robot client (decoding). Needs only the generated classes.
 add_library(dlc_trajectory_codec STATIC src/compact_trajectory.cpp)
 add_library(dlc::trajectory_codec ALIAS dlc_trajectory_codec)

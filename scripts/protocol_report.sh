@@ -3,7 +3,7 @@
 # makes two robot keys with dlc_keys, starts dlc_server --key-dir on loopback (shipped library),
 #  1. replays the sample recording with one robot's key (dlc_replay, compact): transport p50/p99,
 #     at normal scheduling and with the client's exchange at SCHED_FIFO (the server's I/O thread
-#     is, --io-priority 10, as README.md's transport figures),
+#     is, --io-priority 10, as docs/server-and-client.md's transport figures),
 #  2. replays it with both robots' keys at once (--concurrency 2, a client per key), then reads the
 #     server's per-robot counters (dlc_client status),
 #  3. times the AEAD per plan without the network (dlc_transport_bench --encoding compact:
@@ -45,7 +45,7 @@ run() {  # run CMD...: records the command line, runs it
 run "$bin/dlc_keys" add alpha --key-dir "$keys" >/dev/null
 run "$bin/dlc_keys" add beta --key-dir "$keys" >/dev/null
 server_log="$out/server.log"
-# The I/O thread at SCHED_FIFO (as README.md's transport figures: a woken thread runs at once).
+# The I/O thread at SCHED_FIFO (as docs/server-and-client.md's transport figures: a woken thread runs at once).
 commands+=("$bin/dlc_server --bind 127.0.0.1 --port 0 --key-dir KEYS --io-priority 10")
 "$bin/dlc_server" --bind 127.0.0.1 --port 0 --key-dir "$keys" --io-priority 10 2>"$server_log" &
 server_pid=$!
