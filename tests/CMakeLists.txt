@@ -92,3 +92,13 @@ add_test(NAME package_installed_data
                  sh ${DLC_PACKAGE_PREFIX})
 set_tests_properties(package_installed_data PROPERTIES FIXTURES_REQUIRED dlc_package TIMEOUT 60
                                                        LABELS integration)
+# The format gate: every source as clang-format writes it (scripts/check_format.sh).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(format PROPERTIES TIMEOUT 300 LABELS integration)
+# The README's example commands run against this build, their outputs as shown (numbers, addresses
+# and paths aside): scripts/check_readme_examples.py.
+add_test(NAME readme_examples
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_readme_examples.py
+                 --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/readme_examples)
+set_tests_properties(readme_examples PROPERTIES TIMEOUT 600 LABELS integration)

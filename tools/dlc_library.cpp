@@ -563,7 +563,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
       options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   const auto start = std::chrono::steady_clock::now();
   auto last_save = start, last_progress = start;
-  auto save = [&] {  // under mutex
+  auto save = [&] {               // under mutex
     if (results.empty()) return;  // nothing new: the index stays as it is, timestamp included
     for (dlc::LibraryEntry& e : results) lib->put(std::move(e));
     results.clear();

@@ -1,7 +1,5 @@
 #include "dlc/robot_model.hpp"
 
-#include "dlc_cli/data_dir.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -12,6 +10,7 @@
 #include <stdexcept>
 
 #include "dlc/file_io.hpp"
+#include "dlc_cli/data_dir.hpp"
 
 namespace dlc {
 namespace {

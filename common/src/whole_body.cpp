@@ -399,8 +399,7 @@ LegSnapshot leg_snapshot(const RobotModel& m, int leg, const LegMotion& x) {
     w.com_vel[k] = world_vel(r, carried(r, k));
     w.omega[k] = x.trunk.omega + R * spin;
     // R R_k I R_kᵀ Rᵀ ω as products with vectors (the link's own frame in the middle).
-    spin_momentum[k] =
-        R * (f.R[k] * (link.inertia * (f.R[k].transpose() * (omega_body + spin))));
+    spin_momentum[k] = R * (f.R[k] * (link.inertia * (f.R[k].transpose() * (omega_body + spin))));
     w.joint[k] = x.trunk.pos + R * f.O[k];
     w.joint_vel[k] = world_vel(f.O[k], carried(f.O[k], k - 1));
     w.axis[k] = R * axes[k];

@@ -13,8 +13,7 @@ std::filesystem::path installed_share_dir() {
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec || exe.empty()) return {};
   const std::filesystem::path share = exe.parent_path().parent_path() / "share" / "dlc";
-  return std::filesystem::is_regular_file(share / "library_data" / "motions.yaml", ec) ? share
-                                                                                         : "";
+  return std::filesystem::is_regular_file(share / "library_data" / "motions.yaml", ec) ? share : "";
 }
 
 }  // namespace
