@@ -47,9 +47,14 @@ if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib" 2>/dev/nul
   for plan in "$out"/plans/*.json; do
     name="$(basename "$plan" .json)"
     scripts/plots/plot_plan.py "$plan" -o "$out/pictures/${name}_plan.png" >/dev/null
+    if [ -f "$out/sim/$name/result.json" ]; then
+      scripts/plots/plot_sim_vs_plan.py "$plan" "$out/sim/$name/result.json" \
+        -o "$out/pictures/${name}_sim_vs_plan.png" >/dev/null
+    fi
   done
   scripts/plots/plot_cspace.py -o "$out/pictures/cspace.png" >/dev/null
-  echo "pictures: $out/pictures/*_plan.png (path, joints, torques), $out/pictures/cspace.png," \
+  echo "pictures: $out/pictures/*_plan.png (path in the terrain, joints, torques)," \
+       "$out/pictures/*_sim_vs_plan.png (planned against simulated), $out/pictures/cspace.png," \
        "$out/sim/*/filmstrip.png (simulated jumps)"
 fi
 exit "$status"

@@ -102,3 +102,9 @@ add_test(NAME readme_examples
                  --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/readme_examples)
 set_tests_properties(readme_examples PROPERTIES TIMEOUT 600 LABELS integration)
+# The picture scripts on real plans: a window jump in its terrain, a coronal side-flip, a yaw spin,
+# and the window jump planned against simulated (scripts/check_pictures.sh; needs matplotlib).
+add_test(NAME pictures
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_pictures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+                 ${CMAKE_CURRENT_BINARY_DIR}/pictures)
+set_tests_properties(pictures PROPERTIES TIMEOUT 300 LABELS integration)

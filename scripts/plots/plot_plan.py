@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Plot one DLC jump plan (dlc.plan/2 or /1 JSON) like Fig. 7 of the paper.
 
-Panels: (a) CoM path in the x-z plane with the body drawn every ~0.1 s, and pitch over
-time; (b) ground reaction forces of the front (FR) and rear (HR) legs; (c) hip and knee
-angles of FR and HR; (d) hip and knee torques of FR and HR with the torque limits.  The
-contact phases of the plan are shaded in every time panel.  The plan format is described
-in docs/plan-format.md.
+Panels: (a) the trunk's path in the jump plane (along the jump and up; a side jump's plane is
+coronal) with the body drawn every ~0.1 s in the terrain it jumps on (ground, desk or platform,
+the wall of a window), and its angle about the plane axis over time (pitch, roll for coronal
+motions, yaw for the yaw spin); (b) ground reaction forces of the front (FR) and rear (HR) legs,
+left out when the file has none; (c) hip and knee angles of FR and HR; (d) hip and knee torques
+of FR and HR with the torque limits.  The contact phases of the plan are shaded in every time
+panel.  The plan format is described in docs/plan-format.md.
 """
 
 import argparse
@@ -28,7 +30,7 @@ BODY_HEIGHT = 0.10  # m
 BODY_EVERY = 0.1  # s between drawn bodies
 
 LEGS = ["FR", "FL", "HR", "HL"]
-FR, HR = 0, 2  # leg indices (front right, hind right); the left legs mirror them
+FR, FL, HR = 0, 1, 2  # leg indices (front right, front left, hind right)
 HIP, KNEE = 1, 2  # joint indices inside a leg (abad, hip, knee)
 
 # Shading (light) and outline (dark) colour of each phase name; unknown names get grey.
@@ -40,7 +42,16 @@ PHASE_COLORS = {
     "flight": ("#d5f0d5", "#2f855a"),
 }
 OTHER_PHASE = ("#e2e2e2", "#555555")
-LEG_COLORS = {FR: "#d62728", HR: "#1f77b4"}  # front pair red, rear pair blue
+LEG_COLORS = {FR: "#d62728", FL: "#2ca02c", HR: "#1f77b4"}
+BODY_WIDTH = 0.20  # m, the body drawn in a coronal plane
+
+
+def leg_pairs(plan):
+    """The two legs standing for the two pairs the motion pushes with, and their names: front
+    and rear in the sagittal plane, right and left in the coronal one (a side pair pushes)."""
+    if plan["terrain"]["plane"] == "coronal":
+        return ((FR, "right (FR)"), (FL, "left (FL)"))
+    return ((FR, "front (FR)"), (HR, "rear (HR)"))
 
 
 # ----------------------------------------------------------------------------- loading
@@ -129,7 +140,9 @@ def load_plan(path):
     if not isinstance(target, dict):
         fail(path, "'target' is not an object")
     stats = doc.get("stats") if isinstance(doc.get("stats"), dict) else {}
+    terrain = load_terrain(path, doc.get("terrain"))
     return {
+        "terrain": terrain,
         "motion": str(doc["motion"]),
         "target": target,
         "feasible": bool(doc["feasible"]),
@@ -143,7 +156,89 @@ def load_plan(path):
     }
 
 
+def load_terrain(path, t):
+    """The plan's terrain (flat ground along +x when absent) with the plane's direction."""
+    out = {"plane": "sagittal", "direction": (1.0, 0.0), "ground_start": 0.0, "ground_land": 0.0,
+           "edge": None, "land_side": 1, "obstacles": []}
+    if t is None:
+        return out
+    if not isinstance(t, dict):
+        fail(path, "'terrain' is not an object")
+    out["plane"] = str(t.get("plane", "sagittal"))
+    if "direction" in t:
+        d = _array(path, t["direction"], (2,), "terrain.direction")
+        out["direction"] = (float(d[0]), float(d[1]))
+    for key in ("ground_start", "ground_land"):
+        if t.get(key) is not None:
+            out[key] = _number(path, t[key], "terrain." + key)
+    if t.get("edge") is not None:
+        out["edge"] = _number(path, t["edge"], "terrain.edge")
+    if t.get("land_side") is not None:
+        out["land_side"] = 1 if _number(path, t["land_side"], "terrain.land_side") >= 0 else -1
+    for i, o in enumerate(t.get("obstacles") or []):
+        u = _array(path, o.get("u") if isinstance(o, dict) else None, (2,), "terrain.obstacles[{}].u".format(i))
+        z = _array(path, o.get("z") if isinstance(o, dict) else None, (2,), "terrain.obstacles[{}].z".format(i))
+        out["obstacles"].append((u, z))
+    return out
+
+
 # ----------------------------------------------------------------------------- drawing
+
+def plane_view(plan):
+    """The path along the jump plane: u (m), z (m), the angle drawn in that plane and its name."""
+    tr = plan["terrain"]
+    dx, dy = tr["direction"]
+    u = plan["pos"][:, 0] * dx + plan["pos"][:, 1] * dy
+    z = plan["pos"][:, 2]
+    if tr["plane"] == "coronal":
+        # u is the body's side the robot jumps to: a positive roll lowers the right side, which is
+        # +u when the direction is -y.
+        sign = -1.0 if dy >= 0 else 1.0
+        return u, z, sign * plan["rpy"][:, 0], "roll", sign
+    return u, z, plan["rpy"][:, 1], "pitch", 1.0
+
+
+def attitude_of(plan):
+    """The angle the attitude panel shows: about the plane axis, or yaw for a vertical axis."""
+    if plan["terrain"]["plane"] == "3d":
+        return plan["rpy"][:, 2], "yaw", "yaw"
+    if plan["terrain"]["plane"] == "coronal":
+        return plan["rpy"][:, 0], "roll", "roll"
+    return plan["rpy"][:, 1], "pitch", "pitch"
+
+
+def target_in_plane(plan):
+    tg, tr = plan["target"], plan["terrain"]
+    number = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
+    if not all(number(tg.get(k)) for k in ("x", "y", "z")):
+        return None
+    dx, dy = tr["direction"]
+    u = tg["x"] * dx + tg["y"] * dy
+    _, _, _, name, sign = plane_view(plan)
+    angle = sign * tg["roll"] if name == "roll" else tg.get("pitch", 0.0)
+    return u, tg["z"], angle if number(angle) else 0.0
+
+
+def draw_terrain(ax, terrain, u0, u1):
+    """Ground (with a desk or platform step) and obstacles, in the jump plane."""
+    soil = "#8a6a3f"
+    g0, g1, edge, side = (terrain["ground_start"], terrain["ground_land"], terrain["edge"],
+                          terrain["land_side"])
+    bottom = min(g0, g1) - 0.5
+    if edge is None or g0 == g1:
+        ax.fill_between([u0 - 1, u1 + 1], bottom, g0, color=soil, alpha=0.35, lw=0, zorder=1)
+        ax.plot([u0 - 1, u1 + 1], [g0, g0], color=soil, lw=2.0, zorder=1)
+    else:
+        start_span = (u0 - 1, edge) if side > 0 else (edge, u1 + 1)
+        land_span = (edge, u1 + 1) if side > 0 else (u0 - 1, edge)
+        for (a, b), g in ((start_span, g0), (land_span, g1)):
+            ax.fill_between([a, b], bottom, g, color=soil, alpha=0.35, lw=0, zorder=1)
+            ax.plot([a, b], [g, g], color=soil, lw=2.0, zorder=1)
+        ax.plot([edge, edge], [g0, g1], color=soil, lw=2.0, zorder=1)
+    for u, z in terrain["obstacles"]:
+        ax.add_patch(Polygon([(u[0], z[0]), (u[1], z[0]), (u[1], z[1]), (u[0], z[1])], closed=True,
+                             fc="#9a9a9a", ec="#4a4a4a", lw=1.0, alpha=0.8, zorder=1))
+
 
 def phase_color(name, dark=False):
     return PHASE_COLORS.get(name, OTHER_PHASE)[1 if dark else 0]
@@ -161,59 +256,69 @@ def shade_phases(ax, phases):
         ax.axvspan(start, end, color=phase_color(name), alpha=0.7, lw=0, zorder=0)
 
 
-def body_outline(x, z, pitch):
-    """Corners of the body rectangle in the x-z plane (pitch positive nose-down)."""
+def body_outline(x, z, pitch, length=BODY_LENGTH):
+    """Corners of the body rectangle in the plane (angle positive front or right side down)."""
     c, s = math.cos(pitch), math.sin(pitch)
     fwd = np.array([c, -s])  # body x axis seen in the x-z plane
     up = np.array([s, c])  # body z axis
-    hl, hh = BODY_LENGTH / 2, BODY_HEIGHT / 2
+    hl, hh = length / 2, BODY_HEIGHT / 2
     centre = np.array([x, z])
     return np.array([centre + a * hl * fwd + b * hh * up for a, b in ((1, 1), (1, -1), (-1, -1), (-1, 1))])
 
 
+def body_length(plan):
+    return BODY_WIDTH if plan["terrain"]["plane"] == "coronal" else BODY_LENGTH
+
+
 def fmt_target(target):
+    """The target's fields that are set (x and z always; y, angles and apex when not zero)."""
     parts = []
-    for key, unit in (("x", "m"), ("z", "m"), ("pitch", "rad"), ("apex", "m")):
+    for key, unit in (("x", "m"), ("y", "m"), ("z", "m"), ("roll", "rad"), ("pitch", "rad"),
+                      ("yaw", "rad"), ("apex", "m")):
         v = target.get(key)
-        if isinstance(v, (int, float)) and not isinstance(v, bool):
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and (key in "xz" or v != 0):
             parts.append("{}={:.2f} {}".format(key, v, unit))
     return ", ".join(parts)
 
 
 def path_limits(plan):
-    """x and z limits that hold the path, the drawn bodies and the target body."""
-    x, z = plan["pos"][:, 0], plan["pos"][:, 2]
-    tg = plan["target"]
-    number = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
-    xs = np.concatenate([x, [tg["x"]] if number(tg.get("x")) else []])
-    zs = np.concatenate([z, [tg["z"]] if number(tg.get("z")) else []])
+    """u and z limits that hold the path, the drawn bodies, the target body and the ground."""
+    u, z, _, _, _ = plane_view(plan)
+    tg = target_in_plane(plan)
+    us = np.concatenate([u, [tg[0]] if tg else []])
+    zs = np.concatenate([z, [tg[1]] if tg else []])
+    tr = plan["terrain"]
     m = BODY_LENGTH / 2 + 0.05
-    return xs.min() - m, xs.max() + m, -0.03, zs.max() + m
+    low = min(tr["ground_start"], tr["ground_land"]) - 0.03
+    return us.min() - m, us.max() + m, low, zs.max() + m
 
 
 def plot_path(ax, plan):
-    t, pos, pitch = plan["t"], plan["pos"], plan["rpy"][:, 1]
-    x, z = pos[:, 0], pos[:, 2]
+    t = plan["t"]
+    x, z, pitch, angle_name, _ = plane_view(plan)
     # bodies every BODY_EVERY s, plus the touchdown pose
     times = list(np.arange(0.0, t[-1] - 0.5 * BODY_EVERY, BODY_EVERY)) + [t[-1]]
     idx = sorted({int(np.argmin(np.abs(t - tb))) for tb in times})
     for k in idx:
         name = phase_at(plan["phases"], t[k])
         edge = phase_color(name, dark=True)
-        corners = body_outline(x[k], z[k], pitch[k])
+        length = body_length(plan)
+        if plan["terrain"]["plane"] == "3d":  # seen from the side, a yawing body shortens
+            yaw = plan["rpy"][k, 2]
+            length = BODY_LENGTH * abs(math.cos(yaw)) + BODY_WIDTH * abs(math.sin(yaw))
+        corners = body_outline(x[k], z[k], pitch[k], length)
         ax.add_patch(Polygon(corners, closed=True, fill=True, fc=phase_color(name), ec=edge,
                              lw=1.2, alpha=0.55, zorder=2))
         nose = (corners[0] + corners[1]) / 2  # middle of the front edge
         ax.plot([x[k], nose[0]], [z[k], nose[1]], color=edge, lw=1.0, zorder=3)
         ax.plot(*nose, marker="o", ms=3.5, color=edge, zorder=3)
-    ax.plot(x, z, color="black", lw=1.4, zorder=4, label="CoM path")
+    ax.plot(x, z, color="black", lw=1.4, zorder=4, label="trunk path")
     ax.plot(x[0], z[0], "ks", ms=5, zorder=5, label="start")
-    tg = plan["target"]
-    if all(isinstance(tg.get(k), (int, float)) for k in ("x", "z", "pitch")):
-        corners = body_outline(tg["x"], tg["z"], tg["pitch"])
+    tg = target_in_plane(plan)
+    if tg:
+        corners = body_outline(tg[0], tg[1], tg[2], body_length(plan))
         ax.add_patch(Polygon(corners, closed=True, fill=False, ec="black", ls="--", lw=1.0, zorder=5))
-        ax.plot(tg["x"], tg["z"], "kx", ms=7, mew=1.8, zorder=5, label="target (dashed body)")
-    ax.axhline(0.0, color="#6b4f2a", lw=2.0, zorder=1)
+        ax.plot(tg[0], tg[1], "kx", ms=7, mew=1.8, zorder=5, label="target (dashed body)")
     # equal scales: widen x (about its centre) or raise the top of z until the limits have the
     # aspect of the axes box, so that nothing is cut off and the box is filled
     x0, x1, z0, z1 = path_limits(plan)
@@ -226,23 +331,37 @@ def plot_path(ax, plan):
         x0, x1 = xc - half, xc + half
     else:
         z1 = z0 + (x1 - x0) / ratio
+    draw_terrain(ax, plan["terrain"], x0, x1)
     ax.set_xlim(x0, x1)
     ax.set_ylim(z0, z1)
     ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x (m)")
+    ax.set_xlabel(axis_label(plan["terrain"]))
     ax.set_ylabel("z (m)")
-    ax.set_title("(a) CoM path, body every {:.1f} s (dot = nose)".format(BODY_EVERY), fontsize=10)
+    side = "side" if angle_name == "roll" else "nose"
+    ax.set_title("(a) trunk path, body every {:.1f} s (dot = {})".format(BODY_EVERY, side),
+                 fontsize=10)
     ax.legend(loc="best", fontsize=7.5, framealpha=0.85)
     ax.grid(alpha=0.3)
 
 
+def axis_label(terrain):
+    dx, dy = terrain["direction"]
+    if terrain["plane"] == "coronal":
+        return "{}y (m), sideways".format("-" if dy < 0 else "")
+    if abs(dy) < 1e-9:
+        return "x (m)"
+    return "along the jump, heading {:.2f} rad (m)".format(math.atan2(dy, dx))
+
+
 def plot_pitch(ax, plan):
     shade_phases(ax, plan["phases"])
-    ax.plot(plan["t"], plan["rpy"][:, 1], color="black", lw=1.3)
-    tp = plan["target"].get("pitch")
+    angle, name, key = attitude_of(plan)
+    ax.plot(plan["t"], angle, color="black", lw=1.3)
+    tp = plan["target"].get(key)
     if isinstance(tp, (int, float)):
         ax.axhline(tp, color="black", ls=":", lw=1.0)
-    ax.set_ylabel("pitch (rad)\n+ nose-down", fontsize=9)
+    hint = {"pitch": "+ nose-down", "roll": "+ right side down", "yaw": "+ to the left"}[name]
+    ax.set_ylabel("{} (rad)\n{}".format(name, hint), fontsize=9)
     ax.set_xlabel("t (s)")
     ax.grid(alpha=0.3)
 
@@ -256,12 +375,14 @@ def plot_grf(ax, plan):
                 ha="center", va="center", transform=ax.transAxes, fontsize=9, color="#555555")
         ax.set_title("(b) ground reaction force", fontsize=10)
         return
-    for leg, pair in ((FR, "front (FR)"), (HR, "rear (HR)")):
+    dx, dy = plan["terrain"]["direction"]
+    for leg, pair in leg_pairs(plan):
+        along = grf[:, leg, 0] * dx + grf[:, leg, 1] * dy  # the push along the jump plane
         ax.plot(t, grf[:, leg, 2], color=LEG_COLORS[leg], lw=1.5, label=pair + " $f_z$")
-        ax.plot(t, grf[:, leg, 0], color=LEG_COLORS[leg], lw=1.2, ls="--", label=pair + " $f_x$")
+        ax.plot(t, along, color=LEG_COLORS[leg], lw=1.2, ls="--", label=pair + " $f_u$ (along)")
     ax.axhline(0.0, color="black", lw=0.6)
     ax.set_ylabel("force per foot (N)")
-    ax.set_title("(b) ground reaction force (pairs equal)", fontsize=10)
+    ax.set_title("(b) ground reaction force per foot", fontsize=10)
     ax.legend(loc="best", fontsize=7.5, ncol=2, framealpha=0.85)
     ax.grid(alpha=0.3)
 
@@ -270,7 +391,7 @@ def plot_joints(ax, plan, data, title, ylabel, limits=None):
     shade_phases(ax, plan["phases"])
     t = plan["t"]
     styles = {HIP: ("hip", "-"), KNEE: ("knee", "--")}
-    for leg in (FR, HR):
+    for leg, _ in leg_pairs(plan):
         for j, (jname, ls) in styles.items():
             ax.plot(t, data[:, 3 * leg + j], color=LEG_COLORS[leg], ls=ls, lw=1.4,
                     label="{} {}".format(LEGS[leg], jname))
@@ -298,15 +419,18 @@ def make_figure(plan):
         gs_a = GridSpecFromSubplotSpec(2, 1, subplot_spec=gs[0, 0], height_ratios=[3.3, 1], hspace=0.36)
     else:  # tall path (backflip, vertical jump): pitch panel beside it, the path gets the height
         gs_a = GridSpecFromSubplotSpec(1, 2, subplot_spec=gs[0, 0], width_ratios=[1.5, 1], wspace=0.42)
+    if plan["grf"] is None:  # no forces in the file (received over the wire): no panel (b)
+        gs_a = GridSpecFromSubplotSpec(1, 1, subplot_spec=gs[0, 0])
     ax_path = fig.add_subplot(gs_a[0])
-    ax_pitch = fig.add_subplot(gs_a[1])
-    ax_grf = fig.add_subplot(gs[0, 1], sharex=ax_pitch)
+    ax_pitch = fig.add_subplot(gs[0, 1] if plan["grf"] is None else gs_a[1])
+    ax_grf = None if plan["grf"] is None else fig.add_subplot(gs[0, 1], sharex=ax_pitch)
     ax_q = fig.add_subplot(gs[1, 0], sharex=ax_pitch)
     ax_tau = fig.add_subplot(gs[1, 1], sharex=ax_pitch)
 
     plot_path(ax_path, plan)
     plot_pitch(ax_pitch, plan)
-    plot_grf(ax_grf, plan)
+    if ax_grf is not None:
+        plot_grf(ax_grf, plan)
     plot_joints(ax_q, plan, plan["q"], "(c) joint angles", "angle (rad)")
     plot_joints(ax_tau, plan, plan["tau"], "(d) joint torques, limits dashed", "torque (N·m)",
                 limits=plan["tau_lim"])
