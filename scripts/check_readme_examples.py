@@ -56,6 +56,8 @@ def blocks(readme):
 def start_server(bin_dir, work):
     log = open(os.path.join(work, "server.log"), "w")
     key = os.path.join(work, "psk.key")
+    if os.path.exists(key):
+        os.remove(key)  # a fresh key each run, as on a first start
     proc = subprocess.Popen([os.path.join(bin_dir, "dlc_server"), "--bind", "127.0.0.1", "--port",
                              "0", "--key-file", key], stderr=log, stdout=log)
     for _ in range(200):

@@ -147,6 +147,16 @@ void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
     std::copy(snapshots[i].qpos.begin(), snapshots[i].qpos.end(), d->qpos);
     mj_forward(m, d.get());
     mjv_updateScene(m, d.get(), &opt, nullptr, &cam, mjCAT_ALL, &scn);
+    if (view.target && scn.ngeom + 2 <= scn.maxgeom) {
+      // The target: a green disc on the landing ground and a ball where the trunk should be.
+      const auto& p = *view.target;
+      const mjtNum disc_size[3] = {0.09, 0.002, 0}, ball_size[3] = {0.025, 0, 0};
+      const mjtNum disc_pos[3] = {p[0], p[1], view.target_ground + 0.003};
+      const mjtNum ball_pos[3] = {p[0], p[1], p[2]};
+      const float green[4] = {0.1f, 0.75f, 0.2f, 0.55f}, ball[4] = {0.1f, 0.75f, 0.2f, 0.9f};
+      mjv_initGeom(&scn.geoms[scn.ngeom++], mjGEOM_CYLINDER, disc_size, disc_pos, nullptr, green);
+      mjv_initGeom(&scn.geoms[scn.ngeom++], mjGEOM_SPHERE, ball_size, ball_pos, nullptr, ball);
+    }
     mjr_render(viewport, &scn, &con);
     char label[32];
     std::snprintf(label, sizeof label, "t = %.2f s", snapshots[i].t);

@@ -349,7 +349,11 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty()) {
     // A picture is a bonus: a machine without a working offscreen GL still gets its verdict.
     try {
-      write_filmstrip(sim.model(), frames, opt.filmstrip_path, 320, 240, filmstrip_view(terrain));
+      FilmstripView view = filmstrip_view(terrain);
+      view.target = info.target;
+      view.target_ground = terrain.ground_land;
+      view.keep_in_view.push_back(info.target);
+      write_filmstrip(sim.model(), frames, opt.filmstrip_path, 480, 360, view);
     } catch (const std::exception& e) {
       r.filmstrip_error = e.what();
     }

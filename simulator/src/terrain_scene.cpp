@@ -218,14 +218,19 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
     << "  <visual>\n"
     << "    <global offwidth=\"640\" offheight=\"480\"/>\n"
     << "    <quality shadowsize=\"2048\"/>\n"
+    << "    <headlight ambient=\"0.45 0.45 0.45\" diffuse=\"0.65 0.65 0.65\" "
+       "specular=\"0.1 0.1 0.1\"/>\n"
     << "  </visual>\n"
     << "  <asset>\n"
     << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.85 0.85 0.85\" "
        "rgb2=\"0.7 0.7 0.7\" width=\"512\" height=\"512\"/>\n"
-    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\" reflectance=\"0.05\"/>\n"
+    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\" reflectance=\"0.05\" "
+       "emission=\"0.3\"/>\n"
+    << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.62 0.74 0.9\" "
+       "rgb2=\"0.97 0.97 1\" width=\"256\" height=\"256\"/>\n"
     << "  </asset>\n"
     << "  <worldbody>\n"
-    << "    <light pos=\"0 -1 3\" dir=\"0 0.3 -1\" diffuse=\"0.8 0.8 0.8\"/>\n"
+    << "    <light pos=\"0 -1 3\" dir=\"0 0.3 -1\" diffuse=\"0.8 0.8 0.8\" directional=\"true\"/>\n"
     << "    <geom name=\"" << kFloorGeom << "\" type=\"plane\" pos=\"0 0 " << t.ground_min() - r
     << "\" xyaxes=\"" << axes
     << "\" size=\"5 5 0.1\" material=\"grid\" contype=\"1\" conaffinity=\"1\" " << kTerrainContact

@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct FilmstripView {
   double heading = 0;  // rad, direction of the jump plane (the camera looks across it)
   double ground = 0;   // lowest ground height, m
   std::vector<std::array<double, 3>> keep_in_view;  // world points
+  // The plan's target trunk position (world), marked in every frame: a disc on the landing
+  // ground under it and a ball at the trunk's height.
+  std::optional<std::array<double, 3>> target;
+  double target_ground = 0;  // m, the ground under the target
 };
 
 // Renders each snapshot from the side and writes them left to right into path (PNG). Throws
