@@ -76,13 +76,15 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin-dir", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("files", nargs="*", default=["README.md"],
+                    help="markdown files, relative to the repository (default README.md)")
     args = ap.parse_args()
     bin_dir, work = os.path.abspath(args.bin_dir), os.path.abspath(args.work)
     os.makedirs(os.path.join(work, "out"), exist_ok=True)  # the examples' out/
     server, port, key, server_log = start_server(bin_dir, work)
     failures, checked = 0, 0
     try:
-        for block in blocks(os.path.join(ROOT, "README.md")):
+        for block in [b for f in args.files for b in blocks(os.path.join(ROOT, f))]:
             for command, expected in block:
                 if not re.match(r"(build|build-robot)/bin/", command):
                     continue  # e.g. mkdir -p out: the scratch directory is there
