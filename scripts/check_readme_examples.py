@@ -6,7 +6,8 @@ is run: each `$ ` line is a command, the lines after it (up to the next command)
 must print. Outputs may be shortened (a line may end in `...`, lines may be left out), and numbers,
 addresses and absolute paths may differ from run to run: they are compared as placeholders. So
 the test fails when an example's command no longer works or its output no longer has the lines
-shown (a renamed field, a changed verdict), not when a time differs.
+shown (a renamed field, a changed verdict), not when a time differs. An example of a refusal
+shows its exit status as an output line `(exit N)`; every other command must exit 0.
 
 The commands run in a scratch directory WORK (their `out/` is WORK/out), the server address of the examples is a
 dlc_server this script starts on loopback (with a fresh key, given to the clients), and
@@ -86,6 +87,11 @@ def main():
     try:
         for block in [b for f in args.files for b in blocks(os.path.join(ROOT, f))]:
             for command, expected in block:
+                m = re.fullmatch(r"cat (\S+)", command.strip())
+                if m:  # an input file the next commands read, shown with its content
+                    with open(os.path.join(work, m.group(1)), "w") as f:
+                        f.write("\n".join(expected) + "\n")
+                    continue
                 if not re.match(r"(build|build-robot)/bin/", command):
                     continue  # e.g. mkdir -p out: the scratch directory is there
                 words = shlex.split(command)
@@ -100,6 +106,9 @@ def main():
                         if w.startswith("library_data/"):
                             w = os.path.join(ROOT, w)
                         argv.append(w)
+                    if program == "dlc_cspace" and "--out" not in argv:
+                        sys.exit("check_readme_examples: `%s` would rewrite the shipped tables; "
+                                 "give the example an --out" % command)
                     if program in ("dlc_client", "dlc_replay"):
                         argv += ["--key-file", key]
                     if program == "dlc_replay":
@@ -109,9 +118,17 @@ def main():
                     run = subprocess.run(argv, cwd=work, capture_output=True, text=True,
                                          timeout=300)
                     output = run.stdout + run.stderr
-                    if run.returncode != 0:
+                    # An example of a refusal shows its exit status as a line "(exit N)".
+                    want_exit = 0
+                    for line in expected:
+                        m = re.fullmatch(r"\(exit (\d+)\)", line.strip())
+                        if m:
+                            want_exit = int(m.group(1))
+                    expected = [l for l in expected if not re.fullmatch(r"\(exit \d+\)", l.strip())]
+                    if run.returncode != want_exit:
                         failures += 1
-                        print("FAIL  `%s` exited %d:\n%s" % (command, run.returncode, output))
+                        print("FAIL  `%s` exited %d, not %d:\n%s"
+                              % (command, run.returncode, want_exit, output))
                         continue
                 got = [mask(l) for l in output.split("\n")]
                 for line in expected:
