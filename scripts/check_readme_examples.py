@@ -92,8 +92,12 @@ def main():
                     with open(os.path.join(work, m.group(1)), "w") as f:
                         f.write("\n".join(expected) + "\n")
                     continue
+                m = re.fullmatch(r"mkdir -p (\S+)", command.strip())
+                if m:  # directories of the scratch tree
+                    os.makedirs(os.path.join(work, m.group(1)), exist_ok=True)
+                    continue
                 if not re.match(r"(build|build-robot)/bin/", command):
-                    continue  # e.g. mkdir -p out: the scratch directory is there
+                    continue
                 words = shlex.split(command)
                 program = os.path.basename(words[0])
                 if program == "dlc_server":
