@@ -56,11 +56,14 @@ def blocks(readme):
 
 def start_server(bin_dir, work):
     log = open(os.path.join(work, "server.log"), "w")
-    key = os.path.join(work, "psk.key")
+    # The key where a first start puts it, in a home directory of the scratch tree.
+    key = os.path.join(work, ".config", "dlc", "psk.key")
     if os.path.exists(key):
         os.remove(key)  # a fresh key each run, as on a first start
+    env = dict(os.environ, HOME=work)
+    env.pop("XDG_CONFIG_HOME", None)
     proc = subprocess.Popen([os.path.join(bin_dir, "dlc_server"), "--bind", "127.0.0.1", "--port",
-                             "0", "--key-file", key], stderr=log, stdout=log)
+                             "0"], stderr=log, stdout=log, env=env)
     for _ in range(200):
         text = open(log.name).read()
         m = re.search(r"listening on 127\.0\.0\.1:(\d+)", text)
@@ -115,9 +118,8 @@ def main():
                                  "give the example an --out" % command)
                     if program in ("dlc_client", "dlc_replay"):
                         argv += ["--key-file", key]
-                    if program == "dlc_replay":
-                        argv += ["--no-plot"]
-                    if program in ("dlc_plan", "dlc_client") and "--force" not in argv:
+                    if program in ("dlc_plan", "dlc_client") and "--out" in argv \
+                            and "--force" not in argv:
                         argv.append("--force")
                     run = subprocess.run(argv, cwd=work, capture_output=True, text=True,
                                          timeout=300)
@@ -134,9 +136,11 @@ def main():
                         print("FAIL  `%s` exited %d, not %d:\n%s"
                               % (command, run.returncode, want_exit, output))
                         continue
+                # Paths as the docs write them: relative to the repository or the scratch tree.
+                output = output.replace(work + "/", "").replace(ROOT + "/", "")
                 got = [mask(l) for l in output.split("\n")]
                 for line in expected:
-                    want = mask(line.split("...")[0])
+                    want = mask(line.split("...")[0].replace("~/", ""))
                     if not want:
                         continue
                     checked += 1
