@@ -305,7 +305,10 @@ bool JumpKinematics::solve(double t, int phase, const Eigen::Matrix3d& R, double
     ls.qd = r.qd[leg];
     if (!mask_[leg]) continue;
     ls.force = f[leg];
-    const LegFrames frames = r.has_frames[leg] ? r.frames[leg] : leg_frames(model_, leg, ls.q);
+    // The recovery's frames where it computed this leg (no copy), else computed here.
+    LegFrames computed;
+    const LegFrames& frames =
+        r.has_frames[leg] ? r.frames[leg] : (computed = leg_frames(model_, leg, ls.q));
     // The ground pushes at the foot sphere's lowest point.
     ls.tau = ls.contact
                  ? Eigen::Vector3d(contact_jacobian(model_, frames, R, r.J[leg]).transpose() *

@@ -262,11 +262,13 @@ JointCommand JumpController::update(const SensorData& s) {
                    joint_name(j) + ") at plan time " + num(t_plan) +
                    " s, more than max_tracking_error " + num(params_.max_tracking_error));
         } else {
-          for (int m = 0; m < kJoints; ++m) {
+          // The tracking law: PD on the reference's joints plus its feed-forward.
+          auto track = [&](const TrajectorySample& r, int m) {
             const int k = m % 3;
-            tau[m] = params_.kp_track[k] * (ref.q[m] - s.q[m]) +
-                     params_.kd_track[k] * (ref.qd[m] - s.qd[m]) + ref.tau[m];
-          }
+            return params_.kp_track[k] * (r.q[m] - s.q[m]) +
+                   params_.kd_track[k] * (r.qd[m] - s.qd[m]) + r.tau[m];
+          };
+          for (int m = 0; m < kJoints; ++m) tau[m] = track(ref, m);
           // Each kind of stance has its own gains (ControllerParameters): one pair of feet holds
           // the body least, about the foot line and, for a side pair, about the long axis whose
           // inertia is a quarter of the pitch inertia.
@@ -283,11 +285,7 @@ JointCommand JumpController::update(const SensorData& s) {
             const TrajectorySample ahead = plan.at(t_plan + lead);
             for (int leg = 0; leg < kLegs; ++leg) {
               if (!ref.contact[leg] || ahead.contact[leg]) continue;
-              for (int m = 3 * leg; m < 3 * leg + 3; ++m) {
-                const int k = m % 3;
-                tau[m] = params_.kp_track[k] * (ahead.q[m] - s.q[m]) +
-                         params_.kd_track[k] * (ahead.qd[m] - s.qd[m]) + ahead.tau[m];
-              }
+              for (int m = 3 * leg; m < 3 * leg + 3; ++m) tau[m] = track(ahead, m);
             }
           }
         }

@@ -11,7 +11,6 @@ panel.  The plan format is described in docs/plan-format.md.
 """
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -74,11 +73,7 @@ def _number(path, value, what):
 
 def load_plan(path):
     """Read and check a plan file; return a dict with numpy arrays. InputError on any problem."""
-    text = plotutil.read_text(path, "plan")
-    try:
-        doc = json.loads(text)
-    except ValueError as e:
-        fail(path, "not valid JSON: {}".format(e))
+    doc = plotutil.read_json(path, "plan")
     if not isinstance(doc, dict):
         fail(path, "top level is not a JSON object")
     if doc.get("schema") not in SCHEMAS:

@@ -9,7 +9,6 @@ touchdowns marked.
 """
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -27,11 +26,7 @@ SIM_COLOR = "#d62728"
 
 def load_result(path):
     """The simulator's result.json: its logged trunk states and the touchdown."""
-    text = plotutil.read_text(path, "simulator result")
-    try:
-        doc = json.loads(text)
-    except ValueError as e:
-        fail(path, "not valid JSON: {}".format(e))
+    doc = plotutil.read_json(path, "simulator result")
     if not isinstance(doc, dict) or not isinstance(doc.get("trajectory"), list):
         fail(path, "no 'trajectory' list (a result.json of dlc_sim run --out)")
     rows = doc["trajectory"]

@@ -7,6 +7,7 @@ and an atomic PNG writer.  Not a script itself.
 
 import io
 import os
+import json
 import sys
 import tempfile
 from pathlib import Path
@@ -42,6 +43,14 @@ def read_text(path, what):
         return p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
         fail(path, "cannot read {} file: {}".format(what, e))
+
+
+def read_json(path, what):
+    """The JSON document in path; InputError naming the file when it is not valid JSON."""
+    try:
+        return json.loads(read_text(path, what))
+    except ValueError as e:
+        fail(path, "not valid JSON: {}".format(e))
 
 
 def run_main(prog, main):
