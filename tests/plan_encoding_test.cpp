@@ -117,6 +117,10 @@ dlc::v1::PlanResponse response_via_plan_file(const json& j) {
 
   out.mutable_controller()->set_liftoff_lead_s(
       j.at("controller").at("liftoff_lead_s").get<double>());
+  out.mutable_controller()->set_landing_mode(j.at("controller").at("landing_mode") == "rear_pair"
+                                                 ? dlc::v1::LANDING_MODE_REAR_PAIR
+                                                 : dlc::v1::LANDING_MODE_FOUR_FEET);
+  add_doubles(r.at("stand_joints"), robot->mutable_stand_joints());
   auto* tr = out.mutable_trajectory();
   tr->set_dt(j.at("dt").get<double>());
   for (const json& js : j.at("samples")) {
@@ -279,4 +283,66 @@ TEST_CASE("The motion's lift-off lead reaches the robot through the plan file an
   // The catalogue gives the long forward jumps a lead and the flips none.
   CHECK(ctx.catalogue.get("window_jump").liftoff_lead > 0);
   CHECK(ctx.catalogue.get("backflip").liftoff_lead == 0);
+}
+
+TEST_CASE("The landing mode and the stand pose reach the robot through the plan file and the wire",
+          "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const double dt = 1.0 / ctx.model.control_rate_hz;
+  using dlc::robot::LandingMode;
+  for (const auto& [motion, mode] : {std::pair{"two_leg_jump", LandingMode::rear_pair},
+                                     std::pair{"front_jump", LandingMode::four_feet}}) {
+    INFO(motion);
+    dlc::JumpRequest request;
+    request.target = ctx.catalogue.get(motion).default_target;
+    const dlc::Plan plan = plan_for(motion, request);
+    REQUIRE(plan.feasible);
+    const json doc = dlc::plan_to_json(ctx.model, plan, dt);
+    CHECK(doc.at("controller").at("landing_mode") == dlc::robot::to_string(mode));
+    CHECK(doc.at("robot").at("stand_joints").at(1).get<double>() == ctx.model.stand_joints.y());
+    // The robot's loader reads both from the file ...
+    dlc_test::TempDir dir("landing_mode");
+    const std::string path = dir.file("plan.json");
+    dlc_test::write_text(path, doc.dump());
+    dlc::robot::JointTrajectory from_file;
+    REQUIRE(dlc::robot::load_plan_file(path, &from_file).empty());
+    CHECK(from_file.landing_mode == mode);
+    REQUIRE(from_file.has_stand_joints);
+    for (int k = 0; k < 3; ++k) CHECK(from_file.stand_joints[k] == ctx.model.stand_joints[k]);
+    // ... and the client from the wire, and writes them to the plan file it saves.
+    dlc::v1::PlanResponse response;
+    dlc::server::encode_plan(ctx.model, plan, dt, &response);
+    response.set_schema_version(1);
+    response.set_status(dlc::v1::STATUS_OK);
+    dlc::robot::JointTrajectory played;
+    REQUIRE(dlc::client::verify_response(response, &played).empty());
+    CHECK(played.landing_mode == mode);
+    REQUIRE(played.has_stand_joints);
+    CHECK(played.stand_joints[2] == ctx.model.stand_joints.z());
+    const json saved = dlc::client::response_to_plan_json(response);
+    CHECK(saved.at("controller").at("landing_mode") == dlc::robot::to_string(mode));
+    CHECK(saved.at("robot").at("stand_joints").size() == 3);
+  }
+}
+
+TEST_CASE("An older server's response without landing mode and stand pose still plays",
+          "[planner]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  dlc::JumpRequest request;
+  request.target = ctx.catalogue.get("front_jump").default_target;
+  const dlc::Plan plan = plan_for("front_jump", request);
+  REQUIRE(plan.feasible);
+  dlc::v1::PlanResponse response;
+  dlc::server::encode_plan(ctx.model, plan, 1.0 / ctx.model.control_rate_hz, &response);
+  response.set_schema_version(1);
+  response.set_status(dlc::v1::STATUS_OK);
+  response.mutable_controller()->clear_landing_mode();
+  response.mutable_robot()->clear_stand_joints();
+  dlc::robot::JointTrajectory played;
+  REQUIRE(dlc::client::verify_response(response, &played).empty());
+  CHECK(played.landing_mode == dlc::robot::LandingMode::unspecified);
+  CHECK_FALSE(played.has_stand_joints);
+  const json saved = dlc::client::response_to_plan_json(response);
+  CHECK_FALSE(saved.at("controller").contains("landing_mode"));
+  CHECK_FALSE(saved.at("robot").contains("stand_joints"));
 }

@@ -419,6 +419,16 @@ TEST_CASE("load_plan_file refuses broken files with the file and key named", "[r
        }),
        {"controller.liftoff_lead_s"}},
       {"controller not an object", edited([](auto& k) { k["controller"] = 3; }), {"controller"}},
+      {"unknown landing mode",
+       edited([](auto& k) {
+         k["controller"] = {{"landing_mode", "sideways"}};
+       }),
+       {"controller.landing_mode", "sideways"}},
+      {"stand pose outside the joint range",
+       edited([](auto& k) {
+         k["robot"]["stand_joints"] = {0.0, -0.8, 99.0};
+       }),
+       {"robot.stand_joints", "99"}},
   };
   int k = 0;
   for (const Case& c : cases) {

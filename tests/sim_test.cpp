@@ -36,6 +36,30 @@ TEST_CASE("a planned vertical jump lands upright in the simulator", "[sim]") {
   double apex = 0;
   for (const auto& p : r.trajectory) apex = std::max(apex, p.base_pos[2]);
   CHECK(apex == Approx(*target.apex).margin(0.1));
+  CHECK(r.landing_mode == "four_feet");
+}
+
+TEST_CASE("the simulator judges the landing on the feet the plan file names", "[sim]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  dlc::Target target = ctx.catalogue.get("vertical_jump").default_target;
+  target.apex = 0.45;
+  const dlc::Plan plan =
+      dlc::plan_jump(ctx, "vertical_jump", target, dlc::PlannerParameters{}, &dlc_test::pool());
+  REQUIRE(plan.feasible);
+  dlc_test::TempDir dir("sim_landing_mode");
+  nlohmann::ordered_json doc = dlc::plan_to_json(ctx.model, plan, 0.002);
+  REQUIRE(doc.at("controller").at("landing_mode") == "four_feet");
+  // The file's mode decides, not the target: a vertical jump marked as landing on its hind legs
+  // is judged so ...
+  doc["controller"]["landing_mode"] = "rear_pair";
+  const std::string marked = dir.file("marked.json");
+  dlc::write_json_file(marked, doc);
+  CHECK(dlc::sim::run_plan_file(marked, {}).landing_mode == "rear_pair");
+  // ... and a file without the key (written before it existed) falls back to the target pitch.
+  doc["controller"].erase("landing_mode");
+  const std::string older = dir.file("older.json");
+  dlc::write_json_file(older, doc);
+  CHECK(dlc::sim::run_plan_file(older, {}).landing_mode == "four_feet");
 }
 
 TEST_CASE("the simulator refuses a missing, truncated or foreign plan file as bad input", "[sim]") {

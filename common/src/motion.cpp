@@ -68,6 +68,10 @@ const char* to_string(PlaneKind kind) {
   return "?";
 }
 
+const char* to_string(Landing landing) {
+  return landing == Landing::rear_pair ? "rear_pair" : "four_feet";
+}
+
 MotionCatalogue MotionCatalogue::load(const std::string& path) {
   const YAML::Node root = load_yaml_file(path, "motion catalogue");
   if (!root["motions"] || !root["motions"].IsMap()) fail(path, "missing map 'motions'");

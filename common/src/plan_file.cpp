@@ -223,13 +223,16 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
                 {"joint_min", vec(model.joint_min)},
                 {"joint_max", vec(model.joint_max)},
                 {"gravity", model.gravity},
+                // Where a landing settles: the standing pose (abad, hip, knee; every leg).
+                {"stand_joints", vec(model.stand_joints)},
                 // Everything a reader needs to re-derive the whole robot's CoM and momentum from
                 // the trunk state and the joints (docs/plan-format.md).
                 {"links", links}};
   // The inertia the stance dynamics turn the trunk with about the plane axis (JumpSetup::inertia).
   j["plane_inertia"] = setup.inertia;
   // How the robot plays it (the motion's catalogue row): its legs' swing starts this early.
-  j["controller"] = {{"liftoff_lead_s", plan.liftoff_lead}};
+  j["controller"] = {{"liftoff_lead_s", plan.liftoff_lead},
+                     {"landing_mode", to_string(plan.landing_mode)}};
   j["dt"] = dt;
   j["samples"] = json::array();
   for (const PlanSample& sample : plan_samples(model, plan, dt))

@@ -82,6 +82,7 @@ Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_na
   Plan plan;
   plan.motion = motion_name;
   plan.liftoff_lead = motion.liftoff_lead;
+  plan.landing_mode = motion.landing;
   plan.target = request.target;
   plan.setup = setup;
   keep_evaluation(problem, x, problem.evaluate(x, fine, &jump), jump, fine.dt, &plan);
@@ -252,6 +253,7 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
   Plan plan;
   plan.motion = motion_name;
   plan.liftoff_lead = motion.liftoff_lead;
+  plan.landing_mode = motion.landing;
   plan.target = target;
   plan.setup = setup;
 

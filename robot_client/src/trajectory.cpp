@@ -76,6 +76,18 @@ TrajectorySample JointTrajectory::at(double t) const {
   return s;
 }
 
+const char* to_string(LandingMode mode) {
+  switch (mode) {
+    case LandingMode::four_feet:
+      return "four_feet";
+    case LandingMode::rear_pair:
+      return "rear_pair";
+    case LandingMode::unspecified:
+      break;
+  }
+  return "unspecified";
+}
+
 std::string JointTrajectory::validate() const {
   if (samples.empty()) return "the trajectory has no samples";
   if (!std::isfinite(dt) || dt <= 0.0) return "dt = " + num(dt) + " must be a number > 0";
@@ -221,6 +233,15 @@ JointTrajectory parse_plan(const json& j) {
         fail("controller.liftoff_lead_s",
              "must be in [0, " + num(kMaxLiftoffLead) + "] s, got " + num(tr.liftoff_lead_s));
     }
+    if (const auto mode = controller->find("landing_mode"); mode != controller->end()) {
+      const std::string name = mode->is_string() ? mode->get<std::string>() : mode->dump();
+      if (name == "four_feet")
+        tr.landing_mode = LandingMode::four_feet;
+      else if (name == "rear_pair")
+        tr.landing_mode = LandingMode::rear_pair;
+      else
+        fail("controller.landing_mode", "expected \"four_feet\" or \"rear_pair\", got " + name);
+    }
   }
 
   const json& robot = member(j, "robot", "");
@@ -235,6 +256,15 @@ JointTrajectory parse_plan(const json& j) {
       tr.joint_min[3 * leg + k] = jmin[k];
       tr.joint_max[3 * leg + k] = jmax[k];
     }
+  if (robot.contains("stand_joints")) {
+    tr.stand_joints = numbers<3>(robot, "stand_joints", "robot");
+    tr.has_stand_joints = true;
+    for (int k = 0; k < 3; ++k)
+      if (!(tr.stand_joints[k] >= jmin[k] && tr.stand_joints[k] <= jmax[k]))
+        fail("robot.stand_joints", "joint " + std::to_string(k) + " = " + num(tr.stand_joints[k]) +
+                                       " is outside the joint range [" + num(jmin[k]) + ", " +
+                                       num(jmax[k]) + "]");
+  }
 
   if (const auto links = robot.find("links"); links != robot.end()) {
     const std::string path = "robot.links";

@@ -99,6 +99,7 @@ void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   }
   for (int j = 0; j < 3; ++j) out->add_armature(model.armature(j));
   out->set_foot_radius(model.foot_radius);
+  add_doubles(model.stand_joints, out->mutable_stand_joints());
 }
 
 void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
@@ -178,6 +179,9 @@ void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
   }
   encode_robot(model, out->mutable_robot());
   out->mutable_controller()->set_liftoff_lead_s(plan.liftoff_lead);
+  out->mutable_controller()->set_landing_mode(plan.landing_mode == Landing::rear_pair
+                                                  ? dlc::v1::LANDING_MODE_REAR_PAIR
+                                                  : dlc::v1::LANDING_MODE_FOUR_FEET);
   auto* trajectory = out->mutable_trajectory();
   trajectory->set_dt(dt);
   const std::vector<PlanSample> samples = plan_samples(model, plan, dt);

@@ -182,10 +182,16 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
 
   robot::ControllerParameters params;
-  const bool hind_leg_landing = std::abs(wrap(info.target_pitch) + kPi / 2) < 0.1;
-  // Landing settles into the stand pose on all four feet; a two-leg jump first lands on the hind
-  // legs and then comes down onto the front feet.
-  const std::array<double, 3> stand{0.0, -0.8, 1.6};
+  // The plan says which feet it lands on; a plan file that predates controller.landing_mode lands
+  // on the hind legs when its target stands the trunk up (pitch −π/2, the two-leg jump).
+  const bool hind_leg_landing = plan->landing_mode == robot::LandingMode::unspecified
+                                    ? std::abs(wrap(info.target_pitch) + kPi / 2) < 0.1
+                                    : plan->landing_mode == robot::LandingMode::rear_pair;
+  // Landing settles into the robot's stand pose on all four feet (a two-leg jump first lands on
+  // the hind legs and then comes down onto the front feet). Older plan files lack the pose: the
+  // Mini Cheetah's.
+  const std::array<double, 3> stand =
+      plan->has_stand_joints ? plan->stand_joints : std::array<double, 3>{0.0, -0.8, 1.6};
   for (int i = 0; i < robot::kJoints; ++i) params.landing_pose[i] = stand[i % 3];
   auto override_gain = [](std::array<double, 3>& gains, double v) {
     if (v >= 0) gains = {v, v, v};
@@ -210,6 +216,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
 
   SimResult r;
   r.motion = info.motion;
+  r.landing_mode = hind_leg_landing ? "rear_pair" : "four_feet";
   r.target = info.target;
   r.terrain = terrain;
   r.terrain_from_plan = info.terrain.has_value();
@@ -367,6 +374,7 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["motion"] = r.motion;
   j["landed"] = r.landed;
   j["verdict"] = r.verdict;
+  j["landing_mode"] = r.landing_mode;
   j["target"] = r.target;
   j["landing_error"] = r.landing_error;
   j["landing_error_z"] = r.landing_error_z;

@@ -21,6 +21,7 @@ enum class Schedule { four_then_rear, four_then_front, four_then_four };
 enum class PlaneKind { sagittal, coronal, yaw };
 const char* to_string(PlaneKind kind);
 enum class Landing { four_feet, rear_pair };
+const char* to_string(Landing landing);  // "four_feet", "rear_pair" (catalogue and plan file)
 
 struct Interval {
   double min = 0, max = 0;

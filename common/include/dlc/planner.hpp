@@ -95,6 +95,7 @@ struct Plan {
   LandingPose landing;
   double grid_dt = 0.002;   // the trunk's integration grid of the evaluation (and of the export)
   double liftoff_lead = 0;  // s, the motion's (MotionSpec::liftoff_lead): for the robot's player
+  Landing landing_mode = Landing::four_feet;  // the motion's: the feet the robot lands on
   JumpWaypoints d_res;
   PlanStats stats;
   std::vector<double> history;  // best fitness per generation (when recorded)

@@ -157,6 +157,25 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   if (!(tr.liftoff_lead_s >= 0 && tr.liftoff_lead_s <= dlc::robot::kMaxLiftoffLead))
     return "controller.liftoff_lead_s must be in [0, " +
            std::to_string(dlc::robot::kMaxLiftoffLead) + "] s";
+  switch (r.controller().landing_mode()) {
+    case dlc::v1::LANDING_MODE_FOUR_FEET:
+      tr.landing_mode = dlc::robot::LandingMode::four_feet;
+      break;
+    case dlc::v1::LANDING_MODE_REAR_PAIR:
+      tr.landing_mode = dlc::robot::LandingMode::rear_pair;
+      break;
+    default:  // an older server, or a mode this client does not know
+      tr.landing_mode = dlc::robot::LandingMode::unspecified;
+  }
+  if (lim.stand_joints_size() != 0) {
+    if (std::string e = check(lim.stand_joints(), 3, "robot.stand_joints"); !e.empty()) return e;
+    for (int k = 0; k < 3; ++k) {
+      tr.stand_joints[k] = lim.stand_joints(k);
+      if (!(tr.stand_joints[k] >= tr.joint_min[k] && tr.stand_joints[k] <= tr.joint_max[k]))
+        return "robot.stand_joints: joint " + std::to_string(k) + " is outside the joint range";
+    }
+    tr.has_stand_joints = true;
+  }
   tr.has_body_state = true;  // every sample carries com_* and foot_pos (check_sample)
   const auto& samples = r.trajectory().samples();
   tr.samples.reserve(samples.size());
@@ -265,6 +284,11 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
   }
   j["plane_inertia"] = s.plane_inertia();
   j["controller"] = {{"liftoff_lead_s", r.controller().liftoff_lead_s()}};
+  if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_FOUR_FEET)
+    j["controller"]["landing_mode"] = "four_feet";
+  else if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_REAR_PAIR)
+    j["controller"]["landing_mode"] = "rear_pair";
+  if (lim.stand_joints_size() == 3) j["robot"]["stand_joints"] = array_of(lim.stand_joints());
   j["dt"] = r.trajectory().dt();
   j["samples"] = json::array();
   for (const auto& x : r.trajectory().samples()) {

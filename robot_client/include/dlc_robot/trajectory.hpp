@@ -28,6 +28,10 @@ struct TrajectorySample {
 // The largest swing lead a plan may ask for (s): more would release a leg mid-push.
 constexpr double kMaxLiftoffLead = 0.02;
 
+// The feet a plan lands on (the plan file's controller.landing_mode).
+enum class LandingMode { unspecified, four_feet, rear_pair };
+const char* to_string(LandingMode mode);  // "unspecified", "four_feet", "rear_pair"
+
 struct JointTrajectory {
   std::string motion;
   double dt = 0.002;
@@ -40,6 +44,12 @@ struct JointTrajectory {
   // s: each leg plays its swing this long before its planned lift-off (the plan file's
   // controller.liftoff_lead_s; absent: 0). ControllerParameters::liftoff_lead_s overrides it.
   double liftoff_lead_s = 0;
+  // The feet it lands on (controller.landing_mode); unspecified in plan files that predate it.
+  LandingMode landing_mode = LandingMode::unspecified;
+  // The robot's standing pose per leg (abad, hip, knee; robot.stand_joints), where a landing
+  // settles; absent from older plan files (has_stand_joints false).
+  std::array<double, 3> stand_joints{};
+  bool has_stand_joints = false;
   // Optional (older plan files lack them): the planned trunk state per sample (samples[].base_*
   // or plan/1 com_*, and foot_pos), the leg geometry (robot.links) and the mass. With
   // them the controller adds its stance feedback (stance_feedback.hpp); without, it plays the

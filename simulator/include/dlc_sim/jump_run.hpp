@@ -48,7 +48,10 @@ struct TrajectoryPoint {
 struct SimResult {
   std::string motion;
   bool landed = false;
-  std::string verdict;             // why it did or did not land
+  std::string verdict;  // why it did or did not land
+  // The feet the landing was judged on: the plan's controller.landing_mode, or for an older plan
+  // file without it rear_pair when the target pitch is −π/2 ("four_feet", "rear_pair").
+  std::string landing_mode;
   std::array<double, 3> target{};  // x, y, z
   double landing_error = 0;        // m, horizontal, base vs target at touchdown
   double landing_error_z = 0;      // m, base height minus target height at touchdown
