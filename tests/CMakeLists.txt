@@ -105,7 +105,8 @@ add_test(NAME readme_examples
                  docs/simulator.md docs/server-and-client.md)
 set_tests_properties(readme_examples PROPERTIES TIMEOUT 600 LABELS integration)
 # The picture scripts on real plans: a window jump in its terrain, a coronal side-flip, a yaw spin,
-# and the window jump planned against simulated (scripts/check_pictures.sh; needs matplotlib).
+# and the window jump planned against simulated; and dlc_replay's latency plot of a small CSV
+# (scripts/check_pictures.sh; needs matplotlib).
 add_test(NAME pictures
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_pictures.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_CURRENT_BINARY_DIR}/pictures)
