@@ -6,12 +6,12 @@
 # builds by ratios measured in one run (scripts/speed_report.sh), not against this file.
 #   scripts/bench_report.sh [N=5] [OUT=docs/results/bench.md]
 # BENCH_ARGS: extra dlc_bench flags (e.g. "--threads 1", "--seed 7", "--motions a,b").
-# WORK: dlc_bench's output directory (default build/bench_report).
+# WORK: dlc_bench's output directory (default out/bench_report).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 n="${1:-5}"
 out="${2:-docs/results/bench.md}"
-work="${WORK:-build/bench_report}"
+work="${WORK:-out/bench_report}"
 mkdir -p "$work" "$(dirname "$out")"
 args=(--targets "$n" --no-ablation)
 if [ -n "${BENCH_ARGS:-}" ]; then
