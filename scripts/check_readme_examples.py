@@ -11,7 +11,9 @@ shows its exit status as an output line `(exit N)`; every other command must exi
 
 The commands run in a scratch directory WORK (their `out/` is WORK/out), the server address of the examples is a
 dlc_server this script starts on loopback (with a fresh key, given to the clients), and
-`library_data/` is the source tree's.
+`library_data/` is the source tree's: the one of this script's repository, also as the programs'
+default data directory (DLC_DATA_DIR), so a checkout checked with another tree's build runs on
+its own data.
   scripts/check_readme_examples.py --bin-dir build/bin --work DIR
 """
 import argparse
@@ -54,13 +56,18 @@ def blocks(readme):
     return [b for b in out if any(re.match(r"(build|build-robot)/bin/", c) for c, _ in b)]
 
 
+def program_env():
+    """The environment of the examples' programs: the repository's library_data by default."""
+    return dict(os.environ, DLC_DATA_DIR=os.path.join(ROOT, "library_data"))
+
+
 def start_server(bin_dir, work):
     log = open(os.path.join(work, "server.log"), "w")
     # The key where a first start puts it, in a home directory of the scratch tree.
     key = os.path.join(work, ".config", "dlc", "psk.key")
     if os.path.exists(key):
         os.remove(key)  # a fresh key each run, as on a first start
-    env = dict(os.environ, HOME=work)
+    env = dict(program_env(), HOME=work)
     env.pop("XDG_CONFIG_HOME", None)
     proc = subprocess.Popen([os.path.join(bin_dir, "dlc_server"), "--bind", "127.0.0.1", "--port",
                              "0"], stderr=log, stdout=log, env=env)
@@ -122,7 +129,7 @@ def main():
                             and "--force" not in argv:
                         argv.append("--force")
                     run = subprocess.run(argv, cwd=work, capture_output=True, text=True,
-                                         timeout=300)
+                                         timeout=300, env=program_env())
                     output = run.stdout + run.stderr
                     # An example of a refusal shows its exit status as a line "(exit N)".
                     want_exit = 0
