@@ -95,14 +95,14 @@ set_tests_properties(package_installed_data PROPERTIES FIXTURES_REQUIRED dlc_pac
 # The format gate: every source as clang-format writes it (scripts/check_format.sh).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(format PROPERTIES TIMEOUT 300 LABELS integration)
-# The example commands of the README and of docs/planning.md, simulator.md, server-and-client.md
-# and benchmarks.md run against this build, their outputs as shown (numbers, addresses and paths
-# aside): scripts/check_readme_examples.py.
+# The example commands of the README and of docs/planning.md, simulator.md, server-and-client.md,
+# benchmarks.md and library.md run against this build, their outputs as shown (numbers, addresses
+# and paths aside): scripts/check_readme_examples.py.
 add_test(NAME readme_examples
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_readme_examples.py
                  --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/readme_examples README.md docs/planning.md
-                 docs/simulator.md docs/server-and-client.md docs/benchmarks.md)
+                 docs/simulator.md docs/server-and-client.md docs/benchmarks.md docs/library.md)
 set_tests_properties(readme_examples PROPERTIES TIMEOUT 600 LABELS integration)
 # The picture scripts on real plans: a window jump in its terrain, a coronal side-flip, a yaw spin,
 # and the window jump planned against simulated; and dlc_replay's latency plot of a small CSV
