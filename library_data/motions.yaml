@@ -50,8 +50,8 @@ motions:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.5, 0.4]}
       - {u: [-0.25, 0.05], z: [0.15, 0.35], theta: [-0.6, 0.4]}
       - {u: [-0.10, 0.20], z: [0.28, 0.50], theta: [-1.2, 0.2]}
-    # turn: 80 seeded targets with headings within ±0.35 rad all plan, 75 land (docs/motions.md);
-    # from 0.35 to 0.5 rad a third do not plan (one foot carries most of the push).
+    # turn: headings up to 0.35 rad off the base plane; further off, one foot carries most of the
+    # push (docs/motions.md).
     range: {u: [0.2, 0.8], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}
     default: {x: 0.6, z: 0.28, pitch: 0.0}
     energy_ref: 50
@@ -67,8 +67,8 @@ motions:
       - {u: [-0.20, 0.20], z: [0.10, 0.32], theta: [-0.5, 0.3]}
       - {u: [-0.10, 0.30], z: [0.22, 0.42], theta: [-0.4, 0.3]}
     # The whole robot must cross the wall in flight: front feet rising after take-off, hind knees
-    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long (landing at 0.88-
-    # 0.95 m in the 0.40 m window, the extending hind shanks clipped the wall's far corner).
+    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long: on a shorter one
+    # the extending hind shanks clip the wall's far corner.
     range: {u: [0.95, 1.02], z: [0.25, 0.30], theta: [0.0, 0.0]}
     default: {x: 1.0, z: 0.28, pitch: 0.0}
     obstacles:  # a wall 5 cm thick: below the sill and above the lintel
@@ -76,8 +76,7 @@ motions:
       - {u: [0.44, 0.49], z: [0.52, 1.50]}
     # Legs folded tighter than the robot's tuck pose (knee 2.65 of 2.7 rad: the foot 0.09 m under
     # the hip, not 0.15; hip -1.6 puts the knee level with the hip), held while the wall passes
-    # under the legs. Folding in 25 % of the flight ran the knees at their 27 rad/s and planned
-    # less often (6 against 8 of 10 targets in this window).
+    # under the legs; a faster fold drives the knees to their velocity limit.
     swing:
       tuck: 0.3
       hold: 0.45
@@ -85,11 +84,9 @@ motions:
       pose: [0.0, -1.6, 2.65]
     energy_ref: 50
     restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
-    # The simulated robot flies 1-3 cm higher and lands 5-20 cm shorter than the rigid-body plan
-    # (its feet creep backwards in the push): with plans that only just clear the wall (0.12-0.52 m
-    # window, no clearance, the robot's tuck pose) 8 of 20 landed; with 2.5 cm clearance in a 0.09-
-    # 0.55 m window 18 of 20, and with this fold in this 0.40 m window 20 of 20 (38 of 40). Smaller
-    # openings plan too rarely: 0.38 m 55 %, 0.35 and 0.30 m none (docs/motions.md).
+    # Room for the flown jump's difference from the plan: the simulated robot's feet creep
+    # backwards in the push, and it flies higher and lands shorter than the rigid-body plan
+    # (docs/motions.md, "The window jump", also on the window's size).
     obstacle_clearance: 0.025
     liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
   rear_jump:
@@ -102,7 +99,7 @@ motions:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.5]}
       - {u: [-0.05, 0.25], z: [0.15, 0.35], theta: [-0.4, 0.6]}
       - {u: [-0.20, 0.10], z: [0.28, 0.50], theta: [-0.2, 1.2]}
-    range: {u: [-0.5, -0.1], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}  # ±0.35 rad: 80 of 80 plan, 77 land
+    range: {u: [-0.5, -0.1], z: [0.2, 0.35], theta: [0.0, 0.0], turn: 0.35}  # as the front jump's
     default: {x: -0.3, z: 0.28, pitch: 0.0}
     energy_ref: 50
   vertical_jump:
@@ -145,7 +142,7 @@ motions:
     range: {u: [-0.2, 0.2], z: [0.4, 0.55], theta: [-1.5707963267948966, -1.5707963267948966]}
     default: {x: 0.0, z: 0.45, pitch: -1.5707963267948966}
     energy_ref: 60
-    max_touchdown_pitch_rate: 1.8  # faster nose-up rates carry the robot over its hind feet onto its back (simulator: 16 -> 18 of 20)
+    max_touchdown_pitch_rate: 1.8  # faster nose-up rates carry the robot over its hind feet onto its back (simulator)
   side_jump:
     description: sideways jump in the coronal plane, the trailing pair (right pair for a jump to the left) pushes last
     plane: coronal
@@ -154,9 +151,8 @@ motions:
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, rear_pair]
     # T2 at most 0.22 s: on the trailing pair alone the support is a line along the body, the roll
-    # about it is not held by the joint targets, and its error grows with the stance (simulator, 80
-    # targets, landing 0.03 m wider, library of the 0.45 s range: T2 up to 0.45 s 60 landed, 0.30 s 67,
-    # 0.24 s 73, 0.22 s 76; with the library rebuilt for 0.22 s: 72 of 80, 19 of the first 20).
+    # about it is not held by the joint targets, and its error grows with the stance time
+    # (simulator; docs/motions.md, "The side jump").
     t_space: {T1: [0.10, 0.80], T2: [0.05, 0.22], T3: [0.10, 0.55]}
     search_window:  # where the library's feasible solutions lie, with a margin
       - {u: [-0.06, 0.05], z: [0.16, 0.35], theta: [-0.9, 0.8]}
@@ -165,10 +161,10 @@ motions:
     range: {u: [0.0, 0.4], z: [0.2, 0.35], theta: [0.0, 0.0]}
     default: {y: 0.3, z: 0.28}
     energy_ref: 50
-    landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out (campaign: 0.06 → 5/10, 0.10 → 9/10)
-    landing_foot_spread: 0.03  # a wider base for the roll error left at touchdown (80 targets, T2 <= 0.22 s: 0.03 m 76 landed, 0.05 m 72; T2 <= 0.45 s: none 50, 0.03 m 60)
+    landing_foot_lead: 0.10  # s per m/s: a sideways landing needs its feet further out
+    landing_foot_spread: 0.03  # a wider base for the roll error left at touchdown
     max_touchdown_pitch_rate: 1.0  # faster rolls tip the robot over its narrow base
-    min_population: 48  # cold, with the short trailing-pair stance: NP 32 planned 90 % of 20 targets
+    min_population: 48  # a cold start with the short trailing-pair stance needs a wider first population
   side_flip:
     description: side-flip, a full roll over the side of the pair that pushes last (roll ±2π)
     plane: coronal
@@ -186,15 +182,12 @@ motions:
     energy_ref: 80
     restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
     max_touchdown_pitch_rate: 10.0
-    # A flip lands still rolling at up to 10 rad/s, and the multibody robot's roll at touchdown
-    # is off the plan's by up to ±0.5 rad (more when under-rotating): under the hips (0.23 m apart)
-    # it tipped over (campaign without the library 0/20); 0.15 m further out each side (0.53 m)
-    # 8/20. Measurements and what is left: docs/motions.md, "The side-flip".
+    # A flip lands still rolling, and the multibody robot's roll at touchdown is off the plan's:
+    # feet under the hips (0.23 m apart) are too narrow a base, so they land 0.15 m further out
+    # each side (docs/motions.md, "The side-flip").
     landing_foot_spread: 0.15
-    # Fold fast and hold the fold: the last pair leaves with its abad turning at ~15 rad/s, and
-    # the default 40 % fold overshot the abad range; with these shares 100 % plan, 18/20 land
-    # (without the library, default flight table; with the shipped library and the table below
-    # 17/20, 30/40).
+    # Fold fast and hold the fold: the last pair leaves with its abad turning fast, and the
+    # default 40 % fold overshoots the abad range.
     swing:
       tuck: 0.2
       hold: 0.2
@@ -213,8 +206,8 @@ motions:
     default: {x: 0.65, z: 0.28}
     terrain: {ground_land: 0.3, edge: 0.35, range_ground_land: [0.1, 0.4]}
     energy_ref: 60
-    # Plans cold like the platform back-flip (no library entries for a terrain): with NP 32, 74
-    # of 80 seeded targets planned and 64 landed; NP 48: 79 and 74 (docs/motions.md).
+    # Plans cold like the platform back-flip (no library entries for a terrain), so it needs a
+    # wider first population (docs/motions.md, "The desk jump").
     min_population: 48
   platform_backflip:
     description: back-flip down from a platform behind the edge (the paper landed one from 0.34 m)
@@ -231,9 +224,8 @@ motions:
     terrain: {ground_land: -0.3, edge: -0.23, range_ground_land: [-0.34, -0.2]}
     energy_ref: 80
     max_touchdown_pitch_rate: 10.0
-    # Plans cold (no library entries for a terrain): with NP 32, 34 of 40 seeded targets planned
-    # (the misses, low platforms, were stuck at 300 generations and feasible with other seeds);
-    # NP 48: 79 of 80, in less total time.
+    # Plans cold (no library entries for a terrain): a wider first population gets stuck less
+    # often (docs/motions.md, "The platform back-flip").
     min_population: 48
   yaw_spin:
     description: a jump in place turning about the vertical (the paper's yaw spin of π); tangential foot forces make the yaw torque
