@@ -9,8 +9,9 @@ request with both), on a log time axis:
   (b) the time outside the solver: transport + client (network_ms, round trip - server time)
       and the server's encoding (encode_ms, server time - solve - queue).
 Only answered plans are drawn; refused requests (STATUS_BAD_REQUEST, no plan, solve time 0) and
-requests without an answer are counted in the title. Times below FLOOR_MS are drawn at FLOOR_MS
-(a log axis has no 0). A missing or malformed CSV: one line naming it, exit status 2.
+requests without an answer are counted in the title (with none answered, the panels say so).
+Times below FLOOR_MS are drawn at FLOOR_MS (a log axis has no 0). A missing or malformed CSV, or
+one without requests: one line naming it, exit status 2.
 """
 import csv
 import io
@@ -75,7 +76,10 @@ def panel(ax, by_encoding, curves, title):
     ax.set_ylabel("share of plans answered within")
     ax.set_title(title)
     ax.grid(True, which="major", axis="x", color="0.9")
-    ax.legend(loc="lower right", fontsize="small")
+    if by_encoding:
+        ax.legend(loc="lower right", fontsize="small")
+    else:  # every request refused or unanswered: the picture says so rather than being absent
+        ax.text(0.5, 0.5, "no answered plan", transform=ax.transAxes, ha="center")
 
 
 def main():
@@ -89,21 +93,21 @@ def main():
     rows = read_rows(path)
     answered = [r for r in rows if r["complete"] == "1"]
     plans = [r for r in answered if r["status"] != "STATUS_BAD_REQUEST"]
-    if not plans:
-        plotutil.fail(path, "no answered plans to draw (%d rows, %d refused, %d not answered)"
-                      % (len(rows), len(answered) - len(plans), len(rows) - len(answered)))
+    if not rows:
+        plotutil.fail(path, "no requests in the CSV")
     by_encoding = {}
     for r in plans:
         by_encoding.setdefault(r.get("encoding") or "unknown", []).append(r)
     by_encoding = dict(sorted(by_encoding.items()))
     counts = ", ".join("%d %s" % (len(v), k) for k, v in by_encoding.items())
+    counts = " (%s)" % counts if counts else ""
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
     panel(ax[0], by_encoding, [("latency_ms", "-", "round trip"), ("solve_ms", "--", "solve")],
           "(a) round trip and server solve time")
     panel(ax[1], by_encoding,
           [("network_ms", "-", "transport + client"), ("encode_ms", "--", "server encoding")],
           "(b) time outside the solver")
-    fig.suptitle("%s: %d plans drawn (%s); not drawn: %d refused, %d not answered"
+    fig.suptitle("%s: %d plans drawn%s; not drawn: %d refused, %d not answered"
                  % (os.path.join(*os.path.normpath(os.path.abspath(path)).split(os.sep)[-2:]),
                     len(plans), counts, len(answered) - len(plans),
                     len(rows) - len(answered)), fontsize="medium")
