@@ -33,6 +33,6 @@ index,motion,scheduled_ms,sent_ms,latency_ms,status,complete,verified,attempts,a
 4,front_jump,0.000,640.000,0.453,STATUS_BAD_REQUEST,1,0,1,0,0,1,0,0.000,0.000,0.000,0.000,0.453,0.446,0.446,0.008,0.072,0.012,0.453,samples,85,psk,"invalid request for front_jump: x = 3 is outside the range [0.2, 0.8]"
 5,front_jump,0.000,650.000,0.000,timeout,0,0,4,0,0,0,0,0.000,0.000,0.000,0.000,0.000,0.000,0.000,0.000,0.000,0.000,0.000,compact,0,psk,no answer
 CSV
-/usr/bin/python3 "$root/scripts/plot_replay.py" "$work/replay.csv" "$work/latency_histogram.png"
-[ -s "$work/latency_histogram.png" ] || { echo "check_pictures: no replay latency plot" >&2; exit 1; }
+/usr/bin/python3 "$root/scripts/plot_replay.py" "$work/replay.csv" "$work/latency_cdf.png"
+[ -s "$work/latency_cdf.png" ] || { echo "check_pictures: no replay latency plot" >&2; exit 1; }
 echo "check_pictures: ok"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Latency CDFs of a dlc_replay run: plot_replay.py REPLAY.csv OUT.png
 
-dlc_replay runs it on DIR/replay.csv and writes DIR/latency_histogram.png (the name dlc_replay
+dlc_replay runs it on DIR/replay.csv and writes DIR/latency_cdf.png (the name dlc_replay
 gives it). Two panels of empirical cumulative distributions, one curve per trajectory encoding
 of the CSV's `encoding` column (compact, samples; `dlc_replay --encoding both` sends each
 request with both), on a log time axis:

@@ -8,9 +8,11 @@
 // --encoding both sends every request twice in a row, with each trajectory encoding, and prints
 // the chunks and transport of each and their ratio.
 // Writes DIR/replay.csv (one row per request, with the reason of each refusal or timeout),
-// DIR/summary.txt and DIR/latency_histogram.png; DIR is checked before the first request.
+// DIR/summary.txt and DIR/latency_cdf.png; DIR is checked before the first request.
 // Exit codes: 0 every request answered and none refused, 1 failure, 2 bad input, 3 some requests
 // refused as bad requests (the summary gives each reason), 4 some requests not answered in time.
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -119,8 +121,9 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::unsigned_in(132, 65507));
   app.add_option("--timeout-ms", timeout_ms, "per-request timeout (0: deadline + 5000 ms)")
       ->transform(dlc::cli::unsigned_in(0, 3600000));
-  app.add_option("--plot-script", plot_script, "histogram script (default scripts/plot_replay.py)");
-  app.add_flag("--no-plot", no_plot, "skip the PNG histogram");
+  app.add_option("--plot-script", plot_script,
+                 "latency plot script (default scripts/plot_replay.py)");
+  app.add_flag("--no-plot", no_plot, "skip the PNG latency plot");
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
     return dlc::cli::bad_input("dlc_replay", "--server must be HOST:PORT, got '" + server + "'");
@@ -482,13 +485,17 @@ int main(int argc, char** argv) {
     s << "results         NOT written: " << write_error << "\n";
   if (!no_plot && write_error.empty()) {
     if (plot_script.empty()) plot_script = dlc::cli::default_scripts_dir() + "/plot_replay.py";
-    const std::string png = out_dir + "/latency_histogram.png";
+    const std::string png = out_dir + "/latency_cdf.png";
+    // The script's own message (a missing matplotlib, a CSV it cannot read) goes to stderr.
     const std::string cmd =
-        "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + png + "' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0)
-      s << "histogram       " << png << "\n";
+        "/usr/bin/python3 '" + plot_script + "' '" + csv + "' '" + png + "' >/dev/null";
+    const int status = std::system(cmd.c_str());
+    if (status == 0)
+      s << "latency plot    " << png << "\n";
     else
-      s << "histogram       not drawn (" << plot_script << " failed; needs python3-matplotlib)\n";
+      s << "latency plot    not drawn (" << plot_script << " exited with status "
+        << (WIFEXITED(status) ? WEXITSTATUS(status) : status)
+        << "; it needs python3-matplotlib, its message is on stderr)\n";
   }
   // The summary reaches stdout even when the directory went away during the replay.
   std::printf("%s", s.str().c_str());
