@@ -57,6 +57,7 @@ if(DLC_FUZZ)
 endif()
 
 # ---- Targets: libraries dlc::<name> (the same names in this tree and in an installed package) ----
+add_subdirectory(common/types)  # dlc::types: constants, leg and joint names, landing mode
 add_subdirectory(common/cli)  # dlc::cli: the command-line conventions of every program
 add_subdirectory(proto)       # dlc::proto, dlc::trajectory_codec
 add_subdirectory(protocol)    # dlc::protocol

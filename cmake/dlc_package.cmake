@@ -6,9 +6,9 @@
 include(CMakePackageConfigHelpers)
 set(DLC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dlc)
 
-set(DLC_PACKAGE_LIBRARIES dlc_cli dlc_proto dlc_trajectory_codec dlc_protocol dlc_robot
+set(DLC_PACKAGE_LIBRARIES dlc_types dlc_cli dlc_proto dlc_trajectory_codec dlc_protocol dlc_robot
                           dlc_client_core)
-set(DLC_PACKAGE_HEADER_DIRS common/cli/include protocol/include proto/include
+set(DLC_PACKAGE_HEADER_DIRS common/types/include common/cli/include protocol/include proto/include
                             robot_client/include robot_client/client/include)
 set(DLC_PACKAGE_PROGRAMS dlc_client dlc_replay)
 if(NOT DLC_ROBOT_ONLY)

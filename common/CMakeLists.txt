@@ -13,5 +13,5 @@ set_target_properties(dlc_common PROPERTIES EXPORT_NAME planner)
 target_include_directories(dlc_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dlc_common PRIVATE dlc_cli)
-target_link_libraries(dlc_common PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+target_link_libraries(dlc_common PUBLIC dlc_types Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                                         Threads::Threads)

@@ -8,5 +8,5 @@ target_include_directories(dlc_robot
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dlc_robot PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(dlc_robot PUBLIC dlc_types nlohmann_json::nlohmann_json Threads::Threads)
 set_target_properties(dlc_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -298,7 +298,7 @@ TEST_CASE("The landing mode and the stand pose reach the robot through the plan 
     const dlc::Plan plan = plan_for(motion, request);
     REQUIRE(plan.feasible);
     const json doc = dlc::plan_to_json(ctx.model, plan, dt);
-    CHECK(doc.at("controller").at("landing_mode") == dlc::robot::to_string(mode));
+    CHECK(doc.at("controller").at("landing_mode") == dlc::types::to_string(mode));
     CHECK(doc.at("robot").at("stand_joints").at(1).get<double>() == ctx.model.stand_joints.y());
     // The robot's loader reads both from the file ...
     dlc_test::TempDir dir("landing_mode");
@@ -320,7 +320,7 @@ TEST_CASE("The landing mode and the stand pose reach the robot through the plan 
     REQUIRE(played.has_stand_joints);
     CHECK(played.stand_joints[2] == ctx.model.stand_joints.z());
     const json saved = dlc::client::response_to_plan_json(response);
-    CHECK(saved.at("controller").at("landing_mode") == dlc::robot::to_string(mode));
+    CHECK(saved.at("controller").at("landing_mode") == dlc::types::to_string(mode));
     CHECK(saved.at("robot").at("stand_joints").size() == 3);
   }
 }

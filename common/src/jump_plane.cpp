@@ -4,10 +4,12 @@
 #include <cmath>
 #include <sstream>
 
+#include "dlc_types/constants.hpp"
+
 namespace dlc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
 constexpr double kOnPlane = 1e-3;  // m: a target this close to the plane is on it
 
 double wrap(double a) {

@@ -7,6 +7,7 @@
 
 #include "dlc/kinematics.hpp"
 #include "dlc/whole_body.hpp"
+#include "dlc_types/legs.hpp"
 
 // Derivation (sagittal plane, θ positive nose-down, lever arm r = foot − CoM). (x, z) is the whole
 // robot's CoM and θ its momentum angle, Iyy θ̇ = h_y with Iyy the standing robot's composite pitch
@@ -174,7 +175,6 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
   std::array<int, kLegs> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(), [&](int a, int b) { return u[a] > u[b]; });
   s.leading[order[0]] = s.leading[order[1]] = true;
-  static const char* kNames[kLegs] = {"FR", "FL", "HR", "HL"};
   for (int pair = 0; pair < 2; ++pair) {
     const int i = order[2 * pair], j = order[2 * pair + 1];
     // Shares w_i + w_j = 1 with w_i n_i + w_j n_j = n_c: the resultant passes through the CoM's
@@ -183,7 +183,7 @@ JumpSetup stand_setup(const RobotModel& model, const JumpPlane& plane, const Ter
     if (ni * nj > 0 || std::abs(ni - nj) < 1e-9)
       throw std::invalid_argument(std::string("a jump plane of heading ") +
                                   std::to_string(plane.heading) + " rad passes outside the " +
-                                  kNames[i] + "/" + kNames[j] +
+                                  types::leg_name(i) + "/" + types::leg_name(j) +
                                   " feet, so that pair cannot push in the plane");
     s.share[i] = nj / (nj - ni);
     s.share[j] = 1.0 - s.share[i];
@@ -219,13 +219,13 @@ std::array<bool, kLegs> JumpSetup::mirror_mask() const {
 
 std::string check_motion_for_robot(const RobotModel& model, const MotionSpec& motion) {
   if (!motion.swing_pose) return {};
-  const char* joints[3] = {"abad", "hip", "knee"};
   for (int j = 0; j < 3; ++j) {
     const double q = (*motion.swing_pose)[j];
     if (q >= model.joint_min[j] && q <= model.joint_max[j]) continue;
     char msg[160];
-    std::snprintf(msg, sizeof msg, "%s %g rad is outside the joint range [%g, %g] of %s", joints[j],
-                  q, model.joint_min[j], model.joint_max[j], model.name.c_str());
+    std::snprintf(msg, sizeof msg, "%s %g rad is outside the joint range [%g, %g] of %s",
+                  types::joint_type_name(j), q, model.joint_min[j], model.joint_max[j],
+                  model.name.c_str());
     return "'motions." + motion.name + ".swing.pose' " + msg;
   }
   return {};

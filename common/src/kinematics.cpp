@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dlc_types/constants.hpp"
+
 namespace dlc {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
 double wrap_angle(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a < -kPi) a += 2 * kPi;

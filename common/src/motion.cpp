@@ -68,10 +68,6 @@ const char* to_string(PlaneKind kind) {
   return "?";
 }
 
-const char* to_string(Landing landing) {
-  return landing == Landing::rear_pair ? "rear_pair" : "four_feet";
-}
-
 MotionCatalogue MotionCatalogue::load(const std::string& path) {
   const YAML::Node root = load_yaml_file(path, "motion catalogue");
   if (!root["motions"] || !root["motions"].IsMap()) fail(path, "missing map 'motions'");
@@ -104,10 +100,8 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
         fail(path,
              "'" + where + "schedule' must be four_then_rear, four_then_front or four_then_four");
       const std::string landing = n["landing"] ? n["landing"].as<std::string>() : "";
-      if (landing == "four_feet")
-        m.landing = Landing::four_feet;
-      else if (landing == "rear_pair")
-        m.landing = Landing::rear_pair;
+      if (const auto parsed = types::landing_mode_from_string(landing))
+        m.landing = *parsed;
       else
         fail(path, "'" + where + "landing' must be four_feet or rear_pair");
       const YAML::Node modes = n["waypoint_modes"];

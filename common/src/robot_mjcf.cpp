@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "dlc/kinematics.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc {
 namespace {
@@ -34,8 +35,6 @@ std::string inertial(const LinkInertia& l) {
 }  // namespace
 
 std::string robot_mjcf(const RobotModel& m) {
-  static const char* kLegNames[kLegs] = {"FR", "FL", "HR", "HL"};
-  static const char* kJointNames[3] = {"abad", "hip", "knee"};
   const double stand_height = -(m.hip_location(FR) + foot_position(m, FR, m.stand_joints)).z();
   std::ostringstream x;
   x << "<!-- " << m.name << " for the DLC simulator. GENERATED from library_data/robots/" << m.name
@@ -66,13 +65,13 @@ std::string robot_mjcf(const RobotModel& m) {
     << "\" rgba=\"0.75 0.1 0.1 1\"/>\n";
   x << "      <site name=\"imu\" pos=\"0 0 0\"/>\n";
   for (int leg = 0; leg < kLegs; ++leg) {
-    const std::string name = kLegNames[leg];
+    const std::string name = types::leg_name(leg);
     const double s = side_sign(leg);
     const Eigen::Vector3d hip = m.hip_location(leg);
     auto joint = [&](int j, const char* axis) {
-      return "<joint name=\"" + name + "_" + kJointNames[j] + "\" axis=\"" + axis + "\" range=\"" +
-             num(m.joint_min[j]) + " " + num(m.joint_max[j]) + "\" limited=\"false\" armature=\"" +
-             num(m.armature(j)) + "\"/>";
+      return "<joint name=\"" + name + "_" + types::joint_type_name(j) + "\" axis=\"" + axis +
+             "\" range=\"" + num(m.joint_min[j]) + " " + num(m.joint_max[j]) +
+             "\" limited=\"false\" armature=\"" + num(m.armature(j)) + "\"/>";
     };
     x << "      <body name=\"" << name << "_abad\" pos=\"" << vec(hip.x(), hip.y(), hip.z())
       << "\">\n";
@@ -98,7 +97,7 @@ std::string robot_mjcf(const RobotModel& m) {
   x << "    </body>\n  </worldbody>\n  <actuator>\n";
   for (int leg = 0; leg < kLegs; ++leg)
     for (int j = 0; j < 3; ++j) {
-      const std::string n = std::string(kLegNames[leg]) + "_" + kJointNames[j];
+      const std::string n = std::string(types::leg_name(leg)) + "_" + types::joint_type_name(j);
       x << "    <motor name=\"" << n << "\" joint=\"" << n << "\" ctrlrange=\""
         << num(-m.torque_limit[j]) << " " << num(m.torque_limit[j]) << "\"/>\n";
     }

@@ -11,6 +11,7 @@
 
 #include "dlc/file_io.hpp"
 #include "dlc_cli/data_dir.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc {
 namespace {
@@ -230,10 +231,9 @@ RobotModel load_robot_model(const std::string& path) {
   require_positive(m.rotor_mass, path, "rotors.mass");
   require_positive(m.rotor_spin_inertia, path, "rotors.spin_inertia");
   require_positive(m.rotor_transverse_inertia, path, "rotors.transverse_inertia");
-  const char* rotor_names[3] = {"abad", "hip", "knee"};
   for (int j = 0; j < 3; ++j) {
-    const std::string where = std::string("rotors.") + rotor_names[j] + ".";
-    YAML::Node r = child(rotors, rotor_names[j], path, "rotors.");
+    const std::string where = std::string("rotors.") + types::joint_type_name(j) + ".";
+    YAML::Node r = child(rotors, types::joint_type_name(j), path, "rotors.");
     RotorSpec& spec = m.rotors[j];
     spec.carrier =
         link_kind(child(r, "carrier", path, where).as<std::string>(), path, where + "carrier");

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "dlc_robot/rolling_contact.hpp"
+#include "dlc_types/constants.hpp"
 #include "joint_names.hpp"
 
 namespace dlc::robot {
@@ -51,7 +52,7 @@ struct JumpController::State {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
 
 std::string num(double v) {
   std::ostringstream s;

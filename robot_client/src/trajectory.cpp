@@ -76,18 +76,6 @@ TrajectorySample JointTrajectory::at(double t) const {
   return s;
 }
 
-const char* to_string(LandingMode mode) {
-  switch (mode) {
-    case LandingMode::four_feet:
-      return "four_feet";
-    case LandingMode::rear_pair:
-      return "rear_pair";
-    case LandingMode::unspecified:
-      break;
-  }
-  return "unspecified";
-}
-
 std::string JointTrajectory::validate() const {
   if (samples.empty()) return "the trajectory has no samples";
   if (!std::isfinite(dt) || dt <= 0.0) return "dt = " + num(dt) + " must be a number > 0";
@@ -235,10 +223,8 @@ JointTrajectory parse_plan(const json& j) {
     }
     if (const auto mode = controller->find("landing_mode"); mode != controller->end()) {
       const std::string name = mode->is_string() ? mode->get<std::string>() : mode->dump();
-      if (name == "four_feet")
-        tr.landing_mode = LandingMode::four_feet;
-      else if (name == "rear_pair")
-        tr.landing_mode = LandingMode::rear_pair;
+      if (const auto parsed = types::landing_mode_from_string(name))
+        tr.landing_mode = *parsed;
       else
         fail("controller.landing_mode", "expected \"four_feet\" or \"rear_pair\", got " + name);
     }

@@ -11,6 +11,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "dlc_types/constants.hpp"
+
 namespace dlc::sim {
 namespace {
 
@@ -127,7 +129,7 @@ void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
   for (const auto& p : view.keep_in_view) extend(p.data());
   const double uc = 0.5 * (umin + umax), vc = vsum / static_cast<double>(snapshots.size());
   const double zc = std::max(view.ground + 0.3, 0.5 * (zmin + zmax) + 0.05);
-  const double tan_half = std::tan(0.5 * m->vis.global.fovy * 3.14159265358979323846 / 180);
+  const double tan_half = std::tan(0.5 * m->vis.global.fovy * types::kPi / 180);
   const double aspect = static_cast<double>(w) / h;
   cam.type = mjCAMERA_FREE;
   cam.lookat[0] = uc * eu[0] + vc * ev[0];
@@ -136,7 +138,7 @@ void write_filmstrip(const mjModel* m, const std::vector<Snapshot>& snapshots,
   cam.distance =
       std::max({1.6 + 0.6 * base_span, (0.5 * (umax - umin) + 0.35) / (tan_half * aspect),
                 (std::max(zmax - zc, zc - zmin) + 0.25) / tan_half});
-  cam.azimuth = 90 + view.heading * 180 / 3.14159265358979323846;
+  cam.azimuth = 90 + view.heading * 180 / types::kPi;
   cam.elevation = -8;
 
   const int n = static_cast<int>(snapshots.size());

@@ -12,11 +12,14 @@
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
+#include "dlc_types/constants.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
+using types::wrap_angle;
 
 struct PlanInfo {
   std::string motion;
@@ -39,7 +42,6 @@ std::array<double, 3> vec3(const nlohmann::json& a) {
 void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::string& path) {
   const auto& feet = s0.at("foot_pos");
   const auto& contact = s0.at("contact");
-  static const char* legs[4] = {"FR", "FL", "HR", "HL"};
   for (int leg = 0; leg < 4; ++leg) {
     const auto& c = contact.at(leg);
     if (!(c.is_boolean() ? c.get<bool>() : c.get<int>() != 0)) continue;
@@ -55,7 +57,7 @@ void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::str
                 ", not on ground_start = " + std::to_string(t.ground_start) +
                 " (samples are world frame)";
     if (!problem.empty())
-      throw BadPlanFile("plan file " + path + ": terrain: the " + legs[leg] +
+      throw BadPlanFile("plan file " + path + ": terrain: the " + types::leg_name(leg) +
                         " foot of the first sample " + problem);
   }
 }
@@ -120,10 +122,6 @@ Tilt tilt_of(const mjData* d) {
   return t;
 }
 
-double wrap(double a) {
-  return std::remainder(a, 2 * kPi);
-}
-
 // The camera frames the jump plane and keeps the edge and the obstacles in the picture (an
 // obstacle's parts far above the jump are left out: a tall wall would shrink the robot).
 FilmstripView filmstrip_view(const Terrain& t) {
@@ -185,7 +183,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   // The plan says which feet it lands on; a plan file that predates controller.landing_mode lands
   // on the hind legs when its target stands the trunk up (pitch −π/2, the two-leg jump).
   const bool hind_leg_landing = plan->landing_mode == robot::LandingMode::unspecified
-                                    ? std::abs(wrap(info.target_pitch) + kPi / 2) < 0.1
+                                    ? std::abs(wrap_angle(info.target_pitch) + kPi / 2) < 0.1
                                     : plan->landing_mode == robot::LandingMode::rear_pair;
   // Landing settles into the robot's stand pose on all four feet (a two-leg jump first lands on
   // the hind legs and then comes down onto the front feet). Older plan files lack the pose: the
@@ -321,8 +319,8 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   r.fault = controller.fault();
 
   const Tilt tilt = tilt_of(sim.data());
-  const bool level = std::abs(wrap(tilt.roll)) <= opt.upright_tolerance &&
-                     std::abs(wrap(tilt.pitch)) <= opt.upright_tolerance;
+  const bool level = std::abs(wrap_angle(tilt.roll)) <= opt.upright_tolerance &&
+                     std::abs(wrap_angle(tilt.pitch)) <= opt.upright_tolerance;
   const bool on_hind_legs = hind_leg_landing && tilt.nose_up_angle <= opt.upright_tolerance;
   // Standing on the landing ground: a foot on a top face at ground_land (the desk top when the
   // robot jumps up, the floor below a platform), the base clear of that ground.

@@ -5,12 +5,10 @@
 #include <stdexcept>
 
 #include "dlc_sim/terrain_scene.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc::sim {
 namespace {
-
-const char* kLegNames[4] = {"FR", "FL", "HR", "HL"};
-const char* kJointNames[3] = {"abad", "hip", "knee"};
 
 int require_id(const mjModel* m, int type, const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
@@ -56,9 +54,10 @@ void MujocoRobot::init() {
     trunk_geom_ = require_id(m_, mjOBJ_GEOM, "trunk");
     trunk_body_ = m_->geom_bodyid[trunk_geom_];
     for (int leg = 0; leg < 4; ++leg) {
-      foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(kLegNames[leg]) + "_foot");
+      foot_geom_[leg] = require_id(m_, mjOBJ_GEOM, std::string(types::leg_name(leg)) + "_foot");
       for (int j = 0; j < 3; ++j) {
-        const std::string name = std::string(kLegNames[leg]) + "_" + kJointNames[j];
+        const std::string name =
+            std::string(types::leg_name(leg)) + "_" + types::joint_type_name(j);
         const int jid = require_id(m_, mjOBJ_JOINT, name);
         qpos_adr_[3 * leg + j] = m_->jnt_qposadr[jid];
         qvel_adr_[3 * leg + j] = m_->jnt_dofadr[jid];
@@ -91,7 +90,7 @@ void MujocoRobot::init() {
     }
     const char* body_name = mj_id2name(m_, mjOBJ_BODY, body);
     for (int leg = 0; leg < 4 && body_name; ++leg)
-      if (std::string(body_name).rfind(std::string(kLegNames[leg]) + "_", 0) == 0)
+      if (std::string(body_name).rfind(std::string(types::leg_name(leg)) + "_", 0) == 0)
         geom_leg_[g] = leg;
   }
 }
@@ -182,7 +181,7 @@ ContactState MujocoRobot::contacts() const {
       if (!s.obstacle_contact()) {
         const char* name = mj_id2name(m_, mjOBJ_GEOM, world);
         s.obstacle = name ? name : "obstacle";
-        s.part = body ? "body" : std::string(kLegNames[geom_leg_[robot]]) + " leg";
+        s.part = body ? "body" : std::string(types::leg_name(geom_leg_[robot])) + " leg";
       }
       (body ? s.obstacle_body : s.obstacle_leg) = true;
     }

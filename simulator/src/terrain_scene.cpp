@@ -11,6 +11,7 @@
 
 #include "dlc_cli/data_dir.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
+#include "dlc_types/constants.hpp"
 
 namespace dlc::sim {
 namespace {
@@ -60,7 +61,7 @@ void reject_unknown_keys(const json& obj, const std::set<std::string>& allowed,
     }
 }
 
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
 
 std::string xml_escape(const std::string& s) {
   std::string out;

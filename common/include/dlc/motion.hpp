@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "dlc_types/landing_mode.hpp"
+
 namespace dlc {
 
 enum class ContactMode { four_feet, rear_pair, front_pair };
@@ -20,8 +22,8 @@ enum class Schedule { four_then_rear, four_then_front, four_then_four };
 // sagittal plane with the body turning about the vertical (a yaw spin, tangential foot forces).
 enum class PlaneKind { sagittal, coronal, yaw };
 const char* to_string(PlaneKind kind);
-enum class Landing { four_feet, rear_pair };
-const char* to_string(Landing landing);  // "four_feet", "rear_pair" (catalogue and plan file)
+// The feet a motion lands on (never unspecified in a catalogue row).
+using Landing = types::LandingMode;
 
 struct Interval {
   double min = 0, max = 0;

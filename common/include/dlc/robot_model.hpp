@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <string>
 
+#include "dlc_types/legs.hpp"
+
 namespace dlc {
 
-constexpr int kLegs = 4;
-constexpr int kJointsPerLeg = 3;
+using types::kJointsPerLeg;
+using types::kLegs;
 enum Leg : int { FR = 0, FL = 1, HR = 2, HL = 3 };
 // Cheetah-Software convention: right legs have side sign -1, left legs +1.
 constexpr double side_sign(int leg) {

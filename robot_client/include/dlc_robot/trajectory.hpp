@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "dlc_robot/leg_geometry.hpp"
+#include "dlc_types/landing_mode.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc::robot {
 
-constexpr int kLegs = 4;
-constexpr int kJoints = 12;
+using types::kJoints;
+using types::kLegs;
 using Joints = std::array<double, kJoints>;
 
 struct TrajectorySample {
@@ -29,8 +31,7 @@ struct TrajectorySample {
 constexpr double kMaxLiftoffLead = 0.02;
 
 // The feet a plan lands on (the plan file's controller.landing_mode).
-enum class LandingMode { unspecified, four_feet, rear_pair };
-const char* to_string(LandingMode mode);  // "unspecified", "four_feet", "rear_pair"
+using types::LandingMode;
 
 struct JointTrajectory {
   std::string motion;
