@@ -6,9 +6,9 @@
 # duration of the build and of the tests. Extra arguments go to ctest (e.g. -R fuzz_replay).
 # Two tests are left out by default (DLC_SANITIZE_EXCLUDE= runs them too): they ask dlc_client for
 # plans that must be feasible within the server's real-time deadline (2 s by default), and the
-# planner under the sanitizers is many times slower (the desk jump planned in 8.5 s here, in
-# 0.34 s in the demo), so they time out or get best-effort plans that are refused. Run
-# under the sanitizers they report no error; only their timing assertions fail.
+# planner under the sanitizers is many times slower, so they time out or get best-effort plans
+# that are refused. Run under the sanitizers they report no error; only their timing assertions
+# fail.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${DLC_BUILD_JOBS:-2}

@@ -122,7 +122,7 @@ T get(const YAML::Node& n, const char* key, const std::string& path, const std::
 }
 
 // Reads one entry line exactly as library_entry_line() writes it (the index is YAML, and every
-// YAML reader can read it, but a line-by-line reader is ten times faster than a YAML parser). Any
+// YAML reader can read it, but a line-by-line reader is much faster than a YAML parser). Any
 // deviation is an error naming the entry and the line.
 class EntryLineParser {
  public:

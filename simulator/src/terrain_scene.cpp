@@ -17,10 +17,10 @@ namespace {
 
 // Contact with the terrain (as in scene_floor.xml): friction 0.8, and a contact stiffer than
 // MuJoCo's default (solref time constant 5 ms, not 20 ms; priority 1, so the terrain's settings
-// govern its contacts with the feet). At the default a foot loaded with 100 N sank 7.5 mm into the
-// floor and its contact point crept at up to 0.15 m/s at the end of a push well inside the friction
-// cone, which the controller's kinematic estimate cannot see: a vertical jump left with 0.12 m/s
-// of forward velocity the plan did not have (0.04 m/s at 5 ms).
+// govern its contacts with the feet). At the default a loaded foot sinks millimetres into the
+// floor and its contact point creeps at the end of a push, well inside the friction cone, which
+// the controller's kinematic estimate cannot see: the robot leaves with forward velocity the plan
+// does not have.
 constexpr const char* kTerrainContact =
     "friction=\"0.8 0.02 0.01\" solref=\"0.005 1\" priority=\"1\"";
 

@@ -16,30 +16,30 @@ namespace dlc {
 
 class PremotionLibrary;
 
-// Warm start from the pre-motion library (paper section IV-A): when the library has a feasible
-// entry of the same motion whose target is within `threshold` of the requested one, its D_res* is
-// evaluated first and returned if it already meets de.stop_fitness; otherwise the initial
-// population is D_res* plus an LHS design inside a box of half-width `radius` around it
-// (normalised decision space: a fraction of each bound's width; clipped to the bounds, then
-// repaired into the C-space like every member). Without such an entry: LHS over the whole space.
+// Warm start from the pre-motion library (paper section IV-A): when the library has feasible
+// entries of the same motion whose targets are within `threshold` of the requested one, their
+// blend and their D_res* are evaluated first, and the first that already meets de.stop_fitness is
+// returned; otherwise the initial population is those seeds plus an LHS design inside a box of
+// half-width `radius` around the first (normalised decision space: a fraction of each bound's
+// width; clipped to the bounds, then repaired into the C-space like every member). Without such
+// an entry: LHS over the whole space.
 struct WarmStart {
   const PremotionLibrary* library = nullptr;  // not owned; nullptr = cold start
   // Largest target distance (target_distance(): m, angles in rad / 2) of a usable entry.
   double threshold = 0.05;
-  // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width.
-  // Smaller converges faster near the entry but explores less when D_res* is far from feasible.
-  // Measured (dlc_bench --table1, 40 targets ±0.05 m, library step 0.025 m): two-leg jump median
-  // 58 ms at 0.2, 12 ms at 0.05, 4-8 ms at 0.02-0.03; at 0.01 a front jump got stuck (98 %).
+  // Half-width of the LHS box around D_res*, as a fraction of each decision bound's width. Small,
+  // so the population stays in the seed's feasible pocket (a wide box spreads it out and the
+  // search needs many generations to come back), but not so small that a population around an
+  // infeasible seed cannot leave it and gets stuck (dlc_bench --table1 --library-radius).
   double radius = 0.03;
   // Library entries within the threshold whose D_res* are tried alone, nearest first, before a
-  // population is drawn. Each costs one screen (well under a millisecond) when it fails, and
-  // near a grid target the second- or third-nearest entry often fits where the nearest does not
-  // (a population costs 10-50 ms).
+  // population is drawn. Each costs one coarse screen when it fails, against NP evaluations for
+  // a population, and near a grid target the second- or third-nearest entry often fits where the
+  // nearest does not.
   std::size_t seeds = 4;
   // Before them, their blend: the D_res* averaged with weights 1 / (distance + 1 mm), which
-  // between grid points is closer to the target's solution than any one entry. Of 40 targets
-  // ±0.05 m from entries, nearest D_res* alone was feasible for 11-16 (front jump, back-flip,
-  // two-leg jump), the blend for 20-24, the blend or one of the four for 27-32.
+  // between grid points is closer to the target's solution than any one entry, so it is feasible
+  // more often than the nearest D_res* alone. It also centres the population's box.
   bool blend = true;
 };
 
@@ -55,8 +55,9 @@ inline optim::DeParameters planner_de_parameters() {
 struct PlannerParameters {
   optim::DeParameters de = planner_de_parameters();  // DE knobs
   // Population size NP. Larger explores more per generation (more robust on hard targets) but
-  // each generation costs NP evaluations. Measured on 20 random targets per motion: NP 16 failed
-  // 11/60 back-flip/two-leg/front jumps, NP 32 failed 2/60, NP 40 1/60 at ~1.3x the time of 32.
+  // each generation costs NP evaluations; 32 is where a smaller population fails markedly more
+  // often and a larger one costs more time for few more successes. A motion may ask for more
+  // (MotionSpec::min_population).
   std::size_t population = 32;
   // Initial population by Latin hypercube sampling (true) or uniformly at random (ablation).
   bool latin_hypercube = true;

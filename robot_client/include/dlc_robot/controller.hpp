@@ -36,8 +36,8 @@ struct ControllerParameters {
   std::array<double, 3> kd_track{1.0, 1.0, 1.0};     // N·m·s/rad
   // Feedback while the feet push (stance_feedback.hpp), made by the stance feet, none in flight.
   // Needs a plan with the body state and leg geometry. The joint PD alone lets the body's velocity
-  // drift from the plan by 0.1–0.3 m/s by lift-off (the simulator's landing errors follow it), so
-  // every stance has a CoM velocity term. One pair of feet also gets a moment towards the plan's
+  // drift from the plan by lift-off (the simulator's landing errors follow it), so every stance
+  // has a CoM velocity term. One pair of feet also gets a moment towards the plan's
   // attitude and body rate: on one pair a roll-moment error of 1–2 N·m rolls the body off one
   // foot by take-off. A side pair (FR+HR or FL+HL, the coronal jumps) also gets a CoM position
   // term: across the foot line the CoM is an unheld pendulum.
@@ -49,8 +49,8 @@ struct ControllerParameters {
   // Play the plan with rolling stance feet (rolling_contact.hpp): the stance legs' joints follow
   // the feet's rolling so the trunk keeps the plan's path. Needs the plan's body state and leg
   // geometry with a foot radius; without them the plan's joints are played as they are. Off by
-  // default: on the simulator's tuning targets it made the landings that succeed more precise but
-  // lost others (every side-flip, and plans refused for corrected joint rates past the limit).
+  // default: in the simulator it makes the landings that succeed more precise but loses others
+  // (the side-flips fall, and some plans are refused for corrected joint rates past the limit).
   bool rolling_feet = false;
   // A leg that lifts off within this many seconds plays its swing already (joints, rates and
   // feed-forward of the plan that far ahead): the ground contact takes some milliseconds to

@@ -1,8 +1,9 @@
 #pragma once
 // Feedback while the feet push: joint torques, added to the plan's feed-forward, that bring the
 // body back towards the plan. On one pair of feet (the last push of most jumps) the CoM's motion
-// across the foot line is an unheld inverted pendulum that the joint PD does not see: the
-// simulated side jump and side-flip fell sideways off the plan over that stance. The wrench is a
+// across the foot line is an unheld inverted pendulum that the joint PD does not see: without
+// feedback the simulated side jump and side-flip fall sideways off the plan over that stance.
+// The wrench is a
 // force F = m·(Kp_c·Δc + Kd_c·Δv) on the CoM (Δc, Δv: the CoM's offset and velocity relative to
 // the stance feet, planned − measured, from the legs and the IMU with the feet at rest) and a
 // moment M = Kp·e + Kd·(ω_plan − ω) (e: the rotation from the measured attitude to the plan's,
@@ -27,8 +28,8 @@ struct StanceFeedbackGains {
 
 // The shipped gains, chosen in the simulator on targets 1–8 of every motion and reported on the
 // held-out targets 101–110 (docs/results/landing.md). End pair (front or rear): the attitude term,
-// 100 N·m/rad, 5 N·m·s/rad, and the CoM velocity term, 45 s⁻¹ (with the simulator's stiff terrain
-// contact the landings were as precise at 45 as at 60, less at 15 or 30).
+// 100 N·m/rad, 5 N·m·s/rad, and the CoM velocity term, 45 s⁻¹ (on the simulator's stiff terrain
+// contact lower gains land less precisely, higher ones no more precisely).
 inline StanceFeedbackGains end_pair_default_gains() {
   StanceFeedbackGains g;
   g.kp = 100;

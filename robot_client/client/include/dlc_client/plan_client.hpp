@@ -28,9 +28,9 @@ struct ClientOptions {
   dlc::protocol::Key key{};
   std::size_t max_datagram = dlc::protocol::kDefaultMaxDatagram;
   std::chrono::milliseconds first_retry{250};  // resend the request when nothing came back
-  // Backoff cap. 1 s, not 2 s: the retries during a solve within the default 2 s deadline are
-  // the same (250, 750, 1750 ms), and after it a lost request is sent again sooner (at 40 %
-  // loss, 6 attempts in a 7 s budget lost 0.4-1 % of requests, 9 attempts none of 200).
+  // Backoff cap. 1 s: the retries during a solve within the default 2 s deadline are those of
+  // any longer cap (250, 750, 1750 ms), and after it a lost request is sent again every second,
+  // so a run of lost request datagrams does not use up the overall timeout.
   std::chrono::milliseconds max_retry{1000};
   std::chrono::milliseconds chunk_gap{50};   // silence that triggers a ChunkAck for missing ones
   std::chrono::milliseconds timeout{10000};  // overall, per request
