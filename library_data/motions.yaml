@@ -85,7 +85,7 @@ motions:
     energy_ref: 50
     restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
     # Room for the flown jump's difference from the plan: the simulated robot's feet creep
-    # backwards in the push, and it flies higher and lands shorter than the rigid-body plan
+    # backwards in the push, so it flies a little higher and lands shorter than planned
     # (docs/motions.md, "The window jump", also on the window's size).
     obstacle_clearance: 0.025
     liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
