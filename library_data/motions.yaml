@@ -39,6 +39,10 @@
 #             their hips (optional; default 0)
 # min_population: DE population NP at least this for the motion (optional; default: the
 #             request's, 32), for a motion that plans cold over a wide range
+#
+# The robot these motions are tuned for: the planner loads robots/<robot>.yaml and the C-space
+# tables cspace/<robot>/, the simulator sim/<robot>.xml (docs/architecture.md, "Another robot").
+robot: mini_cheetah
 motions:
   front_jump:
     description: forward jump, rear legs push last

@@ -72,6 +72,16 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
   const YAML::Node root = load_yaml_file(path, "motion catalogue");
   if (!root["motions"] || !root["motions"].IsMap()) fail(path, "missing map 'motions'");
   MotionCatalogue cat;
+  if (root["robot"]) {
+    cat.robot_ = root["robot"].IsScalar() ? root["robot"].as<std::string>() : "";
+    // A file name under robots/, cspace/ and sim/: no separators, nothing hidden.
+    const bool plain =
+        !cat.robot_.empty() && cat.robot_.front() != '.' &&
+        cat.robot_.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") == std::string::npos;
+    if (!plain)
+      fail(path, "'robot' must be a robot name (lower-case letters, digits, _ and -), got '" +
+                     cat.robot_ + "'");
+  }
   for (const auto& kv : root["motions"]) {
     MotionSpec m;
     m.name = kv.first.as<std::string>();

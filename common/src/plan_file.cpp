@@ -214,7 +214,8 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
   links["foot_radius"] = model.foot_radius;
   std::array<Eigen::Vector3d, kLegs> stand;
   stand.fill(model.stand_joints);
-  j["robot"] = {{"mass", model.mass},
+  j["robot"] = {{"name", model.name},
+                {"mass", model.mass},
                 // The standing robot's composite inertia about its CoM (diagonal, trunk frame).
                 {"standing_inertia", vec(Eigen::Vector3d(locked_inertia(model, stand).diagonal()))},
                 {"mu", model.mu},

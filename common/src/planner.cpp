@@ -12,9 +12,15 @@
 namespace dlc {
 
 PlannerContext PlannerContext::load(const std::string& data_dir) {
-  RobotModel model = load_robot_model(data_dir + "/robots/mini_cheetah.yaml");
   const std::string motions_path = data_dir + "/motions.yaml";
   MotionCatalogue cat = MotionCatalogue::load(motions_path);
+  // The robot is the catalogue's: its ranges and timings are tuned for it.
+  const std::string robot_path = robot_description_path(data_dir, cat.robot());
+  RobotModel model = load_robot_model(robot_path);
+  if (model.name != cat.robot())
+    throw std::runtime_error("robot description " + robot_path + ": name '" + model.name +
+                             "' is not the catalogue's robot '" + cat.robot() + "' (" +
+                             motions_path + ")");
   for (const std::string& name : cat.names())
     if (std::string e = check_motion_for_robot(model, cat.get(name)); !e.empty())
       throw std::runtime_error("motion catalogue " + motions_path + ": " + e);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "dlc/file_io.hpp"
+#include "dlc/motion.hpp"
 #include "dlc_cli/data_dir.hpp"
 #include "dlc_types/legs.hpp"
 
@@ -299,8 +300,13 @@ std::string default_data_dir() {
   return cli::default_data_dir();
 }
 
+std::string robot_description_path(const std::string& data_dir, const std::string& robot) {
+  return data_dir + "/robots/" + robot + ".yaml";
+}
+
 std::string default_robot_path() {
-  return default_data_dir() + "/robots/mini_cheetah.yaml";
+  const std::string dir = default_data_dir();
+  return robot_description_path(dir, MotionCatalogue::load(dir + "/motions.yaml").robot());
 }
 
 }  // namespace dlc

@@ -23,6 +23,7 @@ using types::wrap_angle;
 
 struct PlanInfo {
   std::string motion;
+  std::string robot = kDefaultRobot;  // robot.name; older files: the Mini Cheetah
   std::array<double, 3> target{};
   double target_pitch = 0;
   double takeoff_time = 0;
@@ -73,6 +74,14 @@ PlanInfo read_plan_info(const std::string& path) {
     const auto& t = j.at("target");
     p.target = {t.at("x").get<double>(), t.at("y").get<double>(), t.at("z").get<double>()};
     p.target_pitch = t.at("pitch").get<double>();
+    if (const auto& r = j.at("robot"); r.contains("name")) {
+      p.robot = r.at("name").get<std::string>();
+      // It names a file under sim/: a plain name only.
+      if (p.robot.empty() || p.robot.front() == '.' ||
+          p.robot.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+        throw BadPlanFile("plan file " + path + ": robot.name '" + p.robot +
+                          "' is not a robot name (lower-case letters, digits, _ and -)");
+    }
     for (const auto& ph : j.at("phases"))
       if (ph.at("name").get<std::string>() == "flight")
         p.takeoff_time = ph.at("start").get<double>();
@@ -158,10 +167,15 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   const Terrain terrain = info.terrain.value_or(Terrain{});
   std::unique_ptr<MujocoRobot> robot;
   std::string scene_used = opt.scene;
+  // The plan's robot: its model file under sim/ (the shipped floor scene includes the default
+  // robot's; another robot's floor is generated like a terrain).
+  const std::string robot_model = robot_model_path(info.robot);
+  if (opt.scene.empty() && !std::filesystem::is_regular_file(robot_model))
+    throw BadPlanFile("plan file " + plan_path + ": robot '" + info.robot +
+                      "' has no simulator model " + robot_model);
   if (!opt.scene.empty()) {
     robot = std::make_unique<MujocoRobot>(opt.scene);
-  } else if (info.terrain) {
-    const std::string robot_model = default_robot_model_path();
+  } else if (info.terrain || info.robot != kDefaultRobot) {
     if (!opt.scene_out.empty()) {
       const auto dir = std::filesystem::absolute(opt.scene_out).parent_path();
       const std::string include = std::filesystem::relative(robot_model, dir).string();

@@ -258,10 +258,14 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
   return x.str();
 }
 
-std::string default_robot_model_path() {
+std::string robot_model_path(const std::string& robot) {
   const std::filesystem::path p =
-      std::filesystem::path(cli::default_data_dir()) / "sim" / "mini_cheetah.xml";
+      std::filesystem::path(cli::default_data_dir()) / "sim" / (robot + ".xml");
   return std::filesystem::absolute(p).lexically_normal().string();
+}
+
+std::string default_robot_model_path() {
+  return robot_model_path(kDefaultRobot);
 }
 
 mjModel* load_scene_from_string(const std::string& xml) {

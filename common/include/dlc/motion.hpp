@@ -118,9 +118,13 @@ class MotionCatalogue {
   const MotionSpec& get(const std::string& name) const;  // throws "unknown motion ..."
   bool contains(const std::string& name) const { return motions_.count(name) > 0; }
   std::vector<std::string> names() const;
+  // The robot the catalogue is tuned for (its `robot` key): the planner loads
+  // robots/<robot>.yaml and cspace/<robot>/, the simulator sim/<robot>.xml.
+  const std::string& robot() const { return robot_; }
 
  private:
   std::map<std::string, MotionSpec> motions_;
+  std::string robot_ = "mini_cheetah";
 };
 
 }  // namespace dlc

@@ -92,6 +92,9 @@ RobotModel load_robot_model(const std::string& path);
 // library_data directory at run time (dlc_cli/data_dir.hpp: $DLC_DATA_DIR, the installed
 // share/dlc, or the source tree's).
 std::string default_data_dir();
+// data_dir/robots/<robot>.yaml.
+std::string robot_description_path(const std::string& data_dir, const std::string& robot);
+// The description of the shipped catalogue's robot (library_data/motions.yaml's `robot`).
 std::string default_robot_path();
 
 }  // namespace dlc

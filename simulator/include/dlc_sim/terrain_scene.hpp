@@ -66,8 +66,11 @@ inline const char* const kObstaclePrefix = "obstacle_";
 // relative to the scene file's directory when the scene is loaded from a file, or absolute when
 // it is loaded from memory with load_scene_from_string.
 std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include);
-// library_data/sim/mini_cheetah.xml (DLC_DATA_DIR overrides the data directory), absolute.
-std::string default_robot_model_path();
+// The robot a plan file that does not name one (robot.name) was made for.
+inline constexpr const char* kDefaultRobot = "mini_cheetah";
+// library_data/sim/<robot>.xml (DLC_DATA_DIR overrides the data directory), absolute.
+std::string robot_model_path(const std::string& robot);
+std::string default_robot_model_path();  // kDefaultRobot's
 // Compiles an MJCF document held in memory (through MuJoCo's virtual file system; an <include>
 // inside it is read from disk at the path it gives). Throws std::runtime_error with MuJoCo's
 // message. The caller owns the model (mj_deleteModel).
