@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "dlc/library_build.hpp"
 #include "dlc/library_grid.hpp"
 #include "dlc/plan_file.hpp"
 #include "test_support.hpp"
@@ -530,4 +531,45 @@ TEST_CASE("dlc_library build: SIGINT leaves a valid library with the finished en
     CHECK(done.find(e.id)->d_res == e.d_res);  // kept, not redone
     CHECK(done.find(e.id)->stats.solve_ms == e.stats.solve_ms);
   }
+}
+
+TEST_CASE("Library merge keeps the feasible entry, then the lower fitness, and refuses a mismatch",
+          "[library]") {
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  dlc::LibraryHeader h;
+  h.robot_model = ctx.model.name;
+  h.robot_model_hash = ctx.model.hash();
+  h.step = 0.05;
+  h.motions = {"vertical_jump"};
+  auto entry = [&](const std::string& id, bool feasible, double fitness, double d0) {
+    dlc::LibraryEntry e;
+    e.id = id;
+    e.motion = "vertical_jump";
+    e.feasible = feasible;
+    e.fitness = fitness;
+    e.d_res.fill(0.1);
+    e.d_res[0] = d0;
+    return e;
+  };
+  dlc::PremotionLibrary a(h), b(h);
+  a.add(entry("vertical_jump/apex0.400", false, 12.0, 0.1));
+  b.add(entry("vertical_jump/apex0.400", true, 0.4, 0.2));  // feasible beats infeasible
+  a.add(entry("vertical_jump/apex0.450", true, 0.3, 0.1));  // lower fitness stays
+  b.add(entry("vertical_jump/apex0.450", true, 0.5, 0.2));
+  a.add(entry("vertical_jump/apex0.500", true, 0.3, 0.1));  // the same solution twice
+  b.add(entry("vertical_jump/apex0.500", true, 0.3, 0.1));
+  b.add(entry("vertical_jump/apex0.550", true, 0.2, 0.1));  // only in one input
+  dlc::LibraryMergeReport report;
+  const dlc::PremotionLibrary merged = dlc::merge_libraries(ctx, {a, b}, {"a", "b"}, &report);
+  CHECK(merged.size() == 4);
+  CHECK(report.duplicates == 3);
+  CHECK(report.conflicts == 2);
+  CHECK(merged.find("vertical_jump/apex0.400")->feasible);
+  CHECK(merged.find("vertical_jump/apex0.450")->fitness == 0.3);
+  CHECK(merged.find("vertical_jump/apex0.550") != nullptr);
+  dlc::LibraryHeader other = h;
+  other.step = 0.025;
+  REQUIRE_THROWS_WITH(
+      dlc::merge_libraries(ctx, {a, dlc::PremotionLibrary(other)}, {"a", "fine"}, nullptr),
+      Catch::Contains("fine") && Catch::Contains("grid step"));
 }

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "dlc/file_io.hpp"
+#include "dlc/library_build.hpp"
 #include "dlc/library_grid.hpp"
 #include "dlc/optim/random.hpp"
 #include "dlc/plan_file.hpp"
@@ -47,10 +48,8 @@
 
 namespace {
 
-constexpr std::size_t kAttempts = 3;        // planner runs per entry before giving up
 constexpr double kCheckpointSeconds = 2.0;  // the library is rewritten at least this often
 constexpr double kProgressSeconds = 1.0;    // progress line period
-constexpr double kCheckTolerance = 1e-9;    // relative, on fitness and energy
 
 volatile std::sig_atomic_t g_stop_requested = 0;
 
@@ -85,112 +84,6 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::vector<std::string> resolve_motions(const dlc::MotionCatalogue& catalogue,
-                                         const std::vector<std::string>& requested) {
-  if (requested.empty() || (requested.size() == 1 && requested[0] == "all")) {
-    // Entries record no terrain, so platform and window motions are not in "all".
-    std::vector<std::string> flat;
-    for (const std::string& n : catalogue.names())
-      if (!catalogue.get(n).has_own_terrain()) flat.push_back(n);
-    return flat;
-  }
-  std::vector<std::string> out;
-  for (const std::string& m : requested) {
-    if (!catalogue.contains(m)) {
-      std::string known;
-      for (const std::string& n : catalogue.names()) known += " " + n;
-      throw UsageError("unknown motion '" + m + "' (known:" + known + ")");
-    }
-    if (catalogue.get(m).has_own_terrain())
-      throw UsageError("motion '" + m +
-                       "' has its own terrain or obstacles; library entries are flat-ground");
-    if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
-  }
-  return out;
-}
-
-// A library's motions in catalogue order (motions the catalogue no longer has go last).
-std::vector<std::string> catalogue_order(const dlc::MotionCatalogue& catalogue,
-                                         const std::set<std::string>& motions) {
-  std::vector<std::string> out;
-  for (const std::string& n : catalogue.names())
-    if (motions.count(n)) out.push_back(n);
-  for (const std::string& m : motions)
-    if (!catalogue.contains(m)) out.push_back(m);
-  return out;
-}
-
-struct GridTarget {
-  std::string motion, id;
-  dlc::Target target;
-};
-
-// Every grid target of the motions, motion by motion, in grid order.
-std::vector<GridTarget> full_grid(const dlc::MotionCatalogue& catalogue,
-                                  const std::vector<std::string>& motions, double step) {
-  std::vector<GridTarget> out;
-  for (const std::string& m : motions) {
-    if (!catalogue.contains(m)) continue;
-    const dlc::MotionSpec& spec = catalogue.get(m);
-    for (const dlc::Target& t : dlc::library_grid(spec, step))
-      out.push_back({m, dlc::library_entry_id(spec, t), t});
-  }
-  return out;
-}
-
-// grid_entries and complete from the header's motions and step.
-void update_coverage(dlc::PremotionLibrary& lib, const dlc::MotionCatalogue& catalogue) {
-  const std::vector<GridTarget> grid =
-      full_grid(catalogue, lib.header().motions, lib.header().step);
-  std::size_t present = 0;
-  for (const GridTarget& g : grid) present += lib.find(g.id) ? 1 : 0;
-  lib.header().grid_entries = grid.size();
-  lib.header().complete = present == grid.size();
-}
-
-std::uint64_t entry_seed(std::uint64_t build_seed, const std::string& id, std::size_t attempt) {
-  const std::uint64_t per_entry = dlc::optim::Rng::derive_seed(
-      build_seed, std::stoull(dlc::fnv1a64_hex(id.data(), id.size()), nullptr, 16));
-  return dlc::optim::Rng::derive_seed(per_entry, attempt);
-}
-
-// The library entry of a planner run (stats.attempts left at 1).
-dlc::LibraryEntry entry_of_plan(const std::string& id, const dlc::Plan& plan) {
-  dlc::LibraryEntry e;
-  e.id = id;
-  e.motion = plan.motion;
-  e.target = plan.target;
-  e.d_res = plan.d_res.to_array();
-  e.fitness = plan.fitness;
-  e.feasible = plan.feasible;
-  e.violated_group = plan.violated_group;
-  e.energy = plan.evaluation.energy;
-  e.stats.solve_ms = plan.stats.solve_ms;
-  e.stats.generations = plan.stats.generations;
-  e.stats.evaluations = plan.stats.evaluations;
-  e.stats.seed = plan.stats.seed;
-  e.stats.stop_reason = plan.stats.stop_reason;
-  return e;
-}
-
-// Solves one grid target: up to kAttempts seeded planner runs, the first feasible one kept (else
-// the lowest fitness). Serial planner (the build parallelises over entries).
-dlc::LibraryEntry solve_entry(const dlc::PlannerContext& ctx, const GridTarget& g,
-                              std::uint64_t build_seed) {
-  dlc::LibraryEntry best;
-  for (std::size_t attempt = 0; attempt < kAttempts; ++attempt) {
-    dlc::PlannerParameters params;  // the planner as shipped, cold
-    params.seed = entry_seed(build_seed, g.id, attempt);
-    const dlc::Plan plan = dlc::plan_jump(ctx, g.motion, g.target, params, nullptr);
-    if (attempt == 0 || (plan.feasible && !best.feasible) ||
-        (plan.feasible == best.feasible && plan.fitness < best.fitness))
-      best = entry_of_plan(g.id, plan);
-    best.stats.attempts = attempt + 1;
-    if (best.feasible) break;
-  }
-  return best;
-}
-
 struct BuildOptions {
   std::vector<std::string> motions{"all"};
   std::string out;
@@ -223,146 +116,75 @@ std::string check_library_out(const std::string& option, const std::string& dir,
   return dlc::cli::prepare_output_dir(option, dir);
 }
 
+// What this build will do, before the first entry is solved.
+void announce_build(const dlc::PlannerContext& ctx, const BuildOptions& o,
+                    const dlc::LibraryBuildOptions& options) {
+  const std::string index = dlc::PremotionLibrary::index_path(o.out);
+  const bool resumable = o.resume && std::filesystem::exists(index);
+  if (o.resume && !resumable)
+    std::cerr << "dlc_library: no library at " << o.out << ", starting fresh\n";
+  const dlc::PremotionLibrary existing =
+      resumable ? dlc::PremotionLibrary::load(o.out, ctx.model.hash()) : dlc::PremotionLibrary{};
+  if (resumable)
+    std::cerr << "dlc_library: resuming " << index << " (" << existing.size() << " entries)\n";
+  const auto grid = dlc::library_grid_targets(
+      ctx.catalogue, dlc::library_motions(ctx.catalogue, o.motions), o.step);
+  std::size_t slice = 0, present = 0;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    if (k % options.shard_count != options.shard_index - 1) continue;
+    ++slice;
+    present += existing.find(grid[k].id) ? 1 : 0;
+  }
+  const std::size_t missing = slice - present;
+  std::cerr << "dlc_library: " << slice << " grid targets in this build (shard "
+            << options.shard_index << "/" << options.shard_count << ", step " << o.step << " m), "
+            << present << " already done, " << missing << " to solve";
+  if (o.max_entries > 0 && missing > o.max_entries)
+    std::cerr << " (" << o.max_entries << " in this run: --max-entries)";
+  std::cerr << "\n";
+}
+
 int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
   if (o.out.empty()) throw UsageError("build needs --out DIR");
-  const std::vector<std::string> motions = resolve_motions(ctx.catalogue, o.motions);
-  const auto [shard_i, shard_n] = parse_shard(o.shard);
-  std::vector<GridTarget> grid = full_grid(ctx.catalogue, motions, o.step);
-
-  dlc::PremotionLibrary lib;
-  const std::string index = dlc::PremotionLibrary::index_path(o.out);
-  if (o.resume && std::filesystem::exists(index)) {
-    lib = dlc::PremotionLibrary::load(o.out, ctx.model.hash());
-    const dlc::LibraryHeader& h = lib.header();
-    if (h.generator != dlc::kLibraryGenerator)
-      throw UsageError(index + " was made by generator '" + h.generator + "'; this one is '" +
-                       dlc::kLibraryGenerator + "': rebuild without --resume");
-    if (std::fabs(h.step - o.step) > 1e-12)
-      throw UsageError(index + " has grid step " + std::to_string(h.step) +
-                       "; resume with that --step or rebuild without --resume");
-    if (h.seeds != std::vector<std::uint64_t>{o.seed})
-      throw UsageError(index + " was built with another --seed; resume with it");
-    std::cerr << "dlc_library: resuming " << index << " (" << lib.size() << " entries)\n";
-  } else {
-    if (o.resume) std::cerr << "dlc_library: no library at " << o.out << ", starting fresh\n";
-    dlc::LibraryHeader h;
-    h.robot_model = ctx.model.name;
-    h.robot_model_hash = ctx.model.hash();
-    h.seeds = {o.seed};
-    h.step = o.step;
-    lib = dlc::PremotionLibrary(h);
-  }
-  std::set<std::string> all_motions(lib.header().motions.begin(), lib.header().motions.end());
-  all_motions.insert(motions.begin(), motions.end());
-  lib.header().motions = catalogue_order(ctx.catalogue, all_motions);
-
-  // This shard's slice of the grid, minus what is already there.
-  std::vector<GridTarget> pending;
-  std::size_t slice = 0;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    if (k % shard_n != shard_i - 1) continue;
-    ++slice;
-    if (!lib.find(grid[k].id)) pending.push_back(grid[k]);
-  }
-  const std::size_t missing = pending.size();
-  const bool limited = o.max_entries > 0 && pending.size() > o.max_entries;
-  if (limited) pending.resize(o.max_entries);
-  std::cerr << "dlc_library: " << slice << " grid targets in this build (shard " << shard_i << "/"
-            << shard_n << ", step " << o.step << " m), " << slice - missing << " already done, "
-            << missing << " to solve";
-  if (limited) std::cerr << " (" << pending.size() << " in this run: --max-entries)";
-  std::cerr << "\n";
-
-  const std::size_t threads =
-      o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::vector<dlc::LibraryEntry> finished;  // not yet in lib; guarded by mutex
-  std::atomic<std::size_t> next{0};
-  std::size_t running = threads;
-  std::exception_ptr error;
-  auto worker = [&] {
-    try {
-      for (;;) {
-        if (g_stop_requested) break;
-        const std::size_t k = next++;
-        if (k >= pending.size()) break;
-        dlc::LibraryEntry e = solve_entry(ctx, pending[k], o.seed);
-        std::lock_guard<std::mutex> lock(mutex);
-        finished.push_back(std::move(e));
-        cv.notify_all();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!error) error = std::current_exception();
-      g_stop_requested = 1;
-    }
-    std::lock_guard<std::mutex> lock(mutex);
-    --running;
-    cv.notify_all();
-  };
-  std::vector<std::thread> pool;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
-
-  std::size_t solved = 0, infeasible = 0, unsaved = 0;
-  auto last_save = std::chrono::steady_clock::now();
-  auto last_progress = last_save;
-  auto progress = [&] {
-    const double elapsed = seconds_since(start);
-    const double rate = elapsed > 0 ? static_cast<double>(solved) / elapsed : 0;
-    const double eta =
-        rate > 0 ? static_cast<double>(pending.size() - solved) / rate : std::nan("");
+  dlc::LibraryBuildOptions options;
+  options.motions = o.motions;
+  options.out = o.out;
+  options.step = o.step;
+  options.seed = o.seed;
+  std::tie(options.shard_index, options.shard_count) = parse_shard(o.shard);
+  options.resume = o.resume;
+  options.max_entries = o.max_entries;
+  options.checkpoint_seconds = kCheckpointSeconds;
+  options.progress_seconds = kProgressSeconds;
+  announce_build(ctx, o, options);
+  auto progress = [](const dlc::LibraryBuildProgress& p) {
+    const double rate = p.elapsed_s > 0 ? static_cast<double>(p.solved) / p.elapsed_s : 0;
+    const double eta = rate > 0 ? static_cast<double>(p.to_solve - p.solved) / rate : std::nan("");
     std::fprintf(stderr,
                  "dlc_library: %zu/%zu done (%zu infeasible), %.1f entries/s, elapsed %s, ETA %s\n",
-                 slice - missing + solved, slice, infeasible, rate,
-                 format_duration(elapsed).c_str(), format_duration(eta).c_str());
+                 p.already_done + p.solved, p.slice, p.infeasible, rate,
+                 format_duration(p.elapsed_s).c_str(), format_duration(eta).c_str());
   };
-  auto checkpoint = [&] {
-    update_coverage(lib, ctx.catalogue);
-    lib.save(o.out);
-    unsaved = 0;
-    last_save = std::chrono::steady_clock::now();
-  };
-  checkpoint();  // an empty or resumed library is valid from the start
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (;;) {
-      cv.wait_for(lock, std::chrono::milliseconds(200));
-      for (dlc::LibraryEntry& e : finished) {
-        infeasible += e.feasible ? 0 : 1;
-        ++solved;
-        ++unsaved;
-        lib.put(std::move(e));
-      }
-      finished.clear();
-      const bool done = running == 0;
-      if (unsaved > 0 && (done || seconds_since(last_save) >= kCheckpointSeconds)) checkpoint();
-      if (done || seconds_since(last_progress) >= kProgressSeconds) {
-        progress();
-        last_progress = std::chrono::steady_clock::now();
-      }
-      if (done) break;
-    }
-  }
-  for (std::thread& t : pool) t.join();
-  checkpoint();
-  if (error) std::rethrow_exception(error);
-  const auto per_motion = lib.count_per_motion();
-  std::size_t lib_infeasible = 0;
-  for (const dlc::LibraryEntry& e : lib.entries()) lib_infeasible += e.feasible ? 0 : 1;
-  if ((g_stop_requested && solved < pending.size()) || limited) {
-    std::cerr << "dlc_library: " << (g_stop_requested ? "interrupted" : "stopped (--max-entries)")
+  dlc::optim::ThreadPool pool(o.threads);
+  const dlc::LibraryBuildResult r = dlc::build_library(
+      ctx, options, pool, [] { return g_stop_requested != 0; }, progress);
+  const dlc::PremotionLibrary& lib = r.library;
+  const std::string index = dlc::PremotionLibrary::index_path(o.out);
+  if (r.interrupted || r.limited) {
+    std::cerr << "dlc_library: " << (r.interrupted ? "interrupted" : "stopped (--max-entries)")
               << "; " << lib.size() << " finished entries are in " << index
               << " (continue with --resume)\n";
     return 130;
   }
+  std::size_t lib_infeasible = 0;
+  for (const dlc::LibraryEntry& e : lib.entries()) lib_infeasible += e.feasible ? 0 : 1;
   std::printf("library      %s\n", display_path(index).c_str());
   std::printf("entries      %zu (%zu infeasible after %zu attempts each), grid %zu, %s\n",
-              lib.size(), lib_infeasible, kAttempts, lib.header().grid_entries,
+              lib.size(), lib_infeasible, dlc::kLibraryAttempts, lib.header().grid_entries,
               lib.header().complete ? "complete" : "partial");
-  for (const auto& [m, n] : per_motion) std::printf("  %-14s %zu\n", m.c_str(), n);
-  std::printf("solved now   %zu in %.1f s on %zu threads\n", solved, seconds_since(start), threads);
+  for (const auto& [m, n] : lib.count_per_motion()) std::printf("  %-14s %zu\n", m.c_str(), n);
+  std::printf("solved now   %zu in %.1f s on %zu threads\n", r.progress.solved,
+              r.progress.elapsed_s, r.threads);
   return 0;
 }
 
@@ -370,58 +192,19 @@ int merge(const dlc::PlannerContext& ctx, const std::string& out,
           const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw UsageError("merge needs OUT and at least one input library");
   std::vector<dlc::PremotionLibrary> libs;
-  for (const std::string& in : inputs) libs.push_back(dlc::PremotionLibrary::load(in, ""));
-  const dlc::LibraryHeader& first = libs[0].header();
-  for (std::size_t i = 0; i < libs.size(); ++i) {
-    const dlc::LibraryHeader& h = libs[i].header();
-    const std::string path = dlc::PremotionLibrary::index_path(inputs[i]);
-    if (h.robot_model_hash != ctx.model.hash())
-      throw dlc::LibraryError("merge: " + path + " has robot-model hash " + h.robot_model_hash +
-                              ", the loaded robot model " + ctx.model.hash());
-    if (h.robot_model_hash != first.robot_model_hash || h.robot_model != first.robot_model)
-      throw dlc::LibraryError("merge: " + path + " and " +
-                              dlc::PremotionLibrary::index_path(inputs[0]) +
-                              " have different robot models");
-    if (h.generator != first.generator)
-      throw dlc::LibraryError("merge: " + path + " was made by generator '" + h.generator + "', " +
-                              inputs[0] + " by '" + first.generator + "'");
-    if (std::fabs(h.step - first.step) > 1e-12)
-      throw dlc::LibraryError("merge: " + path + " has grid step " + std::to_string(h.step) + ", " +
-                              inputs[0] + " " + std::to_string(first.step));
+  std::vector<std::string> names;
+  for (const std::string& in : inputs) {
+    libs.push_back(dlc::PremotionLibrary::load(in, ""));
+    names.push_back(dlc::PremotionLibrary::index_path(in));
   }
-  dlc::LibraryHeader h = first;
-  std::set<std::string> motions;
-  std::set<std::uint64_t> seeds;
-  for (const auto& lib : libs) {
-    motions.insert(lib.header().motions.begin(), lib.header().motions.end());
-    seeds.insert(lib.header().seeds.begin(), lib.header().seeds.end());
-  }
-  h.motions = catalogue_order(ctx.catalogue, motions);
-  h.seeds.assign(seeds.begin(), seeds.end());
-  dlc::PremotionLibrary merged(h);
-  std::size_t duplicates = 0, conflicts = 0;
-  for (std::size_t i = 0; i < libs.size(); ++i)
-    for (const dlc::LibraryEntry& e : libs[i].entries()) {
-      const dlc::LibraryEntry* have = merged.find(e.id);
-      if (!have) {
-        merged.add(e);
-        continue;
-      }
-      ++duplicates;
-      if (have->d_res == e.d_res) continue;
-      ++conflicts;
-      // Different solutions of the same target: keep the feasible one, then the lower fitness.
-      if ((e.feasible && !have->feasible) ||
-          (e.feasible == have->feasible && e.fitness < have->fitness))
-        merged.put(e);
-    }
-  update_coverage(merged, ctx.catalogue);
+  dlc::LibraryMergeReport report;
+  dlc::PremotionLibrary merged = dlc::merge_libraries(ctx, libs, names, &report);
   merged.save(out);
   std::printf(
       "merged       %zu libraries into %s: %zu entries (%zu duplicate ids, %zu with "
       "different solutions: the better kept), grid %zu, %s\n",
       libs.size(), display_path(dlc::PremotionLibrary::index_path(out)).c_str(), merged.size(),
-      duplicates, conflicts, merged.header().grid_entries,
+      report.duplicates, report.conflicts, merged.header().grid_entries,
       merged.header().complete ? "complete" : "partial");
   return 0;
 }
@@ -445,50 +228,6 @@ struct SimCheckOptions {
 struct CheckFailure {
   std::string id, what;
 };
-
-// Re-evaluates one entry's D_res with the JumpProblem of its motion and target.
-std::optional<std::string> check_entry(const dlc::PlannerContext& ctx, const dlc::LibraryEntry& e) {
-  if (!ctx.catalogue.contains(e.motion)) return "motion '" + e.motion + "' is not in the catalogue";
-  const dlc::MotionSpec& spec = ctx.catalogue.get(e.motion);
-  if (const std::string err = spec.validate(e.target); !err.empty())
-    return "target invalid for " + e.motion + ": " + err;
-  if (dlc::library_entry_id(spec, e.target) != e.id)
-    return "id does not match its target (expected '" + dlc::library_entry_id(spec, e.target) +
-           "')";
-  const dlc::PlannerParameters defaults;
-  dlc::JumpRequest request;
-  request.target = e.target;
-  dlc::JumpSetup setup;
-  if (const std::string err = dlc::make_jump_setup(ctx.model, spec, request, &setup); !err.empty())
-    return "target invalid for " + e.motion + ": " + err;
-  const dlc::JumpProblem problem(ctx.model, spec, setup, &ctx.cspace, defaults.problem);
-  dlc::EvaluationOptions fine;
-  fine.dt = defaults.problem.final_dt;
-  const dlc::Evaluation ev =
-      problem.evaluate(problem.encode(dlc::JumpWaypoints::from_array(e.d_res)), fine);
-  const bool feasible = ev.violated_group() == 0;
-  const double fitness = ev.fitness(spec.energy_ref);
-  auto close = [](double a, double b) {
-    return std::fabs(a - b) <= kCheckTolerance * std::max(1.0, std::fabs(b));
-  };
-  char buf[256];
-  if (feasible != e.feasible) {
-    std::snprintf(buf, sizeof buf, "stored %s, re-evaluated %s (violated group %d)",
-                  e.feasible ? "feasible" : "infeasible", feasible ? "feasible" : "infeasible",
-                  ev.violated_group());
-    return std::string(buf);
-  }
-  if (!close(fitness, e.fitness)) {
-    std::snprintf(buf, sizeof buf, "fitness stored %.12g, re-evaluated %.12g", e.fitness, fitness);
-    return std::string(buf);
-  }
-  if (!close(ev.energy, e.energy)) {
-    std::snprintf(buf, sizeof buf, "energy stored %.12g J, re-evaluated %.12g J", e.energy,
-                  ev.energy);
-    return std::string(buf);
-  }
-  return std::nullopt;
-}
 
 #ifdef DLC_HAVE_SIM
 // Runs a plan in the simulator (through a plan file in work_dir named after the entry).
@@ -516,13 +255,13 @@ dlc::LibraryEntry simulate_entry(const dlc::PlannerContext& ctx, const dlc::Libr
   out.sim = simulate_plan(ctx, plan, e.id, work_dir);
   for (std::size_t k = 0; k < replan && !out.sim->landed && !g_stop_requested; ++k) {
     dlc::PlannerParameters params;
-    const std::size_t attempt = std::max(e.stats.attempts, kAttempts) + k;
-    params.seed = entry_seed(build_seed, e.id, attempt);
+    const std::size_t attempt = std::max(e.stats.attempts, dlc::kLibraryAttempts) + k;
+    params.seed = dlc::library_entry_seed(build_seed, e.id, attempt);
     const dlc::Plan candidate = dlc::plan_jump(ctx, e.motion, e.target, params, nullptr);
     if (!candidate.feasible) continue;
     const dlc::LibrarySimCheck sim = simulate_plan(ctx, candidate, e.id, work_dir);
     if (!sim.landed) continue;
-    out = entry_of_plan(e.id, candidate);
+    out = dlc::library_entry_of_plan(e.id, candidate);
     out.stats.attempts = attempt + 1;
     out.sim = sim;
   }
@@ -558,9 +297,7 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
   std::vector<dlc::LibraryEntry> results;
   const std::uint64_t build_seed = lib->header().seeds.empty() ? 1 : lib->header().seeds.front();
   std::string first_error;
-  std::atomic<std::size_t> next{0}, done{0};
-  const unsigned threads =
-      options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::size_t done = 0;
   const auto start = std::chrono::steady_clock::now();
   auto last_save = start, last_progress = start;
   auto save = [&] {               // under mutex
@@ -570,40 +307,35 @@ long sim_check(const dlc::PlannerContext& ctx, const std::string& dir, dlc::Prem
     lib->save(dir);
     last_save = std::chrono::steady_clock::now();
   };
-  {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t)
-      pool.emplace_back([&] {
-        for (std::size_t i; !g_stop_requested && (i = next++) < pending.size();) {
-          const dlc::LibraryEntry& entry = pending[i];
-          dlc::LibraryEntry checked;
-          std::string error;
-          try {
-            checked = simulate_entry(ctx, entry, build_seed, options.replan, work);
-          } catch (const std::exception& ex) {
-            error = entry.id + ": " + ex.what();
-          }
-          const std::lock_guard<std::mutex> lock(mutex);
-          if (!error.empty()) {
-            if (first_error.empty()) first_error = error;
-            g_stop_requested = 1;
-            continue;
-          }
-          results.push_back(std::move(checked));
-          const std::size_t n = ++done;
-          const auto now = std::chrono::steady_clock::now();
-          if (std::chrono::duration<double>(now - last_progress).count() >= kProgressSeconds ||
-              n == pending.size()) {
-            const double elapsed = std::chrono::duration<double>(now - start).count();
-            std::fprintf(stderr, "dlc_library: sim %zu/%zu, %.1f entries/s, ETA %.0f s\n", n,
-                         pending.size(), n / elapsed, (pending.size() - n) * elapsed / n);
-            last_progress = now;
-          }
-          if (std::chrono::duration<double>(now - last_save).count() >= kCheckpointSeconds) save();
-        }
-      });
-    for (std::thread& t : pool) t.join();
-  }
+  dlc::optim::ThreadPool pool(options.threads);
+  pool.parallel_for(pending.size(), [&](std::size_t i) {
+    if (g_stop_requested) return;
+    const dlc::LibraryEntry& entry = pending[i];
+    dlc::LibraryEntry checked;
+    std::string error;
+    try {
+      checked = simulate_entry(ctx, entry, build_seed, options.replan, work);
+    } catch (const std::exception& ex) {
+      error = entry.id + ": " + ex.what();
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!error.empty()) {
+      if (first_error.empty()) first_error = error;
+      g_stop_requested = 1;
+      return;
+    }
+    results.push_back(std::move(checked));
+    const std::size_t n = ++done;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() >= kProgressSeconds ||
+        n == pending.size()) {
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      std::fprintf(stderr, "dlc_library: sim %zu/%zu, %.1f entries/s, ETA %.0f s\n", n,
+                   pending.size(), n / elapsed, (pending.size() - n) * elapsed / n);
+      last_progress = now;
+    }
+    if (std::chrono::duration<double>(now - last_save).count() >= kCheckpointSeconds) save();
+  });
   save();
   if (options.keep_plans.empty()) std::filesystem::remove_all(work);
   if (!first_error.empty()) throw std::runtime_error("sim check: " + first_error);
@@ -653,17 +385,10 @@ int check(const dlc::PlannerContext& ctx, const std::string& dir, const SimCheck
               lib.header().robot_model_hash.c_str());
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<std::optional<std::string>> verdicts(lib.size());
-  {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    for (unsigned t = 0; t < threads; ++t)
-      pool.emplace_back([&] {
-        for (std::size_t k; (k = next++) < lib.size();)
-          verdicts[k] = check_entry(ctx, lib.entries()[k]);
-      });
-    for (std::thread& t : pool) t.join();
-  }
+  dlc::optim::ThreadPool pool(0);
+  pool.parallel_for(lib.size(), [&](std::size_t k) {
+    verdicts[k] = dlc::check_library_entry(ctx, lib.entries()[k]);
+  });
   std::map<std::string, std::array<std::size_t, 3>> per_motion;  // entries, feasible, failed
   std::vector<CheckFailure> failures;
   for (std::size_t k = 0; k < lib.size(); ++k) {
@@ -888,6 +613,9 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check(ctx, check_dir, sim_check_options);
     if (*info_cmd) return info(ctx, info_dir, info_json);
   } catch (const UsageError& e) {
+    std::cerr << "dlc_library: " << e.what() << "\n";
+    return 2;
+  } catch (const dlc::LibraryBuildError& e) {  // a motion or a resumed library that does not fit
     std::cerr << "dlc_library: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
