@@ -56,7 +56,7 @@ struct ServerWithLibrary {
                                             dlc_test::context().model.hash())),
         server(dlc_test::loopback_config(), dlc_test::key_a(),
                dlc::server::make_planner_solver(dlc_test::context(), 2, &library),
-               dlc::server::make_planner_checker(dlc_test::context())) {
+               dlc::server::make_request_preparer(dlc_test::context())) {
     server.start();
   }
   std::string address() const { return "127.0.0.1:" + std::to_string(server.port()); }

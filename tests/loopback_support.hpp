@@ -52,7 +52,7 @@ struct LoopbackServer {
                           dlc::server::SolveFn solve = {})
       : server(config, key_a(),
                solve ? solve : dlc::server::make_planner_solver(context(), config.planner_threads),
-               dlc::server::make_planner_checker(context())) {
+               dlc::server::make_request_preparer(context())) {
     server.start();
   }
   dlc::server::PlanServer server;

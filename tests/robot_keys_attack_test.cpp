@@ -50,7 +50,7 @@ struct TwoRobotServer {
                solve
                    ? solve
                    : dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
-               dlc::server::make_planner_checker(dlc_test::context())) {
+               dlc::server::make_request_preparer(dlc_test::context())) {
     server.start();
   }
   const dlc::server::RobotMetrics& robot(std::size_t k) const {
@@ -347,7 +347,8 @@ TEST_CASE("dlc.v2: one key flooding partial messages does not starve a second ke
 
 TEST_CASE("dlc.v2: a robot has at most 2 requests queued or solving, the other robot queues",
           "[network][security]") {
-  auto slow = [](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+  auto slow = [](const dlc::v1::PlanRequest&, const dlc::server::PreparedRequest*,
+                 std::chrono::steady_clock::time_point) {
     std::this_thread::sleep_for(400ms);
     dlc::v1::PlanResponse r;
     r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);

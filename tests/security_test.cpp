@@ -16,7 +16,7 @@ namespace {
 using dlc::protocol::DropReason;
 using dlc::protocol::MessageType;
 
-dlc::v1::PlanResponse quick_answer(const dlc::v1::PlanRequest&,
+dlc::v1::PlanResponse quick_answer(const dlc::v1::PlanRequest&, const dlc::server::PreparedRequest*,
                                    std::chrono::steady_clock::time_point) {
   dlc::v1::PlanResponse r;
   r.set_status(dlc::v1::STATUS_INFEASIBLE_BEST_EFFORT);

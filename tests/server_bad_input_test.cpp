@@ -50,7 +50,7 @@ struct BadInputServer {
                solve
                    ? solve
                    : dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads),
-               dlc::server::make_planner_checker(dlc_test::context())) {
+               dlc::server::make_request_preparer(dlc_test::context())) {
     server.start();
   }
   dlc::server::PlanServer server;
@@ -253,15 +253,19 @@ TEST_CASE("bad input: absurd deadlines are answered (0 = the default, huge or ne
   config.max_deadline_ms = 3000;
   std::mutex mutex;
   std::vector<double> budgets_ms;  // deadline - start of the solve, per solve
+  std::size_t unprepared = 0;      // solves that got no request prepared on the I/O thread
   const auto planner =
       dlc::server::make_planner_solver(dlc_test::context(), config.planner_threads);
-  auto recording = [&](const dlc::v1::PlanRequest& request, Clock::time_point deadline) {
+  auto recording = [&](const dlc::v1::PlanRequest& request,
+                       const dlc::server::PreparedRequest* prepared, Clock::time_point deadline) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       budgets_ms.push_back(
           std::chrono::duration<double, std::milli>(deadline - Clock::now()).count());
+      // The request was parsed and validated once, before it was queued.
+      if (!prepared || prepared->motion != request.motion()) ++unprepared;
     }
-    return planner(request, deadline);
+    return planner(request, prepared, deadline);
   };
   BadInputServer s(config, recording);
   auto client = client_of(s);
@@ -312,6 +316,7 @@ TEST_CASE("bad input: absurd deadlines are answered (0 = the default, huge or ne
     CHECK(budgets_ms[1] > 2000);  // the cap, not the default nor 49 days
     CHECK(budgets_ms[2] <= 3000);
     CHECK(budgets_ms[2] > 2000);
+    CHECK(unprepared == 0);
   }
   CHECK(s.server.metrics().bad_requests == 0);
   expect_served(client);

@@ -30,7 +30,7 @@ using dlc_test::vertical_jump_request;
 using Server = dlc_test::LoopbackServer;
 
 // A stand-in solver that takes 300 ms and answers best effort: enough to fill the queue.
-dlc::v1::PlanResponse slow_solve(const dlc::v1::PlanRequest&,
+dlc::v1::PlanResponse slow_solve(const dlc::v1::PlanRequest&, const dlc::server::PreparedRequest*,
                                  std::chrono::steady_clock::time_point) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   dlc::v1::PlanResponse r;
@@ -220,7 +220,8 @@ TEST_CASE("loopback: a full queue answers busy, and the client's retry gets serv
   auto config = loopback_config();
   config.queue = 1;
   std::atomic<int> solves{0};
-  auto slow = [&solves](const dlc::v1::PlanRequest&, std::chrono::steady_clock::time_point) {
+  auto slow = [&solves](const dlc::v1::PlanRequest&, const dlc::server::PreparedRequest*,
+                        std::chrono::steady_clock::time_point) {
     ++solves;
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     dlc::v1::PlanResponse r;

@@ -32,7 +32,7 @@ struct LoopbackServer {
   LoopbackServer()
       : server(config(), test_key(),
                dlc::server::make_planner_solver(dlc_test::context(), config().planner_threads),
-               dlc::server::make_planner_checker(dlc_test::context())) {
+               dlc::server::make_request_preparer(dlc_test::context())) {
     server.start();
   }
   dlc::client::PlanClient client() const {

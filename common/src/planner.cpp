@@ -111,7 +111,6 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name, const 
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
                const JumpRequest& request, const PlannerParameters& params,
                optim::ThreadPool* pool) {
-  const auto t_start = std::chrono::steady_clock::now();
   if (!ctx.catalogue.contains(motion_name)) {
     try {
       ctx.catalogue.get(motion_name);
@@ -120,10 +119,18 @@ Plan plan_jump(const PlannerContext& ctx, const std::string& motion_name,
     }
   }
   const MotionSpec& motion = ctx.catalogue.get(motion_name);
-  const Target& target = request.target;
   JumpSetup setup;
   if (std::string e = make_jump_setup(ctx.model, motion, request, &setup); !e.empty())
     throw BadRequest(motion_name + ": " + e);
+  return plan_prepared(ctx, motion_name, request, setup, params, pool);
+}
+
+Plan plan_prepared(const PlannerContext& ctx, const std::string& motion_name,
+                   const JumpRequest& request, const JumpSetup& setup,
+                   const PlannerParameters& params, optim::ThreadPool* pool) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const MotionSpec& motion = ctx.catalogue.get(motion_name);
+  const Target& target = request.target;
   const JumpProblem problem(ctx.model, motion, setup,
                             params.problem.use_cspace ? &ctx.cspace : nullptr, params.problem);
 

@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   try {
     dlc::server::PlanServer server(
         config, keys, dlc::server::make_planner_solver(ctx, config.planner_threads, library_used),
-        dlc::server::make_planner_checker(ctx));
+        dlc::server::make_request_preparer(ctx));
     std::fprintf(stderr,
                  "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
                  "%zu, deadline default %u ms, max %u ms)\n",

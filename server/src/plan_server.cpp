@@ -74,14 +74,14 @@ std::uint64_t hash_bytes(const std::string& s) {
 }  // namespace
 
 PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve,
-                       CheckFn check)
-    : PlanServer(config, ring_of(key), std::move(solve), std::move(check)) {}
+                       PrepareFn prepare)
+    : PlanServer(config, ring_of(key), std::move(solve), std::move(prepare)) {}
 
 PlanServer::PlanServer(const ServerConfig& config, const dlc::protocol::KeyRing& keys,
-                       SolveFn solve, CheckFn check)
+                       SolveFn solve, PrepareFn prepare)
     : config_(config),
       solve_(std::move(solve)),
-      check_(std::move(check)),
+      prepare_(std::move(prepare)),
       socket_(io_),
       timer_(io_),
       keys_(keys),
@@ -319,9 +319,12 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
     ++metrics_.in_progress_retries;
     return;
   }
-  if (check_) {
-    if (const std::string err = check_(request); !err.empty()) {
-      bad(err);
+  // Parsed and validated here, once: the job carries the result to the solver.
+  std::shared_ptr<const PreparedRequest> prepared;
+  if (prepare_) {
+    prepared = prepare_(request);
+    if (!prepared->error.empty()) {
+      bad(prepared->error);
       return;
     }
   }
@@ -346,7 +349,8 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
     return;
   }
   in_flight_[key] = InFlight{from, hash, arrival};
-  auto job = [this, key, deadline, arrival, request = std::move(request)] {
+  auto job = [this, key, deadline, arrival, request = std::move(request),
+              prepared = std::move(prepared)] {
     dlc::v1::PlanResponse response;
     const double queue_ms = ms_since(arrival);
     if (Clock::now() >= deadline) {
@@ -357,7 +361,7 @@ void PlanServer::on_plan_request(const dlc::protocol::Message& m, const udp::end
       ++metrics_.robots[key.key]->solves;
       const auto solve_start = Clock::now();
       try {
-        response = solve_(request, deadline);
+        response = solve_(request, prepared.get(), deadline);
       } catch (const std::exception& e) {
         response.Clear();
         response.set_status(dlc::v1::STATUS_BAD_REQUEST);

@@ -18,16 +18,21 @@ dlc::v1::PlanResponse bad_request(const std::string& error) {
 
 }  // namespace
 
-CheckFn make_planner_checker(const dlc::PlannerContext& ctx) {
-  return [&ctx](const dlc::v1::PlanRequest& request) { return map_request(request, ctx).error; };
+PrepareFn make_request_preparer(const dlc::PlannerContext& ctx) {
+  return [&ctx](const dlc::v1::PlanRequest& request) {
+    return std::make_shared<const PreparedRequest>(map_request(request, ctx));
+  };
 }
 
 SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_threads,
                             const dlc::PremotionLibrary* library) {
   if (planner_threads < 1) planner_threads = 1;
   return [&ctx, planner_threads, library](const dlc::v1::PlanRequest& request,
+                                          const PreparedRequest* prepared,
                                           std::chrono::steady_clock::time_point deadline) {
-    const MappedRequest m = map_request(request, ctx);
+    MappedRequest own;
+    if (!prepared) own = map_request(request, ctx);
+    const MappedRequest& m = prepared ? *prepared : own;
     if (!m.error.empty()) return bad_request(m.error);
     dlc::PlannerParameters params;
     params.seed = m.seed;
@@ -40,7 +45,7 @@ SolveFn make_planner_solver(const dlc::PlannerContext& ctx, std::size_t planner_
       pool = std::make_unique<dlc::optim::ThreadPool>(planner_threads);
     dlc::Plan plan;
     try {
-      plan = dlc::plan_jump(ctx, m.motion, m.request, params, pool.get());
+      plan = dlc::plan_prepared(ctx, m.motion, m.request, m.setup, params, pool.get());
     } catch (const dlc::BadRequest& e) {
       return bad_request(e.what());
     }

@@ -163,7 +163,7 @@ MappedRequest map_request(const dlc::v1::PlanRequest& r, const dlc::PlannerConte
   fields.beyond_range = r.beyond_range();
   const dlc::MotionSpec& spec = ctx.catalogue.get(m.motion);
   m.request = dlc::resolve_request(spec, fields);
-  dlc::JumpSetup probe;
+  dlc::JumpSetup& probe = m.setup;
   if (const std::string err = dlc::make_jump_setup(ctx.model, spec, m.request, &probe);
       !err.empty()) {
     m.error = "invalid request for " + m.motion + ": " + err;

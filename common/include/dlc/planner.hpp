@@ -121,6 +121,12 @@ struct BadRequest : std::invalid_argument {
 // a plan with feasible = false and the violated group).
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const JumpRequest& request,
                const PlannerParameters& params, optim::ThreadPool* pool);
+// The search for a request whose setup the caller made (make_jump_setup) and validated: what
+// plan_jump does after its checks. The server prepares a request once on its I/O thread and
+// plans it with this on a solver thread.
+Plan plan_prepared(const PlannerContext& ctx, const std::string& motion, const JumpRequest& request,
+                   const JumpSetup& setup, const PlannerParameters& params,
+                   optim::ThreadPool* pool);
 // The same on flat ground, with the plane chosen from the target and no range enforcement.
 Plan plan_jump(const PlannerContext& ctx, const std::string& motion, const Target& target,
                const PlannerParameters& params, optim::ThreadPool* pool);

@@ -46,13 +46,14 @@ constexpr int kSocketBufferBytes = 4 << 20;
 class PlanServer {
  public:
   // Binds the socket (throws std::runtime_error naming the address on failure) and starts the
-  // solver threads. Call run() or start() to serve. check (optional) refuses bad requests before
-  // they are queued.
+  // solver threads. Call run() or start() to serve. prepare (optional) parses and validates each
+  // request once, before it is queued: a bad one is refused at once, a good one goes to the solver
+  // prepared.
   PlanServer(const ServerConfig& config, const dlc::protocol::KeyRing& keys, SolveFn solve,
-             CheckFn check = {});
+             PrepareFn prepare = {});
   // One robot's key (named "robot").
   PlanServer(const ServerConfig& config, const dlc::protocol::Key& key, SolveFn solve,
-             CheckFn check = {});
+             PrepareFn prepare = {});
   ~PlanServer();
   PlanServer(const PlanServer&) = delete;
   PlanServer& operator=(const PlanServer&) = delete;
@@ -111,7 +112,7 @@ class PlanServer {
 
   ServerConfig config_;
   SolveFn solve_;
-  CheckFn check_;
+  PrepareFn prepare_;
   boost::asio::io_context io_;
   udp::socket socket_;
   boost::asio::steady_timer timer_;

@@ -24,6 +24,7 @@ constexpr std::size_t kMaxObstacles = 64;
 struct MappedRequest {
   std::string motion;
   dlc::JumpRequest request;
+  dlc::JumpSetup setup;  // made and checked from request (what the planner plans with)
   std::uint64_t seed = 1;
   bool use_library = false;
   std::string error;  // non-empty: answer STATUS_BAD_REQUEST with it
