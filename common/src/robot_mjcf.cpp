@@ -104,6 +104,8 @@ std::string robot_mjcf(const RobotModel& m) {
   x << "  </actuator>\n  <sensor>\n";
   x << "    <framequat name=\"imu_quat\" objtype=\"site\" objname=\"imu\"/>\n";
   x << "    <gyro name=\"imu_gyro\" site=\"imu\"/>\n";
+  // The IMU's accelerometer: the specific force in the site frame (+g up at rest).
+  x << "    <accelerometer name=\"imu_acc\" site=\"imu\"/>\n";
   x << "  </sensor>\n</mujoco>\n";
   return x.str();
 }

@@ -68,6 +68,8 @@ void MujocoRobot::init() {
     }
     quat_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_quat")];
     gyro_sensor_adr_ = m_->sensor_adr[require_id(m_, mjOBJ_SENSOR, "imu_gyro")];
+    if (const int acc = mj_name2id(m_, mjOBJ_SENSOR, "imu_acc"); acc >= 0)
+      accel_sensor_adr_ = m_->sensor_adr[acc];
   } catch (...) {
     if (d_) mj_deleteData(d_);
     mj_deleteModel(m_);
@@ -126,8 +128,24 @@ robot::SensorData MujocoRobot::sense() const {
     s.qd[i] = d_->qvel[qvel_adr_[i]];
   }
   s.rpy = quat_to_rpy(d_->sensordata + quat_sensor_adr_);
+  for (int k = 0; k < 4; ++k) s.quat[k] = d_->sensordata[quat_sensor_adr_ + k];
   for (int k = 0; k < 3; ++k) s.gyro[k] = d_->sensordata[gyro_sensor_adr_ + k];
+  if (accel_sensor_adr_ >= 0)
+    for (int k = 0; k < 3; ++k) s.accel[k] = d_->sensordata[accel_sensor_adr_ + k];
+  for (int i = 0; i < robot::kJoints; ++i) s.tau_est[i] = d_->actuator_force[i];
   return s;
+}
+
+void MujocoRobot::forward() {
+  mj_forward(m_, d_);
+}
+
+robot::Joints MujocoRobot::torque_limit() const {
+  robot::Joints limit{};
+  for (int i = 0; i < robot::kJoints; ++i)
+    limit[i] = std::min(std::abs(m_->actuator_ctrlrange[2 * i]),
+                        std::abs(m_->actuator_ctrlrange[2 * i + 1]));
+  return limit;
 }
 
 void MujocoRobot::apply(const robot::Joints& torque) {
@@ -173,6 +191,7 @@ ContactState MujocoRobot::contacts() const {
     int world = c.geom1, robot = c.geom2;
     if (!terrain_geom_[world]) std::swap(world, robot);
     if (!terrain_geom_[world] || terrain_geom_[robot]) continue;  // not robot against terrain
+    s.robot_on_terrain = true;
     if (robot == trunk_geom_) s.body_on_terrain = true;
     for (int leg = 0; leg < 4; ++leg)
       if (robot == foot_geom_[leg]) foot_down[leg] = true;

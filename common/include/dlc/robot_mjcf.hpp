@@ -9,7 +9,8 @@ namespace dlc {
 
 // The <mujoco> robot model: trunk with a free joint, each leg's abad, thigh and shank bodies with
 // their inertials (published links with the rotors they carry), the joints (planning ranges,
-// unlimited: the robot has no stops), the rotors' armature, motors with the torque limits, IMU.
+// unlimited: the robot has no stops), the rotors' armature, motors with the torque limits, IMU
+// (orientation, gyro, accelerometer).
 std::string robot_mjcf(const RobotModel& model);
 
 }  // namespace dlc

@@ -14,11 +14,20 @@
 
 namespace dlc::robot {
 
+// What a Mini Cheetah measures, as one sample of the control loop (dlc_robot/robot_io.hpp reads
+// it). The jump controller uses time, q, qd, rpy and gyro; the rest is for an estimator.
 struct SensorData {
   double time = 0;               // s, the robot's monotonic clock
   Joints q{}, qd{};              // joint encoders (rad, rad/s), leg order FR FL HR HL
   std::array<double, 3> rpy{};   // IMU orientation, roll pitch yaw (rad)
   std::array<double, 3> gyro{};  // IMU angular velocity, body frame (rad/s)
+  // IMU orientation as a unit quaternion (w, x, y, z), body to world: the same attitude as rpy,
+  // without its singularity at pitch ±π/2.
+  std::array<double, 4> quat{1, 0, 0, 0};
+  // IMU accelerometer, body frame (m/s²): the specific force, as a real accelerometer measures it,
+  // so a robot at rest reads +9.81 along the world's up axis (0 0 9.81 when level).
+  std::array<double, 3> accel{};
+  Joints tau_est{};  // motor torque estimate (N·m, from the motor currents); 0 where unknown
 };
 
 enum class ControllerMode {

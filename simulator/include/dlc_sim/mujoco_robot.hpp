@@ -1,7 +1,8 @@
 #pragma once
 // The simulated Mini Cheetah: a MuJoCo model and data, the robot's sensors as a real robot has
-// them (joint encoders, IMU orientation and rate) and its 12 motors. Ground truth (base pose,
-// contacts) is available separately, for judging a jump — never for the controller.
+// them (joint encoders, IMU orientation, rate and accelerometer, motor torques) and its 12 motors.
+// Ground truth (base pose, contacts) is available separately, for judging a jump — never for the
+// controller.
 #include <mujoco/mujoco.h>
 
 #include <array>
@@ -26,11 +27,12 @@ struct CentroidalState {
 // Ground-truth contacts of one instant. Terrain = every geom of the world body (floor, desk,
 // platform, obstacles); obstacles = the terrain geoms named "obstacle_*".
 struct ContactState {
-  bool body_on_terrain = false;  // the trunk touches any terrain geom (obstacles included)
-  int feet_on_ground = 0;        // foot spheres touching any terrain geom
-  bool obstacle_body = false;    // the trunk touches an obstacle
-  bool obstacle_leg = false;     // a leg (foot included) touches an obstacle
-  std::string obstacle, part;    // the first obstacle contact found: geom name, "body" or "FR leg"
+  bool body_on_terrain = false;   // the trunk touches any terrain geom (obstacles included)
+  int feet_on_ground = 0;         // foot spheres touching any terrain geom
+  bool robot_on_terrain = false;  // any geom of the robot (trunk, legs, feet) touches terrain
+  bool obstacle_body = false;     // the trunk touches an obstacle
+  bool obstacle_leg = false;      // a leg (foot included) touches an obstacle
+  std::string obstacle, part;     // the first obstacle contact found: geom name, "body" or "FR leg"
   bool obstacle_contact() const { return obstacle_body || obstacle_leg; }
 };
 
@@ -49,12 +51,17 @@ class MujocoRobot {
   // Places the base (world position, roll-pitch-yaw) and the joints, at rest.
   void set_state(const std::array<double, 3>& base_pos, const std::array<double, 3>& base_rpy,
                  const robot::Joints& q);
-  robot::SensorData sense() const;          // what the controller may read
+  // What the controller may read: the joints of the current state, the IMU sensors of the last
+  // mj_forward (mj_step computes them before it integrates: call forward() first for sensors of
+  // this very instant), tau_est the motor torques applied in the last step.
+  robot::SensorData sense() const;
+  void forward();                           // mj_forward: sensors and contacts of the current state
   void apply(const robot::Joints& torque);  // motor commands (the model clamps at ctrlrange too)
   void step();                              // one physics step (the model's timestep)
 
   double time() const;
   double timestep() const;
+  robot::Joints torque_limit() const;  // the motors' ctrlrange (the robot model's torque limits)
   BaseState base() const;              // ground truth
   CentroidalState centroidal() const;  // ground truth
   ContactState contacts() const;
@@ -78,6 +85,7 @@ class MujocoRobot {
   std::vector<int> geom_leg_;  // leg index of a robot geom, -1 for the trunk and the world
   std::array<int, robot::kJoints> qpos_adr_{}, qvel_adr_{};
   int quat_sensor_adr_ = -1, gyro_sensor_adr_ = -1;
+  int accel_sensor_adr_ = -1;  // -1: the model has no accelerometer (accel reads 0)
 };
 
 }  // namespace dlc::sim
