@@ -1,13 +1,18 @@
-// dlc_sim: runs a plan file in the MuJoCo Mini Cheetah with the robot's own controller.
+// dlc_sim: runs a plan file in the MuJoCo Mini Cheetah with the robot's own controller, or serves
+// the simulated robot to a robot program over the low-level protocol.
 //   dlc_sim run PLAN.json [--out DIR] [--scene FILE] [--frames N]
-// Exit codes: 0 landed, 4 did not land, 2 bad input, 1 simulator error.
+//   dlc_sim serve --port P --out DIR [--lockstep] [--seed S] [--scene FILE] [--exit-after-idle S]
+//                 [--sensor-latency-ms L] [--imu-noise G,A,ACC] [--encoder-noise Q,QD]
+// Exit codes: 0 landed (run) or stopped (serve), 4 did not land, 2 bad input, 1 simulator error.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/jump_run.hpp"
+#include "dlc_sim/serve.hpp"
 
 namespace {
 
@@ -15,11 +20,80 @@ namespace {
 // from being simulated as a plausible robot.
 constexpr double kMaxGain = 10000;
 
+struct ServeArgs {
+  dlc::sim::ServeOptions options;
+  std::vector<double> imu_noise, encoder_noise;
+  double latency_ms = 0;
+};
+
+CLI::App* add_serve(CLI::App& app, ServeArgs* a) {
+  CLI::App* serve = app.add_subcommand(
+      "serve",
+      "serve the simulated robot over the low-level protocol (loopback UDP, "
+      "docs/lowlevel-protocol.md) until SIGTERM or SIGINT, then write DIR/truth.json");
+  dlc::sim::ServeOptions& o = a->options;
+  serve->add_option("--port", o.port, "UDP port on 127.0.0.1 (0: any free port, printed)")
+      ->required()
+      ->transform(dlc::cli::unsigned_in(0, 65535));
+  serve->add_option("--out", o.out_dir, "write truth.json here")->required();
+  serve->add_flag("--lockstep", o.lockstep,
+                  "advance one control period (2 ms) per command received, then send the "
+                  "sensors (deterministic; else real time)");
+  serve->add_option("--seed", o.seed, "seed of the sensor noise")->transform(dlc::cli::seed());
+  serve->add_option("--scene", o.scene,
+                    "MJCF scene with a 'floor' geom (default library_data/sim/scene_floor.xml)");
+  serve
+      ->add_option("--exit-after-idle", o.exit_after_idle,
+                   "stop after this many s of wall clock without a command (0: never)")
+      ->transform(dlc::cli::real_in(0, 86400));
+  serve
+      ->add_option("--sensor-latency-ms", a->latency_ms,
+                   "deliver the sensors this late (ms, rounded up to whole 2 ms periods)")
+      ->transform(dlc::cli::real_in(0, 100));
+  serve
+      ->add_option("--imu-noise", a->imu_noise,
+                   "IMU noise σ: GYRO,ATTITUDE,ACCEL (rad/s, rad, m/s²; default off)")
+      ->delimiter(',')
+      ->expected(3)
+      ->transform(dlc::cli::real_in(0, 10));
+  serve
+      ->add_option("--encoder-noise", a->encoder_noise,
+                   "encoder noise σ: Q,QD (rad, rad/s; default off)")
+      ->delimiter(',')
+      ->expected(2)
+      ->transform(dlc::cli::real_in(0, 10));
+  return serve;
+}
+
+int run_serve(ServeArgs& a) {
+  dlc::sim::ServeOptions& o = a.options;
+  if (!o.scene.empty() && !std::filesystem::is_regular_file(o.scene))
+    return dlc::cli::bad_input("dlc_sim", "--scene " + o.scene + ": no such file");
+  if (const std::string err = dlc::cli::prepare_output_dir("--out", o.out_dir); !err.empty())
+    return dlc::cli::bad_input("dlc_sim", err);
+  o.sensor_latency = a.latency_ms / 1000;
+  if (a.imu_noise.size() == 3) {
+    o.noise.gyro = a.imu_noise[0];
+    o.noise.attitude = a.imu_noise[1];
+    o.noise.accel = a.imu_noise[2];
+  }
+  if (a.encoder_noise.size() == 2) {
+    o.noise.encoder_q = a.encoder_noise[0];
+    o.noise.encoder_qd = a.encoder_noise[1];
+  }
+  try {
+    return dlc::sim::serve(o, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_sim: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulate a dlc.plan/2 (or /1) jump in MuJoCo with the robot controller"};
-  dlc::cli::setup(app, "dlc_sim", "4 did not land");
+  dlc::cli::setup(app, "dlc_sim", "4 did not land (run)");
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand("run", "run one plan file and judge the landing");
   std::string plan_path, out_dir;
@@ -74,7 +148,10 @@ int main(int argc, char** argv) {
   int frames = 6;
   run->add_option("--frames", frames, "filmstrip snapshots (0: no picture)")
       ->transform(dlc::cli::unsigned_in(0, 64));
+  ServeArgs serve_args;
+  CLI::App* serve = add_serve(app, &serve_args);
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
+  if (serve->parsed()) return run_serve(serve_args);
   options.rolling_feet = rolling_feet;
   if (!std::filesystem::exists(plan_path))
     return dlc::cli::bad_input("dlc_sim", "no such plan file: " + plan_path);

@@ -1,0 +1,444 @@
+#include "dlc_sim/serve.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <random>
+#include <stdexcept>
+
+#include "dlc_cli/output_paths.hpp"
+#include "dlc_sim/jump_run.hpp"
+
+namespace dlc::sim {
+namespace {
+
+namespace ll = robot::lowlevel;
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+void install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: poll() returns at once with EINTR
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Lowest point of the robot's geoms (world z) in the current mjData (after mj_forward).
+double robot_lowest_z(const mjModel* m, const mjData* d) {
+  double lowest = 1e9;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] == 0) continue;    // terrain
+    const double* R = d->geom_xmat + 9 * g;  // row-major: R[6..8] is the world z row
+    const double* s = m->geom_size + 3 * g;
+    const double z = d->geom_xpos[3 * g + 2];
+    double reach = 0;
+    switch (m->geom_type[g]) {
+      case mjGEOM_SPHERE:
+        reach = s[0];
+        break;
+      case mjGEOM_CAPSULE:
+        reach = s[0] + s[1] * std::abs(R[8]);
+        break;
+      case mjGEOM_CYLINDER:  // conservative: the radius in any direction
+        reach = s[0] + s[1] * std::abs(R[8]);
+        break;
+      case mjGEOM_BOX:
+        reach = s[0] * std::abs(R[6]) + s[1] * std::abs(R[7]) + s[2] * std::abs(R[8]);
+        break;
+      default:
+        reach = m->geom_rbound[g];
+    }
+    lowest = std::min(lowest, z - reach);
+  }
+  return lowest;
+}
+
+// Small rotation by the vector v (rad) applied in the body frame: q ⊗ exp(v/2).
+std::array<double, 4> rotate_body(const std::array<double, 4>& q, const std::array<double, 3>& v) {
+  const double a = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  std::array<double, 4> r{1, 0, 0, 0};
+  if (a > 0) {
+    const double s = std::sin(a / 2) / a;
+    r = {std::cos(a / 2), v[0] * s, v[1] * s, v[2] * s};
+  }
+  return {q[0] * r[0] - q[1] * r[1] - q[2] * r[2] - q[3] * r[3],
+          q[0] * r[1] + q[1] * r[0] + q[2] * r[3] - q[3] * r[2],
+          q[0] * r[2] - q[1] * r[3] + q[2] * r[0] + q[3] * r[1],
+          q[0] * r[3] + q[1] * r[2] - q[2] * r[1] + q[3] * r[0]};
+}
+
+std::array<double, 3> quat_rpy(const std::array<double, 4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+          std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)),
+          std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))};
+}
+
+}  // namespace
+
+struct ServedRobot::Rng {
+  explicit Rng(std::uint64_t seed) : engine(seed) {}
+  std::mt19937_64 engine;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  double operator()(double sigma) { return sigma > 0 ? sigma * normal(engine) : 0.0; }
+};
+
+robot::Joints lying_joints() {
+  // The legs folded (knees at the planning range's end). Dropped from there with the motors
+  // damping, the robot comes to rest on its belly, the legs splayed by their own weight (abad
+  // ±0.43, hip −1.53, knee 3.12 rad after the settle).
+  const std::array<double, 3> leg{0.0, -1.4, 2.7};
+  robot::Joints q{};
+  for (int i = 0; i < robot::kJoints; ++i) q[i] = leg[i % 3];
+  return q;
+}
+
+ServedRobot::ServedRobot(const ServeOptions& options)
+    : opt_(options),
+      sim_(std::make_unique<MujocoRobot>(options.scene.empty() ? default_scene_path()
+                                                               : options.scene)),
+      motor_(sim_->torque_limit()),
+      rng_(std::make_shared<Rng>(options.seed)) {
+  const double ts = sim_->timestep();
+  steps_per_tick_ = static_cast<int>(std::lround(robot::kControlPeriod / ts));
+  if (steps_per_tick_ < 1 || std::abs(steps_per_tick_ * ts - robot::kControlPeriod) > 1e-9)
+    throw std::runtime_error("the scene's timestep (" + std::to_string(ts) +
+                             " s) must divide the control period (0.002 s)");
+  // Lying down: trunk level and its lowest point 2 mm above the floor, then passive (the motors'
+  // damping) until it rests; the clock starts at 0 after that.
+  const robot::Joints q = lying_joints();
+  sim_->set_state({0, 0, 0.5}, {0, 0, 0}, q);
+  const int floor = mj_name2id(sim_->model(), mjOBJ_GEOM, "floor");
+  const double floor_z = sim_->data()->geom_xpos[3 * floor + 2];
+  const double drop = robot_lowest_z(sim_->model(), sim_->data()) - (floor_z + 0.002);
+  sim_->set_state({0, 0, 0.5 - drop}, {0, 0, 0}, q);
+  for (double t = 0; t < opt_.settle_time; t += ts) {
+    const robot::SensorData s = sim_->sense();
+    sim_->apply(robot::fallback_torque(s.qd, motor_.torque_limit()));
+    sim_->step();
+  }
+  sim_->data()->time = 0;
+  latency_ticks_ =
+      static_cast<std::size_t>(std::ceil(opt_.sensor_latency / robot::kControlPeriod - 1e-9));
+  history_.assign(latency_ticks_ + 1, measure());
+}
+
+robot::SensorData ServedRobot::measure() {
+  sim_->forward();  // the IMU of this instant
+  robot::SensorData s = sim_->sense();
+  const SensorNoise& n = opt_.noise;
+  if (!n.any()) return s;
+  Rng& rng = *rng_;
+  for (int i = 0; i < robot::kJoints; ++i) {
+    s.q[i] += rng(n.encoder_q);
+    s.qd[i] += rng(n.encoder_qd);
+  }
+  for (int k = 0; k < 3; ++k) {
+    s.gyro[k] += rng(n.gyro);
+    s.accel[k] += rng(n.accel);
+  }
+  if (n.attitude > 0) {
+    s.quat = rotate_body(s.quat, {rng(n.attitude), rng(n.attitude), rng(n.attitude)});
+    s.rpy = quat_rpy(s.quat);
+  }
+  return s;
+}
+
+void ServedRobot::command(const robot::MotorCommand& c) {
+  motor_.command(c, sim_->time());
+}
+
+void ServedRobot::advance() {
+  for (int k = 0; k < steps_per_tick_; ++k) {
+    const double t = sim_->time();
+    const bool active = motor_.active(t);
+    if (was_active_ && !active) ++timeouts_;
+    was_active_ = active;
+    const robot::SensorData s = sim_->sense();  // the motor boards' own encoders: no noise
+    sim_->apply(motor_.torque(t, s.q, s.qd));
+    sim_->step();
+    ++steps_;
+    truth_.update(sim_->time(), sim_->base(), sim_->contacts());
+  }
+  ++ticks_;
+  history_[ticks_ % history_.size()] = measure();
+}
+
+robot::SensorData ServedRobot::sample() const {
+  // The ring holds the last latency_ticks + 1 samples; the oldest of them is the one due now
+  // (before that many ticks have passed, the resting start).
+  const std::size_t n = history_.size();
+  return history_[(ticks_ + 1) % n];
+}
+
+nlohmann::ordered_json ServedRobot::truth_json() const {
+  return truth_.to_json(sim_->time(), sim_->base(), sim_->contacts());
+}
+
+int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
+  ServedRobot robot(opt);
+
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    err << "dlc_sim: cannot open a UDP socket: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(opt.port);
+  if (::inet_pton(AF_INET, opt.bind.c_str(), &addr.sin_addr) != 1) {
+    ::close(fd);
+    err << "dlc_sim: --bind " << opt.bind << ": not an IPv4 address\n";
+    return 2;
+  }
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    err << "dlc_sim: cannot listen on " << opt.bind << ":" << opt.port << ": "
+        << std::strerror(errno) << "\n";
+    ::close(fd);
+    return 1;
+  }
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const unsigned port = ntohs(addr.sin_port);
+  install_stop_signals();
+  const BaseState start = robot.sim().base();
+  char line[256];
+  std::snprintf(line, sizeof line, "dlc_sim serve: listening on %s:%u (%s), seed %llu\n",
+                opt.bind.c_str(), port, opt.lockstep ? "lock-step" : "real time",
+                static_cast<unsigned long long>(opt.seed));
+  out << line;
+  std::snprintf(line, sizeof line,
+                "robot            lying on the floor, trunk at z = %.3f m, motors damping\n",
+                start.pos[2]);
+  out << line << std::flush;
+
+  // Counters of the timing summary.
+  ll::Counters counters;
+  std::uint64_t sent = 0, send_errors = 0, hellos = 0, commands = 0, late = 0, unexpected = 0;
+  std::uint64_t ticks_without_command = 0, overruns = 0;
+  std::uint32_t tx_seq = 0, last_sent_seq = 0, last_command_seq = 0;
+  bool have_client = false, have_command = false, command_this_tick = false;
+  sockaddr_in client{};
+  double first_command_t = -1, last_command_t = -1, first_command_wall = 0, last_command_wall = 0;
+
+  auto send_sample = [&]() {
+    if (!have_client) return;
+    ll::SensorsMessage m;
+    m.seq = ++tx_seq;
+    m.ack = last_command_seq;
+    m.flags =
+        (robot.motors_damping() ? ll::kFlagDamping : 0u) | (opt.lockstep ? ll::kFlagLockstep : 0u);
+    m.tick = robot.ticks();
+    m.data = robot.sample();
+    ll::Buffer buf;
+    const std::size_t n = ll::encode_sensors(m, &buf);
+    if (::sendto(fd, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&client), sizeof client) ==
+        static_cast<ssize_t>(n)) {
+      ++sent;
+      last_sent_seq = m.seq;
+    } else {
+      ++send_errors;
+    }
+  };
+
+  const double wall_start = wall_now();
+  double last_activity = wall_start;  // the last command (or the start)
+  double next_tick = wall_start + robot::kControlPeriod;
+  std::string stop_reason;
+
+  // Handles every datagram queued; in lock-step a command advances the robot one period.
+  auto drain = [&]() -> bool {
+    for (;;) {
+      std::uint8_t buf[ll::kMaxDatagramSize + 1];
+      sockaddr_in from{};
+      socklen_t from_len = sizeof from;
+      const ssize_t n = ::recvfrom(fd, buf, sizeof buf, MSG_DONTWAIT,
+                                   reinterpret_cast<sockaddr*>(&from), &from_len);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ECONNREFUSED) return true;
+        err << "dlc_sim: receive failed: " << std::strerror(errno) << "\n";
+        return false;
+      }
+      ll::Message m;
+      if (counters.decode_counted(buf, static_cast<std::size_t>(n), &m) != ll::DecodeError::ok)
+        continue;
+      if (m.type == ll::MessageType::hello) {
+        ++hellos;
+        client = from;
+        have_client = true;
+        if (opt.lockstep) send_sample();  // the current instant again, no step
+        continue;
+      }
+      if (m.type != ll::MessageType::command) {
+        ++unexpected;
+        continue;
+      }
+      client = from;
+      have_client = true;
+      ++commands;
+      if (have_command && m.command.ack != last_sent_seq) ++late;
+      have_command = command_this_tick = true;
+      last_command_seq = m.seq;
+      last_activity = last_command_wall = wall_now();
+      if (first_command_t < 0) {
+        first_command_t = robot.time();
+        first_command_wall = last_command_wall;
+      }
+      last_command_t = robot.time();
+      robot.command(m.command.command);
+      if (opt.lockstep) {
+        robot.advance();
+        send_sample();
+      }
+    }
+  };
+
+  int rc = 0;
+  for (;;) {
+    if (g_stop_signal) {
+      stop_reason = g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+      break;
+    }
+    const double now = wall_now();
+    if (opt.exit_after_idle > 0 && now - last_activity >= opt.exit_after_idle) {
+      char why[64];
+      std::snprintf(why, sizeof why, "%g s without a command", opt.exit_after_idle);
+      stop_reason = why;
+      break;
+    }
+    if (!opt.lockstep && now >= next_tick) {
+      // A tick without a command while the client drives the motors (not after it stopped).
+      if (have_command && !command_this_tick && !robot.motors_damping()) ++ticks_without_command;
+      command_this_tick = false;
+      robot.advance();
+      send_sample();
+      next_tick += robot::kControlPeriod;
+      if (now - next_tick > 0.1) {  // fell behind by 50 ticks: the computer was busy
+        ++overruns;
+        next_tick = now + robot::kControlPeriod;
+      }
+      continue;
+    }
+    // Wait for a datagram, the next tick (real time) or at most 50 ms (signals, idle).
+    double wait = opt.lockstep ? 0.05 : next_tick - now;
+    if (opt.exit_after_idle > 0)
+      wait = std::min(wait, std::max(0.0, last_activity + opt.exit_after_idle - now));
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(wait);
+    ts.tv_nsec = static_cast<long>((wait - static_cast<double>(ts.tv_sec)) * 1e9);
+    pollfd p{fd, POLLIN, 0};
+    const int ready = ::ppoll(&p, 1, &ts, nullptr);
+    if (ready < 0 && errno != EINTR) {
+      err << "dlc_sim: poll failed: " << std::strerror(errno) << "\n";
+      rc = 1;
+      break;
+    }
+    if (ready > 0 && !drain()) {
+      rc = 1;
+      break;
+    }
+  }
+  ::close(fd);
+  const double wall = wall_now() - wall_start;
+  robot.finish();
+
+  nlohmann::ordered_json j = robot.truth_json();
+  nlohmann::ordered_json timing;
+  timing["mode"] = opt.lockstep ? "lockstep" : "realtime";
+  timing["seed"] = opt.seed;
+  timing["stopped_by"] = stop_reason.empty() ? "error" : stop_reason;
+  timing["sim_time_s"] = robot.time();
+  timing["wall_time_s"] = wall;
+  // Simulated over wall-clock time while the client sent commands (the whole run without any).
+  const double driven_wall = last_command_wall - first_command_wall;
+  const double rtf = commands >= 2 && driven_wall > 0
+                         ? (last_command_t - first_command_t) / driven_wall
+                     : wall > 0 ? robot.time() / wall
+                                : 0.0;
+  timing["real_time_factor"] = rtf;
+  timing["physics_steps"] = robot.physics_steps();
+  timing["control_ticks"] = robot.ticks();
+  timing["sensors_sent"] = sent;
+  timing["send_errors"] = send_errors;
+  timing["sensor_latency_s"] = opt.sensor_latency;
+  timing["hellos"] = hellos;
+  timing["commands_received"] = commands;
+  timing["commands_late"] = late;
+  timing["ticks_without_command"] = ticks_without_command;
+  timing["watchdog_timeouts"] = robot.watchdog_timeouts();
+  timing["overruns"] = overruns;
+  timing["datagrams_received"] = counters.received;
+  timing["malformed_datagrams"] = counters.malformed;
+  nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
+  for (int e = 1; e < ll::kDecodeErrorCount; ++e)
+    if (counters.by_error[e] > 0)
+      reasons[ll::to_string(static_cast<ll::DecodeError>(e))] = counters.by_error[e];
+  timing["malformed_by_reason"] = reasons;
+  timing["unexpected_datagrams"] = unexpected;
+  timing["first_command_t"] = first_command_t;
+  timing["last_command_t"] = last_command_t;
+  j["timing"] = timing;
+  nlohmann::ordered_json noise;
+  noise["gyro"] = opt.noise.gyro;
+  noise["attitude"] = opt.noise.attitude;
+  noise["accel"] = opt.noise.accel;
+  noise["encoder_q"] = opt.noise.encoder_q;
+  noise["encoder_qd"] = opt.noise.encoder_qd;
+  j["sensor_noise"] = noise;
+
+  const std::string path = opt.out_dir + "/truth.json";
+  cli::write_text_atomically(path, j.dump(1) + "\n");
+
+  std::snprintf(line, sizeof line, "stopped          %s\n",
+                stop_reason.empty() ? "error" : stop_reason.c_str());
+  out << line;
+  std::snprintf(line, sizeof line,
+                "sim time         %.3f s, %llu control ticks, %llu physics steps (%.2f x real "
+                "time)\n",
+                robot.time(), static_cast<unsigned long long>(robot.ticks()),
+                static_cast<unsigned long long>(robot.physics_steps()), rtf);
+  out << line;
+  std::snprintf(line, sizeof line,
+                "commands         %llu received, %llu late, %llu ticks without one, %llu "
+                "watchdog timeouts\n",
+                static_cast<unsigned long long>(commands), static_cast<unsigned long long>(late),
+                static_cast<unsigned long long>(ticks_without_command),
+                static_cast<unsigned long long>(robot.watchdog_timeouts()));
+  out << line;
+  std::snprintf(line, sizeof line,
+                "datagrams        %llu sensors sent, %llu hellos, %llu malformed\n",
+                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(hellos),
+                static_cast<unsigned long long>(counters.malformed));
+  out << line;
+  const auto& final_state = j["final"];
+  std::snprintf(line, sizeof line, "final            %s, trunk at z = %.3f m, %zu touchdown(s)\n",
+                final_state["standing"].get<bool>() ? "standing" : "not standing",
+                final_state["base_pos"][2].get<double>(), j["touchdowns"].size());
+  out << line;
+  out << "truth            " << path << "\n" << std::flush;
+  return rc;
+}
+
+}  // namespace dlc::sim
