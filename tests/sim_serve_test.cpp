@@ -202,6 +202,44 @@ TEST_CASE("dlc_sim serve: without commands the robot stays lying and the sim kee
   CHECK(j.at("timing").at("sensors_sent").get<int>() >= samples);
 }
 
+TEST_CASE("dlc_sim serve in real time: the motors damp 50 ms after the last command",
+          "[sim][udp]") {
+  dlc_test::TempDir dir("serve_watchdog");
+  ServeProcess server(dir, {});
+  SimRobotIO io("127.0.0.1", server.port());
+  SensorData s;
+  REQUIRE(io.read(&s, 5.0) == ReadStatus::ok);
+  CHECK(io.motors_damping());  // before any command
+  // 0.3 s of commands holding the lying pose, one per sample, as a control loop sends them.
+  MotorCommand hold;
+  hold.q_des = s.q;
+  hold.kp.fill(20);
+  hold.kd.fill(1);
+  const double t_first = s.time;
+  while (s.time - t_first < 0.3) {
+    REQUIRE(io.write(hold));
+    REQUIRE(io.read(&s, 1.0) == ReadStatus::ok);
+  }
+  CHECK_FALSE(io.motors_damping());
+  // The loop stops: the robot side's watchdog takes over 50 ms of robot time later.
+  const double t_last = s.time;
+  double t_damping = -1;
+  while (s.time - t_last < 0.2 && io.read(&s, 1.0) == ReadStatus::ok)
+    if (t_damping < 0 && io.motors_damping()) t_damping = s.time;
+  REQUIRE(t_damping > 0);
+  CHECK(t_damping - t_last == Approx(kCommandTimeout).margin(0.01));
+  REQUIRE(server.terminate() == 0);
+  const nlohmann::json j = truth(dir);
+  INFO(j.dump(1));
+  const auto& timing = j.at("timing");
+  CHECK(timing.at("watchdog_timeouts") == 1);
+  CHECK(timing.at("commands_received").get<int>() >= 100);
+  // One command per tick while driven, on a busy machine a few late or missing.
+  CHECK(timing.at("ticks_without_command").get<int>() <=
+        timing.at("commands_received").get<int>() / 2 + 25);
+  CHECK(j.at("final").at("standing") == false);
+}
+
 TEST_CASE("dlc_sim serve stops by itself after --exit-after-idle", "[sim][udp]") {
   dlc_test::TempDir dir("serve_exit_idle");
   ServeProcess server(dir, {"--exit-after-idle", "0.3"});

@@ -8,6 +8,7 @@ LoopbackRobotIO::LoopbackRobotIO(LoopbackParameters params)
     : params_(params), motor_(params.torque_limit), q_(params.start_q) {}
 
 void LoopbackRobotIO::advance(double dt) {
+  if (!(dt > 0) || dt > 3600) return;  // NaN, negative or absurd: nothing happens
   // Semi-implicit Euler of I·q̈ = τ_motor − b·q̇ per joint, the motor law re-evaluated every substep
   // (the motor side runs faster than the control loop).
   const int n = std::max(1, static_cast<int>(params_.substeps * dt / kControlPeriod + 0.5));

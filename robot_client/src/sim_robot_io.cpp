@@ -81,6 +81,8 @@ bool SimRobotIO::hello() {
 
 ReadStatus SimRobotIO::read(SensorData* out, double timeout_s) {
   if (fd_ < 0) return ReadStatus::error;
+  if (!(timeout_s >= 0)) timeout_s = 0;  // NaN or negative: only what is queued
+  timeout_s = std::min(timeout_s, 3600.0);
   const double start = wall_now();
   double last_hello = start;
   lowlevel::SensorsMessage newest;
