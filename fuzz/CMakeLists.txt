@@ -4,11 +4,12 @@
 #  * otherwise (any compiler): as a corpus replay driver fuzz_replay_<target> that runs the seed
 #    corpus fuzz/corpus/<target> and the regression inputs fuzz/regressions/<target> once, as a
 #    ctest test.
-set(DLC_FUZZ_TARGETS datagram reassembler request response)
+set(DLC_FUZZ_TARGETS datagram reassembler request response lowlevel)
 set(DLC_FUZZ_LIBS_datagram dlc_protocol)
 set(DLC_FUZZ_LIBS_reassembler dlc_protocol)
 set(DLC_FUZZ_LIBS_request dlc_server_core)
 set(DLC_FUZZ_LIBS_response dlc_client_core)
+set(DLC_FUZZ_LIBS_lowlevel dlc_robot)
 
 foreach(target ${DLC_FUZZ_TARGETS})
   if(DLC_FUZZ)
@@ -35,5 +36,5 @@ if(NOT DLC_FUZZ)
   # The seed-corpus generator: dlc_fuzz_seeds fuzz/corpus
   add_executable(dlc_fuzz_seeds make_seed_corpus.cpp)
   target_include_directories(dlc_fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dlc_fuzz_seeds PRIVATE dlc_server_core dlc_cli)
+  target_link_libraries(dlc_fuzz_seeds PRIVATE dlc_server_core dlc_robot dlc_cli)
 endif()

@@ -4,9 +4,11 @@
 // bounds); the request seeds are PlanRequests as dlc_client sends them for every motion of the
 // catalogue (with and without terrain, heading, obstacles) and a few bad ones; the response seeds
 // are a real plan of the default vertical jump, cut to its first samples so that the files stay
-// small, and the answers without a plan. Deterministic: the same build writes the same files.
+// small, and the answers without a plan; the lowlevel seeds are RobotIO datagrams of the
+// low-level protocol, valid and damaged. Deterministic: the same build writes the same files.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +23,7 @@
 #include "dlc_proto/compact_trajectory.hpp"
 #include "dlc_protocol/chunker.hpp"
 #include "dlc_protocol/framing.hpp"
+#include "dlc_robot/lowlevel_protocol.hpp"
 #include "dlc_server/plan_encoding.hpp"
 #include "fuzz_formats.hpp"
 #include "fuzz_input.hpp"
@@ -340,6 +343,66 @@ void response_seeds(const fs::path& dir, const dlc::PlannerContext& ctx) {
   }
 }
 
+// The low-level protocol's datagrams as SimRobotIO and dlc_sim serve send them, and damaged: one
+// of each check of docs/lowlevel-protocol.md failing.
+void lowlevel_seeds(const fs::path& dir) {
+  namespace ll = dlc::robot::lowlevel;
+  auto bytes = [](const ll::Buffer& b, std::size_t n) {
+    return std::string(reinterpret_cast<const char*>(b.data()), n);
+  };
+  ll::Buffer buf;
+  write(dir, "hello", bytes(buf, ll::encode_hello(1, &buf)));
+  ll::SensorsMessage s;
+  s.seq = 2;
+  s.ack = 1;
+  s.flags = ll::kFlagDamping | ll::kFlagLockstep;
+  s.tick = 500;
+  s.data.time = 1.0;
+  for (int i = 0; i < dlc::robot::kJoints; ++i) {
+    s.data.q[i] = (i % 3 == 0) ? 0.43 : (i % 3 == 1 ? -1.53 : 3.12);
+    s.data.qd[i] = 0.01 * i;
+    s.data.tau_est[i] = -0.5 + 0.1 * i;
+  }
+  s.data.accel = {0, 0, 9.81};
+  const std::string sensors = bytes(buf, ll::encode_sensors(s, &buf));
+  write(dir, "sensors", sensors);
+  ll::CommandMessage c;
+  c.seq = 3;
+  c.ack = 2;
+  for (int i = 0; i < dlc::robot::kJoints; ++i) {
+    c.command.q_des[i] = (i % 3 == 0) ? 0.0 : (i % 3 == 1 ? -0.8 : 1.6);
+    c.command.kp[i] = 60;
+    c.command.kd[i] = 1.5;
+    c.command.tau_ff[i] = 0.5;
+  }
+  const std::string command = bytes(buf, ll::encode_command(c, &buf));
+  write(dir, "command", command);
+  auto damaged = [&](const std::string& name, std::string d, std::size_t at, char v) {
+    d[at] = v;
+    write(dir, name, d);
+  };
+  write(dir, "short", command.substr(0, 15));
+  damaged("bad_magic", command, 0, 'X');
+  damaged("bad_version", command, 4, 2);
+  damaged("bad_header_size", command, 6, 20);
+  damaged("unknown_type", command, 5, 9);
+  write(dir, "truncated", command.substr(0, command.size() - 1));
+  write(dir, "trailing_byte", sensors + std::string(1, '\0'));
+  damaged("reserved", sensors, 14, 1);
+  damaged("sensor_flag", sensors, 20, 4);
+  auto real = [&](const std::string& name, std::string d, std::size_t at, double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    for (int k = 0; k < 8; ++k) d[at + k] = static_cast<char>(bits >> (8 * k));
+    write(dir, name, d);
+  };
+  real("nan_q_des", command, 24, std::numeric_limits<double>::quiet_NaN());
+  real("infinite_tau_ff", command, 408, std::numeric_limits<double>::infinity());
+  real("infinite_accel", sensors, 408, -std::numeric_limits<double>::infinity());
+  real("negative_kp", command, 216, -1.0);
+  real("huge_kd", command, 312 + 8 * 11, 1e6);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -356,6 +419,7 @@ int main(int argc, char** argv) {
     const dlc::PlannerContext ctx = dlc::PlannerContext::load(dlc::default_data_dir());
     datagram_seeds(out / "datagram");
     reassembler_seeds(out / "reassembler");
+    lowlevel_seeds(out / "lowlevel");
     request_seeds(out / "request", ctx);
     response_seeds(out / "response", ctx);
     std::printf("dlc_fuzz_seeds: %zu seed files written under %s\n", files_written,

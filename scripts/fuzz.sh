@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(datagram reassembler request response); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(datagram reassembler request response lowlevel); fi
 jobs=${DLC_BUILD_JOBS:-2}
 
 cxx=${CXX:-clang++}
