@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
@@ -216,11 +217,18 @@ TEST_CASE("dlc_sim serve in real time: the motors damp 50 ms after the last comm
   hold.kp.fill(20);
   hold.kd.fill(1);
   const double t_first = s.time;
+  std::unique_ptr<SimRobotIO> second;
   while (s.time - t_first < 0.3) {
     REQUIRE(io.write(hold));
     REQUIRE(io.read(&s, 1.0) == ReadStatus::ok);
+    // A second program says hello while the first drives the motors: it gets nothing.
+    if (!second && s.time - t_first > 0.1)
+      second = std::make_unique<SimRobotIO>("127.0.0.1", server.port());
   }
   CHECK_FALSE(io.motors_damping());
+  SensorData s2;
+  REQUIRE(second);
+  CHECK(second->read(&s2, 0.0) == ReadStatus::timeout);
   // The loop stops: the robot side's watchdog takes over 50 ms of robot time later.
   const double t_last = s.time;
   double t_damping = -1;
@@ -228,6 +236,9 @@ TEST_CASE("dlc_sim serve in real time: the motors damp 50 ms after the last comm
     if (t_damping < 0 && io.motors_damping()) t_damping = s.time;
   REQUIRE(t_damping > 0);
   CHECK(t_damping - t_last == Approx(kCommandTimeout).margin(0.01));
+  // Now nothing drives the motors: the second program's (repeated) hello makes it the client.
+  REQUIRE(second->read(&s2, 2.0) == ReadStatus::ok);
+  CHECK(s2.time > t_damping);
   REQUIRE(server.terminate() == 0);
   const nlohmann::json j = truth(dir);
   INFO(j.dump(1));

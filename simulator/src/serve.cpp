@@ -242,8 +242,7 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
   sockaddr_in client{};
   double first_command_t = -1, last_command_t = -1, first_command_wall = 0, last_command_wall = 0;
 
-  auto send_sample = [&]() {
-    if (!have_client) return;
+  auto send_sample = [&](const sockaddr_in& to) {
     ll::SensorsMessage m;
     m.seq = ++tx_seq;
     m.ack = last_command_seq;
@@ -253,7 +252,7 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
     m.data = robot.sample();
     ll::Buffer buf;
     const std::size_t n = ll::encode_sensors(m, &buf);
-    if (::sendto(fd, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&client), sizeof client) ==
+    if (::sendto(fd, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
         static_cast<ssize_t>(n)) {
       ++sent;
       last_sent_seq = m.seq;
@@ -286,9 +285,14 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
         continue;
       if (m.type == ll::MessageType::hello) {
         ++hellos;
-        client = from;
-        have_client = true;
-        if (opt.lockstep) send_sample();  // the current instant again, no step
+        // A hello makes its sender the client unless another one drives the motors (a command
+        // within the watchdog's 50 ms): a restarted program finds the robot again, a second
+        // program cannot take over a driven robot.
+        if (!have_client || robot.motors_damping()) {
+          client = from;
+          have_client = true;
+        }
+        if (opt.lockstep) send_sample(from);  // the current instant again, no step
         continue;
       }
       if (m.type != ll::MessageType::command) {
@@ -310,7 +314,7 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
       robot.command(m.command.command);
       if (opt.lockstep) {
         robot.advance();
-        send_sample();
+        send_sample(client);
       }
     }
   };
@@ -333,7 +337,7 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
       if (have_command && !command_this_tick && !robot.motors_damping()) ++ticks_without_command;
       command_this_tick = false;
       robot.advance();
-      send_sample();
+      if (have_client) send_sample(client);
       next_tick += robot::kControlPeriod;
       if (now - next_tick > 0.1) {  // fell behind by 50 ticks: the computer was busy
         ++overruns;
