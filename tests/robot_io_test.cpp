@@ -59,10 +59,10 @@ TEST_CASE("commands with a non-finite value or a bad gain are refused", "[robot_
   MotorCommand c;
   CHECK(check_command(c).empty());
   c.kp[4] = -1;
-  CHECK(check_command(c).find("FL_hip") != std::string::npos);
+  CHECK(check_command(c).find("FL hip") != std::string::npos);
   c.kp[4] = 0;
   c.tau_ff[11] = std::numeric_limits<double>::quiet_NaN();
-  CHECK(check_command(c).find("HL_knee") != std::string::npos);
+  CHECK(check_command(c).find("HL knee") != std::string::npos);
   LoopbackRobotIO io;
   CHECK_FALSE(io.write(c));
   CHECK(io.commands().empty());

@@ -5,6 +5,7 @@
 
 #include "dlc_robot/loopback_robot_io.hpp"
 #include "dlc_robot/sim_robot_io.hpp"
+#include "dlc_types/legs.hpp"
 
 namespace dlc::robot {
 
@@ -46,10 +47,8 @@ const char* to_string(ReadStatus s) {
 }
 
 std::string check_command(const MotorCommand& c) {
-  static const char* kLegs[4] = {"FR", "FL", "HR", "HL"};
-  static const char* kNames[3] = {"abad", "hip", "knee"};
   for (int i = 0; i < kJoints; ++i) {
-    const std::string joint = std::string(kLegs[i / 3]) + "_" + kNames[i % 3];
+    const std::string joint = types::joint_name(i);
     for (const double v : {c.q_des[i], c.qd_des[i], c.kp[i], c.kd[i], c.tau_ff[i]})
       if (!std::isfinite(v)) return "non-finite command on " + joint;
     if (c.kp[i] < 0 || c.kp[i] > kMaxGain || c.kd[i] < 0 || c.kd[i] > kMaxGain)

@@ -106,8 +106,8 @@ struct ServedRobot::Rng {
 
 robot::Joints lying_joints() {
   // The legs folded (knees at the planning range's end). Dropped from there with the motors
-  // damping, the robot comes to rest on its belly, the legs splayed by their own weight (abad
-  // ±0.43, hip −1.53, knee 3.12 rad after the settle).
+  // damping, the robot comes to rest on its belly, the abad joints turned by the legs' weight and
+  // the knees folded further.
   const std::array<double, 3> leg{0.0, -1.4, 2.7};
   robot::Joints q{};
   for (int i = 0; i < robot::kJoints; ++i) q[i] = leg[i % 3];
