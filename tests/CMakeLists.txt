@@ -1,16 +1,14 @@
 # One Catch2 binary for all unit tests: a Catch2 main is expensive to compile.
 set(DLC_TEST_SOURCES
-  cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp
-  constraints_test.cpp cspace_test.cpp data_safety_test.cpp datagram_sender_test.cpp
-  fault_injection_test.cpp host_port_test.cpp jump_plane_test.cpp key_dir_test.cpp
-  key_file_test.cpp kinematics_test.cpp library_data_test.cpp lowlevel_protocol_test.cpp
-  optim_test.cpp plan_encoding_test.cpp plan_file_test.cpp planner_test.cpp
+  cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp constraints_test.cpp
+  cspace_test.cpp data_safety_test.cpp datagram_sender_test.cpp fault_injection_test.cpp
+  host_port_test.cpp jump_plane_test.cpp key_dir_test.cpp key_file_test.cpp kinematics_test.cpp
+  library_data_test.cpp optim_test.cpp plan_encoding_test.cpp plan_file_test.cpp planner_test.cpp
   premotion_library_test.cpp protocol_fuzz_findings_test.cpp realtime_test.cpp
-  robot_controller_test.cpp robot_io_test.cpp robot_keys_attack_test.cpp robot_model_test.cpp
+  robot_controller_test.cpp robot_keys_attack_test.cpp robot_model_test.cpp
   rolling_contact_test.cpp security_test.cpp server_bad_input_test.cpp server_loopback_test.cpp
-  server_requests_test.cpp sim_serve_test.cpp sim_terrain_test.cpp sim_test.cpp
-  stance_feedback_test.cpp transformation_test.cpp wire_example_test.cpp test_protocol.cpp
-  plan_regression_test.cpp)
+  server_requests_test.cpp sim_terrain_test.cpp sim_test.cpp stance_feedback_test.cpp
+  transformation_test.cpp wire_example_test.cpp test_protocol.cpp plan_regression_test.cpp)
 add_executable(dlc_tests ${DLC_TEST_SOURCES})
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
                                         dlc_server_core dlc_client_core
@@ -18,6 +16,8 @@ target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost:
                                         Catch2::Catch2WithMain)
 target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                             DLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# RobotIO, the low-level protocol and dlc_sim serve.
+target_sources(dlc_tests PRIVATE lowlevel_protocol_test.cpp robot_io_test.cpp sim_serve_test.cpp)
 # The loopback and command-line tests run the programs.
 add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program dlc_keys
                  dlc_wire_example dlc_plan dlc_bench dlc_library dlc_demo dlc_cspace dlc_model
