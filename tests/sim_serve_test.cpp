@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,7 +44,9 @@ class ServeProcess {
     pid_ = ::fork();
     REQUIRE(pid_ >= 0);
     if (pid_ == 0) {
-      // Only async-signal-safe calls between fork and exec (the test process has threads).
+      // Only async-signal-safe calls between fork and exec (the test process has threads). The
+      // server gets SIGTERM when the test process dies, so a crashed test leaves no server behind.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
       const int o = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int e = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (o < 0 || e < 0) std::_Exit(126);
