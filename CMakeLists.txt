@@ -13,6 +13,7 @@ include(GNUInstallDirs)
 # ---- Options (every one of the build; CMakePresets.json combines them) ----
 # The robot computer's build: the protocol, the plan client, replay and the jump controller.
 # Configuring it needs neither Eigen, yaml-cpp, MuJoCo, OpenGL nor PNG (./dlc robot).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for the clang-tidy gate (scripts/check_tidy.sh)
 option(DLC_ROBOT_ONLY "Build only what the robot computer needs (no planner, server, simulator)" OFF)
 option(DLC_BUILD_SIM "Build the MuJoCo simulator when MuJoCo is found" ON)
 option(DLC_CLIENT_SIM "dlc_client --execute sim (links the simulator when it is built)" ON)

@@ -23,8 +23,8 @@ packages=(
 )
 if [ "$robot_only" = 0 ]; then
   packages+=(
-    # planner and server: Eigen, YAML data files; tests: Catch2 and the format gate
-    libeigen3-dev libyaml-cpp-dev catch2 clang-format
+    # planner and server: Eigen, YAML data files; tests: Catch2 and the format and tidy gates
+    libeigen3-dev libyaml-cpp-dev catch2 clang-format clang-tidy
     # simulator: MuJoCo (its CMake config wants qhull and OpenGL headers), EGL offscreen, PNG
     libmujoco-dev libqhull-dev libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
     libpng-dev

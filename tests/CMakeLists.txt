@@ -95,6 +95,10 @@ add_test(NAME package_installed_data
                  sh ${DLC_PACKAGE_PREFIX})
 set_tests_properties(package_installed_data PROPERTIES FIXTURES_REQUIRED dlc_package TIMEOUT 60
                                                        LABELS integration)
+# The clang-tidy gate on the sources the last commit changed (.clang-tidy, scripts/check_tidy.sh).
+add_test(NAME tidy COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_tidy.sh ${CMAKE_BINARY_DIR}
+                           --changed HEAD~1)
+set_tests_properties(tidy PROPERTIES TIMEOUT 1200 LABELS integration)
 # The format gate: every source as clang-format writes it (scripts/check_format.sh).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(format PROPERTIES TIMEOUT 300 LABELS integration)

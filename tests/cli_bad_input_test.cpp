@@ -43,7 +43,7 @@ std::size_t lines(const std::string& text) {
 }
 
 std::string write_key(const dlc_test::TempDir& dir) {
-  const std::string key = dir.file("psk.key");
+  std::string key = dir.file("psk.key");
   dlc_test::write_text(key, dlc::protocol::key_to_hex(dlc_test::key_a()) + "\n");
   ::chmod(key.c_str(), 0600);
   return key;

@@ -20,7 +20,7 @@ std::string read_file(const std::string& path) {
 std::string temp_file(const std::string& name, const std::string& content) {
   const auto dir = std::filesystem::temp_directory_path() / "dlc_library_data_test";
   std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  std::string path = (dir / name).string();
   std::ofstream(path) << content;
   return path;
 }

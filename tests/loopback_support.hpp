@@ -48,8 +48,8 @@ inline dlc::v1::PlanRequest vertical_jump_request() {
 // A PlanServer with key_a() serving on a background thread; the real planner unless solve is
 // given.
 struct LoopbackServer {
-  explicit LoopbackServer(dlc::server::ServerConfig config = loopback_config(),
-                          dlc::server::SolveFn solve = {})
+  explicit LoopbackServer(const dlc::server::ServerConfig& config = loopback_config(),
+                          const dlc::server::SolveFn& solve = {})
       : server(config, key_a(),
                solve ? solve : dlc::server::make_planner_solver(context(), config.planner_threads),
                dlc::server::make_request_preparer(context())) {

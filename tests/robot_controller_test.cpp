@@ -261,6 +261,8 @@ TEST_CASE("JointTrajectory::validate refuses unplayable data and names the probl
     // Refused, never repaired: the data is unchanged.
     REQUIRE(tr.samples.size() == before.samples.size());
     for (std::size_t i = 0; i < tr.samples.size(); ++i) {
+      // Byte for byte: an untouched trajectory (padding included, it was copied).
+      // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
       CHECK(std::memcmp(&tr.samples[i], &before.samples[i], sizeof(TrajectorySample)) == 0);
     }
   }

@@ -44,8 +44,8 @@ dlc::protocol::KeyRing two_robots() {
 }
 
 struct TwoRobotServer {
-  explicit TwoRobotServer(dlc::server::ServerConfig config = dlc_test::loopback_config(),
-                          dlc::server::SolveFn solve = {})
+  explicit TwoRobotServer(const dlc::server::ServerConfig& config = dlc_test::loopback_config(),
+                          const dlc::server::SolveFn& solve = {})
       : server(config, two_robots(),
                solve
                    ? solve

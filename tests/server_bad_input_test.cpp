@@ -44,8 +44,8 @@ dlc::server::ServerConfig bad_input_config() {
 }
 
 struct BadInputServer {
-  explicit BadInputServer(dlc::server::ServerConfig config = bad_input_config(),
-                          dlc::server::SolveFn solve = {})
+  explicit BadInputServer(const dlc::server::ServerConfig& config = bad_input_config(),
+                          const dlc::server::SolveFn& solve = {})
       : server(config, bad_input_key(),
                solve
                    ? solve

@@ -232,6 +232,7 @@ TEST_CASE("loopback: a full queue answers busy, and the client's retry gets serv
   Server s(config, slow);
   std::vector<dlc::client::PlanExchange> results(3);
   std::vector<std::thread> threads;
+  threads.reserve(3);
   for (int i = 0; i < 3; ++i)
     threads.emplace_back([&, i] {
       dlc::client::PlanClient c(client_options(s.server.port(), key_a()));
@@ -596,6 +597,7 @@ TEST_CASE(
   // Three long-deadline requests: one solving, two queued (about 600 ms of work ahead).
   std::vector<dlc::client::PlanExchange> queued(3);
   std::vector<std::thread> threads;
+  threads.reserve(3);
   for (int i = 0; i < 3; ++i)
     threads.emplace_back([&, i] {
       dlc::client::PlanClient c(client_options(s.server.port(), key_a()));

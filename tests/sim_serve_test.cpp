@@ -39,6 +39,7 @@ class ServeProcess {
     std::vector<std::string> argv{tool, "serve", "--port", "0", "--out", dir.file("serve")};
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> c;
+    c.reserve(argv.size() + 1);
     for (std::string& a : argv) c.push_back(a.data());
     c.push_back(nullptr);
     pid_ = ::fork();

@@ -53,7 +53,7 @@ std::string plan_with_terrain(const dlc_test::TempDir& dir, const std::string& n
     for (auto& f : s["foot_pos"]) f[2] = f[2].get<double>() + dz;
   }
   plan["target"]["z"] = plan["target"]["z"].get<double>() + dz;
-  const std::string path = dir.file(name + ".json");
+  std::string path = dir.file(name + ".json");
   dlc::write_json_file(path, plan);
   return path;
 }
@@ -322,7 +322,7 @@ TEST_CASE("a landing beside the desk is not a landing on it", "[sim]") {
 }
 
 TEST_CASE("a terrain with a bad field is bad input", "[sim]") {
-  auto rejected = [](json j, const std::string& field) {
+  auto rejected = [](const json& j, const std::string& field) {
     INFO(j.dump());
     CHECK_THROWS_AS(dlc::sim::parse_terrain(j), dlc::sim::BadTerrain);
     CHECK_THROWS_WITH(dlc::sim::parse_terrain(j), Catch::Contains(field));

@@ -5,6 +5,7 @@
 // Exit codes: 0 done, 1 internal error, 2 invalid input, 130 interrupted (resume with --resume).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
@@ -183,7 +184,7 @@ std::optional<double> load_average() {
 }
 
 std::string format_duration(double seconds) {
-  const long s = static_cast<long>(seconds + 0.5);
+  const long s = std::lround(seconds);
   return dlc::bench::format("%ld:%02ld", s / 60, s % 60);
 }
 

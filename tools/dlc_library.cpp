@@ -74,7 +74,7 @@ struct UsageError : std::runtime_error {
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds)) return "-";
-  const long s = static_cast<long>(seconds + 0.5);
+  const long s = std::lround(seconds);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
   return buf;

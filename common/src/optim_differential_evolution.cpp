@@ -81,8 +81,7 @@ EvaluationRun evaluate_until(const Problem& problem, Population& members,
 
 }  // namespace
 
-DifferentialEvolution::DifferentialEvolution(DeParameters parameters)
-    : parameters_(std::move(parameters)) {
+DifferentialEvolution::DifferentialEvolution(DeParameters parameters) : parameters_(parameters) {
   if (!(parameters_.F > 0.0 && parameters_.F <= 2.0)) {
     throw std::invalid_argument("DifferentialEvolution: F must lie in (0, 2]");
   }

@@ -186,6 +186,7 @@ Plan plan_prepared(const PlannerContext& ctx, const std::string& motion_name,
     std::vector<optim::Vector> seeds;
     std::vector<std::pair<const LibraryEntry*, double>> tries = candidates;
     std::vector<optim::Vector> encoded;
+    encoded.reserve(candidates.size() + 1);
     for (const auto& [e, d] : candidates)
       encoded.push_back(problem.encode(JumpWaypoints::from_array(e->d_res)));
     if (params.warm_start.blend && candidates.size() >= 2) {

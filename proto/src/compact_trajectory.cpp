@@ -116,7 +116,7 @@ std::string channel_name(int c) {
 std::string encode(const Samples& in, double dt, dlc::v1::CompactTrajectory* out) {
   out->Clear();
   const std::size_t n = in.size();
-  auto fail = [out](std::string why) {
+  auto fail = [out](const std::string& why) {
     out->Clear();
     return "compact trajectory: " + why;
   };
@@ -173,7 +173,7 @@ std::string encode(const Samples& in, double dt, dlc::v1::CompactTrajectory* out
 
 std::string decode(const dlc::v1::CompactTrajectory& in, double dt, Samples* out) {
   *out = Samples{};
-  auto fail = [out](std::string why) {
+  auto fail = [out](const std::string& why) {
     *out = Samples{};
     return "compact trajectory: " + why;
   };

@@ -55,6 +55,8 @@ Bytes seal_legacy_v1(const Key& key, MessageType type, std::uint32_t sender_id,
   write_be(p + 28, 0, 2);  // chunk_index
   write_be(p + 30, 1, 2);  // chunk_count
   write_be(p + 32, payload.size(), 2);
+  // A binary payload, not a string: no terminator.
+  // NOLINTNEXTLINE(bugprone-not-null-terminated-result)
   if (!payload.empty()) std::memcpy(p + kLegacyHeaderSize, payload.data(), payload.size());
   compute_tag(key, p, kLegacyHeaderSize + payload.size(), p + kLegacyHeaderSize + payload.size());
   return out;

@@ -184,7 +184,10 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < total; ++k) {
     const std::size_t j = k / per_request;
     if (rate == "recorded")
-      offset_ms[k] = static_cast<double>(j / n_log) * pass_ms + recorded_ms[j % n_log];
+      // j / n_log: the number of whole passes through the log before this request.
+      offset_ms[k] =
+          static_cast<double>(j / n_log) * pass_ms +  // NOLINT(bugprone-integer-division)
+          recorded_ms[j % n_log];
     else if (per_second > 0)
       offset_ms[k] = 1000.0 * static_cast<double>(k) / per_second;
   }

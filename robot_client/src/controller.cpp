@@ -138,7 +138,7 @@ const StanceFeedbackGains* stance_gains(const ControllerParameters& p,
 }  // namespace
 
 JumpController::JumpController(ControllerParameters params)
-    : params_(std::move(params)), state_(std::make_shared<State>()) {}
+    : params_(params), state_(std::make_shared<State>()) {}
 
 void JumpController::publish(std::shared_ptr<const JointTrajectory> plan) {
   std::atomic_store(&state_->published, std::move(plan));

@@ -1,6 +1,7 @@
 #include "dlc_robot/loopback_robot_io.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace dlc::robot {
 
@@ -11,7 +12,7 @@ void LoopbackRobotIO::advance(double dt) {
   if (!(dt > 0) || dt > 3600) return;  // NaN, negative or absurd: nothing happens
   // Semi-implicit Euler of I·q̈ = τ_motor − b·q̇ per joint, the motor law re-evaluated every substep
   // (the motor side runs faster than the control loop).
-  const int n = std::max(1, static_cast<int>(params_.substeps * dt / kControlPeriod + 0.5));
+  const int n = std::max(1, static_cast<int>(std::lround(params_.substeps * dt / kControlPeriod)));
   const double h = dt / n;
   for (int k = 0; k < n; ++k) {
     tau_ = motor_.torque(time_, q_, qd_);

@@ -58,8 +58,6 @@ double robot_lowest_z(const mjModel* m, const mjData* d) {
         reach = s[0];
         break;
       case mjGEOM_CAPSULE:
-        reach = s[0] + s[1] * std::abs(R[8]);
-        break;
       case mjGEOM_CYLINDER:  // conservative: the radius in any direction
         reach = s[0] + s[1] * std::abs(R[8]);
         break;

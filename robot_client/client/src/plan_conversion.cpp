@@ -199,7 +199,7 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
     }
     tr.samples.push_back(x);
   }
-  if (const std::string e = tr.validate(); !e.empty()) return e;
+  if (std::string e = tr.validate(); !e.empty()) return e;
   if (out) *out = std::move(tr);
   return "";
 }

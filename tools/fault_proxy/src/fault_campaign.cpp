@@ -110,6 +110,7 @@ MixResult run_mix(const FaultMix& mix, std::uint64_t seed, const CampaignOptions
   if (set.empty() || set.size() != references.size())
     throw std::invalid_argument("run_mix: one reference per request is needed");
   std::vector<std::string> identities;
+  identities.reserve(references.size());
   for (const auto& r : references) identities.push_back(plan_identity(r));
 
   ProxyOptions po;
@@ -201,10 +202,10 @@ std::string results_markdown(const std::vector<MixResult>& results) {
                   r.mix.name.c_str(), r.requests.size(), r.delivered_correct(), share,
                   r.accepted_wrong(), r.rejected_by_verification(), r.not_delivered(),
                   r.latency_percentile(0.5), r.latency_percentile(0.99), max_ms, retries, acks,
-                  (unsigned long long)(a.dropped + b.dropped),
-                  (unsigned long long)(a.duplicated + b.duplicated),
-                  (unsigned long long)(a.reordered + b.reordered),
-                  (unsigned long long)(a.corrupted + b.corrupted),
+                  static_cast<unsigned long long>(a.dropped) + b.dropped,
+                  static_cast<unsigned long long>(a.duplicated) + b.duplicated,
+                  static_cast<unsigned long long>(a.reordered) + b.reordered,
+                  static_cast<unsigned long long>(a.corrupted) + b.corrupted,
                   (unsigned long long)r.client_rejected, (unsigned long long)r.client_replays);
     s += buf;
   }
