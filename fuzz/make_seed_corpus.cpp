@@ -295,6 +295,11 @@ dlc::v1::PlanResponse compact_of(dlc::v1::PlanResponse r) {
     for (const auto* field : {&x.q(), &x.qd(), &x.tau_ff(), &x.com_pos(), &x.com_vel(),
                               &x.com_rpy(), &x.com_omega(), &x.foot_pos()})
       for (const float v : *field) s.values.push_back(v);
+    // The whole-robot channels (plan/2), zeros where the sample has none.
+    const std::pair<const google::protobuf::RepeatedField<float>*, int> whole[] = {
+        {&x.whole_com_pos(), 3}, {&x.whole_com_vel(), 3}, {&x.h_ang(), 3}, {&x.grf(), 12}};
+    for (const auto& [field, size] : whole)
+      for (int k = 0; k < size; ++k) s.values.push_back(k < field->size() ? field->Get(k) : 0.0f);
   }
   auto* tr = r.mutable_trajectory();
   const std::string e = dlc::compact::encode(s, tr->dt(), tr->mutable_compact());
