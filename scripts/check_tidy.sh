@@ -46,7 +46,7 @@ trap 'rm -f "$out"' EXIT
 # shellcheck disable=SC2086  # one file per word
 xargs -P "$(nproc)" -n 1 clang-tidy -p "$build" --quiet <<<"$files" >"$out" 2>/dev/null || true
 known="$root/scripts/tidy_long_functions.txt"
-warnings="$(grep -E '^/.*: warning: ' "$out" | sort -u | /usr/bin/python3 -c '
+warnings="$({ grep -E '^/.*: warning: ' "$out" || true; } | sort -u | /usr/bin/python3 -c '
 import re, sys
 root, known = sys.argv[1], sys.argv[2]
 allowed = {l.split("#")[0].strip() for l in open(known)} - {""}
