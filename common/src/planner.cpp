@@ -67,6 +67,102 @@ void keep_evaluation(const JumpProblem& problem, const optim::Vector& x,
   plan->d_res = evaluation.transformed ? plan->profile.waypoints : problem.decode(x);
 }
 
+// Library entries to seed from, in order of preference (the first: the neighbourhood's centre).
+std::vector<std::pair<const LibraryEntry*, double>> library_candidates(
+    const MotionSpec& motion, const std::string& motion_name, const JumpSetup& setup,
+    const Target& target, const PlannerParameters& params) {
+  std::vector<std::pair<const LibraryEntry*, double>> candidates;
+  if (!params.warm_start.library) return candidates;
+  // D_res is in plane coordinates, so an entry serves every plane with the same plane target:
+  // the request's own target, and the same plane target in the base plane and in its mirror
+  // (a side jump to the right, y = −0.3, starts from the entry of the jump to the left,
+  // y = 0.3; a turned jump from the one along the body axis). The nearest of them are used.
+  const PlanarState& pt = setup.target_plane;
+  std::vector<Target> lookups{target};
+  for (bool mirrored : {false, true})
+    if (!mirrored || motion.mirror)
+      lookups.push_back(world_target(motion, base_plane(motion.plane, mirrored), mirrored, pt.x,
+                                     pt.z, pt.theta, target.apex));
+  const std::size_t n = std::max<std::size_t>(1, params.warm_start.seeds);
+  for (const Target& lookup : lookups)
+    for (const auto& c : params.warm_start.library->nearest_entries(
+             motion_name, lookup, params.warm_start.threshold, n)) {
+      auto same = [&](const auto& o) { return o.first == c.first; };
+      const auto it = std::find_if(candidates.begin(), candidates.end(), same);
+      if (it == candidates.end())
+        candidates.push_back(c);
+      else
+        it->second = std::min(it->second, c.second);
+    }
+  std::sort(candidates.begin(), candidates.end(), preferred_seed);
+  if (candidates.size() > n) candidates.resize(n);
+  return candidates;
+}
+
+// The library seeds tried alone, before any population is drawn.
+struct SeedTrial {
+  const LibraryEntry* entry = nullptr;  // the entry reported as the warm start
+  double distance = 0;
+  bool done = false;  // a seed met the stop criterion: result holds it
+  optim::DeResult result;
+  std::vector<double> history;
+  std::size_t evaluations = 0;
+  // The accepted seed's fine evaluation, kept when it passed the screen (seed_kept).
+  Evaluation seed_evaluation;
+  WholeBodyJump seed_jump;
+  bool seed_kept = false;
+  std::vector<optim::Vector> seeds;  // repaired, in the order tried (when none was accepted)
+};
+
+// The entries' blend and D_res* first, each on its own: near its target one is often good enough
+// as it is, and then the population is never drawn.
+void try_library_seeds(const JumpProblem& problem, const PlannerParameters& params,
+                       const std::vector<std::pair<const LibraryEntry*, double>>& candidates,
+                       SeedTrial* out) {
+  out->entry = candidates.front().first;
+  out->distance = candidates.front().second;
+  std::vector<std::pair<const LibraryEntry*, double>> tries = candidates;
+  std::vector<optim::Vector> encoded;
+  encoded.reserve(candidates.size() + 1);
+  for (const auto& [e, d] : candidates)
+    encoded.push_back(problem.encode(JumpWaypoints::from_array(e->d_res)));
+  if (params.warm_start.blend && candidates.size() >= 2) {
+    optim::Vector blended(encoded.front().size(), 0.0);
+    double total = 0;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double w = 1.0 / (candidates[k].second + 1e-3);
+      for (std::size_t j = 0; j < blended.size(); ++j) blended[j] += w * encoded[k][j];
+      total += w;
+    }
+    for (double& v : blended) v /= total;
+    // Reported as the nearest entry's warm start.
+    tries.insert(tries.begin(), candidates.front());
+    encoded.insert(encoded.begin(), std::move(blended));
+  }
+  for (std::size_t k = 0; k < tries.size(); ++k) {
+    const auto& [e, d] = tries[k];
+    optim::Vector seed = std::move(encoded[k]);
+    problem.repair(seed);
+    out->seed_evaluation = Evaluation{};
+    out->seed_evaluation.transformed = false;
+    const double seed_fitness =
+        problem.screened_fitness(seed, &out->seed_evaluation, &out->seed_jump);
+    ++out->evaluations;
+    if (seed_fitness <= params.de.stop_fitness) {
+      out->result.best = seed;
+      out->result.best_fitness = seed_fitness;
+      out->result.stop_reason = optim::DeResult::StopReason::reached_target;
+      if (params.de.record_history) out->history.push_back(seed_fitness);
+      out->done = true;
+      out->seed_kept = out->seed_evaluation.transformed;
+      out->entry = e;
+      out->distance = d;
+      return;
+    }
+    out->seeds.push_back(std::move(seed));
+  }
+}
+
 }  // namespace
 
 Plan plan_from_waypoints(const PlannerContext& ctx, const std::string& motion_name,
@@ -140,97 +236,30 @@ Plan plan_prepared(const PlannerContext& ctx, const std::string& motion_name,
     return params.latin_hypercube ? optim::latin_hypercube(problem.bounds(), n, rng)
                                   : optim::uniform_random(problem.bounds(), n, rng);
   };
-  // Library entries to seed from, in order of preference (the first: the neighbourhood's centre).
-  std::vector<std::pair<const LibraryEntry*, double>> candidates;
-  if (params.warm_start.library) {
-    // D_res is in plane coordinates, so an entry serves every plane with the same plane target:
-    // the request's own target, and the same plane target in the base plane and in its mirror
-    // (a side jump to the right, y = −0.3, starts from the entry of the jump to the left,
-    // y = 0.3; a turned jump from the one along the body axis). The nearest of them are used.
-    const PlanarState& pt = setup.target_plane;
-    std::vector<Target> lookups{target};
-    for (bool mirrored : {false, true})
-      if (!mirrored || motion.mirror)
-        lookups.push_back(world_target(motion, base_plane(motion.plane, mirrored), mirrored, pt.x,
-                                       pt.z, pt.theta, target.apex));
-    const std::size_t n = std::max<std::size_t>(1, params.warm_start.seeds);
-    for (const Target& lookup : lookups)
-      for (const auto& c : params.warm_start.library->nearest_entries(
-               motion_name, lookup, params.warm_start.threshold, n)) {
-        auto same = [&](const auto& o) { return o.first == c.first; };
-        const auto it = std::find_if(candidates.begin(), candidates.end(), same);
-        if (it == candidates.end())
-          candidates.push_back(c);
-        else
-          it->second = std::min(it->second, c.second);
-      }
-    std::sort(candidates.begin(), candidates.end(), preferred_seed);
-    if (candidates.size() > n) candidates.resize(n);
-  }
-  const LibraryEntry* entry = candidates.empty() ? nullptr : candidates.front().first;
-  double entry_distance = candidates.empty() ? 0.0 : candidates.front().second;
-  optim::DeResult result;
-  std::size_t generations = 0, evaluations = 0;
-  std::vector<double> history;
-  bool done = false;
+  const std::vector<std::pair<const LibraryEntry*, double>> candidates =
+      library_candidates(motion, motion_name, setup, target, params);
+  SeedTrial seeding;
+  if (!candidates.empty()) try_library_seeds(problem, params, candidates, &seeding);
+  const LibraryEntry* entry = seeding.entry;
+  const double entry_distance = seeding.distance;
+  optim::DeResult& result = seeding.result;
+  std::size_t generations = 0, evaluations = seeding.evaluations;
+  std::vector<double>& history = seeding.history;
+  bool done = seeding.done;
   optim::Population population, last_population;
-  // A library seed's fine evaluation, kept when the seed alone meets the stop criterion.
-  Evaluation seed_evaluation;
-  WholeBodyJump seed_jump;
-  bool seed_kept = false;
-  if (entry) {
-    // The entries' blend and D_res* first, each on its own: near its target one is often good
-    // enough as it is, and then the population is never drawn. Otherwise the first of them plus
-    // LHS around it, and the others as members; evolve repairs every member into the C-space
-    // (and evaluates the seeds once more, as members).
-    std::vector<optim::Vector> seeds;
-    std::vector<std::pair<const LibraryEntry*, double>> tries = candidates;
-    std::vector<optim::Vector> encoded;
-    encoded.reserve(candidates.size() + 1);
-    for (const auto& [e, d] : candidates)
-      encoded.push_back(problem.encode(JumpWaypoints::from_array(e->d_res)));
-    if (params.warm_start.blend && candidates.size() >= 2) {
-      optim::Vector blended(encoded.front().size(), 0.0);
-      double total = 0;
-      for (std::size_t k = 0; k < candidates.size(); ++k) {
-        const double w = 1.0 / (candidates[k].second + 1e-3);
-        for (std::size_t j = 0; j < blended.size(); ++j) blended[j] += w * encoded[k][j];
-        total += w;
-      }
-      for (double& v : blended) v /= total;
-      // Reported as the nearest entry's warm start.
-      tries.insert(tries.begin(), candidates.front());
-      encoded.insert(encoded.begin(), std::move(blended));
-    }
-    for (std::size_t k = 0; k < tries.size(); ++k) {
-      const auto& [e, d] = tries[k];
-      optim::Vector seed = std::move(encoded[k]);
-      problem.repair(seed);
-      seed_evaluation = Evaluation{};
-      seed_evaluation.transformed = false;
-      const double seed_fitness = problem.screened_fitness(seed, &seed_evaluation, &seed_jump);
-      ++evaluations;
-      if (seed_fitness <= params.de.stop_fitness) {
-        result.best = seed;
-        result.best_fitness = seed_fitness;
-        result.stop_reason = optim::DeResult::StopReason::reached_target;
-        if (params.de.record_history) history.push_back(seed_fitness);
-        done = true;
-        seed_kept = seed_evaluation.transformed;
-        entry = e;
-        entry_distance = d;
-        break;
-      }
-      seeds.push_back(std::move(seed));
-    }
-    if (!done) {
-      population.members = optim::latin_hypercube(
-          neighbourhood(problem.bounds(), seeds.front(), params.warm_start.radius),
-          np - std::min(np - 1, seeds.size()), rng);
-      for (std::size_t k = 0; k < seeds.size() && k + 1 < np; ++k)
-        population.members.push_back(seeds[k]);
-    }
-  } else {
+  const Evaluation& seed_evaluation = seeding.seed_evaluation;
+  WholeBodyJump& seed_jump = seeding.seed_jump;
+  const bool seed_kept = seeding.seed_kept;
+  if (!candidates.empty() && !done) {
+    // The first seed plus LHS around it, and the others as members; evolve repairs every member
+    // into the C-space (and evaluates the seeds once more, as members).
+    const std::vector<optim::Vector>& seeds = seeding.seeds;
+    population.members = optim::latin_hypercube(
+        neighbourhood(problem.bounds(), seeds.front(), params.warm_start.radius),
+        np - std::min(np - 1, seeds.size()), rng);
+    for (std::size_t k = 0; k < seeds.size() && k + 1 < np; ++k)
+      population.members.push_back(seeds[k]);
+  } else if (candidates.empty()) {
     population.members = draw(np);
   }
 
