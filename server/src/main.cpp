@@ -17,6 +17,60 @@
 #include "dlc_server/planner_solver.hpp"
 #include "dlc_server/server_config.hpp"
 
+namespace {
+
+// The robots' keys: a key directory, or one key file (created on first start). Throws naming the
+// file.
+dlc::protocol::KeyRing load_keys(dlc::server::ServerConfig& config) {
+  dlc::protocol::KeyRing keys;
+  if (!config.key_dir.empty()) {
+    keys = dlc::protocol::load_key_ring(config.key_dir);
+    std::fprintf(stderr, "dlc_server: %zu robot keys from %s:", keys.size(),
+                 config.key_dir.c_str());
+    for (std::size_t k = 0; k < keys.size(); ++k)
+      std::fprintf(stderr, " %s (%08x)", keys.at(k).name().c_str(), keys.at(k).id());
+    std::fprintf(stderr, "\n");
+  } else {
+    if (config.key_file.empty()) config.key_file = dlc::protocol::default_key_path();
+    bool created = false;
+    const dlc::protocol::Key key =
+        dlc::protocol::load_or_create_key_file(config.key_file, &created);
+    const std::string name = std::filesystem::path(config.key_file).stem().string();
+    keys.add(dlc::protocol::RobotKey(key, name.empty() ? "robot" : name));
+    std::fprintf(stderr, "dlc_server: %s key file %s (robot %s, key id %08x)\n",
+                 created ? "created new" : "using", config.key_file.c_str(),
+                 keys.at(0).name().c_str(), keys.at(0).id());
+  }
+  return keys;
+}
+
+// The library: the one asked for must load; the shipped one is used when it is there. nullptr:
+// every plan is cold. Throws when it does not load.
+const dlc::PremotionLibrary* load_library(const dlc::server::ServerConfig& config,
+                                          const dlc::PlannerContext& ctx,
+                                          dlc::PremotionLibrary* library) {
+  if (!config.use_library) {
+    std::fprintf(stderr, "dlc_server: --no-library: every plan is cold\n");
+    return nullptr;
+  }
+  const bool asked = !config.library_dir.empty();
+  const std::string dir = asked ? config.library_dir : config.data_dir + "/premotion";
+  if (!asked && !std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
+    std::fprintf(stderr, "dlc_server: no pre-motion library at %s: every plan is cold\n",
+                 dir.c_str());
+    return nullptr;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  *library = dlc::PremotionLibrary::load(dir, ctx.model.hash());
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::fprintf(stderr, "dlc_server: pre-motion library %s: %zu entries, loaded in %.1f ms\n",
+               dlc::PremotionLibrary::index_path(dir).c_str(), library->size(), ms);
+  return library;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"DLC plan server: plans jumps for robots over encrypted UDP (protocol dlc.v2)"};
   dlc::cli::setup(app, "dlc_server");
@@ -109,24 +163,7 @@ int main(int argc, char** argv) {
   }
   dlc::protocol::KeyRing keys;
   try {
-    if (!config.key_dir.empty()) {
-      keys = dlc::protocol::load_key_ring(config.key_dir);
-      std::fprintf(stderr, "dlc_server: %zu robot keys from %s:", keys.size(),
-                   config.key_dir.c_str());
-      for (std::size_t k = 0; k < keys.size(); ++k)
-        std::fprintf(stderr, " %s (%08x)", keys.at(k).name().c_str(), keys.at(k).id());
-      std::fprintf(stderr, "\n");
-    } else {
-      if (config.key_file.empty()) config.key_file = dlc::protocol::default_key_path();
-      bool created = false;
-      const dlc::protocol::Key key =
-          dlc::protocol::load_or_create_key_file(config.key_file, &created);
-      const std::string name = std::filesystem::path(config.key_file).stem().string();
-      keys.add(dlc::protocol::RobotKey(key, name.empty() ? "robot" : name));
-      std::fprintf(stderr, "dlc_server: %s key file %s (robot %s, key id %08x)\n",
-                   created ? "created new" : "using", config.key_file.c_str(),
-                   keys.at(0).name().c_str(), keys.at(0).id());
-    }
+    keys = load_keys(config);
   } catch (const std::exception& e) {
     std::cerr << "dlc_server: " << e.what() << "\n";
     return 1;
@@ -138,33 +175,14 @@ int main(int argc, char** argv) {
     std::cerr << "dlc_server: data directory " << config.data_dir << ": " << e.what() << "\n";
     return 1;
   }
-  // The library: the one asked for must load; the shipped one is used when it is there.
   dlc::PremotionLibrary library;
   const dlc::PremotionLibrary* library_used = nullptr;
-  if (config.use_library) {
-    const bool asked = !config.library_dir.empty();
-    const std::string dir = asked ? config.library_dir : config.data_dir + "/premotion";
-    if (asked || std::filesystem::exists(dlc::PremotionLibrary::index_path(dir))) {
-      try {
-        const auto t0 = std::chrono::steady_clock::now();
-        library = dlc::PremotionLibrary::load(dir, ctx.model.hash());
-        const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        library_used = &library;
-        std::fprintf(stderr, "dlc_server: pre-motion library %s: %zu entries, loaded in %.1f ms\n",
-                     dlc::PremotionLibrary::index_path(dir).c_str(), library.size(), ms);
-      } catch (const std::exception& e) {
-        std::cerr << "dlc_server: cannot use the pre-motion library (" << e.what()
-                  << "); fix or rebuild it (dlc_library check), or start with --no-library\n";
-        return 1;
-      }
-    } else {
-      std::fprintf(stderr, "dlc_server: no pre-motion library at %s: every plan is cold\n",
-                   dir.c_str());
-    }
-  } else {
-    std::fprintf(stderr, "dlc_server: --no-library: every plan is cold\n");
+  try {
+    library_used = load_library(config, ctx, &library);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_server: cannot use the pre-motion library (" << e.what()
+              << "); fix or rebuild it (dlc_library check), or start with --no-library\n";
+    return 1;
   }
   try {
     dlc::server::PlanServer server(
