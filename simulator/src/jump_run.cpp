@@ -151,19 +151,10 @@ FilmstripView filmstrip_view(const Terrain& t) {
   return v;
 }
 
-}  // namespace
-
-std::string default_scene_path() {
-  return cli::default_data_dir() + "/sim/scene_floor.xml";
-}
-
-SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
-  // The robot-side loader checks schema, keys and shapes first, with the clearer messages.
-  auto plan = std::make_shared<robot::JointTrajectory>();
-  if (const std::string err = robot::load_plan_file(plan_path, plan.get()); !err.empty())
-    throw BadPlanFile(err);
-  const PlanInfo info = read_plan_info(plan_path);
-
+// The scene the plan runs in: --scene, else generated from the plan's terrain (or for a robot
+// other than the default's), else the shipped floor. scene_used names it for the result.
+std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& opt,
+                                        const std::string& plan_path, std::string* scene_used_out) {
   const Terrain terrain = info.terrain.value_or(Terrain{});
   std::unique_ptr<MujocoRobot> robot;
   std::string scene_used = opt.scene;
@@ -190,15 +181,16 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     scene_used = default_scene_path();
     robot = std::make_unique<MujocoRobot>(scene_used);
   }
-  MujocoRobot& sim = *robot;
-  sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
+  *scene_used_out = scene_used;
+  return robot;
+}
 
+// The robot controller's parameters for this plan: its stand pose to settle into, and the
+// options' overrides.
+robot::ControllerParameters controller_parameters(const robot::JointTrajectory& plan_ref,
+                                                  const RunOptions& opt) {
+  const robot::JointTrajectory* plan = &plan_ref;
   robot::ControllerParameters params;
-  // The plan says which feet it lands on; a plan file that predates controller.landing_mode lands
-  // on the hind legs when its target stands the trunk up (pitch −π/2, the two-leg jump).
-  const bool hind_leg_landing = plan->landing_mode == robot::LandingMode::unspecified
-                                    ? std::abs(wrap_angle(info.target_pitch) + kPi / 2) < 0.1
-                                    : plan->landing_mode == robot::LandingMode::rear_pair;
   // Landing settles into the robot's stand pose on all four feet (a two-leg jump first lands on
   // the hind legs and then comes down onto the front feet). Older plan files lack the pose: the
   // Mini Cheetah's.
@@ -223,6 +215,73 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
     params.four_feet_feedback.kd_com = params.end_pair_feedback.kd_com = opt.stance_com_kd;
   params.rolling_feet = opt.rolling_feet;
   if (opt.liftoff_lead >= 0) params.liftoff_lead_s = opt.liftoff_lead;
+  return params;
+}
+
+// The verdict one second after touchdown, from ground truth: landed, or why not.
+void judge_landing(const MujocoRobot& sim, const Terrain& terrain, const RunOptions& opt,
+                   bool hind_leg_landing, const robot::JumpController& controller, SimResult* out) {
+  SimResult& r = *out;
+  const Tilt tilt = tilt_of(sim.data());
+  const bool level = std::abs(wrap_angle(tilt.roll)) <= opt.upright_tolerance &&
+                     std::abs(wrap_angle(tilt.pitch)) <= opt.upright_tolerance;
+  const bool on_hind_legs = hind_leg_landing && tilt.nose_up_angle <= opt.upright_tolerance;
+  // Standing on the landing ground: a foot on a top face at ground_land (the desk top when the
+  // robot jumps up, the floor below a platform), the base clear of that ground.
+  r.feet_on_landing_ground = sim.feet_on_surface(terrain.ground_land);
+  const bool standing =
+      r.feet_on_landing_ground > 0 && sim.base().pos[2] > terrain.ground_land + 0.1;
+  const std::string landing_ground = terrain.ground_land > terrain.ground_start ? "the desk top"
+                                     : terrain.ground_land < terrain.ground_start
+                                         ? "the ground below the platform"
+                                         : "the ground";
+  char when[32];
+  std::snprintf(when, sizeof when, "%.3f s", r.obstacle_hit_time);
+  if (r.obstacle_contact) {
+    r.verdict = "the " + r.obstacle_hit_part + " hit obstacle " + r.obstacle_hit + " at " + when;
+  } else if (r.touchdown_time < 0) {
+    r.verdict = "no touchdown detected";
+  } else if (r.body_touched_ground) {
+    r.verdict = "the body hit the ground";
+  } else if (!(level || on_hind_legs)) {
+    r.verdict = "not upright one second after touchdown (roll " + std::to_string(tilt.roll) +
+                ", pitch " + std::to_string(tilt.pitch) + ")";
+  } else if (!standing) {
+    r.verdict = "not standing on " + landing_ground +
+                " (z = " + std::to_string(terrain.ground_land) + ") one second after touchdown";
+  } else if (controller.mode() == robot::ControllerMode::safe_damping) {
+    r.verdict = "controller fault: " + controller.fault();
+  } else {
+    r.landed = true;
+    r.verdict = on_hind_legs ? "landed, standing on the hind legs" : "landed upright";
+  }
+}
+
+}  // namespace
+
+std::string default_scene_path() {
+  return cli::default_data_dir() + "/sim/scene_floor.xml";
+}
+
+SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
+  // The robot-side loader checks schema, keys and shapes first, with the clearer messages.
+  auto plan = std::make_shared<robot::JointTrajectory>();
+  if (const std::string err = robot::load_plan_file(plan_path, plan.get()); !err.empty())
+    throw BadPlanFile(err);
+  const PlanInfo info = read_plan_info(plan_path);
+
+  const Terrain terrain = info.terrain.value_or(Terrain{});
+  std::string scene_used;
+  const std::unique_ptr<MujocoRobot> robot = load_scene(info, opt, plan_path, &scene_used);
+  MujocoRobot& sim = *robot;
+  sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
+
+  // The plan says which feet it lands on; a plan file that predates controller.landing_mode lands
+  // on the hind legs when its target stands the trunk up (pitch −π/2, the two-leg jump).
+  const bool hind_leg_landing = plan->landing_mode == robot::LandingMode::unspecified
+                                    ? std::abs(wrap_angle(info.target_pitch) + kPi / 2) < 0.1
+                                    : plan->landing_mode == robot::LandingMode::rear_pair;
+  const robot::ControllerParameters params = controller_parameters(*plan, opt);
   robot::JumpController controller(params);
   controller.publish(plan);
 
@@ -332,39 +391,7 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   r.final_mode = robot::to_string(controller.mode());
   r.fault = controller.fault();
 
-  const Tilt tilt = tilt_of(sim.data());
-  const bool level = std::abs(wrap_angle(tilt.roll)) <= opt.upright_tolerance &&
-                     std::abs(wrap_angle(tilt.pitch)) <= opt.upright_tolerance;
-  const bool on_hind_legs = hind_leg_landing && tilt.nose_up_angle <= opt.upright_tolerance;
-  // Standing on the landing ground: a foot on a top face at ground_land (the desk top when the
-  // robot jumps up, the floor below a platform), the base clear of that ground.
-  r.feet_on_landing_ground = sim.feet_on_surface(terrain.ground_land);
-  const bool standing =
-      r.feet_on_landing_ground > 0 && sim.base().pos[2] > terrain.ground_land + 0.1;
-  const std::string landing_ground = terrain.ground_land > terrain.ground_start ? "the desk top"
-                                     : terrain.ground_land < terrain.ground_start
-                                         ? "the ground below the platform"
-                                         : "the ground";
-  char when[32];
-  std::snprintf(when, sizeof when, "%.3f s", r.obstacle_hit_time);
-  if (r.obstacle_contact) {
-    r.verdict = "the " + r.obstacle_hit_part + " hit obstacle " + r.obstacle_hit + " at " + when;
-  } else if (r.touchdown_time < 0) {
-    r.verdict = "no touchdown detected";
-  } else if (r.body_touched_ground) {
-    r.verdict = "the body hit the ground";
-  } else if (!(level || on_hind_legs)) {
-    r.verdict = "not upright one second after touchdown (roll " + std::to_string(tilt.roll) +
-                ", pitch " + std::to_string(tilt.pitch) + ")";
-  } else if (!standing) {
-    r.verdict = "not standing on " + landing_ground +
-                " (z = " + std::to_string(terrain.ground_land) + ") one second after touchdown";
-  } else if (controller.mode() == robot::ControllerMode::safe_damping) {
-    r.verdict = "controller fault: " + controller.fault();
-  } else {
-    r.landed = true;
-    r.verdict = on_hind_legs ? "landed, standing on the hind legs" : "landed upright";
-  }
+  judge_landing(sim, terrain, opt, hind_leg_landing, controller, &r);
   if (opt.filmstrip_frames > 0 && !opt.filmstrip_path.empty()) {
     // A picture is a bonus: a machine without a working offscreen GL still gets its verdict.
     try {
