@@ -90,15 +90,10 @@ DifferentialEvolution::DifferentialEvolution(DeParameters parameters) : paramete
   }
 }
 
-DeResult DifferentialEvolution::evolve(const Problem& problem, Population population, Rng& rng,
-                                       ThreadPool* pool) const {
-  const DeParameters& p = parameters_;
-  using Stop = DeResult::StopReason;
+// Throws std::invalid_argument for a problem or population evolve() cannot work with.
+static void check_evolve_inputs(const Bounds& box, std::size_t dim, const Population& population,
+                                std::size_t min_np) {
   const std::size_t np = population.size();
-  const std::size_t dim = problem.dimension();
-  const Bounds box = problem.bounds();
-  const std::size_t min_np = p.strategy == Strategy::rand1bin ? 4 : 3;
-
   if (dim == 0 || box.lower.size() != dim || box.upper.size() != dim) {
     throw std::invalid_argument("DifferentialEvolution: bad problem dimension or bounds");
   }
@@ -114,6 +109,18 @@ DeResult DifferentialEvolution::evolve(const Problem& problem, Population popula
   if (!population.fitness.empty() && population.fitness.size() != np) {
     throw std::invalid_argument("DifferentialEvolution: fitness size differs from members");
   }
+}
+
+DeResult DifferentialEvolution::evolve(const Problem& problem, Population population, Rng& rng,
+                                       ThreadPool* pool) const {
+  const DeParameters& p = parameters_;
+  using Stop = DeResult::StopReason;
+  const std::size_t np = population.size();
+  const std::size_t dim = problem.dimension();
+  const Bounds box = problem.bounds();
+  const std::size_t min_np = p.strategy == Strategy::rand1bin ? 4 : 3;
+
+  check_evolve_inputs(box, dim, population, min_np);
 
   DeResult result;
   std::vector<unsigned char> evaluated;
