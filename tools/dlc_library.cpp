@@ -116,34 +116,6 @@ std::string check_library_out(const std::string& option, const std::string& dir,
   return dlc::cli::prepare_output_dir(option, dir);
 }
 
-// What this build will do, before the first entry is solved.
-void announce_build(const dlc::PlannerContext& ctx, const BuildOptions& o,
-                    const dlc::LibraryBuildOptions& options) {
-  const std::string index = dlc::PremotionLibrary::index_path(o.out);
-  const bool resumable = o.resume && std::filesystem::exists(index);
-  if (o.resume && !resumable)
-    std::cerr << "dlc_library: no library at " << o.out << ", starting fresh\n";
-  const dlc::PremotionLibrary existing =
-      resumable ? dlc::PremotionLibrary::load(o.out, ctx.model.hash()) : dlc::PremotionLibrary{};
-  if (resumable)
-    std::cerr << "dlc_library: resuming " << index << " (" << existing.size() << " entries)\n";
-  const auto grid = dlc::library_grid_targets(
-      ctx.catalogue, dlc::library_motions(ctx.catalogue, o.motions), o.step);
-  std::size_t slice = 0, present = 0;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    if (k % options.shard_count != options.shard_index - 1) continue;
-    ++slice;
-    present += existing.find(grid[k].id) ? 1 : 0;
-  }
-  const std::size_t missing = slice - present;
-  std::cerr << "dlc_library: " << slice << " grid targets in this build (shard "
-            << options.shard_index << "/" << options.shard_count << ", step " << o.step << " m), "
-            << present << " already done, " << missing << " to solve";
-  if (o.max_entries > 0 && missing > o.max_entries)
-    std::cerr << " (" << o.max_entries << " in this run: --max-entries)";
-  std::cerr << "\n";
-}
-
 int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
   if (o.out.empty()) throw UsageError("build needs --out DIR");
   dlc::LibraryBuildOptions options;
@@ -156,7 +128,6 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
   options.max_entries = o.max_entries;
   options.checkpoint_seconds = kCheckpointSeconds;
   options.progress_seconds = kProgressSeconds;
-  announce_build(ctx, o, options);
   auto progress = [](const dlc::LibraryBuildProgress& p) {
     const double rate = p.elapsed_s > 0 ? static_cast<double>(p.solved) / p.elapsed_s : 0;
     const double eta = rate > 0 ? static_cast<double>(p.to_solve - p.solved) / rate : std::nan("");
@@ -165,11 +136,25 @@ int build(const dlc::PlannerContext& ctx, const BuildOptions& o) {
                  p.already_done + p.solved, p.slice, p.infeasible, rate,
                  format_duration(p.elapsed_s).c_str(), format_duration(eta).c_str());
   };
+  const std::string index = dlc::PremotionLibrary::index_path(o.out);
+  // What this build will do, before the first entry is solved.
+  auto announce = [&](const dlc::LibraryBuildPlan& plan) {
+    if (o.resume && !plan.resumed)
+      std::cerr << "dlc_library: no library at " << o.out << ", starting fresh\n";
+    if (plan.resumed)
+      std::cerr << "dlc_library: resuming " << index << " (" << plan.entries_before
+                << " entries)\n";
+    std::cerr << "dlc_library: " << plan.slice << " grid targets in this build (shard "
+              << options.shard_index << "/" << options.shard_count << ", step " << o.step << " m), "
+              << plan.already_done << " already done, " << plan.missing << " to solve";
+    if (plan.to_solve < plan.missing)
+      std::cerr << " (" << plan.to_solve << " in this run: --max-entries)";
+    std::cerr << "\n";
+  };
   dlc::optim::ThreadPool pool(o.threads);
   const dlc::LibraryBuildResult r = dlc::build_library(
-      ctx, options, pool, [] { return g_stop_requested != 0; }, progress);
+      ctx, options, pool, [] { return g_stop_requested != 0; }, progress, announce);
   const dlc::PremotionLibrary& lib = r.library;
-  const std::string index = dlc::PremotionLibrary::index_path(o.out);
   if (r.interrupted || r.limited) {
     std::cerr << "dlc_library: " << (r.interrupted ? "interrupted" : "stopped (--max-entries)")
               << "; " << lib.size() << " finished entries are in " << index

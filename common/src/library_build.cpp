@@ -151,7 +151,8 @@ LibraryEntry solve_library_entry(const PlannerContext& ctx, const LibraryGridTar
 
 LibraryBuildResult build_library(const PlannerContext& ctx, const LibraryBuildOptions& o,
                                  optim::ThreadPool& pool, const std::function<bool()>& stop,
-                                 const std::function<void(const LibraryBuildProgress&)>& progress) {
+                                 const std::function<void(const LibraryBuildProgress&)>& progress,
+                                 const std::function<void(const LibraryBuildPlan&)>& on_plan) {
   if (o.out.empty()) throw LibraryBuildError("a library build needs an output directory");
   if (o.shard_count == 0 || o.shard_index == 0 || o.shard_index > o.shard_count)
     throw LibraryBuildError("the shard must be i/N with 1 <= i <= N");
@@ -179,6 +180,7 @@ LibraryBuildResult build_library(const PlannerContext& ctx, const LibraryBuildOp
   if (r.limited) pending.resize(o.max_entries);
   p.to_solve = pending.size();
   r.threads = pool.size();
+  if (on_plan) on_plan({r.resumed, lib.size(), p.slice, p.already_done, r.missing, p.to_solve});
 
   const auto start = std::chrono::steady_clock::now();
   auto last_save = start, last_progress = start;

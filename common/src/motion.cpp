@@ -7,6 +7,7 @@
 
 #include "dlc/file_io.hpp"
 #include "dlc/robot_model.hpp"
+#include "dlc_types/robot_name.hpp"
 
 namespace dlc {
 namespace {
@@ -212,13 +213,9 @@ MotionCatalogue MotionCatalogue::load(const std::string& path) {
   MotionCatalogue cat;
   if (root["robot"]) {
     cat.robot_ = root["robot"].IsScalar() ? root["robot"].as<std::string>() : "";
-    // A file name under robots/, cspace/ and sim/: no separators, nothing hidden.
-    const bool plain =
-        !cat.robot_.empty() && cat.robot_.front() != '.' &&
-        cat.robot_.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") == std::string::npos;
-    if (!plain)
-      fail(path, "'robot' must be a robot name (lower-case letters, digits, _ and -), got '" +
-                     cat.robot_ + "'");
+    if (!types::is_robot_name(cat.robot_))
+      fail(path, std::string("'robot' must be a robot name (") + types::kRobotNameRule +
+                     "), got '" + cat.robot_ + "'");
   }
   for (const auto& kv : root["motions"]) {
     MotionSpec m;

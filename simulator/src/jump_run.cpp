@@ -14,6 +14,7 @@
 #include "dlc_sim/mujoco_robot.hpp"
 #include "dlc_types/constants.hpp"
 #include "dlc_types/legs.hpp"
+#include "dlc_types/robot_name.hpp"
 
 namespace dlc::sim {
 namespace {
@@ -76,11 +77,9 @@ PlanInfo read_plan_info(const std::string& path) {
     p.target_pitch = t.at("pitch").get<double>();
     if (const auto& r = j.at("robot"); r.contains("name")) {
       p.robot = r.at("name").get<std::string>();
-      // It names a file under sim/: a plain name only.
-      if (p.robot.empty() || p.robot.front() == '.' ||
-          p.robot.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+      if (!types::is_robot_name(p.robot))
         throw BadPlanFile("plan file " + path + ": robot.name '" + p.robot +
-                          "' is not a robot name (lower-case letters, digits, _ and -)");
+                          "' is not a robot name (" + types::kRobotNameRule + ")");
     }
     for (const auto& ph : j.at("phases"))
       if (ph.at("name").get<std::string>() == "flight")
@@ -187,15 +186,14 @@ std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& 
 
 // The robot controller's parameters for this plan: its stand pose to settle into, and the
 // options' overrides.
-robot::ControllerParameters controller_parameters(const robot::JointTrajectory& plan_ref,
+robot::ControllerParameters controller_parameters(const robot::JointTrajectory& plan,
                                                   const RunOptions& opt) {
-  const robot::JointTrajectory* plan = &plan_ref;
   robot::ControllerParameters params;
   // Landing settles into the robot's stand pose on all four feet (a two-leg jump first lands on
   // the hind legs and then comes down onto the front feet). Older plan files lack the pose: the
   // Mini Cheetah's.
   const std::array<double, 3> stand =
-      plan->has_stand_joints ? plan->stand_joints : std::array<double, 3>{0.0, -0.8, 1.6};
+      plan.has_stand_joints ? plan.stand_joints : std::array<double, 3>{0.0, -0.8, 1.6};
   for (int i = 0; i < robot::kJoints; ++i) params.landing_pose[i] = stand[i % 3];
   auto override_gain = [](std::array<double, 3>& gains, double v) {
     if (v >= 0) gains = {v, v, v};

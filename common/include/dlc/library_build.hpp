@@ -73,6 +73,13 @@ struct LibraryBuildProgress {
   double elapsed_s = 0;
 };
 
+// What a build is about to do, reported once before the first entry is solved.
+struct LibraryBuildPlan {
+  bool resumed = false;            // the library in out was loaded
+  std::size_t entries_before = 0;  // its entries
+  std::size_t slice = 0, already_done = 0, missing = 0, to_solve = 0;  // as in the progress
+};
+
 struct LibraryBuildResult {
   LibraryBuildProgress progress;  // the final counts
   bool resumed = false;
@@ -85,11 +92,13 @@ struct LibraryBuildResult {
 
 // Builds (or resumes) the library in options.out with the pool's threads, one entry per task.
 // stop() is polled before each entry: the entries in flight finish and are saved. progress() is
-// called about every progress_seconds and at the end. Throws LibraryBuildError when a resumed
-// library was made with another generator, step or seed.
+// called about every progress_seconds and at the end, on_plan (when given) once before the first
+// entry. Throws LibraryBuildError when a resumed library was made with another generator, step or
+// seed.
 LibraryBuildResult build_library(const PlannerContext& ctx, const LibraryBuildOptions& options,
                                  optim::ThreadPool& pool, const std::function<bool()>& stop,
-                                 const std::function<void(const LibraryBuildProgress&)>& progress);
+                                 const std::function<void(const LibraryBuildProgress&)>& progress,
+                                 const std::function<void(const LibraryBuildPlan&)>& on_plan = {});
 
 // The merge of libraries of one robot model, generator and step: every entry of every input;
 // for an id in several, the feasible one, then the lower fitness. Throws LibraryError naming
