@@ -71,6 +71,7 @@ if(NOT DLC_ROBOT_ONLY)
   endif()
 endif()
 add_subdirectory(robot_client/client)  # dlc::client; after simulator: --execute sim links it
+add_subdirectory(robot_client/onboard)  # dlc::onboard, dlc_onboard: the robot computer's program
 if(NOT DLC_ROBOT_ONLY)
   add_subdirectory(tools)
 endif()

@@ -7,10 +7,11 @@ include(CMakePackageConfigHelpers)
 set(DLC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dlc)
 
 set(DLC_PACKAGE_LIBRARIES dlc_types dlc_cli dlc_proto dlc_trajectory_codec dlc_protocol dlc_robot
-                          dlc_client_core)
+                          dlc_client_core dlc_onboard_core)
 set(DLC_PACKAGE_HEADER_DIRS common/types/include common/cli/include protocol/include proto/include
-                            robot_client/include robot_client/client/include)
-set(DLC_PACKAGE_PROGRAMS dlc_client dlc_replay)
+                            robot_client/include robot_client/client/include
+                            robot_client/onboard/include)
+set(DLC_PACKAGE_PROGRAMS dlc_client dlc_replay dlc_onboard)
 if(NOT DLC_ROBOT_ONLY)
   list(APPEND DLC_PACKAGE_LIBRARIES dlc_common dlc_server_core)
   list(APPEND DLC_PACKAGE_HEADER_DIRS common/include server/include)

@@ -93,6 +93,8 @@ std::size_t payload_size_of(MessageType t) {
       return kSensorsPayloadSize;
     case MessageType::command:
       return kCommandPayloadSize;
+    case MessageType::truth:
+      return kTruthPayloadSize;
   }
   return 0;
 }
@@ -163,6 +165,17 @@ std::size_t encode_command(const CommandMessage& m, Buffer* buf) {
   return w.size();
 }
 
+std::size_t encode_truth(const TruthMessage& m, Buffer* buf) {
+  Writer w(buf->data());
+  header(w, MessageType::truth, m.seq, kTruthPayloadSize);
+  w.u64(m.tick);
+  w.f64(m.time);
+  w.f64s(m.pos);
+  w.f64s(m.vel);
+  w.f64s(m.rpy);
+  return w.size();
+}
+
 DecodeError decode(const std::uint8_t* data, std::size_t size, Message* out) {
   if (!data || size < kHeaderSize) return DecodeError::too_short;
   Reader r(data);
@@ -171,7 +184,7 @@ DecodeError decode(const std::uint8_t* data, std::size_t size, Message* out) {
   if (r.u8() != kVersion) return DecodeError::bad_version;
   const std::uint8_t type = r.u8();
   if (r.u16() != kHeaderSize) return DecodeError::bad_header_size;
-  if (type < 1 || type > 3) return DecodeError::unknown_type;
+  if (type < 1 || type > 4) return DecodeError::unknown_type;
   const auto t = static_cast<MessageType>(type);
   const std::uint32_t seq = r.u32();
   const std::uint16_t payload = r.u16();
@@ -204,6 +217,20 @@ DecodeError decode(const std::uint8_t* data, std::size_t size, Message* out) {
     out->type = t;
     out->seq = seq;
     out->sensors = m;
+    return DecodeError::ok;
+  }
+  if (t == MessageType::truth) {
+    TruthMessage m;
+    m.seq = seq;
+    m.tick = r.u64();
+    m.time = r.f64();
+    r.f64s(&m.pos);
+    r.f64s(&m.vel);
+    r.f64s(&m.rpy);
+    if (!r.all_finite()) return DecodeError::not_finite;
+    out->type = t;
+    out->seq = seq;
+    out->truth = m;
     return DecodeError::ok;
   }
   CommandMessage m;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "rotation_math.hpp"
+#include "dlc_robot/rotation_math.hpp"
 
 namespace dlc::robot {
 

@@ -104,6 +104,11 @@ ReadStatus SimRobotIO::read(SensorData* out, double timeout_s) {
         ++stats_.malformed;
         continue;
       }
+      if (m.type == lowlevel::MessageType::truth) {
+        truth_ = m.truth;  // precedes the sensors datagram of its tick
+        have_truth_ = true;
+        continue;
+      }
       if (m.type != lowlevel::MessageType::sensors) {
         ++stats_.unexpected;
         continue;
@@ -164,6 +169,12 @@ bool SimRobotIO::write(const MotorCommand& command) {
     ++stats_.send_errors;
     return false;
   }
+}
+
+bool SimRobotIO::ground_truth(lowlevel::TruthMessage* out) const {
+  if (!have_truth_ || !have_sample_ || truth_.tick != last_.tick) return false;
+  *out = truth_;
+  return true;
 }
 
 RobotIOStats SimRobotIO::stats() const {

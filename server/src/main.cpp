@@ -13,6 +13,7 @@
 #include "dlc_protocol/key_dir.hpp"
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_protocol/realtime.hpp"
+#include "dlc_server/plan_encoding.hpp"
 #include "dlc_server/plan_server.hpp"
 #include "dlc_server/planner_solver.hpp"
 #include "dlc_server/server_config.hpp"
@@ -188,6 +189,9 @@ int main(int argc, char** argv) {
     dlc::server::PlanServer server(
         config, keys, dlc::server::make_planner_solver(ctx, config.planner_threads, library_used),
         dlc::server::make_request_preparer(ctx));
+    dlc::v1::RobotLimits robot;
+    dlc::server::encode_robot(ctx.model, &robot);
+    server.set_robot(robot);
     std::fprintf(stderr,
                  "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
                  "%zu, deadline default %u ms, max %u ms)\n",

@@ -67,6 +67,8 @@ void encode_terrain(const dlc::JumpSetup& setup, dlc::v1::Terrain* out) {
   }
 }
 
+}  // namespace
+
 void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   add_doubles(model.torque_limit, out->mutable_torque_limits());
   out->set_velocity_limit(model.joint_speed_limit);
@@ -101,6 +103,8 @@ void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out) {
   out->set_foot_radius(model.foot_radius);
   add_doubles(model.stand_joints, out->mutable_stand_joints());
 }
+
+namespace {
 
 void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
   out->set_t(in.t);

@@ -487,6 +487,7 @@ dlc::v1::StatusResponse PlanServer::status() const {
   s.set_queue_capacity(static_cast<std::uint32_t>(pool_.capacity()));
   s.set_solver_threads(static_cast<std::uint32_t>(config_.solver_threads));
   s.set_cache_entries(static_cast<std::uint32_t>(cache_.size()));
+  if (robot_) *s.mutable_robot() = *robot_;
   return s;
 }
 

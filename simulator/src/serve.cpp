@@ -139,7 +139,7 @@ ServedRobot::ServedRobot(const ServeOptions& options)
   sim_->data()->time = 0;
   latency_ticks_ =
       static_cast<std::size_t>(std::ceil(opt_.sensor_latency / robot::kControlPeriod - 1e-9));
-  history_.assign(latency_ticks_ + 1, measure());
+  history_.assign(latency_ticks_ + 1, measure_now());
 }
 
 robot::SensorData ServedRobot::measure() {
@@ -180,14 +180,25 @@ void ServedRobot::advance() {
     truth_.update(sim_->time(), sim_->base(), sim_->contacts());
   }
   ++ticks_;
-  history_[ticks_ % history_.size()] = measure();
+  history_[ticks_ % history_.size()] = measure_now();
 }
 
 robot::SensorData ServedRobot::sample() const {
   // The ring holds the last latency_ticks + 1 samples; the oldest of them is the one due now
   // (before that many ticks have passed, the resting start).
   const std::size_t n = history_.size();
-  return history_[(ticks_ + 1) % n];
+  return history_[(ticks_ + 1) % n].data;
+}
+
+BaseState ServedRobot::sample_truth() const {
+  return history_[(ticks_ + 1) % history_.size()].truth;
+}
+
+ServedRobot::Measured ServedRobot::measure_now() {
+  Measured m;
+  m.data = measure();  // runs mj_forward: the base below is of the same instant
+  m.truth = sim_->base();
+  return m;
 }
 
 nlohmann::ordered_json ServedRobot::truth_json() const {
@@ -242,13 +253,27 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
 
   auto send_sample = [&](const sockaddr_in& to) {
     ll::SensorsMessage m;
-    m.seq = ++tx_seq;
     m.ack = last_command_seq;
     m.flags =
         (robot.motors_damping() ? ll::kFlagDamping : 0u) | (opt.lockstep ? ll::kFlagLockstep : 0u);
     m.tick = robot.ticks();
     m.data = robot.sample();
     ll::Buffer buf;
+    // The ground truth of the sample's instant goes first, so that it is there when the
+    // sample is read.
+    ll::TruthMessage truth;
+    truth.seq = ++tx_seq;
+    truth.tick = m.tick;
+    truth.time = m.data.time;
+    const BaseState b = robot.sample_truth();
+    truth.pos = b.pos;
+    truth.vel = b.vel;
+    truth.rpy = b.rpy;
+    const std::size_t tn = ll::encode_truth(truth, &buf);
+    if (::sendto(fd, buf.data(), tn, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) !=
+        static_cast<ssize_t>(tn))
+      ++send_errors;
+    m.seq = ++tx_seq;
     const std::size_t n = ll::encode_sensors(m, &buf);
     if (::sendto(fd, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
         static_cast<ssize_t>(n)) {

@@ -109,6 +109,45 @@ const char* status_name(dlc::v1::Status s) {
   }
 }
 
+std::string read_robot(const dlc::v1::RobotLimits& lim, dlc::robot::RobotDescription* out) {
+  for (const auto& e :
+       {check(lim.torque_limits(), 3, "robot.torque_limits"),
+        check(lim.joint_min(), 3, "robot.joint_min"), check(lim.joint_max(), 3, "robot.joint_max")})
+    if (!e.empty()) return e;
+  dlc::robot::RobotDescription d;
+  d.velocity_limit = lim.velocity_limit();
+  for (int j = 0; j < kJoints; ++j) {
+    d.torque_limit[j] = lim.torque_limits(j % 3);
+    d.joint_min[j] = lim.joint_min(j % 3);
+    d.joint_max[j] = lim.joint_max(j % 3);
+  }
+  if (lim.has_legs()) {
+    // What the controller's stance feedback needs; a server without it sends no legs.
+    const auto& legs = lim.legs();
+    if (std::string e = check(legs.hip_offset(), 3, "robot.legs.hip_offset"); !e.empty()) return e;
+    d.geometry.hip_offset = {legs.hip_offset(0), legs.hip_offset(1), legs.hip_offset(2)};
+    d.geometry.abad_link = legs.abad_link();
+    d.geometry.knee_offset_y = legs.knee_offset_y();
+    d.geometry.thigh = legs.thigh();
+    d.geometry.shank = legs.shank();
+    d.geometry.foot_radius = lim.foot_radius();
+    if (!d.geometry.valid()) return "robot.legs: the leg lengths must be positive numbers";
+    d.mass = lim.mass();
+    if (!(std::isfinite(d.mass) && d.mass > 0)) return "robot.mass must be positive with legs";
+  }
+  if (lim.stand_joints_size() != 0) {
+    if (std::string e = check(lim.stand_joints(), 3, "robot.stand_joints"); !e.empty()) return e;
+    for (int k = 0; k < 3; ++k) {
+      d.stand_joints[k] = lim.stand_joints(k);
+      if (!(d.stand_joints[k] >= d.joint_min[k] && d.stand_joints[k] <= d.joint_max[k]))
+        return "robot.stand_joints: joint " + std::to_string(k) + " is outside the joint range";
+    }
+    d.has_stand_joints = true;
+  }
+  if (out) *out = d;
+  return "";
+}
+
 std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTrajectory* out) {
   if (r.schema_version() != 1)
     return "response schema version " + std::to_string(r.schema_version()) +
@@ -124,35 +163,20 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   }
   if (!r.has_trajectory() || r.trajectory().samples_size() == 0)
     return "the response has no trajectory";
-  const auto& lim = r.robot();
-  for (const auto& e :
-       {check(lim.torque_limits(), 3, "robot.torque_limits"),
-        check(lim.joint_min(), 3, "robot.joint_min"), check(lim.joint_max(), 3, "robot.joint_max")})
-    if (!e.empty()) return e;
+  dlc::robot::RobotDescription robot;
+  if (std::string e = read_robot(r.robot(), &robot); !e.empty()) return e;
   dlc::robot::JointTrajectory tr;
   tr.motion = r.motion();
   tr.dt = r.trajectory().dt();
   tr.feasible = r.summary().feasible();
-  tr.velocity_limit = lim.velocity_limit();
-  for (int j = 0; j < kJoints; ++j) {
-    tr.torque_limit[j] = lim.torque_limits(j % 3);
-    tr.joint_min[j] = lim.joint_min(j % 3);
-    tr.joint_max[j] = lim.joint_max(j % 3);
-  }
-  if (lim.has_legs()) {
-    // What the controller's stance feedback needs; a server without it sends no legs.
-    const auto& legs = lim.legs();
-    if (std::string e = check(legs.hip_offset(), 3, "robot.legs.hip_offset"); !e.empty()) return e;
-    tr.geometry.hip_offset = {legs.hip_offset(0), legs.hip_offset(1), legs.hip_offset(2)};
-    tr.geometry.abad_link = legs.abad_link();
-    tr.geometry.knee_offset_y = legs.knee_offset_y();
-    tr.geometry.thigh = legs.thigh();
-    tr.geometry.shank = legs.shank();
-    tr.geometry.foot_radius = lim.foot_radius();
-    if (!tr.geometry.valid()) return "robot.legs: the leg lengths must be positive numbers";
-    tr.mass = lim.mass();
-    if (!(std::isfinite(tr.mass) && tr.mass > 0)) return "robot.mass must be positive with legs";
-  }
+  tr.velocity_limit = robot.velocity_limit;
+  tr.torque_limit = robot.torque_limit;
+  tr.joint_min = robot.joint_min;
+  tr.joint_max = robot.joint_max;
+  tr.geometry = robot.geometry;
+  tr.mass = robot.mass;
+  tr.stand_joints = robot.stand_joints;
+  tr.has_stand_joints = robot.has_stand_joints;
   tr.liftoff_lead_s = r.controller().liftoff_lead_s();
   if (!(tr.liftoff_lead_s >= 0 && tr.liftoff_lead_s <= dlc::robot::kMaxLiftoffLead))
     return "controller.liftoff_lead_s must be in [0, " +
@@ -166,15 +190,6 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
       break;
     default:  // an older server, or a mode this client does not know
       tr.landing_mode = dlc::robot::LandingMode::unspecified;
-  }
-  if (lim.stand_joints_size() != 0) {
-    if (std::string e = check(lim.stand_joints(), 3, "robot.stand_joints"); !e.empty()) return e;
-    for (int k = 0; k < 3; ++k) {
-      tr.stand_joints[k] = lim.stand_joints(k);
-      if (!(tr.stand_joints[k] >= tr.joint_min[k] && tr.stand_joints[k] <= tr.joint_max[k]))
-        return "robot.stand_joints: joint " + std::to_string(k) + " is outside the joint range";
-    }
-    tr.has_stand_joints = true;
   }
   tr.has_body_state = true;  // every sample carries com_* and foot_pos (check_sample)
   const auto& samples = r.trajectory().samples();

@@ -30,12 +30,17 @@ enum class MessageType : std::uint8_t {
   hello = 1,    // client → robot: "send the sensors to me" (empty payload)
   sensors = 2,  // robot → client: one sensor sample
   command = 3,  // client → robot: one motor command
+  // robot → client, simulator only: the ground truth of the instant of the sensors datagram it
+  // follows (same tick), for comparing an estimator with it. A real robot has none; a controller
+  // must never read it.
+  truth = 4,
 };
 
 // Payload sizes: u32 fields, then f64 fields (see the .md for the order).
 constexpr std::size_t kHelloPayloadSize = 0;
 constexpr std::size_t kSensorsPayloadSize = 4 + 4 + 8 + 8 * (1 + 12 * 3 + 4 + 3 + 3 + 3);  // 416
 constexpr std::size_t kCommandPayloadSize = 4 + 4 + 8 * 5 * 12;                            // 488
+constexpr std::size_t kTruthPayloadSize = 8 + 8 * (1 + 3 + 3 + 3);                         // 88
 constexpr std::size_t kMaxDatagramSize = kHeaderSize + kCommandPayloadSize;
 
 // Sensor flags (SensorsMessage::flags).
@@ -55,6 +60,14 @@ struct CommandMessage {
   std::uint32_t ack = 0;    // seq of the sensor sample this command answers (0: none)
   std::uint32_t flags = 0;  // 0 (reserved)
   MotorCommand command;
+};
+
+// The simulator's ground truth of one sample's instant: the trunk origin (world frame).
+struct TruthMessage {
+  std::uint32_t seq = 0;
+  std::uint64_t tick = 0;  // the tick of the sensors datagram it belongs to
+  double time = 0;         // s, as that sample's
+  std::array<double, 3> pos{}, vel{}, rpy{};
 };
 
 enum class DecodeError {
@@ -77,6 +90,7 @@ struct Message {
   std::uint32_t seq = 0;
   SensorsMessage sensors;  // when type == sensors
   CommandMessage command;  // when type == command
+  TruthMessage truth;      // when type == truth
 };
 
 using Buffer = std::array<std::uint8_t, kMaxDatagramSize>;
@@ -85,6 +99,7 @@ using Buffer = std::array<std::uint8_t, kMaxDatagramSize>;
 std::size_t encode_hello(std::uint32_t seq, Buffer* buf);
 std::size_t encode_sensors(const SensorsMessage& m, Buffer* buf);
 std::size_t encode_command(const CommandMessage& m, Buffer* buf);
+std::size_t encode_truth(const TruthMessage& m, Buffer* buf);
 
 // Never throws, reads at most size bytes. On ok, *out holds the message (its other member is left
 // as it was).

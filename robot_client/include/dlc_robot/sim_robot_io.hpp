@@ -42,6 +42,10 @@ class SimRobotIO : public RobotIO {
   bool motors_damping() const { return last_.flags & lowlevel::kFlagDamping; }
   bool lockstep() const { return last_.flags & lowlevel::kFlagLockstep; }
   const lowlevel::Counters& counters() const { return counters_; }
+  // The simulator's ground truth of the newest sample's instant (false when it sent none for
+  // that tick). For judging an estimator only: a controller must not read it (a real robot has
+  // no such thing).
+  bool ground_truth(lowlevel::TruthMessage* out) const;
 
   static constexpr double kHelloRepeat = 0.05;  // s
 
@@ -51,6 +55,8 @@ class SimRobotIO : public RobotIO {
   std::uint32_t tx_seq_ = 0;
   bool have_sample_ = false;
   lowlevel::SensorsMessage last_;
+  lowlevel::TruthMessage truth_;
+  bool have_truth_ = false;
   lowlevel::Counters counters_;
   RobotIOStats stats_;
 };

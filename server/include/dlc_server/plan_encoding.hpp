@@ -15,4 +15,8 @@ void encode_plan(const dlc::RobotModel& model, const dlc::Plan& plan, double dt,
                  dlc::v1::PlanResponse* out,
                  dlc::v1::TrajectoryEncoding encoding = dlc::v1::TRAJECTORY_ENCODING_SAMPLES);
 
+// The robot block of a response (limits, leg geometry, links, stand pose): every plan's, and the
+// status answer's.
+void encode_robot(const dlc::RobotModel& model, dlc::v1::RobotLimits* out);
+
 }  // namespace dlc::server

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -73,6 +74,9 @@ class PlanServer {
   // Stops serving, drops queued requests, waits for running solves; idempotent.
   void stop();
   dlc::v1::StatusResponse status() const;
+  // The robot description every status answer carries (StatusResponse.robot); none by default.
+  // Call before run() / start().
+  void set_robot(const dlc::v1::RobotLimits& robot) { robot_ = robot; }
   const Metrics& metrics() const { return metrics_; }
 
  private:
@@ -119,6 +123,7 @@ class PlanServer {
   std::unique_ptr<boost::asio::signal_set> signals_;
   dlc::protocol::KeyRing keys_;
   std::vector<Robot> robots_;  // by key index
+  std::optional<dlc::v1::RobotLimits> robot_;
   dlc::protocol::Opener opener_;
   dlc::protocol::Reassembler reassembler_;
   dlc::protocol::DropCounters reassembly_drops_;  // of the last add(), then counted and reset

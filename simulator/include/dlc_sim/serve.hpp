@@ -59,6 +59,8 @@ class ServedRobot {
   void command(const robot::MotorCommand& c);  // from now on (until the watchdog)
   // The sample the client gets now: the newest measured at least sensor_latency ago.
   robot::SensorData sample() const;
+  // The ground truth of that sample's instant (the truth datagram sent with it).
+  BaseState sample_truth() const;
   bool motors_damping() const { return !motor_.active(sim_->time()); }
 
   double time() const { return sim_->time(); }
@@ -81,7 +83,12 @@ class ServedRobot {
   bool was_active_ = false;
   struct Rng;
   std::shared_ptr<Rng> rng_;
-  std::vector<robot::SensorData> history_;  // ring of the last samples (latency)
+  struct Measured {
+    robot::SensorData data;
+    BaseState truth;
+  };
+  Measured measure_now();
+  std::vector<Measured> history_;  // ring of the last samples (latency)
   std::size_t latency_ticks_ = 0;
 };
 

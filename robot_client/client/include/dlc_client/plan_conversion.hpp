@@ -4,6 +4,7 @@
 #include <string>
 
 #include "dlc.pb.h"
+#include "dlc_robot/robot_description.hpp"
 #include "dlc_robot/trajectory.hpp"
 
 namespace dlc::client {
@@ -13,6 +14,9 @@ namespace dlc::client {
 // finite, and JointTrajectory::validate() passes (time grid, torque, speed and joint limits).
 // out receives the trajectory when it is not null. A compact trajectory (not yet expanded by
 // PlanClient) is decoded first; one that does not decode is refused with the reason.
+// Empty when the robot block is usable (limits of the right length, legs and stand pose, when
+// present, consistent); out (when not null) receives it.
+std::string read_robot(const dlc::v1::RobotLimits& robot, dlc::robot::RobotDescription* out);
 std::string verify_response(const dlc::v1::PlanResponse& response,
                             dlc::robot::JointTrajectory* out);
 // The dlc.plan/2 document of a verified response (docs/plan-format.md), as dlc_plan writes it

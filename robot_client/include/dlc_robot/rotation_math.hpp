@@ -1,6 +1,7 @@
 #pragma once
-// 3-vectors and 3×3 rotations on plain arrays for the robot library (which has no Eigen).
+// 3-vectors and 3×3 rotations on plain arrays for the robot side (which has no Eigen).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "dlc_robot/leg_geometry.hpp"
@@ -15,6 +16,14 @@ inline Mat3 from_rpy(const Vec3& rpy) {
   return {{{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
            {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
            {-sp, cp * sr, cp * cr}}};
+}
+
+// R of a unit quaternion (w, x, y, z), body → world (the IMU's SensorData::quat).
+inline Mat3 from_quaternion(const std::array<double, 4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {{{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+           {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+           {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}}};
 }
 
 inline Vec3 times(const Mat3& a, const Vec3& v) {
