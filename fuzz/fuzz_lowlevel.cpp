@@ -36,11 +36,16 @@ E model(const std::uint8_t* d, std::size_t n) {
   if (d[4] != 1) return E::bad_version;
   if (le(d + 6, 2) != 16) return E::bad_header_size;
   const int type = d[5];
-  if (type < 1 || type > 3) return E::unknown_type;
-  const std::size_t payload = type == 1 ? 0 : type == 2 ? 416 : 488;
+  if (type < 1 || type > 4) return E::unknown_type;
+  const std::size_t payload = type == 1 ? 0 : type == 2 ? 416 : type == 3 ? 488 : 88;
   if (le(d + 12, 2) != payload || n != 16 + payload) return E::bad_payload_size;
   if (le(d + 14, 2) != 0) return E::bad_reserved;
   if (type == 1) return E::ok;
+  if (type == 4) {  // truth: tick, then reals
+    for (std::size_t at = 24; at < n; at += 8)
+      if (!std::isfinite(f64_at(d + at))) return E::not_finite;
+    return E::ok;
+  }
   const std::uint64_t flags = le(d + 20, 4);
   if (type == 2 ? (flags & ~std::uint64_t{3}) != 0 : flags != 0) return E::bad_reserved;
   const std::size_t first_real = type == 2 ? 32 : 24;
@@ -83,6 +88,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       DLC_FUZZ_CHECK(dlc::robot::check_command(m.command.command).empty(),
                      "an accepted command is one RobotIO::write() would send");
       n = ll::encode_command(m.command, &buf);
+      break;
+    case ll::MessageType::truth:
+      DLC_FUZZ_CHECK(m.truth.seq == m.seq, "truth carries the header's sequence number");
+      n = ll::encode_truth(m.truth, &buf);
       break;
   }
   DLC_FUZZ_CHECK(n == size && std::memcmp(buf.data(), data, size) == 0,

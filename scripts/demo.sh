@@ -3,7 +3,8 @@
 # loopback (an ephemeral port, a fresh key file it creates in the output directory, so nothing in
 # the home directory is touched), waits until it answers a status request, asks it for the demo set
 # (dlc_demo --server: every motion at its default target on its default terrain), simulates each
-# plan, stops the server (SIGTERM) and draws the pictures.
+# plan, runs a short dlc_onboard session (scripts/onboard_session.sh), stops the server (SIGTERM)
+# and draws the pictures.
 # Extra dlc_server flags: DLC_DEMO_SERVER_FLAGS (e.g. "--no-library"); extra dlc_demo flags: "$@".
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -30,6 +31,14 @@ echo "demo: dlc_server on 127.0.0.1:$port (pid $server_pid, log $log)"
 
 status=0
 "$bin/dlc_demo" --server "127.0.0.1:$port" --key-file "$key" --out "$out" "$@" || status=$?
+
+# Then the robot computer's program for a short session: the simulated robot starts lying on the
+# floor, stands up and does three jumps planned by the same server (docs/onboard.md).
+if [ "$status" = 0 ] && [ -x "$bin/dlc_sim" ]; then
+  echo "demo: a dlc_onboard session (three jumps, lock-step simulation)"
+  scripts/onboard_session.sh --lockstep --script library_data/sessions/three_jumps.json \
+    --server "127.0.0.1:$port" --key-file "$key" --out "$out/onboard" || status=$?
+fi
 
 peak_rss="$(awk '/^VmHWM:/ {printf "%.1f MB", $2 / 1024}' "/proc/$server_pid/status" 2>/dev/null || true)"
 server_rc=0

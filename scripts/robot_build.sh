@@ -2,7 +2,8 @@
 # The robot computer's build (./dlc robot): installs only the packages it needs
 # (scripts/install_deps.sh --robot), configures with DLC_ROBOT_ONLY=ON — Eigen, yaml-cpp, MuJoCo,
 # OpenGL and PNG are not looked for, and the configure step fails if anything asks for them —
-# builds dlc_client and dlc_replay, and reports their size, shared libraries and memory use.
+# builds dlc_client, dlc_replay and dlc_onboard, and reports their size, shared libraries and
+# memory use.
 #   scripts/robot_build.sh [--build-dir DIR] [--no-deps] [--server HOST:PORT --key-file KEY]
 # With --server, the memory use is measured on one real request (front_jump, --execute dry-run);
 # without, on `dlc_client --version`.
@@ -18,7 +19,7 @@ while [ $# -gt 0 ]; do
     --no-deps) deps=0; shift ;;
     --server) server="${2:?--server needs HOST:PORT}"; shift 2 ;;
     --key-file) key="${2:?--key-file needs a file}"; shift 2 ;;
-    -h | --help) sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,9p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "robot_build.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -31,10 +32,10 @@ cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DDLC_ROBOT_ONLY=ON 
   -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON \
   -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenGL=ON \
   -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON >/dev/null
-cmake --build "$build_dir" -j "$(nproc 2>/dev/null || echo 2)" --target dlc_client dlc_replay
+cmake --build "$build_dir" -j "$(nproc 2>/dev/null || echo 2)" --target dlc_client dlc_replay dlc_onboard
 bin="$build_dir/bin"
 echo "robot build in $build_dir/bin:"
-for program in dlc_client dlc_replay; do
+for program in dlc_client dlc_replay dlc_onboard; do
   size="$(stat -c %s "$bin/$program")"
   libs="$(ldd "$bin/$program" | awk '$1 !~ /^\/|linux-vdso/ {sub(/\.so.*/, "", $1); printf "%s ", $1}')"
   awk -v p="$program" -v s="$size" -v l="$libs" \

@@ -23,9 +23,9 @@ fail() {
   --server "127.0.0.1:$LOOPBACK_PORT" --key-file "$run_dir/psk.key"
 robot_bin="$work/build/bin"
 programs="$(cd "$robot_bin" && ls)"
-[ "$programs" = "$(printf 'dlc_client\ndlc_replay')" ] ||
-  fail "the robot build's bin holds more than dlc_client and dlc_replay: $programs"
-for program in dlc_client dlc_replay; do
+[ "$programs" = "$(printf 'dlc_client\ndlc_onboard\ndlc_replay')" ] ||
+  fail "the robot build's bin holds other than dlc_client, dlc_onboard and dlc_replay: $programs"
+for program in dlc_client dlc_replay dlc_onboard; do
   if ldd "$robot_bin/$program" | grep -Ei 'mujoco|yaml|libGL|libEGL|libpng'; then
     fail "$program links a library the robot computer does not need"
   fi

@@ -19,6 +19,10 @@ target_compile_definitions(dlc_tests PRIVATE DLC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT
                                             DLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # RobotIO, the low-level protocol and dlc_sim serve.
 target_sources(dlc_tests PRIVATE lowlevel_protocol_test.cpp robot_io_test.cpp sim_serve_test.cpp)
+# The robot computer's program (dlc_onboard): its parts, and whole sessions.
+target_sources(dlc_tests PRIVATE onboard_test.cpp)
+target_link_libraries(dlc_tests PRIVATE dlc_onboard_core)
+add_dependencies(dlc_tests dlc_onboard)
 # The loopback and command-line tests run the programs.
 add_dependencies(dlc_tests dlc_client dlc_replay dlc_server dlc_fault_proxy_program dlc_keys
                  dlc_wire_example dlc_plan dlc_bench dlc_library dlc_demo dlc_cspace dlc_model

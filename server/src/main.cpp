@@ -70,6 +70,23 @@ const dlc::PremotionLibrary* load_library(const dlc::server::ServerConfig& confi
   return library;
 }
 
+// The address and threads served, and the socket buffers the kernel granted.
+void announce(const dlc::server::PlanServer& server, const dlc::server::ServerConfig& config) {
+  std::fprintf(stderr,
+               "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
+               "%zu, deadline default %u ms, max %u ms)\n",
+               config.bind.c_str(), server.port(), config.solver_threads, config.planner_threads,
+               config.queue, config.default_deadline_ms, config.max_deadline_ms);
+  const auto buffers = server.socket_buffers();
+  std::fprintf(stderr,
+               "dlc_server: socket buffers %zu kB receive, %zu kB send (asked %d kB each)%s\n",
+               buffers.receive / 1024, buffers.send / 1024, dlc::server::kSocketBufferBytes / 1024,
+               buffers.send < std::size_t{dlc::server::kSocketBufferBytes}
+                   ? "; the kernel capped them: raise net.core.wmem_max and net.core.rmem_max "
+                     "so that bursts of chunks are not dropped"
+                   : "");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,19 +209,7 @@ int main(int argc, char** argv) {
     dlc::v1::RobotLimits robot;
     dlc::server::encode_robot(ctx.model, &robot);
     server.set_robot(robot);
-    std::fprintf(stderr,
-                 "dlc_server: listening on %s:%u (%zu solver threads x %zu planner threads, queue "
-                 "%zu, deadline default %u ms, max %u ms)\n",
-                 config.bind.c_str(), server.port(), config.solver_threads, config.planner_threads,
-                 config.queue, config.default_deadline_ms, config.max_deadline_ms);
-    const auto buffers = server.socket_buffers();
-    std::fprintf(
-        stderr, "dlc_server: socket buffers %zu kB receive, %zu kB send (asked %d kB each)%s\n",
-        buffers.receive / 1024, buffers.send / 1024, dlc::server::kSocketBufferBytes / 1024,
-        buffers.send < std::size_t{dlc::server::kSocketBufferBytes}
-            ? "; the kernel capped them: raise net.core.wmem_max and net.core.rmem_max "
-              "so that bursts of chunks are not dropped"
-            : "");
+    announce(server, config);
     // The I/O thread is this one; the solver threads, started by the constructor, keep normal
     // scheduling.
     if (config.io_priority > 0) {

@@ -48,7 +48,7 @@ CLI::App* add_serve(CLI::App& app, ServeArgs* a) {
       ->transform(dlc::cli::real_in(0, 86400));
   serve
       ->add_option("--sensor-latency-ms", a->latency_ms,
-                   "deliver the sensors this late (ms, rounded up to whole 2 ms periods)")
+                   "deliver the sensors this late (ms, rounded up to whole 1 ms physics steps)")
       ->transform(dlc::cli::real_in(0, 100));
   serve
       ->add_option("--imu-noise", a->imu_noise,

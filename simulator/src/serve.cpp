@@ -137,9 +137,10 @@ ServedRobot::ServedRobot(const ServeOptions& options)
     sim_->step();
   }
   sim_->data()->time = 0;
-  latency_ticks_ =
-      static_cast<std::size_t>(std::ceil(opt_.sensor_latency / robot::kControlPeriod - 1e-9));
-  history_.assign(latency_ticks_ + 1, measure_now());
+  // The sensors are measured at every physics step, so a latency is whole physics steps (1 ms
+  // on the shipped scene), not whole control periods.
+  latency_steps_ = static_cast<std::size_t>(std::ceil(opt_.sensor_latency / ts - 1e-9));
+  history_.assign(latency_steps_ + 1, measure_now());
 }
 
 robot::SensorData ServedRobot::measure() {
@@ -165,6 +166,10 @@ robot::SensorData ServedRobot::measure() {
 
 void ServedRobot::command(const robot::MotorCommand& c) {
   motor_.command(c, sim_->time());
+  // How the robot stood when its program last drove it: a real-time run goes on after the
+  // program stopped, and the motors' damping then lowers the robot to the floor.
+  last_command_ = {sim_->time(), truth_.standing(sim_->base(), sim_->contacts()), sim_->base()};
+  has_command_ = true;
 }
 
 void ServedRobot::advance() {
@@ -178,20 +183,21 @@ void ServedRobot::advance() {
     sim_->step();
     ++steps_;
     truth_.update(sim_->time(), sim_->base(), sim_->contacts());
+    // Without latency only the control tick's last step is ever delivered.
+    if (latency_steps_ > 0 || k + 1 == steps_per_tick_)
+      history_[steps_ % history_.size()] = measure_now();
   }
   ++ticks_;
-  history_[ticks_ % history_.size()] = measure_now();
 }
 
 robot::SensorData ServedRobot::sample() const {
-  // The ring holds the last latency_ticks + 1 samples; the oldest of them is the one due now
-  // (before that many ticks have passed, the resting start).
-  const std::size_t n = history_.size();
-  return history_[(ticks_ + 1) % n].data;
+  // The ring holds the samples of the last latency_steps + 1 physics steps; the oldest of them
+  // is the one due now (before that many steps have passed, the resting start).
+  return history_[(steps_ + 1) % history_.size()].data;
 }
 
 BaseState ServedRobot::sample_truth() const {
-  return history_[(ticks_ + 1) % history_.size()].truth;
+  return history_[(steps_ + 1) % history_.size()].truth;
 }
 
 ServedRobot::Measured ServedRobot::measure_now() {
@@ -202,7 +208,13 @@ ServedRobot::Measured ServedRobot::measure_now() {
 }
 
 nlohmann::ordered_json ServedRobot::truth_json() const {
-  return truth_.to_json(sim_->time(), sim_->base(), sim_->contacts());
+  nlohmann::ordered_json j = truth_.to_json(sim_->time(), sim_->base(), sim_->contacts());
+  j["at_last_command"] = has_command_ ? nlohmann::ordered_json{{"t", last_command_.t},
+                                                               {"standing", last_command_.standing},
+                                                               {"base_pos", last_command_.base.pos},
+                                                               {"base_rpy", last_command_.base.rpy}}
+                                      : nlohmann::ordered_json(nullptr);
+  return j;
 }
 
 int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {

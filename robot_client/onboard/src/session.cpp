@@ -62,7 +62,7 @@ const char* to_string(Phase p) {
 
 Session::Session(const robot::RobotDescription& robot, SessionParameters params, PlanSource& plans)
     : robot_(robot),
-      p_(std::move(params)),
+      p_(params),
       plans_(plans),
       estimator_(robot.geometry, p_.estimator),
       controller_([&] {
@@ -334,6 +334,16 @@ robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
   r.world_target = {at.x + c * dx - sn * dy, at.y + sn * dx + c * dy,
                     e.pos[2] + last.com[2] - first.com[2]};
   r.world_target_yaw = types::wrap_angle(at.yaw + last.rpy[2] - first.rpy[2]);
+  // How far the feet stand from where the plan starts them (relative to the trunk, horizontal):
+  // after a landing they stand where they touched down, and nothing steps them back.
+  r.start_footprint_error = 0;
+  for (int leg = 0; leg < robot::kLegs; ++leg) {
+    const double px = first.feet[leg][0] - first.com[0], py = first.feet[leg][1] - first.com[1];
+    const double wx = c * px - sn * py, wy = sn * px + c * py;
+    r.start_footprint_error =
+        std::max(r.start_footprint_error,
+                 std::hypot(e.foot[leg][0] - e.pos[0] - wx, e.foot[leg][1] - e.pos[1] - wy));
+  }
   controller_.reset();
   controller_.publish(plan_);
   if (!controller_.start(s)) {

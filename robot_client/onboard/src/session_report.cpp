@@ -61,6 +61,7 @@ json jump_json(const JumpRecord& r) {
   if (r.jumped) {
     j["world_target"] = vec(r.world_target);
     j["world_target_yaw"] = r.world_target_yaw;
+    j["start_footprint_error"] = r.start_footprint_error;
   }
   if (measured) {
     j["touchdown_time"] = r.touchdown_time;

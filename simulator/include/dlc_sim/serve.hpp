@@ -40,7 +40,7 @@ struct ServeOptions {
   std::uint64_t seed = 1;
   std::string scene;           // empty: library_data/sim/scene_floor.xml
   double exit_after_idle = 0;  // s of wall clock without a command before it stops (0: never)
-  double sensor_latency = 0;   // s the sensors are delivered late (whole control periods)
+  double sensor_latency = 0;   // s the sensors are delivered late (whole physics steps, 1 ms)
   SensorNoise noise;
   double settle_time = 2.0;  // s the robot lies passive before serving (not in the clock)
 };
@@ -70,7 +70,9 @@ class ServedRobot {
   MujocoRobot& sim() { return *sim_; }
   const GroundTruth& truth() const { return truth_; }
   void finish() { truth_.finish(sim_->time(), sim_->base(), sim_->contacts()); }
-  nlohmann::ordered_json truth_json() const;  // the ground-truth part of truth.json
+  // The ground-truth part of truth.json, with "at_last_command": the robot when the newest
+  // command came (null before any).
+  nlohmann::ordered_json truth_json() const;
 
  private:
   robot::SensorData measure();  // this instant, with the noise
@@ -88,8 +90,15 @@ class ServedRobot {
     BaseState truth;
   };
   Measured measure_now();
-  std::vector<Measured> history_;  // ring of the last samples (latency)
-  std::size_t latency_ticks_ = 0;
+  std::vector<Measured> history_;  // ring of the last physics steps' samples (latency)
+  std::size_t latency_steps_ = 0;
+  struct Snapshot {
+    double t = 0;
+    bool standing = false;
+    BaseState base;
+  };
+  Snapshot last_command_;  // when the newest command came
+  bool has_command_ = false;
 };
 
 // Serves until SIGTERM or SIGINT (or exit_after_idle), then writes out_dir/truth.json. Prints

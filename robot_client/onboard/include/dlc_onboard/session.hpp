@@ -56,8 +56,8 @@ struct SessionParameters {
   std::array<double, 3> tuck_joints{0.0, -1.2, 2.5};
   double tuck_time = 0.8, rise_time = 1.2, settle_time = 0.6;
   PostureGains stand_gains{};
-  double still_time = 0.3;   // s of standing still before a plan is asked for or started
-  double still_speed = 0.1;  // m/s (estimated trunk speed): "still"
+  double still_time = 0.3;    // s of standing still before a plan is asked for or started
+  double still_speed = 0.03;  // m/s (estimated trunk speed): "still"
   double to_start_time = 0.5, start_hold = 0.2;  // s: crouch into the plan's first pose, hold
   double plan_timeout = 3.0;  // s of wall clock for an answer; later ones are dropped
   // A plan is for the pose it was asked from: the robot moving more than this before it starts
@@ -92,6 +92,9 @@ struct JumpRecord {
   bool jumped = false;
   Vec3 world_target{};  // the plan's touchdown trunk position (estimator frame)
   double world_target_yaw = 0;
+  // m: largest horizontal distance of a foot from where the plan's first sample has it,
+  // relative to the trunk, when the jump started (estimate).
+  double start_footprint_error = -1;
   bool touchdown_seen = false;
   double touchdown_time = -1;           // robot time
   Vec3 touchdown_pos{};                 // estimated trunk position at touchdown
