@@ -164,19 +164,20 @@ struct Session {
 };
 
 // dlc_server and dlc_sim serve --lockstep on free ports, then dlc_onboard with script.
-Session run_session(const dlc_test::TempDir& dir, const std::string& script) {
+Session run_session(const dlc_test::TempDir& dir, const std::string& script,
+                    const std::string& extra = "") {
   const std::string key = dir.file("robot.key");
   dlc_test::ListeningProcess server(dir, "server", "dlc_server",
                                     {"--port", "0", "--key-file", key, "--create-key"});
   dlc_test::ListeningProcess sim(dir, "sim", "dlc_sim",
                                  {"serve", "--port", "0", "--lockstep", "--out", dir.file("sim")});
   dlc_test::write_text(dir.file("script.json"), script);
-  const dlc_test::ToolRun run =
-      dlc_test::run_tool(dir, "dlc_onboard",
-                         "--robot sim:127.0.0.1:" + std::to_string(sim.port()) +
-                             " --server 127.0.0.1:" + std::to_string(server.port()) +
-                             " --key-file '" + key + "' --script '" + dir.file("script.json") +
-                             "' --out '" + dir.file("session") + "' --realtime-priority 0");
+  const dlc_test::ToolRun run = dlc_test::run_tool(
+      dir, "dlc_onboard",
+      "--robot sim:127.0.0.1:" + std::to_string(sim.port()) +
+          " --server 127.0.0.1:" + std::to_string(server.port()) + " --key-file '" + key +
+          "' --script '" + dir.file("script.json") + "' --out '" + dir.file("session") +
+          "' --realtime-priority 0 " + extra);
   Session s;
   s.exit_code = run.exit_code;
   s.out = run.out;
@@ -194,21 +195,28 @@ TEST_CASE(
     "run, ending where the targets say",
     "[sim][udp]") {
   dlc_test::TempDir dir("onboard_session");
+  // The second command is out of the front jump's range: refused by the server, the robot stays
+  // standing and goes on with the next.
   const Session s = run_session(dir, R"({"jumps": [
       {"motion": "front_jump", "target": {"x": 0.5}},
+      {"motion": "front_jump", "target": {"x": 5.0}},
       {"motion": "yaw_spin", "target": {"yaw": 1.57}},
       {"motion": "rear_jump", "target": {"x": -0.3}}]})");
   INFO(s.out << s.err);
   REQUIRE(s.exit_code == 0);
   const auto& jumps = s.session["jumps"];
-  REQUIRE(jumps.size() == 3);
+  REQUIRE(jumps.size() == 4);
+  CHECK(jumps[1]["jumped"] == false);
+  CHECK(jumps[1]["landed"] == false);
+  CHECK_THAT(jumps[1]["fault"].get<std::string>(), Contains("refused"));
   // The simulator's ground truth is the judge: three flights, each landed on the feet, no reset,
   // standing at the end.
   CHECK(s.truth["resets"] == 0);
   REQUIRE(s.truth["touchdowns"].size() == 3);
   for (const auto& td : s.truth["touchdowns"]) CHECK(td["landed"] == true);
   CHECK(s.truth["final"]["standing"] == true);
-  for (const auto& j : jumps) {
+  for (const int i : {0, 2, 3}) {
+    const auto& j = jumps[i];
     INFO(j.dump());
     CHECK(j["landed"] == true);
     CHECK(j["fault"].is_null());
@@ -225,6 +233,25 @@ TEST_CASE(
   // heading turned by π/2: (0.5, −0.3)), against where the simulator says it ended.
   CHECK(s.session["start_to_end_error_truth"].get<double>() < 0.3);
   CHECK(s.session["loop"]["samples"].get<int>() > 3000);
+}
+
+TEST_CASE("dlc_onboard: without a plan in time the robot stays standing and takes the next command",
+          "[sim][udp]") {
+  dlc_test::TempDir dir("onboard_timeout");
+  // A plan timeout of 1 ms: no answer can make it.
+  const Session s = run_session(dir,
+                                R"({"jumps": [{"motion": "front_jump", "target": {"x": 0.5}},
+                                              {"motion": "vertical_jump"}]})",
+                                "--plan-timeout 0.001");
+  INFO(s.out << s.err);
+  REQUIRE(s.exit_code == 0);
+  REQUIRE(s.session["jumps"].size() == 2);
+  for (const auto& j : s.session["jumps"]) {
+    CHECK(j["jumped"] == false);
+    CHECK_THAT(j["fault"].get<std::string>(), Contains("no answer") || Contains("no plan within"));
+  }
+  CHECK(s.truth["touchdowns"].empty());
+  CHECK(s.truth["final"]["standing"] == true);
 }
 
 TEST_CASE(

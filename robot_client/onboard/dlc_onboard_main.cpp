@@ -89,8 +89,11 @@ nlohmann::ordered_json io_json(const dlc::robot::RobotIO& io) {
 
 void print_jump(const dlc::onboard::JumpRecord& r, std::size_t index) {
   const auto j = dlc::onboard::jump_json(r);
-  std::printf("jump %zu %-18s %-7s landing error %s m%s%s\n", index, r.command.motion.c_str(),
-              r.landed ? "landed" : "not", j["landing_error"].dump().c_str(),
+  char error[32] = "-";
+  if (j["landing_error"].is_number())
+    std::snprintf(error, sizeof error, "%.3f m", j["landing_error"].get<double>());
+  std::printf("jump %zu %-14s %-6s landing error %-8s peak torque %4.1f N·m%s%s\n", index,
+              r.command.motion.c_str(), r.landed ? "landed" : "not", error, r.peak_tau,
               r.fault.empty() ? "" : "  ", r.fault.c_str());
   std::fflush(stdout);
 }
@@ -292,11 +295,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dlc_onboard: %s\n", e.what());
     return 1;
   }
+  char end_error[32] = "-";
+  if (report["start_to_end_error"].is_number())
+    std::snprintf(end_error, sizeof end_error, "%.3f m",
+                  report["start_to_end_error"].get<double>());
   std::printf(
-      "dlc_onboard: %zu of %zu jump(s) landed, start-to-end error %s m, loop period p99 "
+      "dlc_onboard: %zu of %zu jump(s) landed, start-to-end error %s, loop period p99 "
       "%.2f ms, %llu missed; %s\n",
-      report["landed"].get<std::size_t>(), session.jumps().size(),
-      report["start_to_end_error"].dump().c_str(), report["loop"]["period_p99_ms"].get<double>(),
+      report["landed"].get<std::size_t>(), session.jumps().size(), end_error,
+      report["loop"]["period_p99_ms"].get<double>(),
       static_cast<unsigned long long>(report["loop"]["missed"].get<std::uint64_t>()),
       outcome.end_reason.c_str());
   std::printf("session         %s\n", report_path.c_str());

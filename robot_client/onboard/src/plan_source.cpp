@@ -1,5 +1,7 @@
 #include "dlc_onboard/plan_source.hpp"
 
+#include <algorithm>
+
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_protocol/framing.hpp"
 
@@ -67,7 +69,7 @@ PlanAnswer answer_of(const PlanAsk& ask, const client::PlanExchange& ex) {
 // The worker starts here, before the control thread may raise its own priority: it keeps normal
 // scheduling (a thread inherits its creator's).
 ServerPlanSource::ServerPlanSource(const client::ClientOptions& options)
-    : client_(options), worker_([this] { run(); }) {}
+    : options_(options), client_(options), worker_([this] { run(); }) {}
 
 ServerPlanSource::~ServerPlanSource() {
   {
@@ -79,7 +81,11 @@ ServerPlanSource::~ServerPlanSource() {
 }
 
 bool ServerPlanSource::fetch_robot(robot::RobotDescription* out, std::string* error) {
-  const client::StatusExchange st = client_.status();
+  // A client of its own: the status may take longer than a plan is allowed to.
+  client::ClientOptions o = options_;
+  o.timeout = std::max(o.timeout, std::chrono::milliseconds(kStatusTimeoutMs));
+  client::PlanClient status_client(o);
+  const client::StatusExchange st = status_client.status();
   if (!st.complete) {
     *error = "the server did not answer the status request: " + st.error;
     return false;

@@ -352,6 +352,7 @@ robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
     return robot::damping_command(robot::kFallbackDampingKd);
   }
   r.jumped = true;
+  r.jump_time = s.time;
   jump_t0_ = s.time;
   airborne_ = false;
   flight_since_ = -1;

@@ -59,6 +59,7 @@ json jump_json(const JumpRecord& r) {
   j["plan_latency_ms"] = r.plan_latency_ms >= 0 ? json(r.plan_latency_ms) : json(nullptr);
   j["jumped"] = r.jumped;
   if (r.jumped) {
+    j["jump_time"] = r.jump_time;
     j["world_target"] = vec(r.world_target);
     j["world_target_yaw"] = r.world_target_yaw;
     j["start_footprint_error"] = r.start_footprint_error;

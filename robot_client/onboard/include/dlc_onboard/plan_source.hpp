@@ -53,15 +53,16 @@ class ServerPlanSource : public PlanSource {
  public:
   explicit ServerPlanSource(const client::ClientOptions& options);  // throws on a bad address
   ~ServerPlanSource() override;
-  // The robot the server plans for (its status answer); call before any submit (the worker
-  // thread uses the same client for plans). False with *error
+  // The robot the server plans for (its status answer, waited for at least 3 s). False with *error
   // when the server does not answer or sends no complete description.
   bool fetch_robot(robot::RobotDescription* out, std::string* error);
   void submit(const PlanAsk& ask) override;
   std::optional<PlanAnswer> poll() override;
 
  private:
+  static constexpr long kStatusTimeoutMs = 3000;
   void run();
+  client::ClientOptions options_;
   client::PlanClient client_;
   std::mutex mutex_;
   std::condition_variable wake_;

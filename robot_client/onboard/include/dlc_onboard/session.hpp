@@ -90,7 +90,8 @@ struct JumpRecord {
   std::string plan_status;
   double plan_latency_ms = -1;
   bool jumped = false;
-  Vec3 world_target{};  // the plan's touchdown trunk position (estimator frame)
+  double jump_time = -1;  // robot time the plan started playing
+  Vec3 world_target{};    // the plan's touchdown trunk position (estimator frame)
   double world_target_yaw = 0;
   // m: largest horizontal distance of a foot from where the plan's first sample has it,
   // relative to the trunk, when the jump started (estimate).
