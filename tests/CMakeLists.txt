@@ -1,6 +1,7 @@
 # One Catch2 binary for all unit tests: a Catch2 main is expensive to compile.
 set(DLC_TEST_SOURCES
-  cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp constraints_test.cpp
+  atomic_file_test.cpp cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp
+  constraints_test.cpp
   cspace_test.cpp data_safety_test.cpp datagram_sender_test.cpp fault_injection_test.cpp
   host_port_test.cpp jump_plane_test.cpp key_dir_test.cpp key_file_test.cpp kinematics_test.cpp
   library_data_test.cpp optim_test.cpp plan_encoding_test.cpp plan_file_test.cpp planner_test.cpp

@@ -131,11 +131,6 @@ TEST_CASE("cli: output paths are checked before the work", "[cli][bad_input]") {
   CHECK(std::filesystem::is_directory(dir.file("a/b")));
   CHECK(std::filesystem::is_empty(dir.file("a/b")));
   CHECK(dlc_test::read_text(file) == "earlier results\n");
-
-  dlc::cli::write_text_atomically(file, "new results\n");
-  CHECK(dlc_test::read_text(file) == "new results\n");
-  CHECK_THROWS_WITH(dlc::cli::write_text_atomically(dir.file("none/x.txt"), "x"),
-                    Contains("none/x.txt"));
 }
 
 TEST_CASE("cli: every program answers --version and --help with exit 0", "[cli]") {

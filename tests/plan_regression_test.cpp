@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "dlc/file_io.hpp"
 #include "dlc/premotion_library.hpp"
 #include "dlc/target_sampling.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -70,7 +70,7 @@ TEST_CASE("Fixed seeds give the stored plans (D_res and generations)", "[planner
                               {"generations", p.stats.generations},
                               {"d_res", std::vector<double>(d.begin(), d.end())}};
     }
-    dlc::write_file_atomically(kStore, out.dump(2) + "\n");
+    dlc::cli::write_file_atomically(kStore, out.dump(2) + "\n");
     WARN("regenerated " << kStore);
     return;
   }

@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "bench/checkpoint.hpp"
-#include "bench/files.hpp"
 #include "bench/report.hpp"
 #include "bench/results.hpp"
 #include "bench/table1.hpp"
@@ -29,6 +28,7 @@
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"
 #include "dlc/target_sampling.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 
@@ -416,8 +416,8 @@ int run_table1(const BenchOptions& options) {
   r.load_after = load_average();
   std::filesystem::create_directories(options.out_dir);
   const std::string md = options.out_dir + "/table1.md", json = options.out_dir + "/table1.json";
-  write_text_atomically(json, table1_json(r).dump(2) + "\n");
-  write_text_atomically(md, table1_document(r));
+  dlc::cli::write_file_atomically(json, table1_json(r).dump(2) + "\n");
+  dlc::cli::write_file_atomically(md, table1_document(r));
   std::cout << table1_markdown(r);
   std::cerr << "dlc_bench: wrote " << md << ", " << json << "\n";
   return 0;
@@ -463,10 +463,9 @@ int run(const BenchOptions& options) {
 
   results.settings.load_after = load_average();
   summarize_all(results);
-  dlc::bench::write_text_atomically(paths.json,
-                                    dlc::bench::results_to_json(results).dump(2) + "\n");
-  dlc::bench::write_text_atomically(paths.markdown, dlc::bench::markdown_document(results));
-  dlc::bench::write_text_atomically(paths.convergence, convergence);
+  dlc::cli::write_file_atomically(paths.json, dlc::bench::results_to_json(results).dump(2) + "\n");
+  dlc::cli::write_file_atomically(paths.markdown, dlc::bench::markdown_document(results));
+  dlc::cli::write_file_atomically(paths.convergence, convergence);
   std::cout << dlc::bench::markdown_tables(results);
   std::cerr << "dlc_bench: wrote " << paths.markdown << ", " << paths.json << ", "
             << paths.convergence << "\n";

@@ -16,6 +16,7 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
@@ -70,7 +71,7 @@ SimColumns simulate(const std::string& plan_path, const std::string& dir, bool e
   options.filmstrip_frames = 8;
   options.filmstrip_path = dir + "/filmstrip.png";
   const dlc::sim::SimResult r = dlc::sim::run_plan_file(plan_path, options);
-  dlc::cli::write_text_atomically(dir + "/result.json", dlc::sim::to_json(r).dump(1) + "\n");
+  dlc::cli::write_file_atomically(dir + "/result.json", dlc::sim::to_json(r).dump(1) + "\n");
   char buf[64];
   c.landed = r.landed ? "yes" : "NO";
   std::snprintf(buf, sizeof buf, "%.3f", r.landing_error);

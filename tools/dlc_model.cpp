@@ -9,10 +9,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "dlc/file_io.hpp"
 #include "dlc/kinematics.hpp"
 #include "dlc/robot_mjcf.hpp"
 #include "dlc/whole_body.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     try {
-      dlc::write_file_atomically(out, text);
+      dlc::cli::write_file_atomically(out, text);
     } catch (const std::exception& e) {
       std::cerr << "dlc_model: " << e.what() << "\n";
       return 1;

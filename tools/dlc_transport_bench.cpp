@@ -26,6 +26,7 @@
 
 #include "dlc/plan_file.hpp"
 #include "dlc/premotion_library.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_conversion.hpp"
@@ -345,7 +346,7 @@ int run(const std::string& log, const std::string& out_dir, std::size_t runs,
     << std::thread::hardware_concurrency() << " cores)\n";
   s << "results         " << out_dir << "/transport_bench.csv\n";
   std::printf("%s", s.str().c_str());
-  dlc::cli::write_text_atomically(out_dir + "/transport_bench.csv", csv_rows.str());
-  dlc::cli::write_text_atomically(out_dir + "/summary.txt", s.str());
+  dlc::cli::write_file_atomically(out_dir + "/transport_bench.csv", csv_rows.str());
+  dlc::cli::write_file_atomically(out_dir + "/summary.txt", s.str());
   return 0;
 }

@@ -13,6 +13,7 @@
 
 #include "dlc/file_io.hpp"
 #include "dlc/kinematics.hpp"
+#include "dlc_cli/atomic_file.hpp"
 
 namespace dlc {
 namespace {
@@ -226,7 +227,7 @@ void CSpaceGrid::save(const std::string& path) const {
   s << "feasible_cells: " << feasible_count() << "\n";
   s << "checksum_fnv1a64: \"" << fnv1a(bytes) << "\"\n";
   s << "bits_base64: " << base64_encode(bytes) << "\n";
-  write_file_atomically(path, s.str());
+  cli::write_file_atomically(path, s.str());
 }
 
 CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected_hash) {

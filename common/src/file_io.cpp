@@ -1,14 +1,7 @@
 #include "dlc/file_io.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
-
-#include "dlc_cli/output_paths.hpp"
 
 namespace dlc {
 
@@ -21,10 +14,6 @@ YAML::Node load_yaml_file(const std::string& path, const std::string& what,
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(what + " " + path + ": invalid YAML: " + e.what());
   }
-}
-
-void write_file_atomically(const std::string& path, const std::string& content) {
-  cli::write_text_atomically(path, content);
 }
 
 std::string fnv1a64_hex(const void* data, std::size_t size) {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "dlc/file_io.hpp"
 #include "dlc/whole_body.hpp"
+#include "dlc_cli/atomic_file.hpp"
 
 namespace dlc {
 namespace {
@@ -242,7 +242,7 @@ nlohmann::ordered_json plan_to_json(const RobotModel& model, const Plan& plan, d
 }
 
 void write_json_file(const std::string& path, const nlohmann::ordered_json& doc) {
-  write_file_atomically(path, doc.dump(1) + "\n");
+  cli::write_file_atomically(path, doc.dump(1) + "\n");
 }
 
 }  // namespace dlc

@@ -1,7 +1,5 @@
 #include "dlc/premotion_library.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include "dlc/file_io.hpp"
 #include "dlc/library_grid.hpp"
 #include "dlc/robot_model.hpp"
+#include "dlc_cli/atomic_file.hpp"
 
 namespace dlc {
 namespace {
@@ -383,13 +382,7 @@ void PremotionLibrary::save(const std::string& dir) {
           "\"  # FNV-1a 64 of every byte after this line\n";
   text += body;
   std::filesystem::create_directories(dir);
-  write_file_atomically(index_path(dir), text);
-  // The rename is durable once the directory is synced too.
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  cli::write_file_atomically(index_path(dir), text);  // fsyncs the directory too
 }
 
 PremotionLibrary PremotionLibrary::load(const std::string& dir,

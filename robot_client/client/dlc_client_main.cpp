@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_client/obstacle_file.hpp"
@@ -368,7 +369,7 @@ int main(int argc, char** argv) {
       traj->samples.size(), traj->dt, traj->duration());
   if (!out.empty()) {
     try {
-      dlc::cli::write_text_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
+      dlc::cli::write_file_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
       dlc::robot::JointTrajectory check;
       if (const std::string err = dlc::robot::load_plan_file(out, &check); !err.empty())
         throw std::runtime_error(err);

@@ -26,6 +26,7 @@
 #include <sstream>
 #include <thread>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/data_dir.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
@@ -308,7 +309,7 @@ int main(int argc, char** argv) {
   }
   std::string write_error;
   try {
-    dlc::cli::write_text_atomically(csv, csv_text);
+    dlc::cli::write_file_atomically(csv, csv_text);
   } catch (const std::exception& e) {
     write_error = e.what();
   }
@@ -503,7 +504,7 @@ int main(int argc, char** argv) {
   // The summary reaches stdout even when the directory went away during the replay.
   std::printf("%s", s.str().c_str());
   try {
-    dlc::cli::write_text_atomically(out_dir + "/summary.txt", s.str());
+    dlc::cli::write_file_atomically(out_dir + "/summary.txt", s.str());
   } catch (const std::exception& e) {
     if (write_error.empty()) write_error = e.what();
   }

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <vector>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/jump_run.hpp"
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
                 r.fault.c_str());
     if (!out_dir.empty()) {
       const std::string path = out_dir + "/result.json";
-      dlc::cli::write_text_atomically(path, dlc::sim::to_json(r).dump(1) + "\n");
+      dlc::cli::write_file_atomically(path, dlc::sim::to_json(r).dump(1) + "\n");
       std::printf("result           %s\n", path.c_str());
       if (frames > 0 && r.filmstrip_error.empty())
         std::printf("filmstrip        %s\n", options.filmstrip_path.c_str());

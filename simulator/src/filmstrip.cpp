@@ -10,7 +10,9 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_types/constants.hpp"
 
 namespace dlc::sim {
@@ -62,19 +64,27 @@ class EglContext {
   EGLContext context_ = EGL_NO_CONTEXT;
 };
 
+// libpng's write callback: appends the encoded bytes to the std::string behind the io pointer.
+void append_png_bytes(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+  try {
+    out->append(reinterpret_cast<const char*>(data), size);
+  } catch (const std::exception&) {
+    png_error(png, "out of memory");  // no C++ exception through libpng's C frames
+  }
+}
+
+// The PNG encoded in memory, then written with the project's atomic write.
 void write_png(const std::string& path, const std::vector<unsigned char>& rgb, int width,
                int height) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + tmp);
+  std::string bytes;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
     throw std::runtime_error("PNG encoding failed for " + path);
   }
-  png_init_io(png, f);
+  png_set_write_fn(png, &bytes, append_png_bytes, nullptr);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -82,8 +92,7 @@ void write_png(const std::string& path, const std::vector<unsigned char>& rgb, i
     png_write_row(png, const_cast<unsigned char*>(&rgb[static_cast<std::size_t>(y) * width * 3]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot write " + path);
+  cli::write_file_atomically(path, bytes);
 }
 
 }  // namespace

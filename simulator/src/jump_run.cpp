@@ -8,8 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/data_dir.hpp"
-#include "dlc_cli/output_paths.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
 #include "dlc_types/constants.hpp"
@@ -169,7 +169,7 @@ std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& 
     if (!opt.scene_out.empty()) {
       const auto dir = std::filesystem::absolute(opt.scene_out).parent_path();
       const std::string include = std::filesystem::relative(robot_model, dir).string();
-      cli::write_text_atomically(opt.scene_out, terrain_scene_xml(terrain, include));
+      cli::write_file_atomically(opt.scene_out, terrain_scene_xml(terrain, include));
       scene_used = opt.scene_out;
     } else {
       scene_used = "generated from the plan's terrain";

@@ -17,7 +17,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "dlc_cli/output_paths.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_sim/jump_run.hpp"
 
 namespace dlc::sim {
@@ -411,7 +411,7 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
   j["sensor_noise"] = noise;
 
   const std::string path = opt.out_dir + "/truth.json";
-  cli::write_text_atomically(path, j.dump(1) + "\n");
+  cli::write_file_atomically(path, j.dump(1) + "\n");
 
   std::snprintf(line, sizeof line, "stopped          %s\n",
                 stop_reason.empty() ? "error" : stop_reason.c_str());

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "files.hpp"
+#include "dlc_cli/atomic_file.hpp"
 #include "run_record.hpp"
 
 namespace dlc::bench {
@@ -27,7 +27,7 @@ class Checkpoint {
  public:
   // Starts an empty checkpoint, replacing any earlier one.
   static Checkpoint start_fresh(const std::string& path, std::uint64_t seed) {
-    write_text_atomically(path, header_line(seed));
+    cli::write_file_atomically(path, header_line(seed));
     return Checkpoint(path, {});
   }
 
@@ -43,7 +43,7 @@ class Checkpoint {
     std::map<RunKey, RunRecord> done = read_records(in, path, seed);
     std::string text = header_line(seed);
     for (const auto& [key, record] : done) text += to_json(record).dump() + "\n";
-    write_text_atomically(path, text);
+    cli::write_file_atomically(path, text);
     return Checkpoint(path, std::move(done));
   }
 

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_fault/fault_campaign.hpp"
@@ -133,10 +134,10 @@ int main(int argc, char** argv) {
   const std::string table = dlc::fault::results_markdown(results);
   std::printf("%s%s\n", header, table.c_str());
   try {
-    dlc::cli::write_text_atomically(out_dir + "/fault_campaign.md", header + table);
-    dlc::cli::write_text_atomically(out_dir + "/fault_campaign.csv",
+    dlc::cli::write_file_atomically(out_dir + "/fault_campaign.md", header + table);
+    dlc::cli::write_file_atomically(out_dir + "/fault_campaign.csv",
                                     dlc::fault::results_csv(results));
-    dlc::cli::write_text_atomically(out_dir + "/requests.csv", dlc::fault::requests_csv(results));
+    dlc::cli::write_file_atomically(out_dir + "/requests.csv", dlc::fault::requests_csv(results));
   } catch (const std::exception& e) {
     std::cerr << "dlc_fault_campaign: " << e.what() << "\n";
     return dlc::cli::kExitFailure;

@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "dlc/file_io.hpp"
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/request_fields.hpp"
+#include "dlc_cli/atomic_file.hpp"
 
 namespace dlc::plan_tool {
 
@@ -176,7 +176,7 @@ inline int run_sequence(const PlannerContext& ctx, PlannerParameters params,
   chain["end_position"] = {ox, oy, oz};
   if (!out_dir.empty()) {
     try {
-      write_file_atomically(out_dir + "/sequence.json", chain.dump(1) + "\n");
+      cli::write_file_atomically(out_dir + "/sequence.json", chain.dump(1) + "\n");
       std::printf("sequence file   %s/sequence.json\n", out_dir.c_str());
     } catch (const std::exception& e) {
       std::cerr << "dlc_plan: " << e.what() << "\n";

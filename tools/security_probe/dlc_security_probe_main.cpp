@@ -14,6 +14,7 @@
 #include <memory>
 #include <thread>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_client/plan_client.hpp"
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
   table += buf;
   std::printf("%s\n", table.c_str());
   try {
-    dlc::cli::write_text_atomically(out_dir + "/security_probe.md", table);
+    dlc::cli::write_file_atomically(out_dir + "/security_probe.md", table);
   } catch (const std::exception& e) {
     std::cerr << "dlc_security_probe: " << e.what() << "\n";
     return dlc::cli::kExitFailure;

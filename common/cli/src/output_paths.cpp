@@ -1,12 +1,11 @@
 #include "dlc_cli/output_paths.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <stdexcept>
 #include <vector>
 
 namespace dlc::cli {
@@ -64,35 +63,6 @@ std::string prepare_output_dir(const std::string& option, const std::string& pat
   if (const std::string err = probe_writable(path); !err.empty())
     return what + ": cannot write in the directory: " + err;
   return "";
-}
-
-void write_text_atomically(const std::string& path, const std::string& text) {
-  // A fixed name beside the target: the next write replaces a temp file a kill left behind.
-  const std::string tmp = path + ".tmp";
-  const auto fail = [&](const std::string& step, int error) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + " (" + step + "): " + std::strerror(error));
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int e = errno;
-      ::close(fd);
-      fail("write", e);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int e = errno;
-    ::close(fd);
-    fail("fsync", e);
-  }
-  if (::close(fd) != 0) fail("close", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno);
 }
 
 }  // namespace dlc::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Small file helpers shared by every loader and writer of the core: YAML loading with errors that
-// name the file, atomic writes (temp file, flush, rename) and the FNV-1a checksum.
+// name the file and the FNV-1a checksum (the atomic write: dlc_cli/atomic_file.hpp).
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -12,9 +12,6 @@ namespace dlc {
 // "...: invalid YAML: ...". hint is appended to the cannot-open message.
 YAML::Node load_yaml_file(const std::string& path, const std::string& what,
                           const std::string& hint = "");
-// Writes content to path + ".tmp", flushes and fsyncs it, then renames it over path, so a reader
-// never sees a half-written file. Throws on any I/O error.
-void write_file_atomically(const std::string& path, const std::string& content);
 // 64-bit FNV-1a of bytes, as 16 hex digits.
 std::string fnv1a64_hex(const void* data, std::size_t size);
 

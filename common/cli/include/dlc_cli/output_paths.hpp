@@ -14,9 +14,5 @@ std::string check_output_file(const std::string& option, const std::string& path
 // An output directory: created with its parents when missing; refused when it (or a parent) is
 // not a directory or when it cannot be written.
 std::string prepare_output_dir(const std::string& option, const std::string& path);
-// Writes text (any bytes) to path.tmp, fsyncs it, then renames it over path, so a reader never
-// sees a half-written file and an old file survives a failed write or a kill. The one atomic
-// write of the project. Throws std::runtime_error naming the path and the system's reason.
-void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace dlc::cli
