@@ -163,4 +163,14 @@ TEST_CASE("dlc_plan --sequence chains jumps, each from where the previous one la
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Contains("moonwalk"));
   CHECK_FALSE(std::filesystem::exists(out2 + "/sequence.json"));
+  // A jump's obstacles are read by the obstacle file's parser, which names the jump and entry.
+  dlc_test::write_text(seq, R"({"jumps": [{"motion": "front_jump",
+      "obstacles": [{"u": [0.3, 0.2], "z": [0.0, 1.0]}]}]})");
+  const dlc_test::ToolRun bad_obstacle =
+      dlc_test::run_tool(dir, "dlc_plan", "--sequence " + seq + " --out " + out2);
+  CHECK(bad_obstacle.exit_code == 2);
+  CHECK_THAT(bad_obstacle.err,
+             Contains("sequence file " + seq +
+                      ": jumps[0]: obstacles[0]: 'u' must be finite with min < max"));
+  CHECK_FALSE(std::filesystem::exists(out2 + "/sequence.json"));
 }

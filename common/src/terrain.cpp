@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <stdexcept>
 
 namespace dlc {
 namespace {
@@ -69,34 +66,16 @@ std::string Terrain::validate() const {
   return {};
 }
 
-std::vector<Obstacle> load_obstacles_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("obstacle file " + path + ": cannot open");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("obstacle file " + path + ": not valid JSON (" + e.what() + ")");
-  }
-  const nlohmann::json list = j.is_object() && j.contains("obstacles") ? j["obstacles"] : j;
-  if (!list.is_array())
-    throw std::runtime_error("obstacle file " + path + ": expected an array 'obstacles'");
+std::vector<Obstacle> to_obstacles(const std::vector<types::Rectangle>& rectangles) {
   std::vector<Obstacle> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string where = "obstacle file " + path + ": obstacles[" + std::to_string(i) + "]";
-    const nlohmann::json& o = list[i];
-    auto read = [&](const char* key) {
-      if (!o.is_object() || !o.contains(key) || !o[key].is_array() || o[key].size() != 2 ||
-          !o[key][0].is_number() || !o[key][1].is_number())
-        throw std::runtime_error(where + ": '" + key + "' must be [min, max]");
-      Interval r{o[key][0].get<double>(), o[key][1].get<double>()};
-      if (!finite_interval(r))
-        throw std::runtime_error(where + ": '" + key + "' must be finite with min < max");
-      return r;
-    };
-    out.push_back({read("u"), read("z")});
-  }
+  out.reserve(rectangles.size());
+  for (const types::Rectangle& r : rectangles)
+    out.push_back({{r.u_min, r.u_max}, {r.z_min, r.z_max}});
   return out;
+}
+
+std::vector<Obstacle> load_obstacles_json(const std::string& path) {
+  return to_obstacles(types::read_obstacle_file(path));
 }
 
 double terrain_penetration(const Terrain& t, double u, double z, double r) {

@@ -15,7 +15,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,7 +25,10 @@
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/request_fields.hpp"
+#include "dlc/terrain.hpp"
 #include "dlc_cli/atomic_file.hpp"
+#include "dlc_types/json_file.hpp"
+#include "dlc_types/obstacle_file.hpp"
 
 namespace dlc::plan_tool {
 
@@ -43,14 +45,7 @@ struct Sequence {
 
 // Throws std::runtime_error naming the file and the jump.
 inline Sequence load_sequence(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("sequence file " + path + ": cannot open");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("sequence file " + path + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = types::read_json_file(path, "sequence file");
   if (!j.is_object() || !j.contains("jumps") || !j["jumps"].is_array() || j["jumps"].empty())
     throw std::runtime_error("sequence file " + path + ": expected a non-empty array 'jumps'");
   Sequence s;
@@ -89,14 +84,7 @@ inline Sequence load_sequence(const std::string& path) {
     if (o.contains("obstacles")) {
       if (!o["obstacles"].is_array())
         throw std::runtime_error(where + ": 'obstacles' must be an array of {u, z}");
-      for (const nlohmann::json& r : o["obstacles"]) {
-        if (!r.is_object() || !r.contains("u") || !r.contains("z") || r["u"].size() != 2 ||
-            r["z"].size() != 2 || !r["u"][0].is_number() || !r["u"][1].is_number() ||
-            !r["z"][0].is_number() || !r["z"][1].is_number())
-          throw std::runtime_error(where + ": an obstacle needs u and z as [min, max]");
-        f.obstacles.push_back({{r["u"][0].get<double>(), r["u"][1].get<double>()},
-                               {r["z"][0].get<double>(), r["z"][1].get<double>()}});
-      }
+      f.obstacles = to_obstacles(types::obstacles_from_json(o["obstacles"], where));
     }
     if (o.contains("seed")) {
       if (!o["seed"].is_number_unsigned()) throw std::runtime_error(where + ": bad 'seed'");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dlc/motion.hpp"
+#include "dlc_types/obstacle_file.hpp"
 
 namespace dlc {
 
@@ -34,9 +35,11 @@ struct Terrain {
   std::string validate() const;
 };
 
-// Obstacles from a JSON file: {"obstacles": [{"u": [u0, u1], "z": [z0, z1]}, ...]} or a bare
-// array of such rectangles. Throws naming the file and the entry.
+// Obstacles from an obstacle file (dlc::types::read_obstacle_file: {"obstacles": [{"u": [u0, u1],
+// "z": [z0, z1]}, ...]} or a bare array of such rectangles). Throws naming the file and the entry.
 std::vector<Obstacle> load_obstacles_json(const std::string& path);
+// The planner's obstacles of parsed rectangles (dlc::types::obstacles_from_json).
+std::vector<Obstacle> to_obstacles(const std::vector<types::Rectangle>& rectangles);
 
 // Penetration depth (m, ≥ 0) of a world point into the terrain along the plane: below the ground
 // at its u, or inside an obstacle (distance to the nearest obstacle side). 0 when clear.
