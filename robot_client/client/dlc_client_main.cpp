@@ -124,199 +124,184 @@ void print_status(const dlc::v1::StatusResponse& s) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"DLC robot client: request a jump plan from dlc_server"};
-  dlc::cli::setup(app, "dlc_client",
-                  "3 best-effort plan only (infeasible or deadline), 4 no complete answer (timeout "
-                  "or busy)");
-  app.require_subcommand(1);
+// The command line of dlc_client, as parsed.
+struct ClientArgs {
+  bool status = false;  // the status subcommand (otherwise plan)
   std::string server, key_file, motion, out, record, execute, encoding = "compact";
   std::optional<double> x, y, z, roll, pitch, yaw, apex;
   std::optional<std::uint64_t> seed;
   std::uint32_t deadline_ms = 0;
   std::uint32_t timeout_ms = 0;
-  bool use_library = false, no_library = false, beyond_range = false;
+  bool use_library = false, no_library = false, beyond_range = false, force = false;
   std::optional<double> heading, ground_land, edge;
   std::string obstacles_file;
   dlc::client::ClientOptions options;
-  auto* plan_cmd = app.add_subcommand("plan", "request, verify and write a plan");
-  auto* status_cmd = app.add_subcommand("status", "print the server's status and metrics");
-  for (auto* cmd : {plan_cmd, status_cmd}) {
-    cmd->add_option("--server", server, "HOST:PORT of dlc_server")->required();
-    cmd->add_option(
-        "--key-file", key_file,
-        "this robot's key (dlc_keys add ROBOT on the server; default $XDG_CONFIG_HOME/dlc/psk.key "
-        "or ~/.config/dlc/psk.key)");
-    cmd->add_option("--max-datagram", options.max_datagram,
-                    "largest datagram sent and accepted (bytes; as the server's)")
-        ->transform(dlc::cli::unsigned_in(132, 65507));
-    cmd->add_option("--timeout-ms", timeout_ms,
-                    "give up after this long (0: deadline + 5000 ms, status 3000 ms)")
-        ->transform(dlc::cli::unsigned_in(0, kMaxTimeoutMs));
-    cmd->add_option("--realtime-priority", options.realtime_priority,
-                    "SCHED_FIFO priority (1-99) while waiting for and receiving the answer "
-                    "(needs CAP_SYS_NICE; 0 = normal scheduling)")
-        ->transform(dlc::cli::signed_in(0, 99));
-  }
-  plan_cmd->add_option("--motion", motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
+};
+
+// The options both subcommands take: the server, the key and the transport's.
+void add_connection_options(CLI::App* cmd, ClientArgs& a) {
+  cmd->add_option("--server", a.server, "HOST:PORT of dlc_server")->required();
+  cmd->add_option(
+      "--key-file", a.key_file,
+      "this robot's key (dlc_keys add ROBOT on the server; default $XDG_CONFIG_HOME/dlc/psk.key "
+      "or ~/.config/dlc/psk.key)");
+  cmd->add_option("--max-datagram", a.options.max_datagram,
+                  "largest datagram sent and accepted (bytes; as the server's)")
+      ->transform(dlc::cli::unsigned_in(132, 65507));
+  cmd->add_option("--timeout-ms", a.timeout_ms,
+                  "give up after this long (0: deadline + 5000 ms, status 3000 ms)")
+      ->transform(dlc::cli::unsigned_in(0, kMaxTimeoutMs));
+  cmd->add_option("--realtime-priority", a.options.realtime_priority,
+                  "SCHED_FIFO priority (1-99) while waiting for and receiving the answer "
+                  "(needs CAP_SYS_NICE; 0 = normal scheduling)")
+      ->transform(dlc::cli::signed_in(0, 99));
+}
+
+// The plan subcommand's options: the target, the terrain, the request's flags and the outputs.
+void add_plan_options(CLI::App* plan_cmd, ClientArgs& a) {
+  plan_cmd->add_option("--motion", a.motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
       ->required();
-  plan_cmd->add_option("--x", x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--y", y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--z", z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--roll", roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--pitch", pitch, "landing pitch (rad, positive nose-down)")
+  plan_cmd->add_option("--x", a.x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--y", a.y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--z", a.z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--roll", a.roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--pitch", a.pitch, "landing pitch (rad, positive nose-down)")
       ->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--yaw", yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--apex", apex, "apex CoM height (m), vertical_jump")
+  plan_cmd->add_option("--yaw", a.yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--apex", a.apex, "apex CoM height (m), vertical_jump")
       ->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--seed", seed, "planner seed (default 1)")->transform(dlc::cli::seed());
-  plan_cmd->add_option("--deadline-ms", deadline_ms, "planning deadline (0 = server default)")
+  plan_cmd->add_option("--seed", a.seed, "planner seed (default 1)")->transform(dlc::cli::seed());
+  plan_cmd->add_option("--deadline-ms", a.deadline_ms, "planning deadline (0 = server default)")
       ->transform(dlc::cli::unsigned_in(0, kMaxTimeoutMs));
   plan_cmd
-      ->add_option("--heading", heading,
+      ->add_option("--heading", a.heading,
                    "yaw of the jump plane (rad); default: the motion's plane, turned through "
                    "the target when (x, y) is off it")
       ->transform(dlc::cli::finite_real());
   plan_cmd
       ->add_option(
-          "--ground-land", ground_land,
+          "--ground-land", a.ground_land,
           "landing ground height relative to the start ground (m); negative jumps down. Without "
           "--ground-land and --edge a platform motion (desk_jump, platform_backflip) gets its own")
       ->transform(dlc::cli::finite_real());
   plan_cmd
-      ->add_option("--edge", edge,
+      ->add_option("--edge", a.edge,
                    "where the landing ground begins, along the jump plane from the start CoM (m)")
       ->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--obstacles", obstacles_file,
+  plan_cmd->add_option("--obstacles", a.obstacles_file,
                        "JSON file of rectangles {u: [min, max], z: [min, max]} in the jump plane");
-  auto* no_lib = plan_cmd->add_flag("--no-library", no_library,
+  auto* no_lib = plan_cmd->add_flag("--no-library", a.no_library,
                                     "ask for a cold start (default: warm-start from the server's "
                                     "pre-motion library when it has one)");
-  plan_cmd->add_flag("--use-library", use_library, "the default; kept for old scripts")
+  plan_cmd->add_flag("--use-library", a.use_library, "the default; kept for old scripts")
       ->excludes(no_lib);
-  plan_cmd->add_flag("--beyond-range", beyond_range,
+  plan_cmd->add_flag("--beyond-range", a.beyond_range,
                      "plan a target outside the motion's documented range (answered infeasible, "
                      "with the violated group, when the robot cannot do it) instead of having it "
                      "refused");
   plan_cmd
-      ->add_option("--encoding", encoding,
+      ->add_option("--encoding", a.encoding,
                    "trajectory encoding asked for: compact (fixed-point, about 7 times fewer "
                    "datagrams; the default) or samples (float32, as clients before it)")
       ->check(CLI::IsMember({"compact", "samples"}));
-  plan_cmd->add_option("--out", out, "write the verified plan (dlc.plan/2 JSON)");
-  bool force = false;
-  plan_cmd->add_flag("--force", force, "replace an existing --out plan file");
-  plan_cmd->add_option("--record", record,
+  plan_cmd->add_option("--out", a.out, "write the verified plan (dlc.plan/2 JSON)");
+  plan_cmd->add_flag("--force", a.force, "replace an existing --out plan file");
+  plan_cmd->add_option("--record", a.record,
                        "append the request to this request log (for dlc_replay); an existing "
                        "file must be such a log");
-  plan_cmd->add_option("--execute", execute, "after verifying: sim (MuJoCo) or dry-run")
+  plan_cmd->add_option("--execute", a.execute, "after verifying: sim (MuJoCo) or dry-run")
       ->check(CLI::IsMember({"sim", "dry-run"}));
-  if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
-  if (!dlc::protocol::parse_host_port(server, &options.host, &options.port))
-    return dlc::cli::bad_input("dlc_client", "--server must be HOST:PORT, got '" + server + "'");
-  // Every output is checked before the request is sent, so an answer is never lost to a path.
-  if (!out.empty())
-    if (const std::string err = dlc::cli::check_output_file("--out", out, force); !err.empty())
+}
+
+// Parses the command line into *a; an exit code when the program ends here (--help, --version,
+// a bad option).
+std::optional<int> parse_args(int argc, char** argv, ClientArgs* a) {
+  CLI::App app{"DLC robot client: request a jump plan from dlc_server"};
+  dlc::cli::setup(app, "dlc_client",
+                  "3 best-effort plan only (infeasible or deadline), 4 no complete answer (timeout "
+                  "or busy)");
+  app.require_subcommand(1);
+  auto* plan_cmd = app.add_subcommand("plan", "request, verify and write a plan");
+  auto* status_cmd = app.add_subcommand("status", "print the server's status and metrics");
+  for (auto* cmd : {plan_cmd, status_cmd}) add_connection_options(cmd, *a);
+  add_plan_options(plan_cmd, *a);
+  if (const auto rc = dlc::cli::parse(app, argc, argv)) return rc;
+  a->status = status_cmd->parsed();
+  return std::nullopt;
+}
+
+// The checks before anything is sent: the server address, and every output, so an answer is
+// never lost to a path. An exit code (2) when one fails.
+std::optional<int> check_args(ClientArgs* a) {
+  if (!dlc::protocol::parse_host_port(a->server, &a->options.host, &a->options.port))
+    return dlc::cli::bad_input("dlc_client", "--server must be HOST:PORT, got '" + a->server + "'");
+  if (!a->out.empty())
+    if (const std::string err = dlc::cli::check_output_file("--out", a->out, a->force);
+        !err.empty())
       return dlc::cli::bad_input("dlc_client", err);
-  if (execute == "sim" && out.empty())
+  if (a->execute == "sim" && a->out.empty())
     return dlc::cli::bad_input("dlc_client",
                                "--execute sim needs --out (the simulator reads the plan file)");
 #ifndef DLC_HAVE_SIM
-  if (execute == "sim")
+  if (a->execute == "sim")
     return dlc::cli::bad_input("dlc_client",
                                "built without the simulator (MuJoCo missing or "
                                "DLC_CLIENT_SIM=OFF); use --execute dry-run");
 #endif
-  if (!record.empty()) {
-    std::string err = dlc::cli::check_output_file("--record", record, /*overwrite=*/true);
-    if (err.empty()) err = dlc::client::check_appendable_log("--record", record);
+  if (!a->record.empty()) {
+    std::string err = dlc::cli::check_output_file("--record", a->record, /*overwrite=*/true);
+    if (err.empty()) err = dlc::client::check_appendable_log("--record", a->record);
     if (!err.empty()) return dlc::cli::bad_input("dlc_client", err);
   }
-  try {
-    options.key = dlc::protocol::read_key_file(key_file.empty() ? dlc::protocol::default_key_path()
-                                                                : key_file);
-  } catch (const std::exception& e) {
-    std::cerr << "dlc_client: " << e.what() << "\n";
-    return 1;
-  }
-  const bool is_status = status_cmd->parsed();
-  options.timeout = std::chrono::milliseconds(
-      timeout_ms ? timeout_ms : (is_status ? 3000 : (deadline_ms ? deadline_ms : 2000) + 5000));
-  std::unique_ptr<dlc::client::PlanClient> client;
-  try {
-    client = std::make_unique<dlc::client::PlanClient>(options);
-  } catch (const std::exception& e) {
-    std::cerr << "dlc_client: " << e.what() << "\n";
-    return 2;
-  }
+  return std::nullopt;
+}
 
-  if (is_status) {
-    const auto st = client->status();
-    if (!st.complete) {
-      std::cerr << "dlc_client: " << st.error << "\n";
-      return 4;
-    }
-    print_status(st.response);
-    return 0;
-  }
-
-  dlc::v1::PlanRequest request;
-  request.set_request_id(dlc::protocol::random_request_id());
-  request.set_motion(motion);
-  auto* t = request.mutable_target();
-  if (x) t->set_x(*x);
-  if (y) t->set_y(*y);
-  if (z) t->set_z(*z);
-  if (roll) t->set_roll(*roll);
-  if (pitch) t->set_pitch(*pitch);
-  if (yaw) t->set_yaw(*yaw);
-  if (apex) t->set_apex(*apex);
-  if (heading || ground_land || edge || !obstacles_file.empty()) {
-    // The start ground is z = 0, so the landing height relative to it is its world height.
-    auto* terrain = request.mutable_terrain();
-    if (heading) terrain->set_heading(*heading);
-    if (ground_land) terrain->set_ground_land(*ground_land);
-    if (edge) terrain->set_edge(*edge);
-    if (!obstacles_file.empty()) {
-      try {
-        dlc::client::read_obstacle_file(obstacles_file, terrain);
-      } catch (const std::exception& e) {
-        std::cerr << "dlc_client: " << e.what() << "\n";
-        return 2;
-      }
-    }
-  }
-  if (seed) request.set_seed(*seed);
-  request.set_deadline_ms(deadline_ms);
-  request.set_use_library(!no_library);
-  request.set_beyond_range(beyond_range);
-  request.set_trajectory_encoding(encoding == "samples" ? dlc::v1::TRAJECTORY_ENCODING_SAMPLES
-                                                        : dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
-  if (!record.empty()) {
-    dlc::v1::RecordedRequest rec;
-    rec.set_send_time_us(dlc::client::unix_time_us());
-    *rec.mutable_request() = request;
-    try {
-      dlc::client::append_record(record, rec);
-    } catch (const std::exception& e) {
-      std::cerr << "dlc_client: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  const auto ex = client->plan(request);
-  if (!client->realtime_error().empty())
-    std::cerr << "dlc_client: normal scheduling: " << client->realtime_error() << "\n";
-  std::printf("server          %s:%u\n", options.host.c_str(), options.port);
-  std::printf("request id      %016llx\n", static_cast<unsigned long long>(request.request_id()));
-  if (!ex.complete) {
-    std::printf("answer          none (%s)\n", ex.error.c_str());
-    std::cerr << "dlc_client: " << ex.error << "\n";
+// dlc_client status: prints the server's status; 0, or 4 without a complete answer.
+int run_status(dlc::client::PlanClient& client) {
+  const auto st = client.status();
+  if (!st.complete) {
+    std::cerr << "dlc_client: " << st.error << "\n";
     return 4;
   }
+  print_status(st.response);
+  return 0;
+}
+
+// The plan request of the flags. Throws std::runtime_error naming the obstacle file when it is
+// bad.
+dlc::v1::PlanRequest build_request(const ClientArgs& a) {
+  dlc::v1::PlanRequest request;
+  request.set_request_id(dlc::protocol::random_request_id());
+  request.set_motion(a.motion);
+  auto* t = request.mutable_target();
+  if (a.x) t->set_x(*a.x);
+  if (a.y) t->set_y(*a.y);
+  if (a.z) t->set_z(*a.z);
+  if (a.roll) t->set_roll(*a.roll);
+  if (a.pitch) t->set_pitch(*a.pitch);
+  if (a.yaw) t->set_yaw(*a.yaw);
+  if (a.apex) t->set_apex(*a.apex);
+  if (a.heading || a.ground_land || a.edge || !a.obstacles_file.empty()) {
+    // The start ground is z = 0, so the landing height relative to it is its world height.
+    auto* terrain = request.mutable_terrain();
+    if (a.heading) terrain->set_heading(*a.heading);
+    if (a.ground_land) terrain->set_ground_land(*a.ground_land);
+    if (a.edge) terrain->set_edge(*a.edge);
+    if (!a.obstacles_file.empty()) dlc::client::read_obstacle_file(a.obstacles_file, terrain);
+  }
+  if (a.seed) request.set_seed(*a.seed);
+  request.set_deadline_ms(a.deadline_ms);
+  request.set_use_library(!a.no_library);
+  request.set_beyond_range(a.beyond_range);
+  request.set_trajectory_encoding(a.encoding == "samples"
+                                      ? dlc::v1::TRAJECTORY_ENCODING_SAMPLES
+                                      : dlc::v1::TRAJECTORY_ENCODING_COMPACT_V1);
+  return request;
+}
+
+// The answer's status and transport lines.
+void print_transport(const dlc::client::PlanExchange& ex) {
   const auto& r = ex.response;
-  const auto& s = r.summary();
   std::printf("status          %s%s%s\n", dlc::client::status_name(r.status()),
               r.error().empty() ? "" : ": ", r.error().c_str());
   std::printf(
@@ -325,8 +310,11 @@ int main(int argc, char** argv) {
       ex.latency_ms, ex.chunks, ex.bytes,
       ex.compact ? ", compact" : (r.trajectory().samples_size() > 0 ? ", samples" : ""),
       ex.attempts, ex.ack_requests, ex.chunks_requested, ex.busy_answers);
-  if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
-  if (r.status() == dlc::v1::STATUS_BUSY) return 4;
+}
+
+// The planned jump: motion, target, terrain, feasibility, solve time and warm start.
+void print_plan_summary(const dlc::v1::PlanResponse& r, bool no_library) {
+  const auto& s = r.summary();
   std::printf("motion          %s\n", r.motion().c_str());
   std::printf("target          x=%.3f z=%.3f pitch=%.4f apex=%s\n", r.target().x(), r.target().z(),
               r.target().pitch(),
@@ -352,9 +340,88 @@ int main(int argc, char** argv) {
   else
     std::printf("warm start      none (%s)\n",
                 no_library ? "--no-library" : "no library entry within reach, or no library");
+}
+
+// Writes the verified plan to out and reads it back as the robot would; false (after the
+// message) on a file error.
+bool write_plan_file(const dlc::v1::PlanResponse& r, const std::string& out) {
+  try {
+    dlc::cli::write_file_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
+    dlc::robot::JointTrajectory check;
+    if (const std::string err = dlc::robot::load_plan_file(out, &check); !err.empty())
+      throw std::runtime_error(err);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
+    return false;
+  }
+  std::printf("plan file       %s\n", out.c_str());
+  return true;
+}
+
+// --execute: the plan played by the controller (dry-run) or in the simulator; 0 when it ran
+// without a fault and landed, 1 otherwise.
+int execute_plan(const std::string& execute, const std::string& out,
+                 const std::shared_ptr<dlc::robot::JointTrajectory>& traj) {
+  if (execute == "dry-run") return dry_run(traj) == 0 ? 0 : 1;
+  if (execute != "sim") return 0;
+#ifdef DLC_HAVE_SIM
+  try {
+    const auto res = dlc::sim::run_plan_file(out, dlc::sim::RunOptions{});
+    std::printf("simulator       %s (%s), landing error %.3f m\n",
+                res.landed ? "landed" : "NOT landed", res.verdict.c_str(), res.landing_error);
+    return res.landed ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: simulator: " << e.what() << "\n";
+    return 1;
+  }
+#else
+  (void)out;
+  std::cerr << "dlc_client: built without the simulator (MuJoCo missing or DLC_CLIENT_SIM=OFF); "
+               "use --execute dry-run\n";
+  return 1;
+#endif
+}
+
+// dlc_client plan: sends the request (recorded first with --record), verifies the answer, writes
+// and executes the plan. The exit code of the file's header.
+int run_plan(dlc::client::PlanClient& client, const ClientArgs& a) {
+  dlc::v1::PlanRequest request;
+  try {
+    request = build_request(a);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
+    return 2;
+  }
+  if (!a.record.empty()) {
+    dlc::v1::RecordedRequest rec;
+    rec.set_send_time_us(dlc::client::unix_time_us());
+    *rec.mutable_request() = request;
+    try {
+      dlc::client::append_record(a.record, rec);
+    } catch (const std::exception& e) {
+      std::cerr << "dlc_client: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  const auto ex = client.plan(request);
+  if (!client.realtime_error().empty())
+    std::cerr << "dlc_client: normal scheduling: " << client.realtime_error() << "\n";
+  std::printf("server          %s:%u\n", a.options.host.c_str(), a.options.port);
+  std::printf("request id      %016llx\n", static_cast<unsigned long long>(request.request_id()));
+  if (!ex.complete) {
+    std::printf("answer          none (%s)\n", ex.error.c_str());
+    std::cerr << "dlc_client: " << ex.error << "\n";
+    return 4;
+  }
+  const auto& r = ex.response;
+  print_transport(ex);
+  if (r.status() == dlc::v1::STATUS_BAD_REQUEST) return 2;
+  if (r.status() == dlc::v1::STATUS_BUSY) return 4;
+  print_plan_summary(r, a.no_library);
+  const bool feasible = r.summary().feasible();
   auto traj = std::make_shared<dlc::robot::JointTrajectory>();
   if (const std::string err = dlc::client::verify_response(r, traj.get()); !err.empty()) {
-    if (!s.feasible()) {
+    if (!feasible) {
       // A best-effort plan may break the very limits the robot checks: not played, not written.
       std::printf("verification    refused for the robot (best-effort plan): %s\n", err.c_str());
       return 3;
@@ -367,38 +434,33 @@ int main(int argc, char** argv) {
       "trajectory      %zu samples, dt %.3f s, touchdown at %.3f s; verified (limits, "
       "finite, time grid)\n",
       traj->samples.size(), traj->dt, traj->duration());
-  if (!out.empty()) {
-    try {
-      dlc::cli::write_file_atomically(out, dlc::client::response_to_plan_json(r).dump(1) + "\n");
-      dlc::robot::JointTrajectory check;
-      if (const std::string err = dlc::robot::load_plan_file(out, &check); !err.empty())
-        throw std::runtime_error(err);
-    } catch (const std::exception& e) {
-      std::cerr << "dlc_client: " << e.what() << "\n";
-      return 1;
-    }
-    std::printf("plan file       %s\n", out.c_str());
-  }
-  int exec_rc = 0;
-  if (execute == "dry-run") {
-    exec_rc = dry_run(traj);
-  } else if (execute == "sim") {
-#ifdef DLC_HAVE_SIM
-    try {
-      const auto res = dlc::sim::run_plan_file(out, dlc::sim::RunOptions{});
-      std::printf("simulator       %s (%s), landing error %.3f m\n",
-                  res.landed ? "landed" : "NOT landed", res.verdict.c_str(), res.landing_error);
-      exec_rc = res.landed ? 0 : 1;
-    } catch (const std::exception& e) {
-      std::cerr << "dlc_client: simulator: " << e.what() << "\n";
-      return 1;
-    }
-#else
-    std::cerr << "dlc_client: built without the simulator (MuJoCo missing or DLC_CLIENT_SIM=OFF); "
-                 "use --execute dry-run\n";
+  if (!a.out.empty() && !write_plan_file(r, a.out)) return 1;
+  if (execute_plan(a.execute, a.out, traj) != 0) return 1;
+  return feasible ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ClientArgs a;
+  if (const auto rc = parse_args(argc, argv, &a)) return *rc;
+  if (const auto rc = check_args(&a)) return *rc;
+  try {
+    a.options.key = dlc::protocol::read_key_file(
+        a.key_file.empty() ? dlc::protocol::default_key_path() : a.key_file);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
     return 1;
-#endif
   }
-  if (exec_rc != 0) return 1;
-  return s.feasible() ? 0 : 3;
+  a.options.timeout = std::chrono::milliseconds(
+      a.timeout_ms ? a.timeout_ms
+                   : (a.status ? 3000 : (a.deadline_ms ? a.deadline_ms : 2000) + 5000));
+  std::unique_ptr<dlc::client::PlanClient> client;
+  try {
+    client = std::make_unique<dlc::client::PlanClient>(a.options);
+  } catch (const std::exception& e) {
+    std::cerr << "dlc_client: " << e.what() << "\n";
+    return 2;
+  }
+  return a.status ? run_status(*client) : run_plan(*client, a);
 }
