@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 #include "dlc_onboard/jump_script.hpp"
@@ -290,7 +291,7 @@ int main(int argc, char** argv) {
   dlc::onboard::SessionOutcome outcome = run_loop(*io, session, input.get(), opt, scheduling);
   const auto report = dlc::onboard::session_json(session, outcome);
   try {
-    dlc::cli::write_text_atomically(report_path, report.dump(1) + "\n");
+    dlc::cli::write_file_atomically(report_path, report.dump(1) + "\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dlc_onboard: %s\n", e.what());
     return 1;
