@@ -103,7 +103,7 @@ TEST_CASE(
   CHECK(std::hypot(e.vel[0], std::hypot(e.vel[1], e.vel[2])) < 1e-9);
 }
 
-TEST_CASE("In flight the estimate is ballistic; at touchdown the legs take over", "[onboard]") {
+TEST_CASE("In flight the estimate is ballistic, and at touchdown the legs take over", "[onboard]") {
   const dlc::robot::LegGeometry legs = mini_cheetah_legs();
   StateEstimator est(legs);
   dlc::robot::SensorData s = standing_sample(0);

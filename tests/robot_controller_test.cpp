@@ -508,6 +508,36 @@ TEST_CASE("JumpController: idle holds softly, then tracking, then landing at tou
   CHECK(c.fault().empty());
 }
 
+TEST_CASE(
+    "JumpController: a touchdown reported in the flight lands at once, one in stance is "
+    "ignored",
+    "[robot]") {
+  const auto plan = std::make_shared<const JointTrajectory>(sine_plan());  // flight from sample 50
+  JumpController c(test_params());
+  c.publish(plan);
+  const double t0 = 3.0;
+  REQUIRE(c.start(sensors_q(t0, plan->samples[0].q)));
+  // In stance (sample 20): reported, but the plan goes on.
+  for (int k = 1; k <= 20; ++k) c.update(sensors_at(t0 + k * kDt, plan->at(k * kDt)));
+  c.touchdown();
+  for (int k = 21; k <= 60; ++k) {
+    const JointCommand cmd = c.update(sensors_at(t0 + k * kDt, plan->at(k * kDt)));
+    REQUIRE(cmd.mode == ControllerMode::tracking);
+  }
+  // In the flight (sample 60 of 100): landing at the next update, from the plan's pose of now.
+  c.touchdown();
+  const JointCommand cmd = c.update(sensors_at(t0 + 61 * kDt, plan->at(61 * kDt)));
+  CHECK(cmd.mode == ControllerMode::landing);
+  for (int k = 62; k <= 70; ++k)
+    CHECK(c.update(sensors_at(t0 + k * kDt, plan->at(k * kDt))).mode == ControllerMode::landing);
+  // The next jump starts without it.
+  c.reset();
+  REQUIRE(c.start(sensors_q(t0 + 1.0, plan->samples[0].q)));
+  for (int k = 1; k <= 60; ++k)
+    CHECK(c.update(sensors_at(t0 + 1.0 + k * kDt, plan->at(k * kDt))).mode ==
+          ControllerMode::tracking);
+}
+
 TEST_CASE("JumpController: tracking torque is kp·e + kd·ė + ff, clamped at the limits", "[robot]") {
   const auto plan = std::make_shared<const JointTrajectory>(sine_plan());
   SECTION("unsaturated: the PD + feed-forward law per joint, between samples") {

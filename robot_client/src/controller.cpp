@@ -39,15 +39,18 @@ struct JumpController::State {
   // The IMU's yaw at start() less the plan's: the IMU's heading is its own (arbitrary, drifting),
   // the plan's is that of its own frame, so the stance feedback compares yaw relative to start.
   double yaw_offset = 0;
-  bool have_prev = false;  // a previous update() / start() time is known
-  double prev_time = 0;    // its robot time
-  bool hold_set = false;   // idle: the posture to hold has been measured
-  Joints hold_q{};         // idle: that posture
-  Joints land_q{};         // landing: filtered joint target
-  Joints land_goal{};      // landing: where land_q settles
-  Joints land_tau{};       // landing: low-passed torque command
-  Joints last_tau{};       // the previous command (after clamping)
-  Joints limit{};          // effective torque limit of the current plan
+  bool have_prev = false;       // a previous update() / start() time is known
+  double prev_time = 0;         // its robot time
+  bool hold_set = false;        // idle: the posture to hold has been measured
+  Joints hold_q{};              // idle: that posture
+  Joints land_q{};              // landing: filtered joint target
+  Joints land_goal{};           // landing: where land_q settles
+  double touchdown_t = 0;       // landing: robot time it began
+  bool touchdown_seen = false;  // the robot program reported the feet down (touchdown())
+  bool in_flight = false;       // the last update's plan sample has no foot on the ground
+  Joints land_tau{};            // landing: low-passed torque command
+  Joints last_tau{};            // the previous command (after clamping)
+  Joints limit{};               // effective torque limit of the current plan
 };
 
 namespace {
@@ -151,8 +154,14 @@ double JumpController::touchdown_time() const {
   return plan->duration();
 }
 
+void JumpController::touchdown() {
+  // Only in the flight phase (as of the last update): a contact in stance is no touchdown.
+  if (mode_ == ControllerMode::tracking && state_->in_flight) state_->touchdown_seen = true;
+}
+
 void JumpController::reset() {
   State& st = *state_;
+  st.touchdown_seen = false;
   mode_ = ControllerMode::idle;
   fault_.clear();
   st.playing.reset();
@@ -200,6 +209,8 @@ bool JumpController::start(const SensorData& now) {
                      : std::move(plan);
     st.limit = effective_limit(params_.torque_limit, st.playing.get());
     st.t0 = now.time;
+    st.touchdown_seen = false;
+    st.in_flight = false;
     st.yaw_offset = now.rpy[2] - st.playing->samples.front().rpy[2];
     st.have_prev = true;
     st.prev_time = now.time;
@@ -255,8 +266,14 @@ JointCommand JumpController::update(const SensorData& s) {
     if (mode_ == ControllerMode::tracking) {
       const JointTrajectory& plan = *st.playing;
       const double t_plan = s.time - st.t0;
-      if (t_plan < plan.duration()) {
-        const TrajectorySample ref = plan.at(t_plan);
+      const TrajectorySample ref = plan.at(std::min(t_plan, plan.duration()));
+      const bool in_flight =
+          std::none_of(ref.contact.begin(), ref.contact.end(), [](std::uint8_t c) { return c; });
+      // The feet are down before the plan's touchdown (the robot program's contact estimate):
+      // land now, not when the plan says.
+      st.in_flight = in_flight;
+      const bool early_touchdown = st.touchdown_seen && in_flight;
+      if (t_plan < plan.duration() && !early_touchdown) {
         const auto [j, e] = max_error(ref.q, s.q);
         if (e > params_.max_tracking_error) {
           to_fault("tracking error " + num(e) + " rad at joint " + std::to_string(j) + " (" +
@@ -294,7 +311,8 @@ JointCommand JumpController::update(const SensorData& s) {
         // Touchdown: hand over to the landing controller, starting from the plan's last pose and
         // from the torque just commanded, so there is no step.
         mode_ = ControllerMode::landing;
-        st.land_q = plan.samples.back().q;
+        st.land_q = ref.q;
+        st.touchdown_t = s.time;
         st.land_goal =
             all_zero(params_.landing_pose) ? plan.samples.back().q : params_.landing_pose;
         st.land_tau = st.last_tau;
@@ -302,7 +320,7 @@ JointCommand JumpController::update(const SensorData& s) {
     }
 
     if (mode_ == ControllerMode::landing) {
-      const double since_touchdown = s.time - st.t0 - st.playing->duration();
+      const double since_touchdown = s.time - st.touchdown_t;
       const double aq = since_touchdown < params_.landing_hold_s
                             ? 0.0
                             : lowpass_gain(params_.landing_q_cutoff_hz, h);

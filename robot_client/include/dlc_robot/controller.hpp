@@ -109,6 +109,11 @@ class JumpController {
   bool start(const SensorData& now);
   // One control period. Never throws; any fault switches to safe_damping.
   JointCommand update(const SensorData& sensors);
+  // The robot program's contact estimate says the feet are down. While the plan is in its flight
+  // phase the landing controller takes over at the next update() instead of at the plan's
+  // touchdown time (a robot that flies lower or shorter than planned lands early); at any other
+  // time it changes nothing. Without it the landing starts at the plan's touchdown time.
+  void touchdown();
   void reset();  // back to idle (clears a fault); idle re-measures the posture to hold
   // Except publish(), call everything from the control thread.
 

@@ -381,6 +381,7 @@ robot::MotorCommand Session::step_jump(const robot::SensorData& s) {
       r.touchdown_time = s.time;
       r.touchdown_pos = e.pos;
       r.touchdown_truth = truth_position();
+      controller_.touchdown();  // a touchdown before the plan's: land now
     }
   }
   // Judged landing_time after the touchdown; a touchdown the estimator missed counts from the
