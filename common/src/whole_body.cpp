@@ -211,21 +211,22 @@ CentroidalState centroidal_state(const RobotModel& m, const TrunkState& trunk,
   return out;
 }
 
-RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
-  RecoveryResult out;
-  out.q = in.q;
-  out.qd = in.qd;
-  const Eigen::Matrix3d& R = in.R;
-  const Eigen::Matrix3d& M = mirror_matrix();
-  const int n_legs = in.sagittal_mirror ? 2 : kLegs;
-  auto leg_of = [&](int i) { return in.sagittal_mirror ? 2 * i : i; };  // FR, HR when mirrored
+namespace {
+
+// What the stages of recover_trunk share. With sagittal_mirror only FR and HR are computed,
+// their terms doubled by the mirror images.
+struct Recovery {
+  const RobotModel& m;
+  const RecoveryInput& in;
+  RecoveryResult& out;
+  int n_legs;
   std::array<LegMomentumTerms, kLegs> terms;     // per computed leg, pair sums when mirrored
   std::array<Eigen::Vector3d, kLegs> foot_body;  // stance foot from the trunk origin
-  Totals s;
-  Eigen::Vector3d rho = Eigen::Vector3d::Zero();
-  auto pair_terms = [&](int leg, const Eigen::Vector3d& q, bool momentum,
-                        Eigen::Matrix3d* J = nullptr) {
-    out.frames[leg] = leg_frames(m, leg, q);
+
+  int leg_of(int i) const { return in.sagittal_mirror ? 2 * i : i; }  // FR, HR when mirrored
+  // The leg's frames at out.q (kept in out) and its terms, plus its mirror image's.
+  LegMomentumTerms pair_terms(int leg, bool momentum, Eigen::Matrix3d* J = nullptr) {
+    out.frames[leg] = leg_frames(m, leg, out.q[leg]);
     out.has_frames[leg] = true;
     LegMomentumTerms t = leg_momentum_terms(m, leg, out.frames[leg], momentum, J);
     if (in.sagittal_mirror) {
@@ -237,60 +238,72 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
       t.K += o.K;
     }
     return t;
-  };
+  }
+};
 
-  // ---- Position: b with b + R ρ(q(b)) = c, the stance legs' q from IK at b. Newton steps; the
-  // last, tiny one moves the stance joints along their Jacobians instead of another IK (exact to
-  // second order in a step below 1e-6 m).
-  // The swing legs' joints are given: their terms are computed once, in full.
-  Totals swing = trunk_totals(m);
-  bool any_stance = false;
-  for (int i = 0; i < n_legs; ++i) {
-    const int leg = leg_of(i);
-    if (in.stance[leg]) {
-      any_stance = true;
+// The swing legs' joints are given: their terms are computed once, in full, and added to the
+// trunk's. *any_stance: whether a computed leg stands.
+Totals swing_totals(Recovery& r, bool* any_stance) {
+  Totals swing = trunk_totals(r.m);
+  *any_stance = false;
+  for (int i = 0; i < r.n_legs; ++i) {
+    const int leg = r.leg_of(i);
+    if (r.in.stance[leg]) {
+      *any_stance = true;
       continue;
     }
-    terms[leg] = pair_terms(leg, out.q[leg], true);
-    add(&swing, terms[leg]);
+    r.terms[leg] = r.pair_terms(leg, true);
+    add(&swing, r.terms[leg]);
   }
-  Eigen::Vector3d b = in.trunk_guess;
+  return swing;
+}
+
+// Position: b with b + R ρ(q(b)) = c, the stance legs' q from IK at b. Newton steps; the last,
+// tiny one moves the stance joints along their Jacobians instead of another IK (exact to second
+// order in a step below 1e-6 m). False when a stance foot is out of reach (out.ik_excess says
+// by how much) or the steps do not converge.
+bool solve_position(Recovery& r, const Totals& swing, bool any_stance, Eigen::Vector3d* b_out) {
+  const RecoveryInput& in = r.in;
+  RecoveryResult& out = r.out;
+  const Eigen::Matrix3d& R = in.R;
+  Eigen::Vector3d& b = *b_out;
+  b = in.trunk_guess;
   if (!any_stance) b = in.com - R * (swing.first_moment / swing.mass);  // in the air: exact
   constexpr int kMaxNewton = 12;
   bool converged = !any_stance;
   for (int it = 0; it < kMaxNewton && !converged; ++it) {
-    s = swing;
+    Totals s = swing;
     Eigen::Matrix3d N_sum = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < n_legs; ++i) {
-      const int leg = leg_of(i);
+    for (int i = 0; i < r.n_legs; ++i) {
+      const int leg = r.leg_of(i);
       if (!in.stance[leg]) continue;
-      const Eigen::Vector3d rel = R.transpose() * (in.feet[leg] - b) - m.hip_location(leg);
-      const IkResult ik = inverse_kinematics(m, leg, rel);
+      const Eigen::Vector3d rel = R.transpose() * (in.feet[leg] - b) - r.m.hip_location(leg);
+      const IkResult ik = inverse_kinematics(r.m, leg, rel);
       if (!ik.reachable) {
         out.ik_excess = ik.excess;
-        return out;
+        return false;
       }
       out.q[leg] = ik.q;
-      terms[leg] = pair_terms(leg, out.q[leg], false, &out.J[leg]);
-      add(&s, terms[leg]);
+      r.terms[leg] = r.pair_terms(leg, false, &out.J[leg]);
+      add(&s, r.terms[leg]);
     }
-    rho = s.first_moment / s.mass;
-    const Eigen::Vector3d r = b + R * rho - in.com;
-    if (r.norm() < 1e-10) {
+    const Eigen::Vector3d rho = s.first_moment / s.mass;
+    const Eigen::Vector3d res = b + R * rho - in.com;
+    if (res.norm() < 1e-10) {
       converged = true;
       break;
     }
-    for (int i = 0; i < n_legs; ++i) {
-      const int leg = leg_of(i);
-      if (in.stance[leg]) N_sum += terms[leg].G * out.J[leg].inverse() / s.mass;
+    for (int i = 0; i < r.n_legs; ++i) {
+      const int leg = r.leg_of(i);
+      if (in.stance[leg]) N_sum += r.terms[leg].G * out.J[leg].inverse() / s.mass;
     }
     // d(b + R ρ)/db = R (1 − Σ N) Rᵀ: a stance leg's CoM follows its hip only in part.
     const Eigen::Vector3d step =
-        -(R * ((Eigen::Matrix3d::Identity() - N_sum).inverse() * (R.transpose() * r)));
+        -(R * ((Eigen::Matrix3d::Identity() - N_sum).inverse() * (R.transpose() * res)));
     b += step;
     if (step.norm() < 1e-6) {
-      for (int i = 0; i < n_legs; ++i) {
-        const int leg = leg_of(i);
+      for (int i = 0; i < r.n_legs; ++i) {
+        const int leg = r.leg_of(i);
         if (!in.stance[leg]) continue;
         out.q[leg] -= out.J[leg].inverse() * (R.transpose() * step);
       }
@@ -298,33 +311,47 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
       break;
     }
   }
-  if (!converged) return out;
-  // The stance legs' momentum terms at the solution.
-  s = swing;
-  for (int i = 0; i < n_legs; ++i) {
-    const int leg = leg_of(i);
-    if (!in.stance[leg]) continue;
-    foot_body[leg] = R.transpose() * (in.feet[leg] - b);
-    terms[leg] = pair_terms(leg, out.q[leg], true, &out.J[leg]);
-    add(&s, terms[leg]);
-  }
-  rho = s.first_moment / s.mass;
+  return converged;
+}
 
-  // ---- Velocity: v and ω_b from ċ and h (linear, see the header).
+// The stance legs' momentum terms at the solution b, added to the swing legs' totals.
+Totals stance_totals(Recovery& r, const Totals& swing, const Eigen::Vector3d& b) {
+  Totals s = swing;
+  for (int i = 0; i < r.n_legs; ++i) {
+    const int leg = r.leg_of(i);
+    if (!r.in.stance[leg]) continue;
+    r.foot_body[leg] = r.in.R.transpose() * (r.in.feet[leg] - b);
+    r.terms[leg] = r.pair_terms(leg, true, &r.out.J[leg]);
+    add(&s, r.terms[leg]);
+  }
+  return s;
+}
+
+struct TrunkVelocity {
+  Eigen::Vector3d v_b, w_b;  // trunk frame
+};
+
+// Velocity: v and ω_b from ċ and h (linear, see the header), given the totals s at the solution,
+// their CoM offset rho and locked inertia A. Sets the stance legs' out.qd.
+TrunkVelocity solve_velocity(Recovery& r, const Totals& s, const Eigen::Vector3d& rho,
+                             const Eigen::Matrix3d& A) {
+  const RecoveryInput& in = r.in;
+  RecoveryResult& out = r.out;
+  const Eigen::Matrix3d& R = in.R;
   const Eigen::Vector3d cdot_b = R.transpose() * in.com_vel, h_b = R.transpose() * in.h;
   Eigen::Vector3d moment_sw = Eigen::Vector3d::Zero(), spin_sw = Eigen::Vector3d::Zero();
   Eigen::Matrix3d N_sum = Eigen::Matrix3d::Zero(), NF_sum = Eigen::Matrix3d::Zero();
   std::array<Eigen::Matrix3d, kLegs> Jinv;
-  for (int i = 0; i < n_legs; ++i) {
-    const int leg = leg_of(i);
+  for (int i = 0; i < r.n_legs; ++i) {
+    const int leg = r.leg_of(i);
     if (in.stance[leg]) {
       Jinv[leg] = out.J[leg].inverse();
-      const Eigen::Matrix3d N = terms[leg].G * Jinv[leg] / s.mass;
+      const Eigen::Matrix3d N = r.terms[leg].G * Jinv[leg] / s.mass;
       N_sum += N;
-      NF_sum += N * skew(foot_body[leg]);
+      NF_sum += N * skew(r.foot_body[leg]);
     } else {
-      moment_sw += terms[leg].G * out.qd[leg];
-      spin_sw += terms[leg].K * out.qd[leg];
+      moment_sw += r.terms[leg].G * out.qd[leg];
+      spin_sw += r.terms[leg].K * out.qd[leg];
     }
   }
   const Eigen::Matrix3d Q = (Eigen::Matrix3d::Identity() - N_sum).inverse();
@@ -334,39 +361,61 @@ RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
   Eigen::Matrix3d R1 = Eigen::Matrix3d::Zero(), lhs_spin = Eigen::Matrix3d::Zero();
   std::array<Eigen::Vector3d, kLegs> a;
   std::array<Eigen::Matrix3d, kLegs> B;
-  for (int i = 0; i < n_legs; ++i) {
-    const int leg = leg_of(i);
+  for (int i = 0; i < r.n_legs; ++i) {
+    const int leg = r.leg_of(i);
     if (!in.stance[leg]) continue;
     a[leg] = -Jinv[leg] * V0;
-    B[leg] = Jinv[leg] * (skew(foot_body[leg]) - V1);
-    r0 += terms[leg].G * a[leg] / s.mass;
-    R1 += terms[leg].G * B[leg] / s.mass;
-    rhs_spin += terms[leg].K * a[leg];
-    lhs_spin += terms[leg].K * B[leg];
+    B[leg] = Jinv[leg] * (skew(r.foot_body[leg]) - V1);
+    r0 += r.terms[leg].G * a[leg] / s.mass;
+    R1 += r.terms[leg].G * B[leg] / s.mass;
+    rhs_spin += r.terms[leg].K * a[leg];
+    lhs_spin += r.terms[leg].K * B[leg];
   }
-  const Eigen::Matrix3d A = s.origin_inertia - point_inertia(s.mass, rho);
   const Eigen::Matrix3d lhs = A + lhs_spin - s.mass * skew(rho) * R1;
   const Eigen::Vector3d rhs = h_b - rhs_spin + s.mass * rho.cross(r0);
-  const Eigen::Vector3d w_b = lhs.partialPivLu().solve(rhs);
-  const Eigen::Vector3d v_b = V0 + V1 * w_b;
-  for (int i = 0; i < n_legs; ++i) {
-    const int leg = leg_of(i);
-    if (in.stance[leg]) out.qd[leg] = a[leg] + B[leg] * w_b;
+  TrunkVelocity v;
+  v.w_b = lhs.partialPivLu().solve(rhs);
+  v.v_b = V0 + V1 * v.w_b;
+  for (int i = 0; i < r.n_legs; ++i) {
+    const int leg = r.leg_of(i);
+    if (in.stance[leg]) out.qd[leg] = a[leg] + B[leg] * v.w_b;
   }
-  if (in.sagittal_mirror) {
-    // The left legs mirror the right ones: the same hip and knee angles, the abad negated.
-    for (int leg : {FL, HL}) {
-      const int src = leg - 1;
-      out.q[leg] = Eigen::Vector3d(-out.q[src][0], out.q[src][1], out.q[src][2]);
-      out.qd[leg] = Eigen::Vector3d(-out.qd[src][0], out.qd[src][1], out.qd[src][2]);
-      if (in.stance[src])
-        out.J[leg] = M * out.J[src] * Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
-    }
+  return v;
+}
+
+// The left legs mirror the right ones: the same hip and knee angles, the abad negated.
+void mirror_left_legs(const RecoveryInput& in, RecoveryResult* out) {
+  const Eigen::Matrix3d& M = mirror_matrix();
+  for (int leg : {FL, HL}) {
+    const int src = leg - 1;
+    out->q[leg] = Eigen::Vector3d(-out->q[src][0], out->q[src][1], out->q[src][2]);
+    out->qd[leg] = Eigen::Vector3d(-out->qd[src][0], out->qd[src][1], out->qd[src][2]);
+    if (in.stance[src])
+      out->J[leg] = M * out->J[src] * Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();
   }
+}
+
+}  // namespace
+
+RecoveryResult recover_trunk(const RobotModel& m, const RecoveryInput& in) {
+  RecoveryResult out;
+  out.q = in.q;
+  out.qd = in.qd;
+  Recovery r{m, in, out, in.sagittal_mirror ? 2 : kLegs, {}, {}};
+  bool any_stance = false;
+  const Totals swing = swing_totals(r, &any_stance);
+  Eigen::Vector3d b;
+  if (!solve_position(r, swing, any_stance, &b)) return out;
+  const Totals s = stance_totals(r, swing, b);
+  const Eigen::Vector3d rho = s.first_moment / s.mass;
+  const Eigen::Matrix3d A = s.origin_inertia - point_inertia(s.mass, rho);
+  const TrunkVelocity v = solve_velocity(r, s, rho, A);
+  if (in.sagittal_mirror) mirror_left_legs(in, &out);
+  const Eigen::Matrix3d& R = in.R;
   out.trunk.pos = b;
   out.trunk.R = R;
-  out.trunk.vel = R * v_b;
-  out.trunk.omega = R * w_b;
+  out.trunk.vel = R * v.v_b;
+  out.trunk.omega = R * v.w_b;
   out.locked_inertia = R * A * R.transpose();
   out.ok = true;
   return out;
