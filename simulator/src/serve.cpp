@@ -217,13 +217,23 @@ nlohmann::ordered_json ServedRobot::truth_json() const {
   return j;
 }
 
-int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
-  ServedRobot robot(opt);
+namespace {
 
+// The UDP socket serve() listens on, or why it could not open it.
+struct ServeSocket {
+  int fd = -1;
+  unsigned port = 0;  // the one bound (the system's choice for port 0)
+  int rc = 0;         // exit code when fd < 0 (message on err)
+};
+
+// Opens and binds the socket to opt.bind:opt.port.
+ServeSocket open_socket(const ServeOptions& opt, std::ostream& err) {
+  ServeSocket sock;
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     err << "dlc_sim: cannot open a UDP socket: " << std::strerror(errno) << "\n";
-    return 1;
+    sock.rc = 1;
+    return sock;
   }
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -231,19 +241,26 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
   if (::inet_pton(AF_INET, opt.bind.c_str(), &addr.sin_addr) != 1) {
     ::close(fd);
     err << "dlc_sim: --bind " << opt.bind << ": not an IPv4 address\n";
-    return 2;
+    sock.rc = 2;
+    return sock;
   }
   if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     err << "dlc_sim: cannot listen on " << opt.bind << ":" << opt.port << ": "
         << std::strerror(errno) << "\n";
     ::close(fd);
-    return 1;
+    sock.rc = 1;
+    return sock;
   }
   socklen_t len = sizeof addr;
   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  const unsigned port = ntohs(addr.sin_port);
-  install_stop_signals();
-  const BaseState start = robot.sim().base();
+  sock.fd = fd;
+  sock.port = ntohs(addr.sin_port);
+  return sock;
+}
+
+// The first lines of the output: where it listens and how the robot lies.
+void print_start(std::ostream& out, const ServeOptions& opt, unsigned port,
+                 const BaseState& start) {
   char line[256];
   std::snprintf(line, sizeof line, "dlc_sim serve: listening on %s:%u (%s), seed %llu\n",
                 opt.bind.c_str(), port, opt.lockstep ? "lock-step" : "real time",
@@ -253,205 +270,265 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
                 "robot            lying on the floor, trunk at z = %.3f m, motors damping\n",
                 start.pos[2]);
   out << line << std::flush;
+}
 
-  // Counters of the timing summary.
+// Counters of the timing summary.
+struct ServeCounts {
   ll::Counters counters;
   std::uint64_t sent = 0, send_errors = 0, hellos = 0, commands = 0, late = 0, unexpected = 0;
   std::uint64_t ticks_without_command = 0, overruns = 0;
-  std::uint32_t tx_seq = 0, last_sent_seq = 0, last_command_seq = 0;
-  bool have_client = false, have_command = false, command_this_tick = false;
-  sockaddr_in client{};
   double first_command_t = -1, last_command_t = -1, first_command_wall = 0, last_command_wall = 0;
+};
 
-  auto send_sample = [&](const sockaddr_in& to) {
-    ll::SensorsMessage m;
-    m.ack = last_command_seq;
-    m.flags =
-        (robot.motors_damping() ? ll::kFlagDamping : 0u) | (opt.lockstep ? ll::kFlagLockstep : 0u);
-    m.tick = robot.ticks();
-    m.data = robot.sample();
-    ll::Buffer buf;
-    // The ground truth of the sample's instant goes first, so that it is there when the
-    // sample is read.
-    ll::TruthMessage truth;
-    truth.seq = ++tx_seq;
-    truth.tick = m.tick;
-    truth.time = m.data.time;
-    const BaseState b = robot.sample_truth();
-    truth.pos = b.pos;
-    truth.vel = b.vel;
-    truth.rpy = b.rpy;
-    const std::size_t tn = ll::encode_truth(truth, &buf);
-    if (::sendto(fd, buf.data(), tn, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) !=
-        static_cast<ssize_t>(tn))
-      ++send_errors;
-    m.seq = ++tx_seq;
-    const std::size_t n = ll::encode_sensors(m, &buf);
-    if (::sendto(fd, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
-        static_cast<ssize_t>(n)) {
-      ++sent;
-      last_sent_seq = m.seq;
-    } else {
-      ++send_errors;
+// The robot on the socket until a stop: the client's address, the sequence numbers and the
+// clock of the real-time ticks.
+class ServeSession {
+ public:
+  ServeSession(const ServeOptions& opt, ServedRobot& robot, int fd, std::ostream& err)
+      : opt_(opt), robot_(robot), fd_(fd), err_(err) {}
+
+  // Serves until a signal, exit_after_idle or an error; returns the exit code (0, or 1 on a
+  // socket error).
+  int run();
+  const ServeCounts& counts() const { return c_; }
+  const std::string& stop_reason() const { return stop_reason_; }  // empty: an error
+  double wall_start() const { return wall_start_; }
+
+ private:
+  void send_sample(const sockaddr_in& to);
+  bool drain();
+  void on_hello(const sockaddr_in& from);
+  void on_command(const ll::Message& m, const sockaddr_in& from);
+  void tick(double now);
+  bool wait_for_datagrams(double now, int* rc);
+
+  const ServeOptions& opt_;
+  ServedRobot& robot_;
+  int fd_;
+  std::ostream& err_;
+  ServeCounts c_;
+  std::uint32_t tx_seq_ = 0, last_sent_seq_ = 0, last_command_seq_ = 0;
+  bool have_client_ = false, have_command_ = false, command_this_tick_ = false;
+  sockaddr_in client_{};
+  const double wall_start_ = wall_now();
+  double last_activity_ = wall_start_;  // the last command (or the start)
+  double next_tick_ = wall_start_ + robot::kControlPeriod;
+  std::string stop_reason_;
+};
+
+void ServeSession::send_sample(const sockaddr_in& to) {
+  ll::SensorsMessage m;
+  m.ack = last_command_seq_;
+  m.flags =
+      (robot_.motors_damping() ? ll::kFlagDamping : 0u) | (opt_.lockstep ? ll::kFlagLockstep : 0u);
+  m.tick = robot_.ticks();
+  m.data = robot_.sample();
+  ll::Buffer buf;
+  // The ground truth of the sample's instant goes first, so that it is there when the sample is
+  // read.
+  ll::TruthMessage truth;
+  truth.seq = ++tx_seq_;
+  truth.tick = m.tick;
+  truth.time = m.data.time;
+  const BaseState b = robot_.sample_truth();
+  truth.pos = b.pos;
+  truth.vel = b.vel;
+  truth.rpy = b.rpy;
+  const std::size_t tn = ll::encode_truth(truth, &buf);
+  if (::sendto(fd_, buf.data(), tn, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) !=
+      static_cast<ssize_t>(tn))
+    ++c_.send_errors;
+  m.seq = ++tx_seq_;
+  const std::size_t n = ll::encode_sensors(m, &buf);
+  if (::sendto(fd_, buf.data(), n, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
+      static_cast<ssize_t>(n)) {
+    ++c_.sent;
+    last_sent_seq_ = m.seq;
+  } else {
+    ++c_.send_errors;
+  }
+}
+
+// Handles every datagram queued; false when receiving fails (message on err).
+bool ServeSession::drain() {
+  for (;;) {
+    std::uint8_t buf[ll::kMaxDatagramSize + 1];
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    const ssize_t n = ::recvfrom(fd_, buf, sizeof buf, MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ECONNREFUSED) return true;
+      err_ << "dlc_sim: receive failed: " << std::strerror(errno) << "\n";
+      return false;
     }
-  };
+    ll::Message m;
+    if (c_.counters.decode_counted(buf, static_cast<std::size_t>(n), &m) != ll::DecodeError::ok)
+      continue;
+    if (m.type == ll::MessageType::hello)
+      on_hello(from);
+    else if (m.type == ll::MessageType::command)
+      on_command(m, from);
+    else
+      ++c_.unexpected;
+  }
+}
 
-  const double wall_start = wall_now();
-  double last_activity = wall_start;  // the last command (or the start)
-  double next_tick = wall_start + robot::kControlPeriod;
-  std::string stop_reason;
+void ServeSession::on_hello(const sockaddr_in& from) {
+  ++c_.hellos;
+  // A hello makes its sender the client unless another one drives the motors (a command within
+  // the watchdog's 50 ms): a restarted program finds the robot again, a second program cannot
+  // take over a driven robot.
+  if (!have_client_ || robot_.motors_damping()) {
+    client_ = from;
+    have_client_ = true;
+  }
+  if (opt_.lockstep) send_sample(from);  // the current instant again, no step
+}
 
-  // Handles every datagram queued; in lock-step a command advances the robot one period.
-  auto drain = [&]() -> bool {
-    for (;;) {
-      std::uint8_t buf[ll::kMaxDatagramSize + 1];
-      sockaddr_in from{};
-      socklen_t from_len = sizeof from;
-      const ssize_t n = ::recvfrom(fd, buf, sizeof buf, MSG_DONTWAIT,
-                                   reinterpret_cast<sockaddr*>(&from), &from_len);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ECONNREFUSED) return true;
-        err << "dlc_sim: receive failed: " << std::strerror(errno) << "\n";
-        return false;
-      }
-      ll::Message m;
-      if (counters.decode_counted(buf, static_cast<std::size_t>(n), &m) != ll::DecodeError::ok)
-        continue;
-      if (m.type == ll::MessageType::hello) {
-        ++hellos;
-        // A hello makes its sender the client unless another one drives the motors (a command
-        // within the watchdog's 50 ms): a restarted program finds the robot again, a second
-        // program cannot take over a driven robot.
-        if (!have_client || robot.motors_damping()) {
-          client = from;
-          have_client = true;
-        }
-        if (opt.lockstep) send_sample(from);  // the current instant again, no step
-        continue;
-      }
-      if (m.type != ll::MessageType::command) {
-        ++unexpected;
-        continue;
-      }
-      client = from;
-      have_client = true;
-      ++commands;
-      if (have_command && m.command.ack != last_sent_seq) ++late;
-      have_command = command_this_tick = true;
-      last_command_seq = m.seq;
-      last_activity = last_command_wall = wall_now();
-      if (first_command_t < 0) {
-        first_command_t = robot.time();
-        first_command_wall = last_command_wall;
-      }
-      last_command_t = robot.time();
-      robot.command(m.command.command);
-      if (opt.lockstep) {
-        robot.advance();
-        send_sample(client);
-      }
-    }
-  };
+// In lock-step a command advances the robot one period.
+void ServeSession::on_command(const ll::Message& m, const sockaddr_in& from) {
+  client_ = from;
+  have_client_ = true;
+  ++c_.commands;
+  if (have_command_ && m.command.ack != last_sent_seq_) ++c_.late;
+  have_command_ = command_this_tick_ = true;
+  last_command_seq_ = m.seq;
+  last_activity_ = c_.last_command_wall = wall_now();
+  if (c_.first_command_t < 0) {
+    c_.first_command_t = robot_.time();
+    c_.first_command_wall = c_.last_command_wall;
+  }
+  c_.last_command_t = robot_.time();
+  robot_.command(m.command.command);
+  if (opt_.lockstep) {
+    robot_.advance();
+    send_sample(client_);
+  }
+}
 
+// A control period in real time, its sample to the client.
+void ServeSession::tick(double now) {
+  // A tick without a command while the client drives the motors (not after it stopped).
+  if (have_command_ && !command_this_tick_ && !robot_.motors_damping()) ++c_.ticks_without_command;
+  command_this_tick_ = false;
+  robot_.advance();
+  if (have_client_) send_sample(client_);
+  next_tick_ += robot::kControlPeriod;
+  if (now - next_tick_ > 0.1) {  // fell behind by 50 ticks: the computer was busy
+    ++c_.overruns;
+    next_tick_ = now + robot::kControlPeriod;
+  }
+}
+
+// Waits for a datagram, the next tick (real time) or at most 50 ms (signals, idle) and handles
+// what came; false on a socket error (*rc = 1).
+bool ServeSession::wait_for_datagrams(double now, int* rc) {
+  double wait = opt_.lockstep ? 0.05 : next_tick_ - now;
+  if (opt_.exit_after_idle > 0)
+    wait = std::min(wait, std::max(0.0, last_activity_ + opt_.exit_after_idle - now));
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(wait);
+  ts.tv_nsec = static_cast<long>((wait - static_cast<double>(ts.tv_sec)) * 1e9);
+  pollfd p{fd_, POLLIN, 0};
+  const int ready = ::ppoll(&p, 1, &ts, nullptr);
+  if (ready < 0 && errno != EINTR) {
+    err_ << "dlc_sim: poll failed: " << std::strerror(errno) << "\n";
+    *rc = 1;
+    return false;
+  }
+  if (ready > 0 && !drain()) {
+    *rc = 1;
+    return false;
+  }
+  return true;
+}
+
+int ServeSession::run() {
   int rc = 0;
   for (;;) {
     if (g_stop_signal) {
-      stop_reason = g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+      stop_reason_ = g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
       break;
     }
     const double now = wall_now();
-    if (opt.exit_after_idle > 0 && now - last_activity >= opt.exit_after_idle) {
+    if (opt_.exit_after_idle > 0 && now - last_activity_ >= opt_.exit_after_idle) {
       char why[64];
-      std::snprintf(why, sizeof why, "%g s without a command", opt.exit_after_idle);
-      stop_reason = why;
+      std::snprintf(why, sizeof why, "%g s without a command", opt_.exit_after_idle);
+      stop_reason_ = why;
       break;
     }
-    if (!opt.lockstep && now >= next_tick) {
-      // A tick without a command while the client drives the motors (not after it stopped).
-      if (have_command && !command_this_tick && !robot.motors_damping()) ++ticks_without_command;
-      command_this_tick = false;
-      robot.advance();
-      if (have_client) send_sample(client);
-      next_tick += robot::kControlPeriod;
-      if (now - next_tick > 0.1) {  // fell behind by 50 ticks: the computer was busy
-        ++overruns;
-        next_tick = now + robot::kControlPeriod;
-      }
+    if (!opt_.lockstep && now >= next_tick_) {
+      tick(now);
       continue;
     }
-    // Wait for a datagram, the next tick (real time) or at most 50 ms (signals, idle).
-    double wait = opt.lockstep ? 0.05 : next_tick - now;
-    if (opt.exit_after_idle > 0)
-      wait = std::min(wait, std::max(0.0, last_activity + opt.exit_after_idle - now));
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(wait);
-    ts.tv_nsec = static_cast<long>((wait - static_cast<double>(ts.tv_sec)) * 1e9);
-    pollfd p{fd, POLLIN, 0};
-    const int ready = ::ppoll(&p, 1, &ts, nullptr);
-    if (ready < 0 && errno != EINTR) {
-      err << "dlc_sim: poll failed: " << std::strerror(errno) << "\n";
-      rc = 1;
-      break;
-    }
-    if (ready > 0 && !drain()) {
-      rc = 1;
-      break;
-    }
+    if (!wait_for_datagrams(now, &rc)) break;
   }
-  ::close(fd);
-  const double wall = wall_now() - wall_start;
-  robot.finish();
+  return rc;
+}
 
-  nlohmann::ordered_json j = robot.truth_json();
+// Simulated over wall-clock time while the client sent commands (the whole run without any).
+double real_time_factor(const ServedRobot& robot, const ServeCounts& c, double wall) {
+  const double driven_wall = c.last_command_wall - c.first_command_wall;
+  return c.commands >= 2 && driven_wall > 0 ? (c.last_command_t - c.first_command_t) / driven_wall
+         : wall > 0                         ? robot.time() / wall
+                                            : 0.0;
+}
+
+// truth.json's "timing".
+nlohmann::ordered_json timing_json(const ServeOptions& opt, const ServedRobot& robot,
+                                   const ServeSession& session, double wall, double rtf) {
+  const ServeCounts& c = session.counts();
   nlohmann::ordered_json timing;
   timing["mode"] = opt.lockstep ? "lockstep" : "realtime";
   timing["seed"] = opt.seed;
-  timing["stopped_by"] = stop_reason.empty() ? "error" : stop_reason;
+  timing["stopped_by"] = session.stop_reason().empty() ? "error" : session.stop_reason();
   timing["sim_time_s"] = robot.time();
   timing["wall_time_s"] = wall;
-  // Simulated over wall-clock time while the client sent commands (the whole run without any).
-  const double driven_wall = last_command_wall - first_command_wall;
-  const double rtf = commands >= 2 && driven_wall > 0
-                         ? (last_command_t - first_command_t) / driven_wall
-                     : wall > 0 ? robot.time() / wall
-                                : 0.0;
   timing["real_time_factor"] = rtf;
   timing["physics_steps"] = robot.physics_steps();
   timing["control_ticks"] = robot.ticks();
-  timing["sensors_sent"] = sent;
-  timing["send_errors"] = send_errors;
+  timing["sensors_sent"] = c.sent;
+  timing["send_errors"] = c.send_errors;
   timing["sensor_latency_s"] = opt.sensor_latency;
-  timing["hellos"] = hellos;
-  timing["commands_received"] = commands;
-  timing["commands_late"] = late;
-  timing["ticks_without_command"] = ticks_without_command;
+  timing["hellos"] = c.hellos;
+  timing["commands_received"] = c.commands;
+  timing["commands_late"] = c.late;
+  timing["ticks_without_command"] = c.ticks_without_command;
   timing["watchdog_timeouts"] = robot.watchdog_timeouts();
-  timing["overruns"] = overruns;
-  timing["datagrams_received"] = counters.received;
-  timing["malformed_datagrams"] = counters.malformed;
+  timing["overruns"] = c.overruns;
+  timing["datagrams_received"] = c.counters.received;
+  timing["malformed_datagrams"] = c.counters.malformed;
   nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
   for (int e = 1; e < ll::kDecodeErrorCount; ++e)
-    if (counters.by_error[e] > 0)
-      reasons[ll::to_string(static_cast<ll::DecodeError>(e))] = counters.by_error[e];
+    if (c.counters.by_error[e] > 0)
+      reasons[ll::to_string(static_cast<ll::DecodeError>(e))] = c.counters.by_error[e];
   timing["malformed_by_reason"] = reasons;
-  timing["unexpected_datagrams"] = unexpected;
-  timing["first_command_t"] = first_command_t;
-  timing["last_command_t"] = last_command_t;
-  j["timing"] = timing;
+  timing["unexpected_datagrams"] = c.unexpected;
+  timing["first_command_t"] = c.first_command_t;
+  timing["last_command_t"] = c.last_command_t;
+  return timing;
+}
+
+// truth.json's "sensor_noise".
+nlohmann::ordered_json noise_json(const SensorNoise& n) {
   nlohmann::ordered_json noise;
-  noise["gyro"] = opt.noise.gyro;
-  noise["attitude"] = opt.noise.attitude;
-  noise["accel"] = opt.noise.accel;
-  noise["encoder_q"] = opt.noise.encoder_q;
-  noise["encoder_qd"] = opt.noise.encoder_qd;
-  j["sensor_noise"] = noise;
+  noise["gyro"] = n.gyro;
+  noise["attitude"] = n.attitude;
+  noise["accel"] = n.accel;
+  noise["encoder_q"] = n.encoder_q;
+  noise["encoder_qd"] = n.encoder_qd;
+  return noise;
+}
 
-  const std::string path = opt.out_dir + "/truth.json";
-  cli::write_file_atomically(path, j.dump(1) + "\n");
-
+// The summary printed at the end, from truth.json's contents j written to path.
+void print_summary(std::ostream& out, const ServedRobot& robot, const ServeSession& session,
+                   double rtf, const nlohmann::ordered_json& j, const std::string& path) {
+  const ServeCounts& c = session.counts();
+  char line[256];
   std::snprintf(line, sizeof line, "stopped          %s\n",
-                stop_reason.empty() ? "error" : stop_reason.c_str());
+                session.stop_reason().empty() ? "error" : session.stop_reason().c_str());
   out << line;
   std::snprintf(line, sizeof line,
                 "sim time         %.3f s, %llu control ticks, %llu physics steps (%.2f x real "
@@ -462,21 +539,46 @@ int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
   std::snprintf(line, sizeof line,
                 "commands         %llu received, %llu late, %llu ticks without one, %llu "
                 "watchdog timeouts\n",
-                static_cast<unsigned long long>(commands), static_cast<unsigned long long>(late),
-                static_cast<unsigned long long>(ticks_without_command),
+                static_cast<unsigned long long>(c.commands),
+                static_cast<unsigned long long>(c.late),
+                static_cast<unsigned long long>(c.ticks_without_command),
                 static_cast<unsigned long long>(robot.watchdog_timeouts()));
   out << line;
   std::snprintf(line, sizeof line,
                 "datagrams        %llu sensors sent, %llu hellos, %llu malformed\n",
-                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(hellos),
-                static_cast<unsigned long long>(counters.malformed));
+                static_cast<unsigned long long>(c.sent), static_cast<unsigned long long>(c.hellos),
+                static_cast<unsigned long long>(c.counters.malformed));
   out << line;
-  const auto& final_state = j["final"];
+  const auto& final_state = j.at("final");
   std::snprintf(line, sizeof line, "final            %s, trunk at z = %.3f m, %zu touchdown(s)\n",
-                final_state["standing"].get<bool>() ? "standing" : "not standing",
-                final_state["base_pos"][2].get<double>(), j["touchdowns"].size());
+                final_state.at("standing").get<bool>() ? "standing" : "not standing",
+                final_state.at("base_pos").at(2).get<double>(), j.at("touchdowns").size());
   out << line;
   out << "truth            " << path << "\n" << std::flush;
+}
+
+}  // namespace
+
+int serve(const ServeOptions& opt, std::ostream& out, std::ostream& err) {
+  ServedRobot robot(opt);
+  const ServeSocket sock = open_socket(opt, err);
+  if (sock.fd < 0) return sock.rc;
+  install_stop_signals();
+  print_start(out, opt, sock.port, robot.sim().base());
+
+  ServeSession session(opt, robot, sock.fd, err);
+  const int rc = session.run();
+  ::close(sock.fd);
+  const double wall = wall_now() - session.wall_start();
+  robot.finish();
+
+  nlohmann::ordered_json j = robot.truth_json();
+  const double rtf = real_time_factor(robot, session.counts(), wall);
+  j["timing"] = timing_json(opt, robot, session, wall, rtf);
+  j["sensor_noise"] = noise_json(opt.noise);
+  const std::string path = opt.out_dir + "/truth.json";
+  cli::write_file_atomically(path, j.dump(1) + "\n");
+  print_summary(out, robot, session, rtf, j, path);
   return rc;
 }
 
