@@ -545,23 +545,30 @@ std::string at(const Sample& s, int leg) {
   return o.str();
 }
 
-// Runs dlc_plan for a motion (at its default target, or with `args`), requires a feasible plan and
-// verifies the written file.
-void verify_plan_file(const std::string& motion, const std::string& args = "") {
-  dlc_test::TempDir dir("planfile_" + motion);
-  const std::string out = dir.file(motion + ".json");
-  const dlc_test::ToolRun run = dlc_test::run_tool(
-      dir, "dlc_plan", "--motion " + motion + " --seed 1 " + args + " --out " + out);
-  INFO(motion << " " << args << ": dlc_plan exit " << run.exit_code << "\n" << run.out << run.err);
-  REQUIRE((run.exit_code == 0 || run.exit_code == 3));
-  REQUIRE(std::filesystem::exists(out));
-  PlanFile f = parse(dlc_test::read_text(out));
+// Where a time falls: the phase it is in before the stance phases' ends, else 2 (flight).
+int phase_of(const PlanFile& f, double t) {
+  for (int i = 0; i < 2; ++i)
+    if (t < f.phases[i].end - 1e-12) return i;
+  return 2;
+}
+
+// Constraint groups ranked above a plan's violated one (rank) hold; a feasible plan's all (rank 6).
+bool group_holds(int rank, int group) {
+  return group < rank;
+}
+
+// A plane turned about the vertical, its axis along none of the world's.
+bool is_turned_plane(const Vector3d& a) {
+  return std::abs(a.x()) < 1 - 1e-9 && std::abs(a.y()) < 1 - 1e-9 && std::abs(a.z()) < 1 - 1e-9;
+}
+
+// The file's motion and feasibility, which dlc_plan's exit code says too. Returns the rank of
+// group_holds.
+int check_feasibility(const PlanFile& f, const std::string& motion, int exit_code) {
   const json& d = f.doc;
-  const Plane& plane = f.plane;
-  const Vector3d& a = plane.a;
   CHECK(d["motion"] == motion);
   const bool feasible = d["feasible"].get<bool>();
-  CHECK(feasible == (run.exit_code == 0));
+  CHECK(feasible == (exit_code == 0));
   // Every target checked here (the catalogue's defaults and a few range ends) is one the planner
   // must solve: an infeasible plan is a failure, not a warning (the checks below still say which
   // groups hold).
@@ -572,17 +579,20 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   if (!feasible)
     WARN(motion << " is infeasible (best effort, violated group '" << violated
                 << "'): checking only the groups above it, the dynamics and the kinematics");
-  auto group_holds = [&](int g) { return g < rank; };
+  return rank;
+}
 
-  // ---- Robot block and timing: one mass, the sum of the links (Cheetah-Software's model with
-  // its rotors: 8.912 kg, the paper's 9 kg to 1 %).
+// ---- Robot block and timing: one mass, the sum of the links (Cheetah-Software's model with
+// its rotors: 8.912 kg, the paper's 9 kg to 1 %). Returns the file's links.
+Links check_robot_block(const PlanFile& f) {
+  const json& d = f.doc;
   const json& links = d["robot"]["links"];
   require_keys(links, {"hip_offset", "abad_link", "knee_offset_y", "thigh", "shank", "inertial"},
                "robot.links");
   for (const char* link : {"trunk", "abad", "thigh", "shank"})
     require_keys(links["inertial"][link], {"mass", "com", "inertia"},
                  std::string("robot.links.inertial.") + link);
-  const Links L = parse_links(links);
+  Links L = parse_links(links);
   CHECK(f.mass == Approx(L.mass()).epsilon(1e-12));
   CHECK(f.mass == Approx(8.912).margin(1e-3));
   CHECK(f.dt == Approx(0.002));
@@ -593,8 +603,12 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(links["thigh"].get<double>() == Approx(kL2));
   CHECK(links["shank"].get<double>() == Approx(kL3));
   CHECK(vec3(links["hip_offset"]).isApprox(Vector3d(kHipX, kHipY, 0.0)));
+  return L;
+}
 
-  // ---- Phases: contiguous from 0, consistent with d_res durations.
+// ---- Phases: contiguous from 0, consistent with d_res durations. Returns d_res.
+std::vector<double> check_phases(const PlanFile& f) {
+  const json& d = f.doc;
   REQUIRE(f.phases.size() == 3u);
   std::vector<double> dres;
   for (const json& v : d["d_res"]) dres.push_back(v.get<double>());
@@ -605,23 +619,27 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   CHECK(f.phases[1].end == Approx(T1 + T2).margin(1e-9));
   CHECK(f.phases[2].start == Approx(f.phases[1].end).margin(1e-12));
   CHECK(f.phases[2].end == Approx(T1 + T2 + T3).margin(1e-9));
-  const double t3 = f.phases[2].end;
+  return dres;
+}
 
-  // ---- Samples: one per dt from 0 to touchdown, the last one exactly at touchdown.
+// ---- Samples: one per dt from 0 to touchdown t3, the last one exactly at touchdown.
+void check_sample_times(const PlanFile& f, double t3) {
   const std::size_t n = f.samples.size();
   const std::size_t expected = static_cast<std::size_t>(std::ceil(t3 / f.dt - 1e-9)) + 1;
-  INFO("touchdown " << t3 << " s, " << n << " samples");
   REQUIRE(n == expected);
   for (std::size_t k = 0; k + 1 < n; ++k) CHECK(f.samples[k].t == Approx(k * f.dt).margin(1e-12));
   CHECK(f.samples.back().t == Approx(t3).margin(1e-12));
   const double last_step = f.samples[n - 1].t - f.samples[n - 2].t;
   CHECK(last_step > 0);
   CHECK(last_step <= f.dt + 1e-12);
-  const Sample& s0 = f.samples.front();
+}
 
-  // ---- Contact schedule by the plane: the "rear" pair is the pair of start feet at smaller u.
-  // It pushes last (four_then_rear), the other pair does in the rear jump (four_then_front),
-  // all four do in the vertical jump.
+// ---- Contact schedule by the plane: the "rear" pair is the pair of start feet at smaller u.
+// It pushes last (four_then_rear), the other pair does in the rear jump (four_then_front),
+// all four do in the vertical jump. Returns which legs are the rear pair.
+std::array<bool, 4> check_contact_schedule(const PlanFile& f, const std::string& motion) {
+  const Plane& plane = f.plane;
+  const Sample& s0 = f.samples.front();
   std::array<int, 4> by_u{0, 1, 2, 3};
   std::sort(by_u.begin(), by_u.end(),
             [&](int i, int j) { return plane.u(s0.foot[i]) < plane.u(s0.foot[j]); });
@@ -643,18 +661,17 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     CHECK(f.phases[1].contact == push);
   }
   CHECK(f.phases[2].contact == (std::array<int, 4>{0, 0, 0, 0}));
-
-  auto phase_of = [&](double t) {
-    for (int i = 0; i < 2; ++i)
-      if (t < f.phases[i].end - 1e-12) return i;
-    return 2;
-  };
   for (const Sample& s : f.samples) {
     INFO("t = " << s.t);
-    CHECK(s.contact == f.phases[phase_of(s.t)].contact);
+    CHECK(s.contact == f.phases[phase_of(f, s.t)].contact);
   }
+  return rear;
+}
 
-  // ---- The whole robot re-derived from each sample's trunk state and joints.
+// ---- The whole robot re-derived from each sample's trunk state and joints: the exported CoM,
+// its velocity, the angular momentum and the attitude are its. Returns it per sample.
+std::vector<WholeBody> check_whole_body(const PlanFile& f, const Links& L) {
+  const std::size_t n = f.samples.size();
   std::vector<WholeBody> wb(n);
   Tally com_field, vel_field, h_field, attitude_field;
   for (std::size_t i = 0; i < n; ++i) {
@@ -684,47 +701,72 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     INFO(attitude_field.report("base_rpy = base_quat"));
     CHECK(attitude_field.failed == 0);
   }
+  return wb;
+}
 
-  // ---- Start at rest in the stand, trunk above the world origin.
+// ---- Start at rest in the stand, trunk above the world origin. Returns the momentum angle's
+// inertia: the standing robot's composite inertia about the plane axis a.
+double check_start_at_rest(const PlanFile& f, const std::vector<WholeBody>& wb) {
+  const json& d = f.doc;
+  const Sample& s0 = f.samples.front();
+  const Vector3d& a = f.plane.a;
   CHECK(s0.vel.norm() < 1e-9);
   CHECK(s0.omega.norm() < 1e-9);
   CHECK(wb[0].cdot.norm() < 1e-9);
   CHECK(wb[0].h.norm() < 1e-9);
   CHECK(std::hypot(s0.base.x(), s0.base.y()) < 1e-9);
-  // The momentum angle's inertia: the standing robot's composite inertia about a.
   REQUIRE(d.contains("plane_inertia"));
   const double plane_inertia = a.dot(wb[0].A * a);
   CHECK(d["plane_inertia"].get<double>() == Approx(plane_inertia).epsilon(1e-6));
-  // Outside a turned plane the forces turn the robot about a alone: h stays along a.
-  const bool turned_plane =
-      std::abs(a.x()) < 1 - 1e-9 && std::abs(a.y()) < 1 - 1e-9 && std::abs(a.z()) < 1 - 1e-9;
-  if (!turned_plane) {
-    Tally along;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double off = (wb[i].h - wb[i].h.dot(a) * a).norm();
-      along.add(off < 1e-6, off, at(f.samples[i], 0));
-    }
-    INFO(along.report("h along the plane axis"));
-    CHECK(along.failed == 0);
-  }
+  return plane_inertia;
+}
 
-  // ---- The centroidal laws: c, ċ and h integrated from the first sample with the exported
-  // forces (each stance phase's per-foot forces fitted by polynomials: the transformation's are
-  // quadratic) must be the re-derived ones at every sample; in flight c is ballistic and h
-  // constant. A turned plane's internal forces follow the body's turn: a high-degree fit.
+// Outside a turned plane the forces turn the robot about a alone: h stays along a.
+void check_h_along_axis(const PlanFile& f, const std::vector<WholeBody>& wb) {
+  const Vector3d& a = f.plane.a;
+  if (is_turned_plane(a)) return;
+  Tally along;
+  for (std::size_t i = 0; i < f.samples.size(); ++i) {
+    const double off = (wb[i].h - wb[i].h.dot(a) * a).norm();
+    along.add(off < 1e-6, off, at(f.samples[i], 0));
+  }
+  INFO(along.report("h along the plane axis"));
+  CHECK(along.failed == 0);
+}
+
+// Each stance phase's per-foot forces fitted by polynomials (the transformation's are quadratic;
+// a turned plane's internal forces follow the body's turn: a high-degree fit).
+struct StanceFits {
+  PhaseForces p1, p2;
+  double fit_tolerance;  // N (the weight is 87 N)
+};
+
+StanceFits fit_stance_forces(const PlanFile& f) {
+  const Vector3d& a = f.plane.a;
   const bool vertical_axis = a.z() > 1 - 1e-9;
+  const bool turned_plane = is_turned_plane(a);
   const int degree = vertical_axis ? 5 : (turned_plane ? 10 : 2);
-  const double fit_tolerance = turned_plane ? 1e-2 : 1e-6;  // N (the weight is 87 N)
-  const PhaseForces p1 = fit_phase(f, f.phases[0], degree), p2 = fit_phase(f, f.phases[1], degree);
-  INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
-  CHECK(p1.max_residual < fit_tolerance);
-  CHECK(p2.max_residual < fit_tolerance);
-  const PhaseForces* by_phase[3] = {&p1, &p2, nullptr};
-  std::vector<Centroid> law(n);
-  Centroid y{wb[0].c, wb[0].cdot, wb[0].h};
-  double t = 0, theta_m = 0;  // Θ: ∫ h·a / I_p, the momentum angle of d_res
+  const double fit_tolerance = turned_plane ? 1e-2 : 1e-6;
+  return {fit_phase(f, f.phases[0], degree), fit_phase(f, f.phases[1], degree), fit_tolerance};
+}
+
+// The centroidal laws integrated from the start with the fitted forces: at every sample, and at
+// the waypoints of d_res (t1/2, t1, t2) with the momentum angle Θ = ∫ h·a / I_p.
+struct LawRun {
+  std::vector<Centroid> law;  // per sample
   std::array<Centroid, 3> at_waypoints;
   std::array<double, 3> theta_waypoints{};
+};
+
+LawRun integrate_laws(const PlanFile& f, const PhaseForces& p1, const PhaseForces& p2,
+                      const WholeBody& start, double plane_inertia) {
+  const std::size_t n = f.samples.size();
+  const Vector3d& a = f.plane.a;
+  const PhaseForces* by_phase[3] = {&p1, &p2, nullptr};
+  LawRun r;
+  r.law.resize(n);
+  Centroid y{start.c, start.cdot, start.h};
+  double t = 0, theta_m = 0;
   const double wp_times[3] = {0.5 * f.phases[0].end, f.phases[0].end, f.phases[1].end};
   std::vector<double> events;
   for (const Sample& s : f.samples) events.push_back(s.t);
@@ -734,7 +776,7 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   for (double e : events) {
     // Step through the phases up to e, stopping at each phase end.
     while (t < e - 1e-15) {
-      const int ph = phase_of(t + 1e-12);
+      const int ph = phase_of(f, t + 1e-12);
       const double stop = std::min(e, f.phases[ph].end);
       const Centroid before = y;
       y = rk4(f, by_phase[ph], y, t, stop);
@@ -742,12 +784,24 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
       t = stop;
     }
     for (int w = 0; w < 3; ++w)
-      if (e == wp_times[w]) at_waypoints[w] = y, theta_waypoints[w] = theta_m;
-    while (k < n && std::abs(f.samples[k].t - e) < 1e-12) law[k++] = y;
+      if (e == wp_times[w]) r.at_waypoints[w] = y, r.theta_waypoints[w] = theta_m;
+    while (k < n && std::abs(f.samples[k].t - e) < 1e-12) r.law[k++] = y;
   }
+  return r;
+}
+
+// The integrated laws' largest distances from the re-derived whole robot, and the line saying so.
+struct LawErrors {
+  double err_c = 0, err_v = 0, err_h = 0;
+  std::string text;
+};
+
+LawErrors law_errors(const PlanFile& f, const LawRun& laws, const std::vector<WholeBody>& wb,
+                     double plane_inertia, const std::string& motion, const std::string& args) {
+  const std::vector<Centroid>& law = laws.law;
   double err_c = 0, err_v = 0, err_h = 0;
   std::string worst_at;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < f.samples.size(); ++i) {
     err_c = std::max(err_c, (law[i].c - wb[i].c).norm());
     err_v = std::max(err_v, (law[i].v - wb[i].cdot).norm());
     const double eh = (law[i].h - wb[i].h).norm() / plane_inertia;
@@ -757,12 +811,14 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   errors << motion << " " << args << ": integrated laws vs the re-derived whole robot: |dc| "
          << err_c << " m, |dc'| " << err_v << " m/s, |dh|/I_p " << err_h << " rad/s (at "
          << worst_at << ")";
-  std::printf("%s\n", errors.str().c_str());
-  INFO(errors.str());
-  CHECK(err_c < 3e-3);
-  CHECK(err_v < 1e-2);
-  CHECK(err_h < 3e-2);
-  // The waypoints of d_res are the whole robot's CoM (u, z) and momentum angle at t1/2, t1, t2.
+  return {err_c, err_v, err_h, errors.str()};
+}
+
+// The waypoints of d_res are the whole robot's CoM (u, z) and momentum angle at t1/2, t1, t2.
+void check_waypoints(const PlanFile& f, const LawRun& laws, const std::vector<double>& dres) {
+  const Plane& plane = f.plane;
+  const std::array<Centroid, 3>& at_waypoints = laws.at_waypoints;
+  const std::array<double, 3>& theta_waypoints = laws.theta_waypoints;
   for (int w = 0; w < 3; ++w) {
     INFO("waypoint " << w << ": (" << plane.u(at_waypoints[w].c) << ", " << at_waypoints[w].c.z()
                      << ", " << theta_waypoints[w] << ") vs d_res (" << dres[3 * w] << ", "
@@ -771,15 +827,14 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     CHECK(std::abs(at_waypoints[w].c.z() - dres[3 * w + 1]) < 2e-3);
     CHECK(std::abs(theta_waypoints[w] - dres[3 * w + 2]) < 5e-3);
   }
+}
 
-  // ---- The trunk lands at the target pose; an apex is the whole robot's CoM's.
-  const json& target = d["target"];
+// The trunk lands at the target pose (its roll, pitch, yaw target_rpy). Returns how far the trunk
+// is turned off the plane axis (rad).
+double check_touchdown_pose(const PlanFile& f, const Vector3d& target_rpy, int rank) {
+  const json& target = f.doc["target"];
   const Sample& last = f.samples.back();
-  const Vector3d target_rpy(target["roll"].get<double>(), target["pitch"].get<double>(),
-                            target["yaw"].get<double>());
-  INFO("touchdown trunk (" << last.base.transpose() << ", rpy " << last.rpy.transpose()
-                           << ") vs target (" << target["x"] << ", " << target["y"] << ", "
-                           << target["z"] << ", rpy " << target_rpy.transpose() << ")");
+  const Vector3d& a = f.plane.a;
   // (The CoM lands where the target trunk in the landing pose puts it; the trunk may be turned
   // off the plane axis by the legs' momentum, up to the 0.15 rad of group 5, which moves it by
   // that turn of the CoM offset, a few millimetres.)
@@ -792,111 +847,158 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
   const Vector3d w = turn.angle() * turn.axis();
   CHECK(std::abs(w.dot(a)) < 2e-3);
   const double off_axis = (w - w.dot(a) * a).norm();
-  if (group_holds(5)) CHECK(off_axis < 0.15 + 1e-6);
-  if (target["apex"].is_number()) {
-    const std::size_t first_flight = [&] {
-      std::size_t i = 0;
-      while (i < n && phase_of(f.samples[i].t) < 2) ++i;
-      return i;
-    }();
-    REQUIRE(first_flight < n);
-    const WholeBody& w = wb[first_flight];
-    const double apex = w.c.z() + w.cdot.z() * w.cdot.z() / (2 * f.gravity);
-    CHECK(std::abs(apex - target["apex"].get<double>()) < 0.02);
-  }
+  if (group_holds(rank, 5)) CHECK(off_axis < 0.15 + 1e-6);
+  return off_axis;
+}
 
-  // ---- Per-sample limits, contact, kinematics and statics.
+// An apex target is the whole robot's CoM's, ballistic from the first flight sample.
+void check_apex(const PlanFile& f, const std::vector<WholeBody>& wb) {
+  const json& target = f.doc["target"];
+  if (!target["apex"].is_number()) return;
+  const std::size_t n = f.samples.size();
+  const std::size_t first_flight = [&] {
+    std::size_t i = 0;
+    while (i < n && phase_of(f, f.samples[i].t) < 2) ++i;
+    return i;
+  }();
+  REQUIRE(first_flight < n);
+  const WholeBody& w = wb[first_flight];
+  const double apex = w.c.z() + w.cdot.z() * w.cdot.z() / (2 * f.gravity);
+  CHECK(std::abs(apex - target["apex"].get<double>()) < 0.02);
+}
+
+// ---- Per-sample limits, contact, kinematics and statics, tallied over every sample and leg.
+struct SampleTallies {
   Tally unilateral, friction, swing_force, foot_still, foot_ground, fk, dynamics;
   double worst_dynamics = 0;
   Tally stance_range, stance_torque, stance_speed, swing_range, swing_speed, qd_consistent,
       swing_clear, landing;
-  std::array<Vector3d, kLegCount> stance_foot;
+  std::array<Vector3d, kLegCount> stance_foot;  // where each leg's foot first stood
   std::array<bool, kLegCount> stance_seen{};
-  for (std::size_t i = 0; i < n; ++i) {
+};
+
+// A stance leg: its force in the friction cone, its foot fixed on the start ground, its joints
+// within their range and limits.
+void tally_stance_leg(const PlanFile& f, const Sample& s, int l, const std::string& where,
+                      SampleTallies* t) {
+  const Plane& plane = f.plane;
+  const Vector3d& fl = s.grf[l];
+  t->unilateral.add(fl.z() >= -1e-4 * f.mass * f.gravity, -fl.z(), where);
+  const double ft = std::hypot(fl.x(), fl.y());
+  t->friction.add(ft <= f.mu * fl.z() + 1e-6, ft - f.mu * fl.z(), where);
+  // The stance foot is fixed on the start ground, on the start side of the edge.
+  if (!t->stance_seen[l]) {
+    t->stance_seen[l] = true;
+    t->stance_foot[l] = s.foot[l];
+  }
+  t->foot_still.add((s.foot[l] - t->stance_foot[l]).norm() < 1e-9,
+                    (s.foot[l] - t->stance_foot[l]).norm(), where);
+  const double dz = std::abs(s.foot[l].z() - plane.ground_start);
+  const bool start_side = !plane.landing_side(plane.u(s.foot[l]));
+  t->foot_ground.add(dz < 1e-9 && start_side, dz, where);
+
+  for (int j = 0; j < 3; ++j) {
+    const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
+    t->stance_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
+    t->stance_torque.add(std::abs(s.tau[l][j]) <= f.torque_limit[j] + 1e-6,
+                         std::abs(s.tau[l][j]) - f.torque_limit[j], where);
+    t->stance_speed.add(std::abs(s.qd[l][j]) <= f.vel_limit + 1e-6,
+                        std::abs(s.qd[l][j]) - f.vel_limit, where);
+  }
+}
+
+// A swing leg: no force, its foot clear of the terrain, its joints within their range and speed.
+void tally_swing_leg(const PlanFile& f, const Sample& s, int l, const std::string& where,
+                     SampleTallies* t) {
+  const Vector3d& fl = s.grf[l];
+  const double t3 = f.phases[2].end;
+  t->swing_force.add(fl.norm() == 0.0, fl.norm(), where);
+  // A foot in the air stays above the terrain at its u (the start or the landing ground by the
+  // side of the edge) and out of the obstacles (2 mm tolerance at lift-off and touchdown).
+  // (In the last 10 ms the landing feet reach for the ground: the landing check below.)
+  const double depth = f.plane.penetration(s.foot[l]);
+  if (s.t < t3 - 0.01) t->swing_clear.add(depth <= 0.002, depth - 0.002, where);
+
+  for (int j = 0; j < 3; ++j) {
+    const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
+    t->swing_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
+    t->swing_speed.add(std::abs(s.qd[l][j]) <= f.vel_limit + 1e-6,
+                       std::abs(s.qd[l][j]) - f.vel_limit, where);
+  }
+}
+
+// τ = the leg's own dynamics (Kane) with the ground force at the foot's lowest point, from
+// samples i ± 1 inside one phase (accelerations jump at phase changes).
+void tally_leg_dynamics(const PlanFile& f, const Links& L, std::size_t i, int l,
+                        const std::string& where, SampleTallies* t) {
+  const std::size_t n = f.samples.size();
+  if (!(i > 0 && i + 1 < n - 1 &&
+        phase_of(f, f.samples[i - 1].t) == phase_of(f, f.samples[i + 1].t)))
+    return;
+  const Sample& s = f.samples[i];
+  const Sample &b = f.samples[i - 1], &a = f.samples[i + 1];
+  const LinkMotion lb = leg_links(L, l, b.base, b.R, b.vel, b.omega, b.q, b.qd);
+  const LinkMotion ln = leg_links(L, l, s.base, s.R, s.vel, s.omega, s.q, s.qd);
+  const LinkMotion la = leg_links(L, l, a.base, a.R, a.vel, a.omega, a.q, a.qd);
+  const Partials P = leg_partials(L, l, s.R, s.q);
+  const double span = a.t - b.t;
+  const LinkData* data[3] = {&L.abad, &L.thigh, &L.shank};
+  Vector3d tau = Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Vector3d acc = (la.v[k] - lb.v[k]) / span, alpha = (la.w[k] - lb.w[k]) / span;
+    const Vector3d linear = data[k]->m * (acc + Vector3d(0, 0, f.gravity));
+    const Vector3d angular = ln.I[k] * alpha + ln.w[k].cross(ln.I[k] * ln.w[k]);
+    tau += P.dx[k].transpose() * linear + P.dw[k].transpose() * angular;
+  }
+  tau += L.armature.cwiseProduct((a.qd[l] - b.qd[l]) / span);
+  tau -= P.dp.transpose() * s.grf[l];
+  const double dtau = (tau - s.tau[l]).cwiseAbs().maxCoeff();
+  t->dynamics.add(dtau < 0.02 + 2e-3 * tau.norm(), dtau, where);
+  t->worst_dynamics = std::max(t->worst_dynamics, dtau);
+}
+
+// qd is the time derivative of q: over two sample periods inside one phase, the change of q
+// equals the integral of qd (Simpson's rule, exact to O(h⁵) even for fast swings).
+void tally_qd_consistency(const PlanFile& f, std::size_t i, int l, const std::string& where,
+                          SampleTallies* t) {
+  const std::size_t n = f.samples.size();
+  const Sample& s = f.samples[i];
+  if (!(i > 0 && i + 1 < n - 1 && phase_of(f, f.samples[i - 1].t) == phase_of(f, s.t) &&
+        phase_of(f, f.samples[i + 1].t) == phase_of(f, s.t)))
+    return;
+  const Vector3d dq = f.samples[i + 1].q[l] - f.samples[i - 1].q[l];
+  const Vector3d integral =
+      f.dt / 3 * (f.samples[i - 1].qd[l] + 4 * s.qd[l] + f.samples[i + 1].qd[l]);
+  const double e = (dq - integral).cwiseAbs().maxCoeff();
+  t->qd_consistent.add(e < 2e-4 + 1e-3 * dq.cwiseAbs().maxCoeff(), e, where);
+}
+
+SampleTallies tally_samples(const PlanFile& f, const Links& L) {
+  SampleTallies t;
+  for (std::size_t i = 0; i < f.samples.size(); ++i) {
     const Sample& s = f.samples[i];
     const Matrix3d& R = s.R;
     for (int l = 0; l < kLegCount; ++l) {
       const std::string where = at(s, l);
-      const Vector3d& fl = s.grf[l];
       // My FK of q, placed at the trunk pose, is the exported foot position.
       const Vector3d foot = s.base + R * (hip_of(l) + my_fk(l, s.q[l]));
-      fk.add((foot - s.foot[l]).norm() < 1e-6, (foot - s.foot[l]).norm(), where);
-      if (s.contact[l]) {
-        unilateral.add(fl.z() >= -1e-4 * f.mass * f.gravity, -fl.z(), where);
-        const double ft = std::hypot(fl.x(), fl.y());
-        friction.add(ft <= f.mu * fl.z() + 1e-6, ft - f.mu * fl.z(), where);
-        // The stance foot is fixed on the start ground, on the start side of the edge.
-        if (!stance_seen[l]) {
-          stance_seen[l] = true;
-          stance_foot[l] = s.foot[l];
-        }
-        foot_still.add((s.foot[l] - stance_foot[l]).norm() < 1e-9,
-                       (s.foot[l] - stance_foot[l]).norm(), where);
-        const double dz = std::abs(s.foot[l].z() - plane.ground_start);
-        const bool start_side = !plane.landing_side(plane.u(s.foot[l]));
-        foot_ground.add(dz < 1e-9 && start_side, dz, where);
-
-        for (int j = 0; j < 3; ++j) {
-          const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
-          stance_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
-          stance_torque.add(std::abs(s.tau[l][j]) <= f.torque_limit[j] + 1e-6,
-                            std::abs(s.tau[l][j]) - f.torque_limit[j], where);
-          stance_speed.add(std::abs(s.qd[l][j]) <= f.vel_limit + 1e-6,
-                           std::abs(s.qd[l][j]) - f.vel_limit, where);
-        }
-      } else {
-        swing_force.add(fl.norm() == 0.0, fl.norm(), where);
-        // A foot in the air stays above the terrain at its u (the start or the landing ground
-        // by the side of the edge) and out of the obstacles (2 mm tolerance at lift-off and
-        // touchdown).
-        // (In the last 10 ms the landing feet reach for the ground: the landing check below.)
-        const double depth = plane.penetration(s.foot[l]);
-        if (s.t < t3 - 0.01) swing_clear.add(depth <= 0.002, depth - 0.002, where);
-
-        for (int j = 0; j < 3; ++j) {
-          const double lo = f.joint_min[j] - s.q[l][j], hi = s.q[l][j] - f.joint_max[j];
-          swing_range.add(lo <= 1e-9 && hi <= 1e-9, std::max(lo, hi), where);
-          swing_speed.add(std::abs(s.qd[l][j]) <= f.vel_limit + 1e-6,
-                          std::abs(s.qd[l][j]) - f.vel_limit, where);
-        }
-      }
-      // τ = the leg's own dynamics (Kane) with the ground force at the foot's lowest point, from
-      // samples i ± 1 inside one phase (accelerations jump at phase changes).
-      if (i > 0 && i + 1 < n - 1 && phase_of(f.samples[i - 1].t) == phase_of(f.samples[i + 1].t)) {
-        const Sample &b = f.samples[i - 1], &a = f.samples[i + 1];
-        const LinkMotion lb = leg_links(L, l, b.base, b.R, b.vel, b.omega, b.q, b.qd);
-        const LinkMotion ln = leg_links(L, l, s.base, s.R, s.vel, s.omega, s.q, s.qd);
-        const LinkMotion la = leg_links(L, l, a.base, a.R, a.vel, a.omega, a.q, a.qd);
-        const Partials P = leg_partials(L, l, s.R, s.q);
-        const double span = a.t - b.t;
-        const LinkData* data[3] = {&L.abad, &L.thigh, &L.shank};
-        Vector3d tau = Vector3d::Zero();
-        for (int k = 0; k < 3; ++k) {
-          const Vector3d acc = (la.v[k] - lb.v[k]) / span, alpha = (la.w[k] - lb.w[k]) / span;
-          const Vector3d linear = data[k]->m * (acc + Vector3d(0, 0, f.gravity));
-          const Vector3d angular = ln.I[k] * alpha + ln.w[k].cross(ln.I[k] * ln.w[k]);
-          tau += P.dx[k].transpose() * linear + P.dw[k].transpose() * angular;
-        }
-        tau += L.armature.cwiseProduct((a.qd[l] - b.qd[l]) / span);
-        tau -= P.dp.transpose() * fl;
-        const double dtau = (tau - s.tau[l]).cwiseAbs().maxCoeff();
-        dynamics.add(dtau < 0.02 + 2e-3 * tau.norm(), dtau, where);
-        worst_dynamics = std::max(worst_dynamics, dtau);
-      }
-      // qd is the time derivative of q: over two sample periods inside one phase, the change of
-      // q equals the integral of qd (Simpson's rule, exact to O(h⁵) even for fast swings).
-      if (i > 0 && i + 1 < n - 1 && phase_of(f.samples[i - 1].t) == phase_of(s.t) &&
-          phase_of(f.samples[i + 1].t) == phase_of(s.t)) {
-        const Vector3d dq = f.samples[i + 1].q[l] - f.samples[i - 1].q[l];
-        const Vector3d integral =
-            f.dt / 3 * (f.samples[i - 1].qd[l] + 4 * s.qd[l] + f.samples[i + 1].qd[l]);
-        const double e = (dq - integral).cwiseAbs().maxCoeff();
-        qd_consistent.add(e < 2e-4 + 1e-3 * dq.cwiseAbs().maxCoeff(), e, where);
-      }
+      t.fk.add((foot - s.foot[l]).norm() < 1e-6, (foot - s.foot[l]).norm(), where);
+      if (s.contact[l])
+        tally_stance_leg(f, s, l, where, &t);
+      else
+        tally_swing_leg(f, s, l, where, &t);
+      tally_leg_dynamics(f, L, i, l, where, &t);
+      tally_qd_consistency(f, i, l, where, &t);
     }
   }
-  // At touchdown the landing feet (the rear pair of the plane for two_leg_jump, else all four)
-  // reach the landing ground, on its side of the edge.
+  return t;
+}
+
+// At touchdown the landing feet (the rear pair of the plane for two_leg_jump, else all four)
+// reach the landing ground, on its side of the edge.
+void tally_landing(const PlanFile& f, const std::string& motion, const std::array<bool, 4>& rear,
+                   double off_axis, Tally* landing) {
+  const Plane& plane = f.plane;
   for (int l = 0; l < kLegCount; ++l) {
     const bool lands = motion != "two_leg_jump" || rear[l];
     const Sample& s = f.samples.back();
@@ -904,44 +1006,103 @@ void verify_plan_file(const std::string& motion, const std::string& args = "") {
     const bool side = !plane.has_edge || plane.landing_side(plane.u(s.foot[l]));
     // (A trunk turned off the plane axis tilts the landing pose: its feet, within 0.25 m of the
     // trunk, are then that much off the ground.)
-    if (lands) landing.add(dz < 1e-3 + 0.25 * off_axis && side, dz, at(s, l));
+    if (lands) landing->add(dz < 1e-3 + 0.25 * off_axis && side, dz, at(s, l));
   }
-  // Always: kinematics, dynamics, stationary feet and force-free swing legs.
+}
+
+// The tallies' verdicts: kinematics, dynamics, stationary feet and force-free swing legs always;
+// the limits by constraint group (for a group an infeasible plan does not satisfy, a warning).
+void check_tallies(const SampleTallies& t, const std::string& motion, const std::string& args,
+                   int rank) {
   auto expect = [](const Tally& tally, const char* what) {
     INFO(tally.report(what));
     CHECK(tally.failed == 0);
   };
-  expect(fk, "FK(q) = foot_pos");
+  expect(t.fk, "FK(q) = foot_pos");
   std::printf("%s %s: torques vs the legs' own dynamics (Kane): largest difference %.2e N·m\n",
-              motion.c_str(), args.c_str(), worst_dynamics);
-  expect(dynamics, "tau = the legs' dynamics with the ground force");
-  expect(foot_still, "stance feet fixed");
-  expect(foot_ground, "stance feet on the start ground");
-  expect(swing_force, "swing feet carry no force");
-  CHECK(stance_range.checked > 0);
-  CHECK(swing_range.checked > 0);
-  // Limits, by constraint group.
+              motion.c_str(), args.c_str(), t.worst_dynamics);
+  expect(t.dynamics, "tau = the legs' dynamics with the ground force");
+  expect(t.foot_still, "stance feet fixed");
+  expect(t.foot_ground, "stance feet on the start ground");
+  expect(t.swing_force, "swing feet carry no force");
+  CHECK(t.stance_range.checked > 0);
+  CHECK(t.swing_range.checked > 0);
   auto limit = [&](int group, const Tally& tally, const char* what) {
     const std::string msg = tally.report(what);
-    if (group_holds(group)) {
+    if (group_holds(rank, group)) {
       INFO(msg);
       CHECK(tally.failed == 0);
     } else if (tally.failed) {
       WARN(motion << " (infeasible) " << msg);
     }
   };
-  limit(2, stance_range, "stance joint range");
-  limit(3, unilateral, "fz >= 0");
-  limit(3, friction, "friction cone");
-  limit(4, stance_torque, "stance |tau| <= limit");
-  limit(4, stance_speed, "stance |qd| <= limit");
+  limit(2, t.stance_range, "stance joint range");
+  limit(3, t.unilateral, "fz >= 0");
+  limit(3, t.friction, "friction cone");
+  limit(4, t.stance_torque, "stance |tau| <= limit");
+  limit(4, t.stance_speed, "stance |qd| <= limit");
   // An IK branch switch at a kinematic singularity makes q kink (and qd exceed the speed limit):
   // only plans within the speed limits are required to be smooth.
-  limit(4, qd_consistent, "qd = dq/dt");
-  limit(5, swing_clear, "swing feet above the terrain, out of the obstacles");
-  limit(5, landing, "landing feet on the landing ground at touchdown");
-  limit(5, swing_range, "swing joint range");
-  limit(5, swing_speed, "swing |qd| <= limit");
+  limit(4, t.qd_consistent, "qd = dq/dt");
+  limit(5, t.swing_clear, "swing feet above the terrain, out of the obstacles");
+  limit(5, t.landing, "landing feet on the landing ground at touchdown");
+  limit(5, t.swing_range, "swing joint range");
+  limit(5, t.swing_speed, "swing |qd| <= limit");
+}
+
+// Runs dlc_plan for a motion (at its default target, or with `args`), requires a feasible plan and
+// verifies the written file. The INFOs here hold for every check after them.
+void verify_plan_file(const std::string& motion, const std::string& args = "") {
+  dlc_test::TempDir dir("planfile_" + motion);
+  const std::string out = dir.file(motion + ".json");
+  const dlc_test::ToolRun run = dlc_test::run_tool(
+      dir, "dlc_plan", "--motion " + motion + " --seed 1 " + args + " --out " + out);
+  INFO(motion << " " << args << ": dlc_plan exit " << run.exit_code << "\n" << run.out << run.err);
+  REQUIRE((run.exit_code == 0 || run.exit_code == 3));
+  REQUIRE(std::filesystem::exists(out));
+  const PlanFile f = parse(dlc_test::read_text(out));
+  const json& d = f.doc;
+  const int rank = check_feasibility(f, motion, run.exit_code);
+  const Links L = check_robot_block(f);
+  const std::vector<double> dres = check_phases(f);
+  const double t3 = f.phases[2].end;
+  INFO("touchdown " << t3 << " s, " << f.samples.size() << " samples");
+  check_sample_times(f, t3);
+  const std::array<bool, 4> rear = check_contact_schedule(f, motion);
+  const std::vector<WholeBody> wb = check_whole_body(f, L);
+  const double plane_inertia = check_start_at_rest(f, wb);
+  check_h_along_axis(f, wb);
+
+  // ---- The centroidal laws: c, ċ and h integrated from the first sample with the exported
+  // forces (fitted per stance phase) must be the re-derived ones at every sample; in flight c is
+  // ballistic and h constant.
+  const auto [p1, p2, fit_tolerance] = fit_stance_forces(f);
+  INFO("force fit residuals " << p1.max_residual << ", " << p2.max_residual << " N");
+  CHECK(p1.max_residual < fit_tolerance);
+  CHECK(p2.max_residual < fit_tolerance);
+  const LawRun laws = integrate_laws(f, p1, p2, wb[0], plane_inertia);
+  const auto [err_c, err_v, err_h, errors] = law_errors(f, laws, wb, plane_inertia, motion, args);
+  std::printf("%s\n", errors.c_str());
+  INFO(errors);
+  CHECK(err_c < 3e-3);
+  CHECK(err_v < 1e-2);
+  CHECK(err_h < 3e-2);
+  check_waypoints(f, laws, dres);
+
+  // ---- The trunk lands at the target pose; an apex is the whole robot's CoM's.
+  const json& target = d["target"];
+  const Sample& last = f.samples.back();
+  const Vector3d target_rpy(target["roll"].get<double>(), target["pitch"].get<double>(),
+                            target["yaw"].get<double>());
+  INFO("touchdown trunk (" << last.base.transpose() << ", rpy " << last.rpy.transpose()
+                           << ") vs target (" << target["x"] << ", " << target["y"] << ", "
+                           << target["z"] << ", rpy " << target_rpy.transpose() << ")");
+  const double off_axis = check_touchdown_pose(f, target_rpy, rank);
+  check_apex(f, wb);
+
+  SampleTallies tallies = tally_samples(f, L);
+  tally_landing(f, motion, rear, off_axis, &tallies.landing);
+  check_tallies(tallies, motion, args, rank);
 }
 
 }  // namespace
