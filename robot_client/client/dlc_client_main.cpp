@@ -128,7 +128,7 @@ void print_status(const dlc::v1::StatusResponse& s) {
 struct ClientArgs {
   bool status = false;  // the status subcommand (otherwise plan)
   std::string server, key_file, motion, out, record, execute, encoding = "compact";
-  std::optional<double> x, y, z, roll, pitch, yaw, apex;
+  dlc::types::TargetRequest target;
   std::optional<std::uint64_t> seed;
   std::uint32_t deadline_ms = 0;
   std::uint32_t timeout_ms = 0;
@@ -161,14 +161,17 @@ void add_connection_options(CLI::App* cmd, ClientArgs& a) {
 void add_plan_options(CLI::App* plan_cmd, ClientArgs& a) {
   plan_cmd->add_option("--motion", a.motion, "front_jump, rear_jump, vertical_jump, backflip, ...")
       ->required();
-  plan_cmd->add_option("--x", a.x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--y", a.y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--z", a.z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--roll", a.roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--pitch", a.pitch, "landing pitch (rad, positive nose-down)")
+  plan_cmd->add_option("--x", a.target.x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--y", a.target.y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--z", a.target.z, "landing CoM height (m)")
       ->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--yaw", a.yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
-  plan_cmd->add_option("--apex", a.apex, "apex CoM height (m), vertical_jump")
+  plan_cmd->add_option("--roll", a.target.roll, "landing roll (rad)")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--pitch", a.target.pitch, "landing pitch (rad, positive nose-down)")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--yaw", a.target.yaw, "landing yaw (rad)")
+      ->transform(dlc::cli::finite_real());
+  plan_cmd->add_option("--apex", a.target.apex, "apex CoM height (m), vertical_jump")
       ->transform(dlc::cli::finite_real());
   plan_cmd->add_option("--seed", a.seed, "planner seed (default 1)")->transform(dlc::cli::seed());
   plan_cmd->add_option("--deadline-ms", a.deadline_ms, "planning deadline (0 = server default)")
@@ -273,14 +276,7 @@ dlc::v1::PlanRequest build_request(const ClientArgs& a) {
   dlc::v1::PlanRequest request;
   request.set_request_id(dlc::protocol::random_request_id());
   request.set_motion(a.motion);
-  auto* t = request.mutable_target();
-  if (a.x) t->set_x(*a.x);
-  if (a.y) t->set_y(*a.y);
-  if (a.z) t->set_z(*a.z);
-  if (a.roll) t->set_roll(*a.roll);
-  if (a.pitch) t->set_pitch(*a.pitch);
-  if (a.yaw) t->set_yaw(*a.yaw);
-  if (a.apex) t->set_apex(*a.apex);
+  dlc::client::target_to_proto(a.target, request.mutable_target());
   if (a.heading || a.ground_land || a.edge || !a.obstacles_file.empty()) {
     // The start ground is z = 0, so the landing height relative to it is its world height.
     auto* terrain = request.mutable_terrain();

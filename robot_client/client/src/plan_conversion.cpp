@@ -109,6 +109,16 @@ const char* status_name(dlc::v1::Status s) {
   }
 }
 
+void target_to_proto(const types::TargetRequest& t, dlc::v1::Target* out) {
+  if (t.x) out->set_x(*t.x);
+  if (t.y) out->set_y(*t.y);
+  if (t.z) out->set_z(*t.z);
+  if (t.roll) out->set_roll(*t.roll);
+  if (t.pitch) out->set_pitch(*t.pitch);
+  if (t.yaw) out->set_yaw(*t.yaw);
+  if (t.apex) out->set_apex(*t.apex);
+}
+
 std::string read_robot(const dlc::v1::RobotLimits& lim, dlc::robot::RobotDescription* out) {
   for (const auto& e :
        {check(lim.torque_limits(), 3, "robot.torque_limits"),

@@ -14,15 +14,7 @@ dlc::v1::PlanRequest request_of(const PlanAsk& ask) {
   // cache) across robot programs, and a reused one is somebody else's request.
   r.set_request_id(dlc::protocol::random_request_id());
   r.set_motion(ask.motion);
-  auto* t = r.mutable_target();
-  const JumpTarget& g = ask.target;
-  if (g.x) t->set_x(*g.x);
-  if (g.y) t->set_y(*g.y);
-  if (g.z) t->set_z(*g.z);
-  if (g.roll) t->set_roll(*g.roll);
-  if (g.pitch) t->set_pitch(*g.pitch);
-  if (g.yaw) t->set_yaw(*g.yaw);
-  if (g.apex) t->set_apex(*g.apex);
+  client::target_to_proto(ask.target, r.mutable_target());
   if (ask.heading) r.mutable_terrain()->set_heading(*ask.heading);
   r.set_seed(ask.seed);
   r.set_deadline_ms(ask.deadline_ms);

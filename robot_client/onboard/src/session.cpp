@@ -131,17 +131,7 @@ robot::MotorCommand Session::step(const robot::SensorData& s, const TruthSample*
   const double since = s.time - phase_t0_;
   switch (phase_) {
     case Phase::passive:
-      if (since >= p_.passive_time) {
-        if (!upright(s)) {
-          unrecoverable_ = "the robot is not lying on its belly (roll " + std::to_string(s.rpy[0]) +
-                           ", pitch " + std::to_string(s.rpy[1]) + " rad): it cannot stand up";
-          enter(Phase::finished, s.time);
-        } else {
-          enter(Phase::stand_up, s.time);
-          ramp_ = JointRamp(s.q, all_legs(p_.tuck_joints), s.time, p_.tuck_time);
-          second_ramp_ = false;
-        }
-      }
+      if (since >= p_.passive_time) get_up(s, "the robot is not lying on its belly");
       return robot::damping_command(robot::kFallbackDampingKd);
     case Phase::stand_up:
       return step_stand_up(s);
@@ -160,22 +150,24 @@ robot::MotorCommand Session::step(const robot::SensorData& s, const TruthSample*
       return hold(s, q, qd, 1.0);
     }
     case Phase::damping:
-      if (since >= p_.damping_time) {
-        if (!upright(s)) {
-          unrecoverable_ = "the robot lies on its side or back (roll " + std::to_string(s.rpy[0]) +
-                           ", pitch " + std::to_string(s.rpy[1]) + " rad): it cannot get up";
-          enter(Phase::finished, s.time);
-        } else {
-          enter(Phase::stand_up, s.time);
-          ramp_ = JointRamp(s.q, all_legs(p_.tuck_joints), s.time, p_.tuck_time);
-          second_ramp_ = false;
-        }
-      }
+      if (since >= p_.damping_time) get_up(s, "the robot lies on its side or back");
       return robot::damping_command(robot::kFallbackDampingKd);
     case Phase::finished:
       break;
   }
   return robot::damping_command(robot::kFallbackDampingKd);
+}
+
+void Session::get_up(const robot::SensorData& s, const std::string& when_not_upright) {
+  if (!upright(s)) {
+    unrecoverable_ = when_not_upright + " (roll " + std::to_string(s.rpy[0]) + ", pitch " +
+                     std::to_string(s.rpy[1]) + " rad): it cannot stand up";
+    enter(Phase::finished, s.time);
+    return;
+  }
+  enter(Phase::stand_up, s.time);
+  ramp_ = JointRamp(s.q, all_legs(p_.tuck_joints), s.time, p_.tuck_time);
+  second_ramp_ = false;
 }
 
 robot::MotorCommand Session::step_stand_up(const robot::SensorData& s) {

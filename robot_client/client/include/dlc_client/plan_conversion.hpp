@@ -6,6 +6,7 @@
 #include "dlc.pb.h"
 #include "dlc_robot/robot_description.hpp"
 #include "dlc_robot/trajectory.hpp"
+#include "dlc_types/target_request.hpp"
 
 namespace dlc::client {
 
@@ -23,5 +24,7 @@ std::string verify_response(const dlc::v1::PlanResponse& response,
 // (numbers through the wire's float32 samples).
 nlohmann::ordered_json response_to_plan_json(const dlc::v1::PlanResponse& response);
 const char* status_name(dlc::v1::Status status);
+// The request's target on the wire: the fields it has, no others.
+void target_to_proto(const types::TargetRequest& target, dlc::v1::Target* out);
 
 }  // namespace dlc::client

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "dlc_types/target_request.hpp"
+
 namespace dlc::onboard {
 
-struct JumpTarget {
-  std::optional<double> x, y, z, roll, pitch, yaw, apex;
-};
+using JumpTarget = types::TargetRequest;
 
 struct JumpCommand {
   std::string motion;

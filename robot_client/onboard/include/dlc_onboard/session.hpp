@@ -144,6 +144,8 @@ class Session {
   void enter(Phase p, double t);
   robot::MotorCommand hold(const robot::SensorData& s, const Joints& q, const Joints& qd,
                            double weight_share);
+  // Upright: starts the stand-up; otherwise the session ends (it cannot get up from there).
+  void get_up(const robot::SensorData& s, const std::string& when_not_upright);
   robot::MotorCommand step_stand_up(const robot::SensorData& s);
   robot::MotorCommand step_stand(const robot::SensorData& s);
   robot::MotorCommand step_wait_plan(const robot::SensorData& s);
