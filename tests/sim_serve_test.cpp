@@ -2,12 +2,8 @@
 // protocol, driven over loopback UDP through SimRobotIO, as the robot program will drive it.
 #ifdef DLC_HAVE_SIM
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -15,8 +11,6 @@
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <regex>
-#include <thread>
 #include <vector>
 
 #include "dlc_robot/lowlevel_protocol.hpp"

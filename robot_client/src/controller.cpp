@@ -308,8 +308,9 @@ JointCommand JumpController::update(const SensorData& s) {
           }
         }
       } else {
-        // Touchdown: hand over to the landing controller, starting from the plan's last pose and
-        // from the torque just commanded, so there is no step.
+        // Touchdown: hand over to the landing controller, starting from the plan's pose of now
+        // (its last one at the planned touchdown) and from the torque just commanded, so there
+        // is no step.
         mode_ = ControllerMode::landing;
         st.land_q = ref.q;
         st.touchdown_t = s.time;

@@ -44,6 +44,11 @@ Vec3 LegGeometry::foot_position(int leg, const Vec3& q, Mat3* J) const {
   return {x, side * c0 + h * s0, side * s0 - h * c0};
 }
 
+Vec3 LegGeometry::foot_from_trunk(int leg, const Vec3& q, Mat3* J) const {
+  const Vec3 a = abad_position(leg), p = foot_position(leg, q, J);
+  return {a[0] + p[0], a[1] + p[1], a[2] + p[2]};
+}
+
 Vec3 LegGeometry::shank_spin(const Vec3& q, const Vec3& qd) const {
   const double hinge_rate = qd[1] + qd[2];
   return {qd[0], -std::cos(q[0]) * hinge_rate, -std::sin(q[0]) * hinge_rate};

@@ -13,21 +13,6 @@ namespace {
 
 constexpr double kFade = 0.1;  // s
 
-// x with J x = b (Cramer's rule); false when J is singular.
-bool solve3(const Mat3& J, const Vec3& b, Vec3* x) {
-  const Vec3 c0{J[0][0], J[1][0], J[2][0]}, c1{J[0][1], J[1][1], J[2][1]},
-      c2{J[0][2], J[1][2], J[2][2]};
-  auto dot = [](const Vec3& a, const Vec3& v) { return a[0] * v[0] + a[1] * v[1] + a[2] * v[2]; };
-  const double det = dot(c0, cross(c1, c2));
-  if (!(std::abs(det) > 1e-12)) return false;
-  *x = {dot(b, cross(c1, c2)) / det, dot(c0, cross(b, c2)) / det, dot(c0, cross(c1, b)) / det};
-  return true;
-}
-
-Vec3 leg_joints(const Joints& q, int leg) {
-  return {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]};
-}
-
 }  // namespace
 
 JointTrajectory with_rolling_feet(const JointTrajectory& plan) {

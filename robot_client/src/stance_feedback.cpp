@@ -62,11 +62,8 @@ Joints stance_feedback_torques(const LegGeometry& g, const StanceFeedbackGains& 
   for (int leg = 0; leg < kLegs; ++leg) {
     if (!plan.contact[leg]) continue;
     ++stance;
-    const Vec3 abad = g.abad_position(leg);
-    const Vec3 p = g.foot_position(leg, {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]}, &J[leg]);
-    foot[leg] = times(R, {abad[0] + p[0], abad[1] + p[1], abad[2] + p[2]});
-    const Vec3 ql{q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]};
-    const Vec3 qdl{qd[3 * leg], qd[3 * leg + 1], qd[3 * leg + 2]};
+    const Vec3 ql = leg_joints(q, leg), qdl = leg_joints(qd, leg);
+    foot[leg] = times(R, g.foot_from_trunk(leg, ql, &J[leg]));
     // The foot rolls: the point at rest is the sphere's lowest, r below its centre, moving
     // relative to the body with the centre plus the shank's turn about it.
     const Vec3 down{0.0, 0.0, -g.foot_radius};  // world

@@ -6,6 +6,8 @@
 // made for; no Eigen.
 #include <array>
 
+#include "dlc_types/legs.hpp"
+
 namespace dlc::robot {
 
 using Vec3 = std::array<double, 3>;
@@ -26,9 +28,16 @@ struct LegGeometry {
   Vec3 abad_position(int leg) const;
   // Foot relative to the abad joint, body frame, and J = d foot / d q.
   Vec3 foot_position(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
+  // Foot relative to the trunk origin, body frame (abad_position + foot_position), and J.
+  Vec3 foot_from_trunk(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
   // The shank's angular velocity relative to the body (body frame) at joint angles q, rates qd:
   // abad about x, hip and knee about the hinge (−y turned by the abad angle).
   Vec3 shank_spin(const Vec3& q, const Vec3& qd) const;
 };
+
+// One leg's three values (abad, hip, knee) of a 12-joint array (leg order FR FL HR HL).
+inline Vec3 leg_joints(const std::array<double, types::kJoints>& joints, int leg) {
+  return {joints[3 * leg], joints[3 * leg + 1], joints[3 * leg + 2]};
+}
 
 }  // namespace dlc::robot

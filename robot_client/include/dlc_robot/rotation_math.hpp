@@ -50,6 +50,21 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+inline Mat3 transposed(const Mat3& a) {
+  return {{{a[0][0], a[1][0], a[2][0]}, {a[0][1], a[1][1], a[2][1]}, {a[0][2], a[1][2], a[2][2]}}};
+}
+
+// x with A x = b (Cramer's rule); false when A is singular.
+inline bool solve3(const Mat3& A, const Vec3& b, Vec3* x) {
+  const Vec3 c0{A[0][0], A[1][0], A[2][0]}, c1{A[0][1], A[1][1], A[2][1]},
+      c2{A[0][2], A[1][2], A[2][2]};
+  auto dot = [](const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  const double det = dot(c0, cross(c1, c2));
+  if (!(std::abs(det) > 1e-12)) return false;
+  *x = {dot(b, cross(c1, c2)) / det, dot(c0, cross(b, c2)) / det, dot(c0, cross(c1, b)) / det};
+  return true;
+}
+
 // Rotation vector (axis · angle) of R; zero near a half turn, where the axis is ill-defined.
 inline Vec3 log_rotation(const Mat3& R) {
   const double c = std::clamp((R[0][0] + R[1][1] + R[2][2] - 1) / 2, -1.0, 1.0);

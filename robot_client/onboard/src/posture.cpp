@@ -33,7 +33,7 @@ Joints weight_torques(const robot::LegGeometry& geometry, const robot::Mat3& R, 
   for (int leg = 0; leg < robot::kLegs; ++leg) {
     if (!on_ground[leg]) continue;
     robot::Mat3 J{};
-    geometry.foot_position(leg, {q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]}, &J);
+    geometry.foot_position(leg, robot::leg_joints(q, leg), &J);
     for (int k = 0; k < 3; ++k)
       tau[3 * leg + k] = -(J[0][k] * f_body[0] + J[1][k] * f_body[1] + J[2][k] * f_body[2]);
   }

@@ -89,16 +89,7 @@ bool Session::upright(const robot::SensorData& s) const {
 }
 
 double Session::kinematic_height(const robot::SensorData& s) const {
-  // The trunk above its feet: the mean of the feet's depth below it, turned to the world.
-  const Mat3 R = rm::from_quaternion(s.quat);
-  double z = 0;
-  for (int leg = 0; leg < robot::kLegs; ++leg) {
-    const Vec3 q{s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]};
-    const Vec3 a = robot_.geometry.abad_position(leg);
-    const Vec3 f = robot_.geometry.foot_position(leg, q);
-    z -= rm::times(R, {a[0] + f[0], a[1] + f[1], a[2] + f[2]})[2];
-  }
-  return z / robot::kLegs + robot_.geometry.foot_radius;
+  return trunk_height_above_feet(robot_.geometry, rm::from_quaternion(s.quat), s.q);
 }
 
 robot::MotorCommand Session::hold(const robot::SensorData& s, const Joints& q, const Joints& qd,
@@ -296,7 +287,6 @@ robot::MotorCommand Session::step_wait_plan(const robot::SensorData& s) {
     enter(Phase::stand, s.time);
     return cmd;
   }
-  r.planned = true;
   plan_ = a->plan;
   const robot::TrajectorySample& first = plan_->samples.front();
   ramp_ = JointRamp(s.q, first.q, s.time, p_.to_start_time);
@@ -345,7 +335,6 @@ robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
   }
   r.jumped = true;
   r.jump_time = s.time;
-  jump_t0_ = s.time;
   airborne_ = false;
   flight_since_ = -1;
   enter(Phase::jump, s.time);
@@ -378,7 +367,7 @@ robot::MotorCommand Session::step_jump(const robot::SensorData& s) {
   }
   // Judged landing_time after the touchdown; a touchdown the estimator missed counts from the
   // plan's end.
-  const double reference = r.touchdown_seen ? r.touchdown_time : jump_t0_ + plan_->duration();
+  const double reference = r.touchdown_seen ? r.touchdown_time : r.jump_time + plan_->duration();
   if (s.time - reference >= p_.landing_time) judge_landing(s);
   return robot::torque_command(cmd.tau);
 }

@@ -18,37 +18,17 @@ Vec3 sub(const Vec3& a, const Vec3& b) {
 Vec3 scale(const Vec3& a, double k) {
   return {a[0] * k, a[1] * k, a[2] * k};
 }
-Vec3 leg_of(const robot::Joints& j, int leg) {
-  return {j[3 * leg], j[3 * leg + 1], j[3 * leg + 2]};
-}
-
-// x with Jᵀ·x = b (Cramer's rule); false when J is singular (a leg stretched straight).
-bool solve_transposed(const Mat3& J, const Vec3& b, Vec3* x) {
-  // A = Jᵀ: A[i][j] = J[j][i].
-  auto a = [&](int i, int j) { return J[j][i]; };
-  const double det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
-                     a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
-                     a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
-  if (!(std::abs(det) > 1e-9)) return false;
-  for (int c = 0; c < 3; ++c) {
-    double m[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) m[i][j] = (j == c) ? b[i] : a(i, j);
-    const double d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    (*x)[c] = d / det;
-  }
-  return true;
-}
-
 }  // namespace
 
 StateEstimator::StateEstimator(const robot::LegGeometry& geometry, EstimatorParameters params)
     : geo_(geometry), p_(params) {}
 
-Vec3 StateEstimator::foot_in_body(int leg, const robot::Joints& q, Mat3* J) const {
-  return add(geo_.abad_position(leg), geo_.foot_position(leg, leg_of(q, leg), J));
+double trunk_height_above_feet(const robot::LegGeometry& geometry, const Mat3& R,
+                               const robot::Joints& q) {
+  double z = 0;
+  for (int leg = 0; leg < robot::kLegs; ++leg)
+    z -= rm::times(R, geometry.foot_from_trunk(leg, robot::leg_joints(q, leg)))[2];
+  return z / robot::kLegs + geometry.foot_radius;
 }
 
 void StateEstimator::reset(const robot::SensorData& s, double x, double y) {
@@ -56,15 +36,11 @@ void StateEstimator::reset(const robot::SensorData& s, double x, double y) {
   est_.time = s.time;
   est_.R = rm::from_quaternion(s.quat);
   est_.rpy = s.rpy;
-  // The trunk's height: the feet's centres one foot radius above the ground, on average.
-  double z = 0;
-  for (int leg = 0; leg < robot::kLegs; ++leg)
-    z -= rm::times(est_.R, foot_in_body(leg, s.q, nullptr))[2];
-  z = z / robot::kLegs + geo_.foot_radius;
-  est_.pos = {x, y, z};
+  est_.pos = {x, y, trunk_height_above_feet(geo_, est_.R, s.q)};
   for (int leg = 0; leg < robot::kLegs; ++leg) {
     est_.contact[leg] = true;
-    est_.foot[leg] = add(est_.pos, rm::times(est_.R, foot_in_body(leg, s.q, nullptr)));
+    est_.foot[leg] =
+        add(est_.pos, rm::times(est_.R, geo_.foot_from_trunk(leg, robot::leg_joints(s.q, leg))));
     anchor_[leg] = est_.foot[leg];
   }
   est_.feet_on_ground = robot::kLegs;
@@ -93,11 +69,13 @@ const BodyEstimate& StateEstimator::update(const robot::SensorData& s) {
   int stance = 0;
   for (int leg = 0; leg < robot::kLegs; ++leg) {
     Mat3 J{};
-    const Vec3 p = foot_in_body(leg, s.q, &J);
-    const Vec3 foot = add(est_.pos, rm::times(R, p));
+    const Vec3 q = robot::leg_joints(s.q, leg);
+    const Vec3 p = geo_.foot_from_trunk(leg, q, &J);
+    const Vec3 p_world = rm::times(R, p);
+    const Vec3 foot = add(est_.pos, p_world);
     Vec3 minus_f_body{};  // Jᵀ·(−f) = τ
     double fz = 0;
-    if (solve_transposed(J, leg_of(s.tau_est, leg), &minus_f_body))
+    if (rm::solve3(rm::transposed(J), robot::leg_joints(s.tau_est, leg), &minus_f_body))
       fz = -rm::times(R, minus_f_body)[2];
     est_.foot_force_z[leg] = fz;
     const double height = foot[2] - geo_.foot_radius - ground_;
@@ -111,18 +89,16 @@ const BodyEstimate& StateEstimator::update(const robot::SensorData& s) {
     est_.foot[leg] = foot;
     if (!on) continue;
     ++stance;
-    const Vec3 qd = leg_of(s.qd, leg);
+    const Vec3 qd = robot::leg_joints(s.qd, leg);
     // A stance foot rolls: its centre moves at ω_shank × (0, 0, r) over the point on the ground.
-    const Vec3 shank_w = rm::times(R, add(s.gyro, geo_.shank_spin(leg_of(s.q, leg), qd)));
+    const Vec3 shank_w = rm::times(R, add(s.gyro, geo_.shank_spin(q, qd)));
     const Vec3 rolling = rm::cross(shank_w, {0, 0, geo_.foot_radius});
     if (dt > 0 && dt < 0.1) {
       anchor_[leg][0] += rolling[0] * dt;
       anchor_[leg][1] += rolling[1] * dt;
     }
-    pos_kin = add(pos_kin, sub(anchor_[leg], rm::times(R, p)));
-    const Vec3 rel{J[0][0] * qd[0] + J[0][1] * qd[1] + J[0][2] * qd[2],
-                   J[1][0] * qd[0] + J[1][1] * qd[1] + J[1][2] * qd[2],
-                   J[2][0] * qd[0] + J[2][1] * qd[1] + J[2][2] * qd[2]};
+    pos_kin = add(pos_kin, sub(anchor_[leg], p_world));
+    const Vec3 rel = rm::times(J, qd);  // the foot's velocity relative to the trunk, body frame
     vel_kin = add(vel_kin, sub(rolling, rm::times(R, add(rm::cross(s.gyro, p), rel))));
   }
   est_.feet_on_ground = stance;

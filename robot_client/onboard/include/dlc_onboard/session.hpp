@@ -86,7 +86,6 @@ struct JumpRecord {
   bool correction_refused = false;  // the corrected target was out of the motion's range
   Pose2 start{};                    // estimated pose when it was asked
   Pose2 intended_start{};           // where the earlier targets said it would stand
-  bool planned = false;             // a verified feasible plan arrived in time
   std::string plan_status;
   double plan_latency_ms = -1;
   bool jumped = false;
@@ -181,7 +180,7 @@ class Session {
   std::chrono::steady_clock::time_point asked_at_{};
   std::shared_ptr<const robot::JointTrajectory> plan_;
   Joints start_tau_from_{};
-  double jump_t0_ = -1, flight_since_ = -1;
+  double flight_since_ = -1;
   bool airborne_ = false;
   std::vector<JumpRecord> jumps_;
   JumpRecord& current() { return jumps_.back(); }

@@ -50,6 +50,11 @@ struct BodyEstimate {
   std::array<double, robot::kLegs> foot_force_z{};
 };
 
+// The trunk origin's height above the ground its four feet stand on (the feet's centres one foot
+// radius above it, on average), at joint angles q and attitude R.
+double trunk_height_above_feet(const robot::LegGeometry& geometry, const Mat3& R,
+                               const robot::Joints& q);
+
 class StateEstimator {
  public:
   explicit StateEstimator(const robot::LegGeometry& geometry, EstimatorParameters params = {});
@@ -64,7 +69,6 @@ class StateEstimator {
   bool initialised() const { return initialised_; }
 
  private:
-  Vec3 foot_in_body(int leg, const robot::Joints& q, Mat3* J) const;
   robot::LegGeometry geo_;
   EstimatorParameters p_;
   BodyEstimate est_;
