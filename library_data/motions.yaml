@@ -33,8 +33,10 @@
 #             folded [abad, hip, knee] held in the air, rad, inside the joint ranges (optional;
 #             default the robot's stance.tuck_joints)
 # landing_foot_lead: s, landing feet touch down speed·lead ahead of their hips (optional)
-# obstacle_clearance: m kept between the robot (body box, leg points) and the obstacles (optional,
+# obstacle_clearance: m kept between the robot (body box, leg links) and the obstacles (optional,
 #             default 0): room for the difference between the planned and the flown trajectory
+# torque_reserve: share of each torque limit the plan leaves to the controller's feedback
+#             (optional, default 0): a push planned to the limit saturates and falls short
 # landing_foot_spread: m, landing feet touch down this much further out to the side than under
 #             their hips (optional; default 0)
 # min_population: DE population NP at least this for the motion (optional; default: the
@@ -61,38 +63,43 @@ motions:
     energy_ref: 50
     liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
   window_jump:
-    description: forward jump through a window in a wall 0.44 m ahead (opening 0.12-0.52 m, planned with 2.5 cm clearance; the paper's 0.3 m is not reached)
+    description: forward jump through the paper's 0.3 m window (opening 0.22-0.52 m) in a wall 0.6 m ahead, planned with 2 cm clearance
     schedule: four_then_four  # both pairs push to the end: the body leaves level, not nose-up
     landing: four_feet
     waypoint_modes: [four_feet, four_feet, four_feet]
     t_space: {T1: [0.10, 0.60], T2: [0.05, 0.40], T3: [0.20, 0.55]}
+    # The third window reaches down to z 0.15 at take-off: the plans that cross the window take
+    # off low (z 0.18-0.21) with a steep push.
     search_window:
       - {u: [-0.10, 0.10], z: [0.15, 0.32], theta: [-0.4, 0.4]}
       - {u: [-0.20, 0.20], z: [0.10, 0.32], theta: [-0.5, 0.3]}
-      - {u: [-0.10, 0.30], z: [0.22, 0.42], theta: [-0.4, 0.3]}
-    # The whole robot must cross the wall in flight: front feet rising after take-off, hind knees
-    # (which trail 0.2 m behind the hips) before touchdown, so the jump is long: on a shorter one
-    # the extending hind shanks clip the wall's far corner.
-    range: {u: [0.95, 1.02], z: [0.25, 0.30], theta: [0.0, 0.0]}
-    default: {x: 1.0, z: 0.28, pitch: 0.0}
-    obstacles:  # a wall 5 cm thick: below the sill and above the lintel
-      - {u: [0.44, 0.49], z: [-0.1, 0.12]}
-      - {u: [0.44, 0.49], z: [0.52, 1.50]}
-    # Legs folded tighter than the robot's tuck pose (knee 2.65 of 2.7 rad: the foot 0.09 m under
-    # the hip, not 0.15; hip -1.6 puts the knee level with the hip), held while the wall passes
-    # under the legs; a faster fold drives the knees to their velocity limit.
+      - {u: [-0.10, 0.30], z: [0.15, 0.42], theta: [-0.4, 0.3]}
+    # The whole robot must cross the wall in flight: the front feet after their fold (the wall
+    # 0.6 m ahead gives it time), the hind knees (which trail 0.2 m behind the hips) before
+    # touchdown, so the jump is long: on a shorter one the extending hind legs clip the sill's
+    # far corner.
+    range: {u: [1.20, 1.30], z: [0.25, 0.30], theta: [0.0, 0.0]}
+    default: {x: 1.25, z: 0.28, pitch: 0.0}
+    obstacles:  # a wall 5 cm thick: below the sill and above the lintel, a 0.3 m opening
+      - {u: [0.60, 0.65], z: [-0.1, 0.22]}
+      - {u: [0.60, 0.65], z: [0.52, 1.50]}
+    # Legs folded tighter than the robot's tuck pose (knee 2.45 rad: the foot 0.12 m under the
+    # hip, not 0.15; hip -1.6 puts the knee level with the hip), held while the wall passes
+    # under the legs; a faster or tighter fold drives the knees to their velocity limit.
     swing:
       tuck: 0.3
       hold: 0.45
       extend: 0.25
-      pose: [0.0, -1.6, 2.65]
+      pose: [0.0, -1.6, 2.45]
     energy_ref: 50
+    min_population: 48  # a cold start (the window jump has no library entries)
     restart_generations: 60  # DE restart when stalled (docs/motions.md, "Restarts")
-    # Room for the flown jump's difference from the plan: the simulated robot's feet creep
-    # backwards in the push, so it flies a little higher and lands shorter than planned
-    # (docs/motions.md, "The window jump", also on the window's size).
-    obstacle_clearance: 0.025
-    liftoff_lead: 0.002  # s (docs/motions.md, "Lift-off lead")
+    # Room for the flown jump's difference from the plan (docs/motions.md, "The window jump"):
+    # 2 cm from the obstacles, and a tenth of the torque limits left to the controller (a push
+    # that saturates the hips flies low and the hind legs catch the sill).
+    obstacle_clearance: 0.02
+    torque_reserve: 0.1
+    liftoff_lead: 0.006  # s (docs/motions.md, "Lift-off lead")
   rear_jump:
     description: backward jump, front legs push last (the front jump mirrored)
     schedule: four_then_front

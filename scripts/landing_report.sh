@@ -19,7 +19,8 @@ work="${WORK:-build/landing_report}"
 mkdir -p "$work" "$(dirname "$out")"
 motions="${MOTIONS:-$(build/bin/dlc_plan --list-motions)}"
 
-# run LABEL BIN_DIR DATA_DIR: one line per jump in $work/LABEL.tsv (motion, k, landed, error).
+# run LABEL BIN_DIR DATA_DIR: one line per jump in $work/LABEL.tsv (motion, k, landed, error,
+# planned feasible, the simulator's smallest obstacle clearance or nan).
 run() {
   local label="$1" bin="$2" data="$3" tsv="$work/$1.tsv"
   : >"$tsv"
@@ -27,23 +28,29 @@ run() {
     for k in $(seq "$first" $((first + n - 1))); do
       local plan="$work/$label/${motion}_$k.json"
       mkdir -p "$work/$label"
+      local plan_rc=0
       DLC_DATA_DIR="$data" "$bin/dlc_plan" --motion "$motion" --random-target "$k" --seed "$k" \
-        --force --out "$plan" >/dev/null 2>&1 || true
+        --force --out "$plan" >/dev/null 2>&1 || plan_rc=$?
       if [ ! -s "$plan" ]; then
-        printf '%s\t%s\tno-plan\tnan\n' "$motion" "$k" >>"$tsv"
+        printf '%s\t%s\tno-plan\tnan\tno\tnan\n' "$motion" "$k" >>"$tsv"
         continue
       fi
+      local feasible=no
+      [ "$plan_rc" = 0 ] && feasible=yes
       local result
       local sim_args=()
       # SIM_ARGS: extra dlc_sim run options for this build's runs (a controller setting on trial).
       if [ "$label" = after ] && [ -n "${SIM_ARGS:-}" ]; then read -r -a sim_args <<<"$SIM_ARGS"; fi
       result="$(DLC_DATA_DIR="$data" "$bin/dlc_sim" run "$plan" --frames 0 ${sim_args[@]+"${sim_args[@]}"} 2>&1 || true)"
-      local verdict err
+      local verdict err clear
       verdict="$(grep '^landed' <<<"$result" | awk '{print $2}')"
       err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"
-      printf '%s\t%s\t%s\t%s\n' "$motion" "$k" "${verdict:-error}" "${err:-nan}" >>"$tsv"
-      printf '%s %-18s %3s landed %-4s error %s m\n' "$label" "$motion" "$k" "${verdict:-?}" \
-        "${err:-?}"
+      clear="$(grep '^obstacle clear' <<<"$result" | awk '{print $3}' || true)"
+      [[ "$clear" =~ ^-?[0-9.]+$ ]] || clear=nan
+      printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$motion" "$k" "${verdict:-error}" "${err:-nan}" \
+        "$feasible" "$clear" >>"$tsv"
+      printf '%s %-18s %3s planned %-3s landed %-4s error %s m  obstacle clearance %s m\n' \
+        "$label" "$motion" "$k" "$feasible" "${verdict:-?}" "${err:-?}" "$clear"
     done
   done
 }
@@ -65,16 +72,23 @@ def load(label):
         return None
     rows = {}
     with open(path) as f:
-        for motion, k, verdict, err in csv.reader(f, delimiter="\t"):
-            rows.setdefault(motion, []).append((verdict, float(err)))
+        for fields in csv.reader(f, delimiter="\t"):
+            # motion, k, landed, error[, planned feasible, obstacle clearance] (older runs: 4)
+            motion, k, verdict, err = fields[:4]
+            feasible = fields[4] if len(fields) > 4 else "?"
+            clear = float(fields[5]) if len(fields) > 5 else float("nan")
+            rows.setdefault(motion, []).append((verdict, float(err), feasible, clear))
     return rows
 
 def stats(rows):
-    landed = sum(1 for v, _ in rows if v == "yes")
-    errs = [e for v, e in rows if v == "yes"]
+    landed = sum(1 for r in rows if r[0] == "yes")
+    errs = [r[1] for r in rows if r[0] == "yes"]
     med = statistics.median(errs) if errs else float("nan")
     mx = max(errs) if errs else float("nan")
-    return landed, len(rows), med, mx
+    planned = sum(1 for r in rows if r[2] == "yes")
+    known = all(r[2] != "?" for r in rows)
+    clears = [r[3] for r in rows if r[3] == r[3]]
+    return landed, len(rows), med, mx, planned if known else None, min(clears) if clears else None
 
 after, before = load("after"), load("before")
 cpu = "?"
@@ -97,6 +111,10 @@ lines = [
     "run by `dlc_sim run` with the default controller" % (first, int(first) + int(n) - 1),
     "* landing error: horizontal distance of the trunk from the target at touchdown, over the "
     "jumps that landed",
+    "* planned: `dlc_plan` found a feasible plan (exit 0; else its best effort, exit 3, is run)",
+    "* obstacle clearance: the smallest distance between the simulated robot's collision geoms and "
+    "an obstacle over all of the motion's runs (`dlc_sim run`, \"obstacle clear.\"), — without "
+    "obstacles",
 ]
 if os.environ.get("SIM_ARGS"):
     lines.append("* this build's runs with `dlc_sim run %s`" % os.environ["SIM_ARGS"])
@@ -104,10 +122,13 @@ if first != "101":
     lines.append("* K from %s: not the held-out targets" % first)
 if before:
     lines.append("* before: %s" % (before_label or "the earlier build given as BEFORE_BIN"))
-lines += ["", "| motion | landed | median error m | max error m |", "|---|---|---|---|"]
+lines += ["", "| motion | planned | landed | median error m | max error m | obstacle clearance m |",
+          "|---|---|---|---|---|---|"]
 for motion in sorted(after):
     a = stats(after[motion])
-    cell = lambda s: ("%d/%d" % (s[0], s[1]), "%.3f" % s[2], "%.3f" % s[3])
+    cell = lambda s: ("%d/%d" % (s[4], s[1]) if s[4] is not None else "?",
+                      "%d/%d" % (s[0], s[1]), "%.3f" % s[2], "%.3f" % s[3],
+                      "%.3f" % s[5] if s[5] is not None else "—")
     ca = cell(a)
     if before and motion in before:
         cb = cell(stats(before[motion]))

@@ -65,7 +65,7 @@ varied() {
     side_flip)         printf '%s\n' "--y 0.2" "--y -0.1" "--y 0.0 --z 0.28" ;;
     desk_jump)         printf '%s\n' "--x 0.6 --z 0.56" "--x 0.7 --z 0.6" "--x 0.65 --z 0.58" ;;
     platform_backflip) printf '%s\n' "--x -0.5 --z -0.05" "--x -0.56 --z -0.04" "--x -0.52 --z -0.02" ;;
-    window_jump)       printf '%s\n' "--x 0.96 --z 0.27" "--x 0.98" "--x 1.01 --z 0.29" ;;
+    window_jump)       printf '%s\n' "--x 1.21 --z 0.27" "--x 1.24" "--x 1.28 --z 0.28" ;;
     *) ;;  # a motion added to the catalogue later: its default target only
   esac
 }

@@ -7,7 +7,7 @@ endif()
 find_package(PNG REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 
-add_library(dlc_sim_core STATIC src/mujoco_robot.cpp src/jump_run.cpp src/filmstrip.cpp
+add_library(dlc_sim_core STATIC src/mujoco_robot.cpp src/jump_run.cpp src/filmstrip.cpp src/obstacle_clearance.cpp
                                  src/ground_truth.cpp src/serve.cpp src/terrain_scene.cpp)
 add_library(dlc::sim ALIAS dlc_sim_core)
 set_target_properties(dlc_sim_core PROPERTIES EXPORT_NAME sim)

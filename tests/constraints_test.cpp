@@ -1,6 +1,8 @@
 // Each constraint group on its own: a state that satisfies the physical limit gives 0, one that
 // breaks it gives a positive violation growing with the excess. Then the priority of the fitness.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
 
 #include "dlc/jump_evaluation.hpp"
 #include "dlc/jump_problem.hpp"
@@ -99,6 +101,14 @@ TEST_CASE("group 4: joint torque and speed limits", "[constraints]") {
   leg.tau[2] = 0;
   leg.qd[1] = 28;  // hip over 27 rad/s
   CHECK(dlc::actuator_violation(f.ctx, leg) == Approx(1.0 / 27.0));
+  // A motion's torque_reserve keeps that share of the torque limits free; speeds are unchanged.
+  leg.qd[1] = 26.9;
+  leg.tau = {1.0, -15.0, 23.0};
+  CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
+  f.setup.torque_reserve = 0.1;  // 15.3 and 23.4 N·m left
+  CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
+  leg.tau[2] = 24.4;  // 1 N·m over the knee's 23.4
+  CHECK(dlc::actuator_violation(f.ctx, leg) == Approx(1.0 / 26.0));
 }
 
 TEST_CASE("group 5: swing legs and the body must clear the ground", "[constraints]") {
@@ -148,7 +158,7 @@ TEST_CASE("group 5: the terrain's desk and obstacles count as ground", "[constra
   leg.foot.x() = 0.2;  // before the edge: clear (the knee is above the desk)
   CHECK(dlc::swing_leg_violation(f.ctx, leg) == 0.0);
 
-  // A window bar between the knee and the foot: only the link midpoint can see it.
+  // A window bar between the knee and the foot: only the link between them can see it.
   Fixture g;
   g.setup.terrain.obstacles = {{{0.25, 0.35}, {0.17, 0.2}}};
   leg.foot = {0.3, 0, 0.10};
@@ -194,6 +204,42 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
   g.setup.obstacle_clearance = 0.04;
   CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
+}
+
+TEST_CASE("group 5: clearance at an obstacle's corner is the distance to it, links included",
+          "[constraints]") {
+  Fixture f;
+  // A sill u 0.60-0.65, z up to 0.22; points and links diagonally off its far top corner.
+  f.setup.terrain.obstacles = {{{0.60, 0.65}, {-0.1, 0.22}}};
+  const dlc::Terrain& t = f.setup.terrain;
+  const double d = 0.03 / std::sqrt(2.0);  // 3 cm from the corner along the diagonal
+  // Clear with a radius below 3 cm, short by the rest above it (a grown rectangle with square
+  // corners would ask 4.2 cm at that corner).
+  CHECK(dlc::terrain_penetration(t, 0.65 + d, 0.22 + d, 0.029) == 0.0);
+  CHECK(dlc::terrain_penetration(t, 0.65 + d, 0.22 + d, 0.035) == Approx(0.005).margin(1e-12));
+  // Off a side, the distance to the side.
+  CHECK(dlc::terrain_penetration(t, 0.625, 0.25, 0.035) == Approx(0.005).margin(1e-12));
+  // Inside: the radius plus the depth to the nearest side.
+  CHECK(dlc::terrain_penetration(t, 0.63, 0.21, 0.02) == Approx(0.03).margin(1e-12));
+  // A body box corner 3 cm off the corner, as a polygon.
+  const std::vector<Eigen::Vector2d> box = {
+      {0.65 + d, 0.22 + d}, {0.85, 0.22 + d}, {0.85, 0.4}, {0.65 + d, 0.4}};
+  CHECK(dlc::polygon_obstacle_penetration(t, box, 0.029) == 0.0);
+  CHECK(dlc::polygon_obstacle_penetration(t, box, 0.035) == Approx(0.005).margin(1e-12));
+  // A shank whose knee and foot are both 5 cm from the corner but whose middle passes 1 cm
+  // above it: the link, not its end points, decides.
+  dlc::LegState leg;
+  leg.contact = false;
+  leg.q = f.model.tuck_joints;
+  leg.hip = {0.60, 0, 0.40};
+  leg.knee = {0.55, 0, 0.23};
+  leg.foot = {0.75, 0, 0.23};
+  CHECK(dlc::terrain_penetration(t, 0.55, 0.23, 0.02) == 0.0);
+  CHECK(dlc::terrain_penetration(t, 0.75, 0.23, 0.02) == 0.0);
+  CHECK(dlc::leg_obstacle_violation(f.ctx, leg) == Approx(0.01 / 0.05).margin(1e-9));
+  CHECK(dlc::swing_leg_violation(f.ctx, leg) >= dlc::leg_obstacle_violation(f.ctx, leg));
+  leg.knee.z() = leg.foot.z() = 0.25;  // 3 cm above it: clear of the 2 cm leg radius
+  CHECK(dlc::leg_obstacle_violation(f.ctx, leg) == 0.0);
 }
 
 TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is below 1",

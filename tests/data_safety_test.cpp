@@ -151,7 +151,7 @@ TEST_CASE("data safety: damaged data files are refused naming the file", "[data_
     CHECK_THAT(e, Contains(motions));
   }
   SECTION("a motion's swing pose outside the robot's joint range") {
-    const std::string line = "pose: [0.0, -1.6, 2.65]";
+    const std::string line = "pose: [0.0, -1.6, 2.45]";
     std::string text = motions_text;
     REQUIRE(text.find(line) != std::string::npos);
     text.replace(text.find(line), line.size(), "pose: [0.0, -1.6, 2.9]");

@@ -210,7 +210,8 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
   CHECK((plain.swings()[0].q_tuck - model.tuck_joints).norm() < 1e-12);
   // The same jump through a 0.1 m slot in that wall: the 0.1 m body with its legs cannot fit.
   dlc::JumpRequest slot = request;
-  slot.terrain.obstacles = {{{0.44, 0.49}, {-0.1, 0.35}}, {{0.44, 0.49}, {0.45, 1.5}}};
+  const dlc::Interval wall = window.default_obstacles[0][0];  // its u
+  slot.terrain.obstacles = {{wall, {-0.1, 0.35}}, {wall, {0.45, 1.5}}};
   const dlc::Plan q =
       dlc::plan_jump(dlc_test::context(), "window_jump", slot, params, &dlc_test::pool());
   CHECK_FALSE(q.feasible);

@@ -76,11 +76,11 @@ TEST_CASE("motion catalogue: a motion's swing.pose is read, a malformed one refu
   const std::array<double, 3> q = *cat.get("window_jump").swing_pose;
   CHECK(q[0] == Approx(0.0));
   CHECK(q[1] == Approx(-1.6));
-  CHECK(q[2] == Approx(2.65));
+  CHECK(q[2] == Approx(2.45));
   CHECK_FALSE(cat.get("front_jump").swing_pose);  // absent: the robot's tuck pose
 
   const std::string original = read_file(path);
-  const std::string line = "pose: [0.0, -1.6, 2.65]";
+  const std::string line = "pose: [0.0, -1.6, 2.45]";
   REQUIRE(original.find(line) != std::string::npos);
   auto with = [&](const std::string& name, const std::string& replacement) {
     std::string text = original;
@@ -173,6 +173,26 @@ TEST_CASE("motion catalogue: a bad liftoff_lead is refused naming the key", "[li
     CHECK_THAT(
         error_of([&] { dlc::MotionCatalogue::load(path); }),
         Catch::Contains("window_jump") && Catch::Contains("liftoff_lead") && Catch::Contains(path));
+  }
+}
+
+TEST_CASE("motion catalogue: a bad torque_reserve is refused naming the key", "[library_data]") {
+  const std::string original = read_file(dlc::MotionCatalogue::default_path());
+  CHECK(dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path())
+            .get("window_jump")
+            .torque_reserve == Approx(0.1));
+  const std::size_t motion = original.find("  window_jump:");
+  const std::size_t at = original.find("    torque_reserve: ", motion);
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = original.find('\n', at);
+  for (const char* bad :
+       {"    torque_reserve: -0.1", "    torque_reserve: 0.6", "    torque_reserve: some"}) {
+    std::string text = original;
+    text.replace(at, end - at, bad);
+    const std::string path = temp_file("bad_reserve_catalogue.yaml", text);
+    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
+               Catch::Contains("window_jump") && Catch::Contains("torque_reserve") &&
+                   Catch::Contains(path));
   }
 }
 

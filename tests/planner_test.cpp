@@ -159,8 +159,8 @@ TEST_CASE("A motion's min_population raises a smaller requested NP", "[planner]"
 TEST_CASE("A motion's restart_generations restarts the search unless the request sets one",
           "[planner]") {
   const dlc::PlannerContext& ctx = dlc_test::context();
-  REQUIRE(ctx.catalogue.get("window_jump").restart_generations == 60);
-  REQUIRE(ctx.catalogue.get("window_jump").min_population == 0);
+  REQUIRE(ctx.catalogue.get("side_flip").restart_generations == 60);
+  REQUIRE(ctx.catalogue.get("side_flip").min_population == 0);
   REQUIRE(ctx.catalogue.get("front_jump").restart_generations == 0);
   dlc::PlannerParameters params;
   params.population = 8;
@@ -177,9 +177,9 @@ TEST_CASE("A motion's restart_generations restarts the search unless the request
     CHECK(p.stats.generations == 130);
     CHECK(p.stats.evaluations == epochs * 8 + 130 * 8 + (p.feasible ? 0 : 8));
   };
-  check_epochs("window_jump", 3);    // the catalogue's 60: restarts at generations 60 and 120
+  check_epochs("side_flip", 3);      // the catalogue's 60: restarts at generations 60 and 120
   params.restart_generations = 100;  // the request's own: one restart
-  check_epochs("window_jump", 2);
+  check_epochs("side_flip", 2);
   params.restart_generations = 0;
   check_epochs("front_jump", 1);  // none in the catalogue
 }

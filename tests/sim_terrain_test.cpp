@@ -5,10 +5,14 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "dlc/plan_file.hpp"
 #include "dlc_sim/jump_run.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
+#include "dlc_sim/obstacle_clearance.hpp"
 #include "dlc_sim/terrain_scene.hpp"
 #include "test_support.hpp"
 
@@ -245,6 +249,37 @@ TEST_CASE("feet on the desk top, on the floor and obstacle contacts are told apa
   }
 }
 
+TEST_CASE("the measured obstacle clearance is the distance from the robot's geoms", "[sim]") {
+  // The standing robot (trunk origin at x 0, its box top at z + 0.05 m): a wall ahead, a bar over
+  // the trunk. Moving an obstacle by 10 cm moves the clearance by 10 cm; each is measured from
+  // the part that is nearest.
+  auto measure = [](const std::vector<json>& obstacles) {
+    json j = flat_terrain();
+    j["obstacles"] = obstacles;
+    const Terrain t = dlc::sim::parse_terrain(j);
+    dlc::sim::MujocoRobot robot(dlc::sim::load_scene_from_string(
+        dlc::sim::terrain_scene_xml(t, dlc::sim::default_robot_model_path())));
+    place_start_pose(robot, 0, 0, 0);
+    const dlc::sim::ObstacleClearance c =
+        dlc::sim::obstacle_clearance(robot.model(), robot.data(), t);
+    return std::make_pair(c, c.geom >= 0 ? robot.part_of_geom(c.geom) : std::string());
+  };
+  const double top = vertical_plan()["samples"][0]["base_pos"][2].get<double>() + 0.05 - 0.001;
+  const auto [bar, bar_part] = measure({obstacle(-0.1, 0.1, top + 0.07, 1.0)});
+  CHECK(bar.distance == Approx(0.07).margin(1e-6));
+  CHECK(bar_part == "body");
+  CHECK(bar.obstacle == 0);
+  const auto [near, near_part] = measure({obstacle(0.5, 0.55, -0.1, 1.0)});
+  const auto [far, far_part] = measure({obstacle(0.6, 0.65, -0.1, 1.0)});
+  CHECK(far.distance - near.distance == Approx(0.1).margin(1e-9));
+  // The front-most geom: the front abad motors (cylinders 3 cm either side of the hips at x 0.19).
+  CHECK(near.distance == Approx(0.5 - 0.22).margin(1e-3));
+  CHECK((near_part == "FR leg" || near_part == "FL leg"));
+  // Nothing to measure without obstacles; a robot geom inside one is at distance ≤ 0.
+  CHECK(std::isinf(measure({}).first.distance));
+  CHECK(measure({obstacle(-0.05, 0.05, 0.0, 1.0)}).first.distance <= 0);
+}
+
 TEST_CASE("a vertical jump next to a far-away obstacle lands, one under a ceiling does not",
           "[sim]") {
   dlc_test::TempDir dir("sim_terrain");
@@ -263,6 +298,8 @@ TEST_CASE("a vertical jump next to a far-away obstacle lands, one under a ceilin
     CHECK(r.feet_on_landing_ground > 0);
     const json result = dlc::sim::to_json(r);
     CHECK(result["obstacle_contact"] == false);
+    CHECK(result["obstacle_clearance"]["m"].get<double>() > 1.0);  // the obstacle 1.5 m ahead
+    CHECK(result["obstacle_clearance"]["obstacle"] == "obstacle_0");
     CHECK(result["terrain"]["obstacles"].size() == 1);
     CHECK(result["scene"] == opt.scene_out);
     // The written scene loads again on its own (the robot include is relative to it).

@@ -54,9 +54,10 @@ double contact_force_violation(const ConstraintContext& c, const LegState& leg) 
 double actuator_violation(const ConstraintContext& c, const LegState& leg) {
   const RobotModel& m = *c.model;
   const double keep = 1.0 - c.margin.fraction;
+  const double keep_torque = keep * (1.0 - c.setup->torque_reserve);
   double v = 0;
   for (int j = 0; j < 3; ++j) {
-    v += over(std::abs(leg.tau[j]), keep * m.torque_limit[j]) / m.torque_limit[j];
+    v += over(std::abs(leg.tau[j]), keep_torque * m.torque_limit[j]) / m.torque_limit[j];
     v += over(std::abs(leg.qd[j]), keep * m.joint_speed_limit) / m.joint_speed_limit;
   }
   return v;
@@ -76,10 +77,19 @@ double swing_leg_violation(const ConstraintContext& c, const LegState& leg) {
   };
   // Feet may touch the ground exactly at lift-off and touchdown: a 2 mm tolerance.
   v += (over(depth(leg.foot), 0.002) + depth(leg.knee)) / kLengthScale;
-  // The links between the joints, where an obstacle edge could pass between two joint points.
-  if (!t.obstacles.empty())
-    v += (depth(0.5 * (leg.hip + leg.knee)) + depth(0.5 * (leg.knee + leg.foot))) / kLengthScale;
-  return v;
+  return v + leg_obstacle_violation(c, leg);
+}
+
+double leg_obstacle_violation(const ConstraintContext& c, const LegState& leg) {
+  const Terrain& t = c.setup->terrain;
+  if (t.obstacles.empty()) return 0.0;
+  const JumpPlane& plane = c.setup->plane;
+  auto uz = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(plane.u_of(p), p.z()); };
+  // Whole links, not their end points: an obstacle's corner can pass between a knee and a foot.
+  const double r = kLegRadius + c.setup->obstacle_clearance;
+  return (polygon_obstacle_penetration(t, {uz(leg.hip), uz(leg.knee)}, r) +
+          polygon_obstacle_penetration(t, {uz(leg.knee), uz(leg.foot)}, r)) /
+         kLengthScale;
 }
 
 double body_clearance_violation(const ConstraintContext& c, const RobotState& s) {

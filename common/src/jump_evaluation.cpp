@@ -57,8 +57,11 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
         v[3] += actuator_violation(ctx, ls) * weight;
         ev.energy += leg_weight * leg_power(ls) * weight;
       } else if (!in_flight || s.t < profile.t3 - 0.01) {
-        // Near touchdown the legs reach for the ground; their landing is checked separately.
         v[4] += swing_leg_violation(ctx, ls) * weight;
+      } else {
+        // Near touchdown the legs reach for the ground (their landing is checked separately),
+        // but must still clear the obstacles.
+        v[4] += leg_obstacle_violation(ctx, ls) * weight;
       }
     }
     v[4] += body_clearance_violation(ctx, s) * weight;

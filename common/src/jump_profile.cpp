@@ -248,6 +248,7 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
   out->swing_tuck = motion.swing_tuck;
   out->swing_hold = motion.swing_hold;
   out->obstacle_clearance = motion.obstacle_clearance;
+  out->torque_reserve = motion.torque_reserve;
   out->swing_extend = motion.swing_extend;
   if (motion.swing_pose)
     out->swing_pose =

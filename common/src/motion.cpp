@@ -180,6 +180,11 @@ static void parse_motion_fields(const YAML::Node& n, const std::string& path,
     if (!(m.obstacle_clearance >= 0 && m.obstacle_clearance < 0.2))
       fail(path, "'" + where + "obstacle_clearance' must be in [0, 0.2) m");
   }
+  if (n["torque_reserve"]) {
+    m.torque_reserve = number(n["torque_reserve"], path, where + "torque_reserve");
+    if (!(m.torque_reserve >= 0 && m.torque_reserve <= 0.5))
+      fail(path, "'" + where + "torque_reserve' must be in [0, 0.5]");
+  }
   if (n["liftoff_lead"]) {
     m.liftoff_lead = number(n["liftoff_lead"], path, where + "liftoff_lead");
     if (!(m.liftoff_lead >= 0 && m.liftoff_lead <= 0.02))

@@ -50,6 +50,46 @@ double overlap(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::V
   return std::min(amax, bmax) - std::max(amin, bmin);
 }
 
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                    const Eigen::Vector2d& d) {
+  const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a);
+  const double d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+// Distance between a convex polygon and an obstacle's rectangle that do not overlap with depth:
+// the shortest vertex–edge distance, 0 when edges cross or a vertex is inside (a polygon of two
+// points, a link, has no width to overlap with).
+double polygon_distance(const std::vector<Eigen::Vector2d>& a, const Obstacle& o) {
+  const std::vector<Eigen::Vector2d> b = {
+      {o.u.min, o.z.min}, {o.u.max, o.z.min}, {o.u.max, o.z.max}, {o.u.min, o.z.max}};
+  for (const Eigen::Vector2d& p : a)
+    if (p.x() >= o.u.min && p.x() <= o.u.max && p.y() >= o.z.min && p.y() <= o.z.max) return 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; k < b.size(); ++k)
+      if (segments_cross(a[i], a[(i + 1) % a.size()], b[k], b[(k + 1) % b.size()])) return 0.0;
+  auto point_segment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& s0,
+                          const Eigen::Vector2d& s1) {
+    const Eigen::Vector2d e = s1 - s0;
+    const double len2 = e.squaredNorm();
+    const double k = len2 > 0 ? std::clamp((p - s0).dot(e) / len2, 0.0, 1.0) : 0.0;
+    return (p - (s0 + k * e)).norm();
+  };
+  double d = 1e300;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::vector<Eigen::Vector2d>& points = pass == 0 ? a : b;
+    const std::vector<Eigen::Vector2d>& poly = pass == 0 ? b : a;
+    for (const Eigen::Vector2d& p : points)
+      for (std::size_t i = 0; i < poly.size(); ++i)
+        d = std::min(d, point_segment(p, poly[i], poly[(i + 1) % poly.size()]));
+  }
+  return d;
+}
+
 }  // namespace
 
 std::string Terrain::validate() const {
@@ -81,9 +121,14 @@ std::vector<Obstacle> load_obstacles_json(const std::string& path) {
 double terrain_penetration(const Terrain& t, double u, double z, double r) {
   double depth = std::max(0.0, t.ground_height(u) - z);
   for (const Obstacle& o : t.obstacles) {
-    const double u0 = o.u.min - r, u1 = o.u.max + r, z0 = o.z.min - r, z1 = o.z.max + r;
-    if (u <= u0 || u >= u1 || z <= z0 || z >= z1) continue;
-    depth += std::min({u - u0, u1 - u, z - z0, z1 - z});
+    // The rectangle grown by r with rounded corners: r minus the point's distance to it outside,
+    // r plus the distance to the nearest side inside. Square corners would ask up to (√2 − 1)·r
+    // more clearance at an obstacle's corner than at its sides.
+    const double du = std::max({o.u.min - u, 0.0, u - o.u.max});
+    const double dz = std::max({o.z.min - z, 0.0, z - o.z.max});
+    const double inside =
+        du == 0 && dz == 0 ? std::min({u - o.u.min, o.u.max - u, z - o.z.min, o.z.max - z}) : 0.0;
+    depth += std::max(0.0, r + inside - std::hypot(du, dz));
   }
   return depth;
 }
@@ -99,12 +144,13 @@ double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::V
   }
   double total = 0;
   for (const Obstacle& o : t.obstacles) {
-    const double u0 = o.u.min - margin, u1 = o.u.max + margin;
-    const double z0 = o.z.min - margin, z1 = o.z.max + margin;
-    const std::vector<Eigen::Vector2d> box = {{u0, z0}, {u1, z0}, {u1, z1}, {u0, z1}};
+    const std::vector<Eigen::Vector2d> box = {
+        {o.u.min, o.z.min}, {o.u.max, o.z.min}, {o.u.max, o.z.max}, {o.u.min, o.z.max}};
     double depth = 1e300;
     for (const auto& axis : axes) depth = std::min(depth, overlap(hull, box, axis));
-    total += std::max(0.0, depth);
+    // Overlapping: the smallest overlap plus the margin. Apart: the margin minus the distance
+    // (the rectangle grown with rounded corners, as for a point).
+    total += depth > 0 ? depth + margin : std::max(0.0, margin - polygon_distance(hull, o));
   }
   return total;
 }

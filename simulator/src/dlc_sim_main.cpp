@@ -4,6 +4,7 @@
 //   dlc_sim serve --port P --out DIR [--lockstep] [--seed S] [--scene FILE] [--exit-after-idle S]
 //                 [--sensor-latency-ms L] [--imu-noise G,A,ACC] [--encoder-noise Q,QD]
 // Exit codes: 0 landed (run) or stopped (serve), 4 did not land, 2 bad input, 1 simulator error.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -184,6 +185,14 @@ int main(int argc, char** argv) {
       std::printf(
           "obstacle contact %s\n",
           r.obstacle_contact ? (r.obstacle_hit_part + " on " + r.obstacle_hit).c_str() : "none");
+      if (!r.terrain.obstacles.empty()) {
+        if (std::isfinite(r.obstacle_clearance))
+          std::printf("obstacle clear.  %.3f m (%s to %s at %.3f s)\n", r.obstacle_clearance,
+                      r.obstacle_clearance_part.c_str(), r.obstacle_clearance_obstacle.c_str(),
+                      r.obstacle_clearance_time);
+        else
+          std::printf("obstacle clear.  -\n");
+      }
     }
     if (r.has_liftoff) {
       const auto& c = r.liftoff_com_error;

@@ -12,6 +12,7 @@
 #include "dlc_cli/data_dir.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
+#include "dlc_sim/obstacle_clearance.hpp"
 #include "dlc_types/constants.hpp"
 #include "dlc_types/legs.hpp"
 #include "dlc_types/robot_name.hpp"
@@ -352,6 +353,13 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
       r.obstacle_hit_time = t;
     }
     r.obstacle_contact |= contacts.obstacle_contact();
+    if (const ObstacleClearance c = obstacle_clearance(sim.model(), sim.data(), terrain);
+        c.distance < r.obstacle_clearance) {
+      r.obstacle_clearance = c.distance;
+      r.obstacle_clearance_part = sim.part_of_geom(c.geom);
+      r.obstacle_clearance_obstacle = kObstaclePrefix + std::to_string(c.obstacle);
+      r.obstacle_clearance_time = t;
+    }
     r.obstacle_body_contact |= contacts.obstacle_body;
     r.obstacle_leg_contact |= contacts.obstacle_leg;
     // Touchdown: the first foot contact after the robot has really been airborne (no foot on the
@@ -432,6 +440,13 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["obstacle_contact"] = r.obstacle_contact;
   j["obstacle_body_contact"] = r.obstacle_body_contact;
   j["obstacle_leg_contact"] = r.obstacle_leg_contact;
+  if (std::isfinite(r.obstacle_clearance))
+    j["obstacle_clearance"] = {{"m", r.obstacle_clearance},
+                               {"part", r.obstacle_clearance_part},
+                               {"obstacle", r.obstacle_clearance_obstacle},
+                               {"t", r.obstacle_clearance_time}};
+  else
+    j["obstacle_clearance"] = nullptr;
   if (r.obstacle_contact)
     j["obstacle_hit"] = {
         {"t", r.obstacle_hit_time}, {"obstacle", r.obstacle_hit}, {"part", r.obstacle_hit_part}};

@@ -183,6 +183,10 @@ CentroidalState MujocoRobot::centroidal() const {
   return c;
 }
 
+std::string MujocoRobot::part_of_geom(int geom) const {
+  return geom_leg_[geom] < 0 ? "body" : std::string(types::leg_name(geom_leg_[geom])) + " leg";
+}
+
 ContactState MujocoRobot::contacts() const {
   ContactState s;
   std::array<bool, 4> foot_down{};
@@ -200,7 +204,7 @@ ContactState MujocoRobot::contacts() const {
       if (!s.obstacle_contact()) {
         const char* name = mj_id2name(m_, mjOBJ_GEOM, world);
         s.obstacle = name ? name : "obstacle";
-        s.part = body ? "body" : std::string(types::leg_name(geom_leg_[robot])) + " leg";
+        s.part = part_of_geom(robot);
       }
       (body ? s.obstacle_body : s.obstacle_leg) = true;
     }

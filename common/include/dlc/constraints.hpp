@@ -41,6 +41,9 @@ double actuator_violation(const ConstraintContext& c, const LegState& leg);
 // them, platforms, obstacles) and stay within its joint range and speed limit; the body box must
 // clear the terrain at every sample.
 double swing_leg_violation(const ConstraintContext& c, const LegState& leg);
+// The leg's thigh and shank, as segments grown by the leg radius plus the motion's obstacle
+// clearance, against the obstacles (part of swing_leg_violation; alone near touchdown).
+double leg_obstacle_violation(const ConstraintContext& c, const LegState& leg);
 double body_clearance_violation(const ConstraintContext& c, const RobotState& s);
 // Mechanical power Σ|τ q̇| of a leg (W), integrated to the energy ζ.
 double leg_power(const LegState& leg);

@@ -88,6 +88,7 @@ struct JumpSetup {
   // The folded pose held in the air (MotionSpec::swing_pose); absent = the robot's tuck_joints.
   std::optional<Eigen::Vector3d> swing_pose;
   double obstacle_clearance = 0.0;  // MotionSpec::obstacle_clearance
+  double torque_reserve = 0.0;      // MotionSpec::torque_reserve
 
   // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
   // mirror image; coronal plane: the same joint motion at the other end of the body); all four

@@ -83,6 +83,10 @@ struct MotionSpec {
   // m kept between the robot (body box, leg points) and the obstacles, beyond contact: room for
   // the difference between the planned and the flown trajectory (constraint group 5).
   double obstacle_clearance = 0.0;
+  // Share of each joint's torque limit the plan leaves to the controller's feedback (constraint
+  // group 4 on the fine grid: |τ| ≤ (1 − reserve)·limit). A push planned to the limit saturates
+  // the motors once the feedback adds to it, and the jump falls short.
+  double torque_reserve = 0.0;
   // s: how long before a leg's planned lift-off the robot plays its swing (the plan file's
   // controller.liftoff_lead_s). A loaded contact takes milliseconds to unload, so a leg released
   // at the planned instant still pushes and the robot flies higher and further than planned; the

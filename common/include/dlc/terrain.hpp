@@ -42,12 +42,14 @@ std::vector<Obstacle> load_obstacles_json(const std::string& path);
 std::vector<Obstacle> to_obstacles(const std::vector<types::Rectangle>& rectangles);
 
 // Penetration depth (m, ≥ 0) of a world point into the terrain along the plane: below the ground
-// at its u, or inside an obstacle (distance to the nearest obstacle side). 0 when clear.
-// obstacle_margin inflates the obstacles (a point with a radius).
+// at its u, plus for each obstacle grown by `obstacle_margin` with rounded corners (a point with a
+// radius): obstacle_margin minus the point's distance to the obstacle (plus the distance to its
+// nearest side when inside). 0 when clear.
 double terrain_penetration(const Terrain& terrain, double u, double z, double obstacle_margin = 0);
 // Penetration depth of a convex polygon (plane coordinates, any vertex order) into the obstacle
-// rectangles (each grown by `obstacle_margin` on every side): the smallest overlap over the
-// separating axes, summed over obstacles.
+// rectangles grown by `obstacle_margin` with rounded corners, summed over obstacles: the margin
+// minus the polygon's distance to the rectangle when apart, the margin plus the smallest overlap
+// over the separating axes when they overlap.
 double polygon_obstacle_penetration(const Terrain& terrain, const std::vector<Eigen::Vector2d>& pts,
                                     double obstacle_margin = 0);
 

@@ -1,5 +1,6 @@
 #pragma once
 // Runs one plan file in the simulator with the robot's own controller and judges the landing.
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -71,6 +72,11 @@ struct SimResult {
   bool obstacle_body_contact = false, obstacle_leg_contact = false;
   std::string obstacle_hit, obstacle_hit_part;  // first contact: geom name, "body" or "FR leg"
   double obstacle_hit_time = -1;
+  // The robot's smallest distance to an obstacle over the run (negative: penetration), with its
+  // part, obstacle and time; infinite without obstacles (obstacle_clearance.hpp).
+  double obstacle_clearance = std::numeric_limits<double>::infinity();
+  std::string obstacle_clearance_part, obstacle_clearance_obstacle;
+  double obstacle_clearance_time = -1;
   int feet_on_landing_ground = 0;  // at the verdict: feet on a top face at ground_land
   Terrain terrain;  // the terrain judged against (flat default when the plan has none)
   bool terrain_from_plan = false;

@@ -65,6 +65,7 @@ class MujocoRobot {
   BaseState base() const;              // ground truth
   CentroidalState centroidal() const;  // ground truth
   ContactState contacts() const;
+  std::string part_of_geom(int geom) const;  // a robot geom's part: "body" or "FR leg"
   bool body_touches_ground() const { return contacts().body_on_terrain; }
   int feet_on_ground() const { return contacts().feet_on_ground; }  // on any terrain geom
   // Feet standing on a top face (contact normal within 45° of vertical) of a non-obstacle terrain
