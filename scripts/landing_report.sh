@@ -29,10 +29,12 @@ run() {
       local plan="$work/$label/${motion}_$k.json"
       mkdir -p "$work/$label"
       local plan_rc=0
+      rm -f "$plan"  # (not --force: an earlier build's dlc_plan may not have it)
       DLC_DATA_DIR="$data" "$bin/dlc_plan" --motion "$motion" --random-target "$k" --seed "$k" \
-        --force --out "$plan" >/dev/null 2>&1 || plan_rc=$?
+        --out "$plan" >/dev/null 2>&1 || plan_rc=$?
       if [ ! -s "$plan" ]; then
         printf '%s\t%s\tno-plan\tnan\tno\tnan\n' "$motion" "$k" >>"$tsv"
+        printf '%s %-18s %3s no plan file (dlc_plan exit %s)\n' "$label" "$motion" "$k" "$plan_rc"
         continue
       fi
       local feasible=no
