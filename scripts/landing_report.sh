@@ -57,9 +57,10 @@ run() {
   done
 }
 
-# SKIP=after or SKIP=before reuses that side's results already in $work (runs can be split).
-[ "${SKIP:-}" = after ] || run after build/bin "$(pwd)/library_data"
-if [ -n "${BEFORE_BIN:-}" ] && [ "${SKIP:-}" != before ]; then
+# SKIP=after, SKIP=before or SKIP=both reuses those results already in $work (runs can be split,
+# the table rewritten).
+[ "${SKIP:-}" = after ] || [ "${SKIP:-}" = both ] || run after build/bin "$(pwd)/library_data"
+if [ -n "${BEFORE_BIN:-}" ] && [ "${SKIP:-}" != before ] && [ "${SKIP:-}" != both ]; then
   run before "$BEFORE_BIN" "${BEFORE_DATA:?BEFORE_DATA must name the library_data of the earlier build}"
 fi
 
@@ -123,7 +124,9 @@ if os.environ.get("SIM_ARGS"):
 if first != "101":
     lines.append("* K from %s: not the held-out targets" % first)
 if before:
-    lines.append("* before: %s" % (before_label or "the earlier build given as BEFORE_BIN"))
+    lines.append("* before: %s, with its own catalogue: where a motion's range or terrain changed "
+                 "since, the same K draws other targets" % (
+                     before_label or "the earlier build given as BEFORE_BIN"))
 lines += ["", "| motion | planned | landed | median error m | max error m | obstacle clearance m |",
           "|---|---|---|---|---|---|"]
 for motion in sorted(after):
