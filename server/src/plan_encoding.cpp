@@ -14,7 +14,7 @@ void add_doubles(const Eigen::Vector3d& v, google::protobuf::RepeatedField<doubl
   for (int i = 0; i < 3; ++i) out->Add(v[i]);
 }
 
-void add_floats(const Eigen::Vector3d& v, FloatField* out) {
+void add_floats(const std::array<double, 3>& v, FloatField* out) {
   for (int i = 0; i < 3; ++i) out->Add(static_cast<float>(v[i]));
 }
 
@@ -120,13 +120,13 @@ void encode_sample(const PlanSample& in, dlc::v1::Sample* out) {
   add_floats(in.base_omega, out->mutable_com_omega());
   FloatField* feet = out->mutable_foot_pos();
   feet->Reserve(3 * kLegs);
-  for (const Eigen::Vector3d& foot : in.foot_pos) add_floats(foot, feet);
+  for (const std::array<double, 3>& foot : in.foot_pos) add_floats(foot, feet);
   add_floats(in.com_pos, out->mutable_whole_com_pos());
   add_floats(in.com_vel, out->mutable_whole_com_vel());
   add_floats(in.h_ang, out->mutable_h_ang());
   FloatField* grf = out->mutable_grf();
   grf->Reserve(3 * kLegs);
-  for (const Eigen::Vector3d& f : in.grf) add_floats(f, grf);
+  for (const std::array<double, 3>& f : in.grf) add_floats(f, grf);
 }
 
 // The samples' numbers as doubles, in the compact encoding's channel order.
@@ -149,11 +149,11 @@ dlc::compact::Samples plain_samples(const std::vector<PlanSample>& samples) {
     put(s.base_vel, 3);
     put(s.base_rpy, 3);
     put(s.base_omega, 3);
-    for (const Eigen::Vector3d& foot : s.foot_pos) put(foot, 3);
+    for (const std::array<double, 3>& foot : s.foot_pos) put(foot, 3);
     put(s.com_pos, 3);
     put(s.com_vel, 3);
     put(s.h_ang, 3);
-    for (const Eigen::Vector3d& f : s.grf) put(f, 3);
+    for (const std::array<double, 3>& f : s.grf) put(f, 3);
   }
   return out;
 }

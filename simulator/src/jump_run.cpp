@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 
 #include "dlc_cli/atomic_file.hpp"
 #include "dlc_cli/data_dir.hpp"
+#include "dlc_robot/plan_file.hpp"
 #include "dlc_sim/filmstrip.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
 #include "dlc_types/constants.hpp"
@@ -32,23 +32,20 @@ struct PlanInfo {
   std::optional<Terrain> terrain;
   // plan/2: the whole robot's planned CoM, CoM velocity and angular momentum at lift-off.
   bool has_centroidal = false;
-  std::array<double, 3> liftoff_com{}, liftoff_com_vel{}, liftoff_h{};
+  robot::WholeBodyState liftoff;
 };
-
-std::array<double, 3> vec3(const nlohmann::json& a) {
-  return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};
-}
 
 // The start feet of a plan on a terrain must stand on ground_start: the samples are world frame,
 // so a plan from raised ground carries the ground height in its z values.
-void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::string& path) {
-  const auto& feet = s0.at("foot_pos");
-  const auto& contact = s0.at("contact");
-  for (int leg = 0; leg < 4; ++leg) {
-    const auto& c = contact.at(leg);
-    if (!(c.is_boolean() ? c.get<bool>() : c.get<int>() != 0)) continue;
-    const double x = feet.at(leg).at(0).get<double>(), y = feet.at(leg).at(1).get<double>();
-    const double z = feet.at(leg).at(2).get<double>();
+void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::string& path) {
+  if (!file.start->feet)
+    throw BadPlanFile("plan file " + path +
+                      ": terrain: the first sample's foot_pos (4 positions of 3 numbers) is "
+                      "missing");
+  for (int leg = 0; leg < robot::kLegs; ++leg) {
+    if (file.trajectory.samples.front().contact[leg] == 0) continue;
+    const robot::Vec3& foot = (*file.start->feet)[leg];
+    const double x = foot[0], y = foot[1], z = foot[2];
     const double u = t.u_of(x, y);
     std::string problem;
     if (t.ground_at(u) != t.ground_start)
@@ -64,54 +61,44 @@ void check_start_feet(const nlohmann::json& s0, const Terrain& t, const std::str
   }
 }
 
-PlanInfo read_plan_info(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw BadPlanFile("cannot open plan file " + path);
-  nlohmann::json j;
-  try {
-    f >> j;
-    PlanInfo p;
-    p.motion = j.at("motion").get<std::string>();
-    const auto& t = j.at("target");
-    p.target = {t.at("x").get<double>(), t.at("y").get<double>(), t.at("z").get<double>()};
-    p.target_pitch = t.at("pitch").get<double>();
-    if (const auto& r = j.at("robot"); r.contains("name")) {
-      p.robot = r.at("name").get<std::string>();
-      if (!types::is_robot_name(p.robot))
-        throw BadPlanFile("plan file " + path + ": robot.name '" + p.robot +
-                          "' is not a robot name (" + types::kRobotNameRule + ")");
-    }
-    for (const auto& ph : j.at("phases"))
-      if (ph.at("name").get<std::string>() == "flight")
-        p.takeoff_time = ph.at("start").get<double>();
-    const auto& s0 = j.at("samples").at(0);
-    // The trunk's start: plan/2 base_*, plan/1 com_* (then the trunk).
-    const bool v2 = j.at("schema").get<std::string>() == "dlc.plan/2";
-    for (int k = 0; k < 3; ++k) {
-      p.start_pos[k] = s0.at(v2 ? "base_pos" : "com_pos").at(k).get<double>();
-      p.start_rpy[k] = s0.at(v2 ? "base_rpy" : "com_rpy").at(k).get<double>();
-    }
-    if (v2) {
-      // The first sample at or after lift-off (samples are on a fixed grid).
-      for (const auto& sample : j.at("samples"))
-        if (sample.at("t").get<double>() >= p.takeoff_time - 1e-9) {
-          p.has_centroidal = true;
-          p.liftoff_com = vec3(sample.at("com_pos"));
-          p.liftoff_com_vel = vec3(sample.at("com_vel"));
-          p.liftoff_h = vec3(sample.at("h_ang"));
-          break;
-        }
-    }
-    try {
-      p.terrain = terrain_of_plan(j);
-    } catch (const BadTerrain& e) {
-      throw BadPlanFile("plan file " + path + ": " + e.what());
-    }
-    if (p.terrain) check_start_feet(s0, *p.terrain, path);
-    return p;
-  } catch (const nlohmann::json::exception& e) {
-    throw BadPlanFile("plan file " + path + ": " + e.what());
+// What the simulator needs of the plan file beyond the trajectory: the target, the robot, the
+// take-off time, the trunk's start, the whole robot at lift-off and the terrain. A file without
+// them (the robot side reads plans that lack them) is bad input.
+PlanInfo plan_info(const robot::PlanFile& file, const std::string& path) {
+  const std::string prefix = "plan file " + path + ": ";
+  const robot::JointTrajectory& tr = file.trajectory;
+  PlanInfo p;
+  p.motion = tr.motion;
+  if (!file.target) throw BadPlanFile(prefix + "key 'target': missing");
+  p.target = {file.target->x, file.target->y, file.target->z};
+  p.target_pitch = file.target->pitch;
+  if (file.robot_name) {
+    p.robot = *file.robot_name;
+    if (!types::is_robot_name(p.robot))
+      throw BadPlanFile(prefix + "robot.name '" + p.robot + "' is not a robot name (" +
+                        types::kRobotNameRule + ")");
   }
+  if (!file.phases) throw BadPlanFile(prefix + "key 'phases': missing");
+  p.takeoff_time = file.takeoff_time();
+  if (!file.start) throw BadPlanFile(prefix + "key 'samples': the plan has no samples");
+  p.start_pos = file.start->pos;
+  p.start_rpy = file.start->rpy;
+  if (file.plan2) {
+    // The first sample at or after lift-off (samples are on a fixed grid).
+    for (std::size_t i = 0; i < tr.samples.size(); ++i)
+      if (tr.samples[i].t >= p.takeoff_time - 1e-9) {
+        if (!file.whole_body[i])
+          throw BadPlanFile(prefix + "samples[" + std::to_string(i) +
+                            "], at lift-off: the whole robot (com_pos, com_vel, h_ang, 3 numbers "
+                            "each) is missing");
+        p.has_centroidal = true;
+        p.liftoff = *file.whole_body[i];
+        break;
+      }
+  }
+  p.terrain = file.terrain;
+  if (p.terrain) check_start_feet(file, *p.terrain, path);
+  return p;
 }
 
 // Body axes from the MuJoCo quaternion: the verdict uses tilt angles, which have no singularity
@@ -144,8 +131,8 @@ FilmstripView filmstrip_view(const Terrain& t) {
     v.keep_in_view.push_back(at(*t.edge + 0.3, std::max(t.ground_start, t.ground_land)));
   }
   for (const Obstacle& o : t.obstacles) {
-    v.keep_in_view.push_back(at(o.u[0], std::clamp(o.z[0], v.ground, zmax)));
-    v.keep_in_view.push_back(at(o.u[1], std::clamp(o.z[1], v.ground, zmax)));
+    v.keep_in_view.push_back(at(o.u_min, std::clamp(o.z_min, v.ground, zmax)));
+    v.keep_in_view.push_back(at(o.u_max, std::clamp(o.z_max, v.ground, zmax)));
   }
   return v;
 }
@@ -262,11 +249,13 @@ std::string default_scene_path() {
 }
 
 SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
-  // The robot-side loader checks schema, keys and shapes first, with the clearer messages.
-  auto plan = std::make_shared<robot::JointTrajectory>();
-  if (const std::string err = robot::load_plan_file(plan_path, plan.get()); !err.empty())
+  // The plan file reader checks schema, keys and shapes; the simulator what it needs beyond the
+  // trajectory.
+  robot::PlanFile file;
+  if (const std::string err = robot::load_plan_file(plan_path, &file); !err.empty())
     throw BadPlanFile(err);
-  const PlanInfo info = read_plan_info(plan_path);
+  const PlanInfo info = plan_info(file, plan_path);
+  const auto plan = std::make_shared<robot::JointTrajectory>(std::move(file.trajectory));
 
   const Terrain terrain = info.terrain.value_or(Terrain{});
   std::string scene_used;
@@ -334,9 +323,9 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
       const CentroidalState c = sim.centroidal();
       r.has_liftoff = true;
       for (int k = 0; k < 3; ++k) {
-        r.liftoff_com_error[k] = c.com[k] - info.liftoff_com[k];
-        r.liftoff_vel_error[k] = c.com_vel[k] - info.liftoff_com_vel[k];
-        r.liftoff_h_error[k] = c.h_ang[k] - info.liftoff_h[k];
+        r.liftoff_com_error[k] = c.com[k] - info.liftoff.com[k];
+        r.liftoff_vel_error[k] = c.com_vel[k] - info.liftoff.com_vel[k];
+        r.liftoff_h_error[k] = c.h_ang[k] - info.liftoff.h_ang[k];
       }
       const double flight = plan->duration() - info.takeoff_time;
       r.liftoff_predicted_miss =

@@ -1,17 +1,16 @@
 #include "dlc_sim/terrain_scene.hpp"
 
-#include <cmath>
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
-#include <set>
 #include <sstream>
 
 #include "dlc_cli/data_dir.hpp"
+#include "dlc_robot/plan_file.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
-#include "dlc_types/constants.hpp"
 
 namespace dlc::sim {
 namespace {
@@ -26,42 +25,6 @@ constexpr const char* kTerrainContact =
     "friction=\"0.8 0.02 0.01\" solref=\"0.005 1\" priority=\"1\"";
 
 using json = nlohmann::json;
-
-[[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw BadTerrain(field + ": " + what);
-}
-
-double finite_number(const json& v, const std::string& field) {
-  if (!v.is_number()) fail(field, "expected a number, got " + v.dump());
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) fail(field, "is not a finite number");
-  return x;
-}
-
-std::array<double, 2> number_pair(const json& v, const std::string& field) {
-  if (!v.is_array() || v.size() != 2)
-    fail(field, "expected an array of 2 numbers, got " + v.dump());
-  return {finite_number(v[0], field + "[0]"), finite_number(v[1], field + "[1]")};
-}
-
-std::array<double, 2> interval(const json& v, const std::string& field) {
-  const std::array<double, 2> a = number_pair(v, field);
-  if (!(a[0] < a[1]))
-    fail(field, "the interval must be ordered, lower < upper (got " + v.dump() + ")");
-  return a;
-}
-
-void reject_unknown_keys(const json& obj, const std::set<std::string>& allowed,
-                         const std::string& field) {
-  for (const auto& item : obj.items())
-    if (!allowed.count(item.key())) {
-      std::string list;
-      for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
-      fail(field, "unknown key '" + item.key() + "' (allowed: " + list + ")");
-    }
-}
-
-using types::kPi;
 
 std::string xml_escape(const std::string& s) {
   std::string out;
@@ -93,95 +56,16 @@ const char* const kObstacleColours[] = {"0.9 0.5 0.1 0.6",   "0.2 0.6 0.3 0.6",
 
 }  // namespace
 
-double Terrain::ground_at(double u) const {
-  if (!edge) return ground_start;
-  return land_side * (u - *edge) >= 0 ? ground_land : ground_start;
-}
-
 Terrain parse_terrain(const json& j) {
-  if (!j.is_object()) fail("terrain", "expected an object, got " + j.dump());
-  reject_unknown_keys(j,
-                      {"plane", "direction", "heading", "ground_start", "ground_land", "edge",
-                       "land_side", "obstacles"},
-                      "terrain");
-  Terrain t;
-  if (j.contains("plane")) {
-    const json& p = j["plane"];
-    if (!p.is_string() || (p != "sagittal" && p != "coronal" && p != "3d"))
-      fail("terrain.plane", "expected \"sagittal\", \"coronal\" or \"3d\", got " + p.dump());
-    t.plane = p.get<std::string>();
+  try {
+    return robot::parse_plan_terrain(j);
+  } catch (const std::invalid_argument& e) {
+    throw BadTerrain(e.what());
   }
-  const bool has_direction = j.contains("direction"), has_heading = j.contains("heading");
-  if (has_direction) {
-    const std::array<double, 2> d = number_pair(j["direction"], "terrain.direction");
-    const double norm = std::hypot(d[0], d[1]);
-    if (std::abs(norm - 1) > 1e-3)
-      fail("terrain.direction",
-           "must be a unit vector (its length is " + std::to_string(norm) + ")");
-    t.direction = {d[0] / norm, d[1] / norm};
-    t.heading = std::atan2(t.direction[1], t.direction[0]);
-  }
-  if (has_heading) {
-    const double h = finite_number(j["heading"], "terrain.heading");
-    if (has_direction) {
-      if (std::abs(std::remainder(h - t.heading, 2 * kPi)) > 1e-3)
-        fail("terrain.heading", std::to_string(h) + " does not match the direction (atan2 = " +
-                                    std::to_string(t.heading) + ")");
-    } else {
-      t.direction = {std::cos(h), std::sin(h)};
-    }
-    t.heading = h;
-  }
-  if (j.contains("ground_start"))
-    t.ground_start = finite_number(j["ground_start"], "terrain.ground_start");
-  if (j.contains("ground_land"))
-    t.ground_land = finite_number(j["ground_land"], "terrain.ground_land");
-  if (j.contains("edge") && !j["edge"].is_null()) t.edge = finite_number(j["edge"], "terrain.edge");
-  if (j.contains("land_side")) {
-    const json& side = j["land_side"];
-    if (!side.is_number_integer() || (side.get<int>() != 1 && side.get<int>() != -1))
-      fail("terrain.land_side", "must be 1 or -1, got " + side.dump());
-    t.land_side = side.get<int>();
-  }
-  if (!t.edge && t.ground_land != t.ground_start)
-    fail("terrain.edge", "is required (a number) when ground_start (" +
-                             std::to_string(t.ground_start) + ") and ground_land (" +
-                             std::to_string(t.ground_land) + ") differ");
-  if (j.contains("obstacles")) {
-    const json& obs = j["obstacles"];
-    if (!obs.is_array()) fail("terrain.obstacles", "expected an array, got " + obs.dump());
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      const std::string field = "terrain.obstacles[" + std::to_string(i) + "]";
-      const json& o = obs[i];
-      if (!o.is_object()) fail(field, "expected an object {\"u\": [u0, u1], \"z\": [z0, z1]}");
-      reject_unknown_keys(o, {"u", "z"}, field);
-      if (!o.contains("u")) fail(field + ".u", "is missing");
-      if (!o.contains("z")) fail(field + ".z", "is missing");
-      t.obstacles.push_back({interval(o["u"], field + ".u"), interval(o["z"], field + ".z")});
-    }
-  }
-  return t;
-}
-
-std::optional<Terrain> terrain_of_plan(const json& plan) {
-  if (!plan.is_object() || !plan.contains("terrain") || plan["terrain"].is_null())
-    return std::nullopt;
-  return parse_terrain(plan["terrain"]);
 }
 
 nlohmann::ordered_json to_json(const Terrain& t) {
-  nlohmann::ordered_json j;
-  j["plane"] = t.plane;
-  j["direction"] = t.direction;
-  j["heading"] = t.heading;
-  j["ground_start"] = t.ground_start;
-  j["ground_land"] = t.ground_land;
-  j["edge"] = t.edge ? nlohmann::ordered_json(*t.edge) : nlohmann::ordered_json(nullptr);
-  j["land_side"] = t.land_side;
-  auto obs = nlohmann::ordered_json::array();
-  for (const Obstacle& o : t.obstacles) obs.push_back({{"u", o.u}, {"z", o.z}});
-  j["obstacles"] = obs;
-  return j;
+  return types::plan_terrain_json(t);
 }
 
 std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include) {
@@ -251,7 +135,7 @@ std::string terrain_scene_xml(const Terrain& t, const std::string& robot_include
   const std::size_t colours = sizeof kObstacleColours / sizeof kObstacleColours[0];
   for (std::size_t i = 0; i < t.obstacles.size(); ++i) {
     const Obstacle& o = t.obstacles[i];
-    box(kObstaclePrefix + std::to_string(i), o.u[0], o.u[1], kObstacleHalfWidth, o.z[0], o.z[1],
+    box(kObstaclePrefix + std::to_string(i), o.u_min, o.u_max, kObstacleHalfWidth, o.z_min, o.z_max,
         kObstacleColours[i % colours]);
   }
   x << "  </worldbody>\n</mujoco>\n";

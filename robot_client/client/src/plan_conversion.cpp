@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "dlc_proto/compact_trajectory.hpp"
+#include "dlc_types/plan_file.hpp"
 
 namespace dlc::client {
 namespace {
@@ -22,20 +23,33 @@ double tidy(float f) {
   return std::strtod(buf, nullptr);
 }
 
-template <typename Repeated>
-json array_of(const Repeated& r, std::size_t from = 0, std::size_t n = std::size_t(-1)) {
-  json a = json::array();
-  for (std::size_t i = from; i < static_cast<std::size_t>(r.size()) && i - from < n; ++i) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(r.Get(0))>, float>)
-      a.push_back(tidy(r.Get(static_cast<int>(i))));
-    else
-      a.push_back(r.Get(static_cast<int>(i)));
-  }
-  return a;
+// Values of a float field from index from, each tidied (the wire's float32 samples).
+template <std::size_t N>
+std::array<double, N> tidy_floats(const google::protobuf::RepeatedField<float>& r, int from = 0) {
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = tidy(r.Get(from + static_cast<int>(i)));
+  return out;
+}
+
+template <std::size_t N>
+std::array<double, N> doubles(const google::protobuf::RepeatedField<double>& r) {
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = r.Get(static_cast<int>(i));
+  return out;
+}
+
+std::vector<double> double_vector(const google::protobuf::RepeatedField<double>& r) {
+  return std::vector<double>(r.begin(), r.end());
+}
+
+std::array<bool, kLegs> contacts_of(std::uint32_t mask) {
+  std::array<bool, kLegs> out{};
+  for (int leg = 0; leg < kLegs; ++leg) out[leg] = (mask >> leg) & 1u;
+  return out;
 }
 
 // (w, x, y, z) of the Z-Y-X roll-pitch-yaw rotation.
-json quaternion_of_rpy(double roll, double pitch, double yaw) {
+std::array<double, 4> quaternion_of_rpy(double roll, double pitch, double yaw) {
   const double cr = std::cos(roll / 2), sr = std::sin(roll / 2);
   const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
   const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
@@ -43,10 +57,107 @@ json quaternion_of_rpy(double roll, double pitch, double yaw) {
           cr * cp * sy - sr * sp * cy};
 }
 
-json contact_array(std::uint32_t mask) {
-  json a = json::array();
-  for (int leg = 0; leg < kLegs; ++leg) a.push_back((mask >> leg) & 1u);
-  return a;
+// The plan file's terrain (docs/plan-format.md): what the simulator builds its scene from.
+types::PlanTerrain terrain_of(const dlc::v1::Terrain& g) {
+  types::PlanTerrain t;
+  t.plane = g.plane().empty() ? std::string("sagittal") : g.plane();
+  t.direction = {std::cos(g.heading()), std::sin(g.heading())};
+  t.heading = g.heading();
+  t.ground_start = g.ground_start();
+  t.ground_land = g.has_ground_land() ? g.ground_land() : g.ground_start();
+  if (g.has_edge()) t.edge = g.edge();
+  t.land_side = g.land_side() < 0 ? -1 : 1;
+  for (const auto& o : g.obstacles())
+    t.obstacles.push_back({o.u_min(), o.u_max(), o.z_min(), o.z_max()});
+  return t;
+}
+
+// The robot block as dlc_plan writes it, of what the wire has (no name; links and the stand pose
+// when the server sent them).
+types::PlanRobot robot_of(const dlc::v1::RobotLimits& lim) {
+  types::PlanRobot r;
+  r.mass = lim.mass();
+  r.standing_inertia = double_vector(lim.inertia());
+  r.mu = lim.mu();
+  r.torque_limits = doubles<3>(lim.torque_limits());
+  r.velocity_limit = lim.velocity_limit();
+  r.joint_min = doubles<3>(lim.joint_min());
+  r.joint_max = doubles<3>(lim.joint_max());
+  r.gravity = lim.gravity();
+  if (lim.has_legs()) {
+    const auto& legs = lim.legs();
+    types::PlanLinks links;
+    links.hip_offset = doubles<3>(legs.hip_offset());
+    links.abad_link = legs.abad_link();
+    links.knee_offset_y = legs.knee_offset_y();
+    links.thigh = legs.thigh();
+    links.shank = legs.shank();
+    for (const auto& l : lim.links())
+      links.inertial.push_back(
+          {l.name(), l.mass(), double_vector(l.com()), double_vector(l.inertia())});
+    links.armature = double_vector(lim.armature());
+    links.foot_radius = lim.foot_radius();
+    r.links = links;
+  }
+  if (lim.stand_joints_size() == 3) r.stand_joints = doubles<3>(lim.stand_joints());
+  r.stand_joints_after_links = true;
+  return r;
+}
+
+types::PlanSample sample_of(const dlc::v1::Sample& x) {
+  types::PlanSample s;
+  s.t = x.t();
+  // The wire's com_* channels are the trunk frame: plan/2's base_*.
+  s.base_pos = tidy_floats<3>(x.com_pos());
+  s.base_rpy = tidy_floats<3>(x.com_rpy());
+  s.base_quat = quaternion_of_rpy(x.com_rpy(0), x.com_rpy(1), x.com_rpy(2));
+  s.base_vel = tidy_floats<3>(x.com_vel());
+  s.base_omega = tidy_floats<3>(x.com_omega());
+  s.com_pos = tidy_floats<3>(x.whole_com_pos());
+  s.com_vel = tidy_floats<3>(x.whole_com_vel());
+  s.h_ang = tidy_floats<3>(x.h_ang());
+  s.contact = contacts_of(x.contact_mask());
+  for (int leg = 0; leg < kLegs; ++leg) {
+    s.foot_pos[leg] = tidy_floats<3>(x.foot_pos(), 3 * leg);
+    s.grf[leg] = tidy_floats<3>(x.grf(), 3 * leg);
+  }
+  s.q = tidy_floats<kJoints>(x.q());
+  s.qd = tidy_floats<kJoints>(x.qd());
+  s.tau = tidy_floats<kJoints>(x.tau_ff());
+  return s;
+}
+
+// The plan file's content of a verified, expanded response.
+types::PlanDocument document_of(const dlc::v1::PlanResponse& r) {
+  types::PlanDocument d;
+  d.motion = r.motion();
+  const auto& t = r.target();
+  d.target = {t.x(), t.y(), t.z(), t.roll(), t.pitch(), t.yaw(), std::nullopt};
+  if (t.has_apex()) d.target.apex = t.apex();
+  const auto& s = r.summary();
+  d.feasible = s.feasible();
+  d.fitness = s.fitness();
+  if (!s.violated_group().empty()) d.violated_group = s.violated_group();
+  d.stats = {s.solve_ms(), s.generations(), s.evaluations(), s.seed(),
+             s.threads(),  s.warm_start(),  std::nullopt};
+  if (!s.library_entry_id().empty()) d.stats.library_entry = s.library_entry_id();
+  if (r.has_terrain()) d.terrain = terrain_of(r.terrain());
+  d.d_res = double_vector(s.d_res());
+  d.energy = s.energy();
+  d.robot_hash = s.robot_hash();
+  for (const auto& p : r.phases())
+    d.phases.push_back({p.name(), p.start(), p.end(), contacts_of(p.contact_mask())});
+  d.robot = robot_of(r.robot());
+  d.plane_inertia = s.plane_inertia();
+  d.liftoff_lead_s = r.controller().liftoff_lead_s();
+  if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_FOUR_FEET)
+    d.landing_mode = types::LandingMode::four_feet;
+  else if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_REAR_PAIR)
+    d.landing_mode = types::LandingMode::rear_pair;
+  d.dt = r.trajectory().dt();
+  d.samples.reserve(static_cast<std::size_t>(r.trajectory().samples_size()));
+  for (const auto& x : r.trajectory().samples()) d.samples.push_back(sample_of(x));
+  return d;
 }
 
 // Empty when r has n finite values, else what is wrong; the message (prefix + what) is only built
@@ -234,114 +345,7 @@ json response_to_plan_json(const dlc::v1::PlanResponse& r) {
     dlc::v1::PlanResponse expanded = r;
     if (dlc::compact::expand_response(&expanded).empty()) return response_to_plan_json(expanded);
   }
-  json j;
-  j["schema"] = "dlc.plan/2";
-  j["motion"] = r.motion();
-  const auto& t = r.target();
-  j["target"] = {{"x", t.x()},
-                 {"y", t.y()},
-                 {"z", t.z()},
-                 {"roll", t.roll()},
-                 {"pitch", t.pitch()},
-                 {"yaw", t.yaw()},
-                 {"apex", t.has_apex() ? json(t.apex()) : json(nullptr)}};
-  const auto& s = r.summary();
-  j["feasible"] = s.feasible();
-  j["fitness"] = s.fitness();
-  j["violated_group"] = s.violated_group().empty() ? json(nullptr) : json(s.violated_group());
-  j["stats"] = {{"solve_ms", s.solve_ms()},       {"generations", s.generations()},
-                {"evaluations", s.evaluations()}, {"seed", s.seed()},
-                {"threads", s.threads()},         {"warm_start", s.warm_start()}};
-  if (r.has_terrain()) {
-    // The plan file's terrain (docs/plan-format.md): what the simulator builds its scene from.
-    const auto& g = r.terrain();
-    json obstacles = json::array();
-    for (const auto& o : g.obstacles())
-      obstacles.push_back({{"u", {o.u_min(), o.u_max()}}, {"z", {o.z_min(), o.z_max()}}});
-    j["terrain"] = {{"plane", g.plane().empty() ? std::string("sagittal") : g.plane()},
-                    {"direction", {std::cos(g.heading()), std::sin(g.heading())}},
-                    {"heading", g.heading()},
-                    {"ground_start", g.ground_start()},
-                    {"ground_land", g.has_ground_land() ? g.ground_land() : g.ground_start()},
-                    {"edge", g.has_edge() ? json(g.edge()) : json(nullptr)},
-                    {"land_side", g.land_side() < 0 ? -1 : 1},
-                    {"obstacles", obstacles}};
-  }
-  j["stats"]["library_entry"] =
-      s.library_entry_id().empty() ? json(nullptr) : json(s.library_entry_id());
-  j["d_res"] = array_of(s.d_res());
-  j["energy"] = s.energy();
-  j["robot_hash"] = s.robot_hash();
-  j["phases"] = json::array();
-  for (const auto& p : r.phases())
-    j["phases"].push_back({{"name", p.name()},
-                           {"start", p.start()},
-                           {"end", p.end()},
-                           {"contact", contact_array(p.contact_mask())}});
-  const auto& lim = r.robot();
-  j["robot"] = {{"mass", lim.mass()},
-                {"standing_inertia", array_of(lim.inertia())},
-                {"mu", lim.mu()},
-                {"torque_limits", array_of(lim.torque_limits())},
-                {"velocity_limit", lim.velocity_limit()},
-                {"joint_min", array_of(lim.joint_min())},
-                {"joint_max", array_of(lim.joint_max())},
-                {"gravity", lim.gravity()}};
-  if (lim.has_legs()) {
-    // The robot's links as dlc_plan writes them (docs/plan-format.md).
-    const auto& legs = lim.legs();
-    json links = {{"frames",
-                   "each link in its own frame about its CoM, for the left legs; right legs mirror "
-                   "y (com.y, Ixy, Iyz change sign); inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]"},
-                  {"hip_offset", array_of(legs.hip_offset())},
-                  {"abad_link", legs.abad_link()},
-                  {"knee_offset_y", legs.knee_offset_y()},
-                  {"thigh", legs.thigh()},
-                  {"shank", legs.shank()}};
-    json inertial = json::object();
-    for (const auto& l : lim.links())
-      inertial[l.name()] = {
-          {"mass", l.mass()}, {"com", array_of(l.com())}, {"inertia", array_of(l.inertia())}};
-    links["inertial"] = inertial;
-    links["armature"] = array_of(lim.armature());
-    links["foot_radius"] = lim.foot_radius();
-    j["robot"]["links"] = links;
-  }
-  j["plane_inertia"] = s.plane_inertia();
-  j["controller"] = {{"liftoff_lead_s", r.controller().liftoff_lead_s()}};
-  if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_FOUR_FEET)
-    j["controller"]["landing_mode"] = "four_feet";
-  else if (r.controller().landing_mode() == dlc::v1::LANDING_MODE_REAR_PAIR)
-    j["controller"]["landing_mode"] = "rear_pair";
-  if (lim.stand_joints_size() == 3) j["robot"]["stand_joints"] = array_of(lim.stand_joints());
-  j["dt"] = r.trajectory().dt();
-  j["samples"] = json::array();
-  for (const auto& x : r.trajectory().samples()) {
-    json js;
-    js["t"] = x.t();
-    // The wire's com_* channels are the trunk frame: plan/2's base_*.
-    js["base_pos"] = array_of(x.com_pos());
-    js["base_rpy"] = array_of(x.com_rpy());
-    js["base_quat"] = quaternion_of_rpy(x.com_rpy(0), x.com_rpy(1), x.com_rpy(2));
-    js["base_vel"] = array_of(x.com_vel());
-    js["base_omega"] = array_of(x.com_omega());
-    js["com_pos"] = array_of(x.whole_com_pos());
-    js["com_vel"] = array_of(x.whole_com_vel());
-    js["h_ang"] = array_of(x.h_ang());
-    js["contact"] = contact_array(x.contact_mask());
-    json feet = json::array(), grf = json::array();
-    for (int leg = 0; leg < kLegs; ++leg) {
-      feet.push_back(array_of(x.foot_pos(), 3 * leg, 3));
-      grf.push_back(array_of(x.grf(), 3 * leg, 3));
-    }
-    js["foot_pos"] = feet;
-    js["grf"] = grf;
-    js["q"] = array_of(x.q());
-    js["qd"] = array_of(x.qd());
-    js["tau"] = array_of(x.tau_ff());
-    j["samples"].push_back(js);
-  }
-  return j;
+  return types::plan_file_json(document_of(r));
 }
 
 }  // namespace dlc::client

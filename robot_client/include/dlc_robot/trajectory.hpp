@@ -1,6 +1,6 @@
 #pragma once
-// The joint trajectory the robot plays: what it keeps of a dlc.plan/1 plan (or, later, of the plan
-// chunks received over UDP). Indexed by time, not by tick.
+// The joint trajectory the robot plays: what it keeps of a plan file or of a plan received over
+// UDP. Indexed by time, not by tick.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -71,8 +71,9 @@ struct JointTrajectory {
   std::string validate() const;
 };
 
-// Reads a dlc.plan/1 file. Returns an empty string on success, otherwise a message naming the
-// file and the problem (wrong schema, missing key, wrong array length, ...).
+// The trajectory of the plan file at path (dlc.plan/1 or dlc.plan/2; the rest of the file:
+// load_plan_file of a PlanFile, plan_file.hpp). Returns an empty string on success, otherwise a
+// message naming the file and the problem (wrong schema, missing key, wrong array length, ...).
 std::string load_plan_file(const std::string& path, JointTrajectory* out);
 
 }  // namespace dlc::robot

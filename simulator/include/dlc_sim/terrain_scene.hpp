@@ -4,12 +4,11 @@
 // per obstacle, all turned to the jump plane's heading.
 #include <mujoco/mujoco.h>
 
-#include <array>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <stdexcept>
 #include <string>
-#include <vector>
+
+#include "dlc_types/plan_file.hpp"
 
 namespace dlc::sim {
 
@@ -27,33 +26,17 @@ struct BadTerrain : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-struct Obstacle {
-  std::array<double, 2> u{};  // m along the jump direction, from the start CoM; u[0] < u[1]
-  std::array<double, 2> z{};  // world height; z[0] < z[1]
-};
+// The plan file's terrain (dlc_types/plan_file.hpp): its obstacles are rectangles in the jump
+// plane (u along the jump direction from the start CoM, z world height).
+using Obstacle = types::Rectangle;
+using Terrain = types::PlanTerrain;
 
-struct Terrain {
-  std::string plane = "sagittal";            // "sagittal", "coronal" or "3d" (informative)
-  std::array<double, 2> direction{1, 0};     // unit horizontal vector e_u, world frame
-  double heading = 0;                        // atan2(direction[1], direction[0])
-  double ground_start = 0, ground_land = 0;  // world z of the ground at the start / landing
-  std::optional<double> edge;                // u where the ground changes; none: flat
-  int land_side = 1;  // +1: the landing ground is from the edge on (u ≥ edge); −1: up to it
-  std::vector<Obstacle> obstacles;
-
-  double u_of(double x, double y) const { return x * direction[0] + y * direction[1]; }
-  // The planner's ground height at u (ground_land on the landing side of the edge).
-  double ground_at(double u) const;
-  double ground_min() const { return ground_start < ground_land ? ground_start : ground_land; }
-};
-
-// Parses and checks a "terrain" object: finite numbers, a unit direction consistent with the
-// heading, ordered intervals, an edge when the two ground heights differ, no unknown keys.
-// Throws BadTerrain with a message naming the field ("terrain.direction: ...").
+// Parses and checks a "terrain" object as the plan file reader does
+// (dlc::robot::parse_plan_terrain: finite numbers, a unit direction consistent with the heading,
+// ordered intervals, an edge when the two ground heights differ, no unknown keys). Throws
+// BadTerrain with a message naming the field ("terrain.direction: ...").
 Terrain parse_terrain(const nlohmann::json& j);
-// The plan's terrain; nullopt when the key is absent or null (flat ground z = 0 along +x).
-std::optional<Terrain> terrain_of_plan(const nlohmann::json& plan);
-nlohmann::ordered_json to_json(const Terrain& t);
+nlohmann::ordered_json to_json(const Terrain& t);  // as in the plan file
 
 // Geom names of a terrain scene (MujocoRobot counts every world geom as ground and the geoms
 // whose name starts with kObstaclePrefix as obstacles).
