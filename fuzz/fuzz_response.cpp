@@ -45,10 +45,11 @@ void compare(const dlc::robot::JointTrajectory& verified,
              const dlc::robot::JointTrajectory& loaded) {
   DLC_FUZZ_CHECK(loaded.samples.size() == verified.samples.size(),
                  "the plan file has another number of samples");
-  DLC_FUZZ_CHECK(loaded.dt == verified.dt && loaded.velocity_limit == verified.velocity_limit &&
-                     loaded.torque_limit == verified.torque_limit &&
-                     loaded.joint_min == verified.joint_min &&
-                     loaded.joint_max == verified.joint_max,
+  DLC_FUZZ_CHECK(loaded.dt == verified.dt &&
+                     loaded.robot.velocity_limit == verified.robot.velocity_limit &&
+                     loaded.robot.torque_limit == verified.robot.torque_limit &&
+                     loaded.robot.joint_min == verified.robot.joint_min &&
+                     loaded.robot.joint_max == verified.robot.joint_max,
                  "the plan file has other limits or another dt");
   DLC_FUZZ_CHECK(loaded.feasible == verified.feasible && loaded.motion == verified.motion,
                  "the plan file has another motion or feasibility");

@@ -307,8 +307,8 @@ TEST_CASE("The landing mode and the stand pose reach the robot through the plan 
     dlc::robot::JointTrajectory from_file;
     REQUIRE(dlc::robot::load_plan_file(path, &from_file).empty());
     CHECK(from_file.landing_mode == mode);
-    REQUIRE(from_file.has_stand_joints);
-    for (int k = 0; k < 3; ++k) CHECK(from_file.stand_joints[k] == ctx.model.stand_joints[k]);
+    REQUIRE(from_file.robot.has_stand_joints);
+    for (int k = 0; k < 3; ++k) CHECK(from_file.robot.stand_joints[k] == ctx.model.stand_joints[k]);
     // ... and the client from the wire, and writes them to the plan file it saves.
     dlc::v1::PlanResponse response;
     dlc::server::encode_plan(ctx.model, plan, dt, &response);
@@ -317,8 +317,8 @@ TEST_CASE("The landing mode and the stand pose reach the robot through the plan 
     dlc::robot::JointTrajectory played;
     REQUIRE(dlc::client::verify_response(response, &played).empty());
     CHECK(played.landing_mode == mode);
-    REQUIRE(played.has_stand_joints);
-    CHECK(played.stand_joints[2] == ctx.model.stand_joints.z());
+    REQUIRE(played.robot.has_stand_joints);
+    CHECK(played.robot.stand_joints[2] == ctx.model.stand_joints.z());
     const json saved = dlc::client::response_to_plan_json(response);
     CHECK(saved.at("controller").at("landing_mode") == dlc::types::to_string(mode));
     CHECK(saved.at("robot").at("stand_joints").size() == 3);
@@ -341,7 +341,7 @@ TEST_CASE("An older server's response without landing mode and stand pose still 
   dlc::robot::JointTrajectory played;
   REQUIRE(dlc::client::verify_response(response, &played).empty());
   CHECK(played.landing_mode == dlc::robot::LandingMode::unspecified);
-  CHECK_FALSE(played.has_stand_joints);
+  CHECK_FALSE(played.robot.has_stand_joints);
   const json saved = dlc::client::response_to_plan_json(response);
   CHECK_FALSE(saved.at("controller").contains("landing_mode"));
   CHECK_FALSE(saved.at("robot").contains("stand_joints"));

@@ -50,10 +50,10 @@ JointTrajectory sine_plan(int n = 100, double last_gap = 0.0005, double tau_offs
   tr.motion = "sine";
   tr.dt = kDt;
   tr.feasible = true;
-  tr.torque_limit = per_joint(kTorqueLimit);
-  tr.velocity_limit = 27.0;
-  tr.joint_min = per_joint({-1.0, -2.8, 0.3});
-  tr.joint_max = per_joint({1.0, 1.7, 2.7});
+  tr.robot.torque_limit = per_joint(kTorqueLimit);
+  tr.robot.velocity_limit = 27.0;
+  tr.robot.joint_min = per_joint({-1.0, -2.8, 0.3});
+  tr.robot.joint_max = per_joint({1.0, 1.7, 2.7});
   const double w = 2.0 * kPi * 2.0;
   const std::array<double, 3> amp{0.1, 0.3, 0.4};
   for (int i = 0; i < n; ++i) {
@@ -245,7 +245,9 @@ TEST_CASE("JointTrajectory::validate refuses unplayable data and names the probl
        {"sample 99", "last"}},
       {"dt zero", [](JointTrajectory& t) { t.dt = 0.0; }, {"dt"}},
       {"dt negative", [](JointTrajectory& t) { t.dt = -0.002; }, {"dt"}},
-      {"no torque limits", [](JointTrajectory& t) { t.torque_limit = Joints{}; }, {"torque limit"}},
+      {"no torque limits",
+       [](JointTrajectory& t) { t.robot.torque_limit = Joints{}; },
+       {"torque limit"}},
       {"contact not 0/1",
        [](JointTrajectory& t) { t.samples[2].contact[1] = 7; },
        {"sample 2", "contact"}},
@@ -292,11 +294,11 @@ TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot][cli]") {
   CHECK(tr.motion == "vertical_jump");
   CHECK(tr.feasible == j.at("feasible").get<bool>());
   CHECK(tr.dt == j.at("dt").get<double>());
-  CHECK(tr.velocity_limit == j.at("robot").at("velocity_limit").get<double>());
+  CHECK(tr.robot.velocity_limit == j.at("robot").at("velocity_limit").get<double>());
   for (int joint = 0; joint < kJoints; ++joint) {
-    CHECK(tr.torque_limit[joint] == j["robot"]["torque_limits"][joint % 3].get<double>());
-    CHECK(tr.joint_min[joint] == j["robot"]["joint_min"][joint % 3].get<double>());
-    CHECK(tr.joint_max[joint] == j["robot"]["joint_max"][joint % 3].get<double>());
+    CHECK(tr.robot.torque_limit[joint] == j["robot"]["torque_limits"][joint % 3].get<double>());
+    CHECK(tr.robot.joint_min[joint] == j["robot"]["joint_min"][joint % 3].get<double>());
+    CHECK(tr.robot.joint_max[joint] == j["robot"]["joint_max"][joint % 3].get<double>());
   }
   REQUIRE(tr.samples.size() == j.at("samples").size());
   REQUIRE(tr.samples.size() > 100);

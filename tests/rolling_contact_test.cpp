@@ -24,8 +24,9 @@ std::array<double, 3> rotate(const std::array<double, 3>& rpy, const std::array<
 // The foot centre in the world from the sample's trunk pose and leg joints.
 std::array<double, 3> foot_centre(const dlc::robot::JointTrajectory& tr,
                                   const dlc::robot::TrajectorySample& s, int leg) {
-  const auto abad = tr.geometry.abad_position(leg);
-  const auto p = tr.geometry.foot_position(leg, {s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]});
+  const auto abad = tr.robot.geometry.abad_position(leg);
+  const auto p =
+      tr.robot.geometry.foot_position(leg, {s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]});
   const auto w = rotate(s.rpy, {abad[0] + p[0], abad[1] + p[1], abad[2] + p[2]});
   return {s.com[0] + w[0], s.com[1] + w[1], s.com[2] + w[2]};
 }
@@ -42,7 +43,7 @@ TEST_CASE("Rolling feet: the centre moves by r times the shank's turn, the joint
   dlc::robot::JointTrajectory tr;
   REQUIRE(dlc::robot::load_plan_file(path, &tr).empty());
   REQUIRE(tr.has_stance_model());
-  const double r = tr.geometry.foot_radius;
+  const double r = tr.robot.geometry.foot_radius;
   REQUIRE(r > 0.01);
   const dlc::robot::JointTrajectory rolled = dlc::robot::with_rolling_feet(tr);
   REQUIRE(rolled.samples.size() == tr.samples.size());

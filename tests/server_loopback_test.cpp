@@ -148,9 +148,9 @@ TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader ac
     // runs on plans from the server as on plan files from dlc_plan.
     for (const dlc::robot::JointTrajectory* t : {&traj, &loaded}) {
       CHECK(t->has_stance_model());
-      CHECK(t->geometry.thigh == Approx(ctx.model.l2));
-      CHECK(t->geometry.hip_offset[0] == Approx(ctx.model.hip_offset.x()));
-      CHECK(t->mass == Approx(ctx.model.mass));
+      CHECK(t->robot.geometry.thigh == Approx(ctx.model.l2));
+      CHECK(t->robot.geometry.hip_offset[0] == Approx(ctx.model.hip_offset.x()));
+      CHECK(t->robot.mass == Approx(ctx.model.mass));
     }
     const std::size_t mid = traj.samples.size() / 2;
     for (int k = 0; k < 3; ++k) {

@@ -170,14 +170,14 @@ TEST_CASE("JumpController adds each pair's own stance feedback, none on four fee
     plan->motion = "stance";
     plan->dt = 0.002;
     plan->feasible = true;
-    plan->velocity_limit = 27.0;
+    plan->robot.velocity_limit = 27.0;
     for (int j = 0; j < kJoints; ++j) {
-      plan->torque_limit[j] = 100.0;
-      plan->joint_min[j] = model().joint_min[j % 3];
-      plan->joint_max[j] = model().joint_max[j % 3];
+      plan->robot.torque_limit[j] = 100.0;
+      plan->robot.joint_min[j] = model().joint_min[j % 3];
+      plan->robot.joint_max[j] = model().joint_max[j % 3];
     }
-    plan->geometry = geometry();
-    plan->mass = model().mass;
+    plan->robot.geometry = geometry();
+    plan->robot.mass = model().mass;
     plan->has_body_state = true;
     for (int i = 0; i < 50; ++i) {
       TrajectorySample s = standing_sample(contact);
@@ -202,9 +202,9 @@ TEST_CASE("JumpController adds each pair's own stance feedback, none on four fee
     // sees it from the IMU. Four feet: the end pair's gains would act, the controller adds none.
     const dlc::robot::StanceFeedbackGains& gains =
         side_pair ? p.side_pair_feedback : p.end_pair_feedback;
-    const Joints expected =
-        dlc::robot::stance_feedback_torques(plan->geometry, gains, plan->mass, sensors.q,
-                                            sensors.qd, sensors.rpy, sensors.gyro, plan->at(0.01));
+    const Joints expected = dlc::robot::stance_feedback_torques(
+        plan->robot.geometry, gains, plan->robot.mass, sensors.q, sensors.qd, sensors.rpy,
+        sensors.gyro, plan->at(0.01));
     double difference = 0;
     for (int j = 0; j < kJoints; ++j) {
       CHECK(cmd.tau[j] == Approx(four_feet ? 0.0 : expected[j]).margin(1e-9));
@@ -239,8 +239,8 @@ TEST_CASE("load_plan_file: leg geometry and mass are read, and bad ones refused 
   dlc::robot::JointTrajectory tr;
   REQUIRE(dlc::robot::load_plan_file(good, &tr) == "");
   CHECK(tr.has_stance_model());
-  CHECK(tr.geometry.shank == Approx(ctx.model.l3));
-  CHECK(tr.mass == Approx(ctx.model.mass));
+  CHECK(tr.robot.geometry.shank == Approx(ctx.model.l3));
+  CHECK(tr.robot.mass == Approx(ctx.model.mass));
   // The robot's stance feedback compares the trunk (plan/2 base_pos) with its legs.
   CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["base_pos"][2].get<double>()));
 

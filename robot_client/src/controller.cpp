@@ -72,7 +72,7 @@ bool all_zero(const Joints& v) {
 // (negative, non-finite) become 0, so the command there is 0.
 Joints effective_limit(const Joints& params, const JointTrajectory* plan) {
   Joints lim{};
-  const Joints* src = all_zero(params) ? (plan ? &plan->torque_limit : nullptr) : &params;
+  const Joints* src = all_zero(params) ? (plan ? &plan->robot.torque_limit : nullptr) : &params;
   if (src == nullptr) return lim;
   for (int j = 0; j < kJoints; ++j) {
     const double v = (*src)[j];
@@ -197,12 +197,12 @@ bool JumpController::start(const SensorData& now) {
     if (!all_zero(params_.landing_pose)) {
       for (int k = 0; k < kJoints; ++k)
         if (!std::isfinite(params_.landing_pose[k]) ||
-            params_.landing_pose[k] < plan->joint_min[k] ||
-            params_.landing_pose[k] > plan->joint_max[k])
+            params_.landing_pose[k] < plan->robot.joint_min[k] ||
+            params_.landing_pose[k] > plan->robot.joint_max[k])
           return refuse("start: landing_pose of joint " + std::to_string(k) + " (" + joint_name(k) +
                         ") = " + num(params_.landing_pose[k]) +
-                        " is outside the plan's joint range [" + num(plan->joint_min[k]) + ", " +
-                        num(plan->joint_max[k]) + "]");
+                        " is outside the plan's joint range [" + num(plan->robot.joint_min[k]) +
+                        ", " + num(plan->robot.joint_max[k]) + "]");
     }
     st.playing = params_.rolling_feet && plan->has_stance_model()
                      ? std::make_shared<const JointTrajectory>(with_rolling_feet(*plan))
@@ -293,8 +293,8 @@ JointCommand JumpController::update(const SensorData& s) {
           const StanceFeedbackGains* gains = stance_gains(params_, ref.contact);
           if (gains && plan.has_stance_model()) {
             const Vec3 rpy_in_plan{s.rpy[0], s.rpy[1], s.rpy[2] - st.yaw_offset};
-            const Joints fb = stance_feedback_torques(plan.geometry, *gains, plan.mass, s.q, s.qd,
-                                                      rpy_in_plan, s.gyro, ref);
+            const Joints fb = stance_feedback_torques(plan.robot.geometry, *gains, plan.robot.mass,
+                                                      s.q, s.qd, rpy_in_plan, s.gyro, ref);
             for (int m = 0; m < kJoints; ++m) tau[m] += fb[m];
           }
           const double lead =

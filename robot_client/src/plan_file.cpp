@@ -211,25 +211,25 @@ void read_robot(const json& j, JointTrajectory* tr) {
   const auto torque = numbers<3>(robot, "torque_limits", "robot");
   const auto jmin = numbers<3>(robot, "joint_min", "robot");
   const auto jmax = numbers<3>(robot, "joint_max", "robot");
-  tr->velocity_limit = number(robot, "velocity_limit", "robot");
+  tr->robot.velocity_limit = number(robot, "velocity_limit", "robot");
   for (int leg = 0; leg < kLegs; ++leg)
     for (int k = 0; k < 3; ++k) {
-      tr->torque_limit[3 * leg + k] = torque[k];
-      tr->joint_min[3 * leg + k] = jmin[k];
-      tr->joint_max[3 * leg + k] = jmax[k];
+      tr->robot.torque_limit[3 * leg + k] = torque[k];
+      tr->robot.joint_min[3 * leg + k] = jmin[k];
+      tr->robot.joint_max[3 * leg + k] = jmax[k];
     }
   if (robot.contains("stand_joints")) {
-    tr->stand_joints = numbers<3>(robot, "stand_joints", "robot");
-    tr->has_stand_joints = true;
+    tr->robot.stand_joints = numbers<3>(robot, "stand_joints", "robot");
+    tr->robot.has_stand_joints = true;
     for (int k = 0; k < 3; ++k)
-      if (!(tr->stand_joints[k] >= jmin[k] && tr->stand_joints[k] <= jmax[k]))
-        fail("robot.stand_joints", "joint " + std::to_string(k) + " = " + num(tr->stand_joints[k]) +
-                                       " is outside the joint range [" + num(jmin[k]) + ", " +
-                                       num(jmax[k]) + "]");
+      if (!(tr->robot.stand_joints[k] >= jmin[k] && tr->robot.stand_joints[k] <= jmax[k]))
+        fail("robot.stand_joints",
+             "joint " + std::to_string(k) + " = " + num(tr->robot.stand_joints[k]) +
+                 " is outside the joint range [" + num(jmin[k]) + ", " + num(jmax[k]) + "]");
   }
   if (const auto links = robot.find("links"); links != robot.end()) {
     const std::string path = "robot.links";
-    LegGeometry& g = tr->geometry;
+    LegGeometry& g = tr->robot.geometry;
     g.hip_offset = numbers<3>(*links, "hip_offset", path);
     g.abad_link = number(*links, "abad_link", path);
     g.knee_offset_y = number(*links, "knee_offset_y", path);
@@ -238,8 +238,8 @@ void read_robot(const json& j, JointTrajectory* tr) {
     if (links->contains("foot_radius"))  // plan/2; plan/1 files take the feet as points
       g.foot_radius = number(*links, "foot_radius", path);
     if (!g.valid()) fail(path, "the leg lengths must be positive numbers");
-    tr->mass = number(robot, "mass", "robot");  // with the legs: the stance feedback's mass
-    if (!(tr->mass > 0)) fail("robot.mass", "must be positive, got " + num(tr->mass));
+    tr->robot.mass = number(robot, "mass", "robot");  // with the legs: the stance feedback's mass
+    if (!(tr->robot.mass > 0)) fail("robot.mass", "must be positive, got " + num(tr->robot.mass));
   }
 }
 

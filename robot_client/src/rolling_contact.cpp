@@ -16,7 +16,7 @@ constexpr double kFade = 0.1;  // s
 }  // namespace
 
 JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
-  const double r = plan.geometry.foot_radius;
+  const double r = plan.robot.geometry.foot_radius;
   if (!plan.has_stance_model() || !(r > 0) || plan.samples.size() < 2) return plan;
   JointTrajectory out = plan;
   const std::size_t n = plan.samples.size();
@@ -46,7 +46,7 @@ JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
       }
       const Mat3 R = from_rpy(s.rpy);
       const Vec3 q = leg_joints(s.q, leg), qd = leg_joints(s.qd, leg);
-      const Vec3 spin = times(R, plan.geometry.shank_spin(q, qd));
+      const Vec3 spin = times(R, plan.robot.geometry.shank_spin(q, qd));
       const Vec3 w{s.omega[0] + spin[0], s.omega[1] + spin[1], s.omega[2] + spin[2]};
       const Vec3 v = cross(w, {0.0, 0.0, r});  // the centre's velocity over the point at rest
       if (!in_stance) {
@@ -59,12 +59,12 @@ JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
       v_prev = v;
       // The leg reaches for the moved centre: p(q') = p(q) + Rᵀ d (body frame, from the abad).
       const Vec3 shift = transpose_times(R, d);
-      const Vec3 p0 = plan.geometry.foot_position(leg, q);
+      const Vec3 p0 = plan.robot.geometry.foot_position(leg, q);
       const Vec3 goal{p0[0] + shift[0], p0[1] + shift[1], p0[2] + shift[2]};
       Vec3 qn = q;
       for (int it = 0; it < 4; ++it) {
         Mat3 J{};
-        const Vec3 p = plan.geometry.foot_position(leg, qn, &J);
+        const Vec3 p = plan.robot.geometry.foot_position(leg, qn, &J);
         Vec3 step{};
         if (!solve3(J, {goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]}, &step)) break;
         for (int j = 0; j < 3; ++j) qn[j] += step[j];

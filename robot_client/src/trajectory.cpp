@@ -74,14 +74,15 @@ std::string JointTrajectory::validate() const {
   if (!std::isfinite(dt) || dt <= 0.0) return "dt = " + num(dt) + " must be a number > 0";
   for (int j = 0; j < kJoints; ++j) {
     const std::string jn = "joint " + std::to_string(j) + " (" + joint_name(j) + ")";
-    if (!std::isfinite(torque_limit[j]) || torque_limit[j] <= 0.0)
-      return "torque limit of " + jn + " = " + num(torque_limit[j]) + " must be a number > 0";
-    if (!std::isfinite(joint_min[j]) || !std::isfinite(joint_max[j]) || joint_min[j] > joint_max[j])
-      return "joint range of " + jn + " [" + num(joint_min[j]) + ", " + num(joint_max[j]) +
-             "] is not a finite interval";
+    if (!std::isfinite(robot.torque_limit[j]) || robot.torque_limit[j] <= 0.0)
+      return "torque limit of " + jn + " = " + num(robot.torque_limit[j]) + " must be a number > 0";
+    if (!std::isfinite(robot.joint_min[j]) || !std::isfinite(robot.joint_max[j]) ||
+        robot.joint_min[j] > robot.joint_max[j])
+      return "joint range of " + jn + " [" + num(robot.joint_min[j]) + ", " +
+             num(robot.joint_max[j]) + "] is not a finite interval";
   }
-  if (!std::isfinite(velocity_limit) || velocity_limit <= 0.0)
-    return "velocity limit = " + num(velocity_limit) + " must be a number > 0";
+  if (!std::isfinite(robot.velocity_limit) || robot.velocity_limit <= 0.0)
+    return "velocity limit = " + num(robot.velocity_limit) + " must be a number > 0";
   if (samples.front().t != 0.0)
     return "sample 0: t = " + num(samples.front().t) + " s, the first sample must be at t = 0";
 
@@ -116,15 +117,15 @@ std::string JointTrajectory::validate() const {
       if (!std::isfinite(s.q[j])) return where(i, s.t) + jn() + ": q is not a finite number";
       if (!std::isfinite(s.qd[j])) return where(i, s.t) + jn() + ": qd is not a finite number";
       if (!std::isfinite(s.tau[j])) return where(i, s.t) + jn() + ": tau is not a finite number";
-      if (std::abs(s.tau[j]) > torque_limit[j] * (1.0 + kRelTol))
+      if (std::abs(s.tau[j]) > robot.torque_limit[j] * (1.0 + kRelTol))
         return where(i, s.t) + jn() + ": tau = " + num(s.tau[j]) +
-               " N·m exceeds the torque limit " + num(torque_limit[j]);
-      if (std::abs(s.qd[j]) > velocity_limit * (1.0 + kRelTol))
+               " N·m exceeds the torque limit " + num(robot.torque_limit[j]);
+      if (std::abs(s.qd[j]) > robot.velocity_limit * (1.0 + kRelTol))
         return where(i, s.t) + jn() + ": qd = " + num(s.qd[j]) +
-               " rad/s exceeds the velocity limit " + num(velocity_limit);
-      if (s.q[j] < joint_min[j] - kAbsTol || s.q[j] > joint_max[j] + kAbsTol)
+               " rad/s exceeds the velocity limit " + num(robot.velocity_limit);
+      if (s.q[j] < robot.joint_min[j] - kAbsTol || s.q[j] > robot.joint_max[j] + kAbsTol)
         return where(i, s.t) + jn() + ": q = " + num(s.q[j]) + " rad is outside the joint range [" +
-               num(joint_min[j]) + ", " + num(joint_max[j]) + "]";
+               num(robot.joint_min[j]) + ", " + num(robot.joint_max[j]) + "]";
     }
     for (int leg = 0; leg < kLegs; ++leg)
       if (s.contact[leg] > 1)

@@ -180,7 +180,7 @@ robot::ControllerParameters controller_parameters(const robot::JointTrajectory& 
   // the hind legs and then comes down onto the front feet). Older plan files lack the pose: the
   // Mini Cheetah's.
   const std::array<double, 3> stand =
-      plan.has_stand_joints ? plan.stand_joints : std::array<double, 3>{0.0, -0.8, 1.6};
+      plan.robot.has_stand_joints ? plan.robot.stand_joints : std::array<double, 3>{0.0, -0.8, 1.6};
   for (int i = 0; i < robot::kJoints; ++i) params.landing_pose[i] = stand[i % 3];
   auto override_gain = [](std::array<double, 3>& gains, double v) {
     if (v >= 0) gains = {v, v, v};

@@ -290,14 +290,7 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   tr.motion = r.motion();
   tr.dt = r.trajectory().dt();
   tr.feasible = r.summary().feasible();
-  tr.velocity_limit = robot.velocity_limit;
-  tr.torque_limit = robot.torque_limit;
-  tr.joint_min = robot.joint_min;
-  tr.joint_max = robot.joint_max;
-  tr.geometry = robot.geometry;
-  tr.mass = robot.mass;
-  tr.stand_joints = robot.stand_joints;
-  tr.has_stand_joints = robot.has_stand_joints;
+  tr.robot = robot;
   tr.liftoff_lead_s = r.controller().liftoff_lead_s();
   if (!(tr.liftoff_lead_s >= 0 && tr.liftoff_lead_s <= dlc::robot::kMaxLiftoffLead))
     return "controller.liftoff_lead_s must be in [0, " +

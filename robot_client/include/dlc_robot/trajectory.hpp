@@ -6,15 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "dlc_robot/leg_geometry.hpp"
+#include "dlc_robot/robot_description.hpp"
 #include "dlc_types/landing_mode.hpp"
-#include "dlc_types/legs.hpp"
 
 namespace dlc::robot {
-
-using types::kJoints;
-using types::kLegs;
-using Joints = std::array<double, kJoints>;
 
 struct TrajectorySample {
   double t = 0;
@@ -37,28 +32,24 @@ struct JointTrajectory {
   std::string motion;
   double dt = 0.002;
   std::vector<TrajectorySample>
-      samples;            // t from 0 to touchdown, uniformly dt apart (last may be closer)
-  Joints torque_limit{};  // from the plan's robot block, per joint
-  double velocity_limit = 0;
-  Joints joint_min{}, joint_max{};
+      samples;  // t from 0 to touchdown, uniformly dt apart (last may be closer)
+  // The plan's robot block: the limits per joint; the stand pose, where a landing settles (absent
+  // from older plan files: has_stand_joints false); the leg geometry (robot.links) and the mass,
+  // which older plan files lack.
+  RobotDescription robot;
   bool feasible = false;
   // s: each leg plays its swing this long before its planned lift-off (the plan file's
   // controller.liftoff_lead_s; absent: 0). ControllerParameters::liftoff_lead_s overrides it.
   double liftoff_lead_s = 0;
   // The feet it lands on (controller.landing_mode); unspecified in plan files that predate it.
   LandingMode landing_mode = LandingMode::unspecified;
-  // The robot's standing pose per leg (abad, hip, knee; robot.stand_joints), where a landing
-  // settles; absent from older plan files (has_stand_joints false).
-  std::array<double, 3> stand_joints{};
-  bool has_stand_joints = false;
-  // Optional (older plan files lack them): the planned trunk state per sample (samples[].base_*
-  // or plan/1 com_*, and foot_pos), the leg geometry (robot.links) and the mass. With
-  // them the controller adds its stance feedback (stance_feedback.hpp); without, it plays the
-  // joints as they are.
+  // Optional (older plan files lack it): the planned trunk state per sample (samples[].base_* or
+  // plan/1 com_*, and foot_pos). With it, the leg geometry and the mass the controller adds its
+  // stance feedback (stance_feedback.hpp); without, it plays the joints as they are.
   bool has_body_state = false;
-  LegGeometry geometry;
-  double mass = 0;  // robot.mass, kg
-  bool has_stance_model() const { return has_body_state && geometry.valid() && mass > 0; }
+  bool has_stance_model() const {
+    return has_body_state && robot.geometry.valid() && robot.mass > 0;
+  }
 
   double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
   // Linear interpolation of q, qd, tau at plan time t ∈ [0, duration]; contact of the sample
