@@ -23,18 +23,22 @@ double tidy(float f) {
   return std::strtod(buf, nullptr);
 }
 
-// Values of a float field from index from, each tidied (the wire's float32 samples).
+// N values of a float field from index from, each tidied (the wire's float32 samples); 0 past
+// its end (a verified response has them all).
 template <std::size_t N>
 std::array<double, N> tidy_floats(const google::protobuf::RepeatedField<float>& r, int from = 0) {
   std::array<double, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = tidy(r.Get(from + static_cast<int>(i)));
+  for (int i = 0; i < static_cast<int>(N) && from + i < r.size(); ++i)
+    out[static_cast<std::size_t>(i)] = tidy(r.Get(from + i));
   return out;
 }
 
+// The first N values of a double field; 0 past its end.
 template <std::size_t N>
 std::array<double, N> doubles(const google::protobuf::RepeatedField<double>& r) {
   std::array<double, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = r.Get(static_cast<int>(i));
+  for (int i = 0; i < static_cast<int>(N) && i < r.size(); ++i)
+    out[static_cast<std::size_t>(i)] = r.Get(i);
   return out;
 }
 
