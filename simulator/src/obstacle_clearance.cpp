@@ -33,7 +33,7 @@ double point_segment_distance(const Point& p, const Point& a, const Point& b) {
 }
 
 bool inside(const Point& p, const Obstacle& o) {
-  return p.u >= o.u[0] && p.u <= o.u[1] && p.z >= o.z[0] && p.z <= o.z[1];
+  return p.u >= o.u_min && p.u <= o.u_max && p.z >= o.z_min && p.z <= o.z_max;
 }
 
 bool segments_cross(const Point& a, const Point& b, const Point& c, const Point& d) {
@@ -45,8 +45,8 @@ bool segments_cross(const Point& a, const Point& b, const Point& c, const Point&
 // Distance between a convex polygon (vertices in order; 1 vertex: a point, 2: a segment) and an
 // obstacle rectangle: 0 when they overlap.
 double polygon_distance(const std::vector<Point>& poly, const Obstacle& o) {
-  const std::array<Point, 4> box = {Point{o.u[0], o.z[0]}, Point{o.u[1], o.z[0]},
-                                    Point{o.u[1], o.z[1]}, Point{o.u[0], o.z[1]}};
+  const std::array<Point, 4> box = {Point{o.u_min, o.z_min}, Point{o.u_max, o.z_min},
+                                    Point{o.u_max, o.z_max}, Point{o.u_min, o.z_max}};
   const std::size_t n = poly.size();
   for (const Point& p : poly)
     if (inside(p, o)) return 0.0;
