@@ -519,6 +519,14 @@ TEST_CASE("dlc_client plan with terrain flags, bad requests, and the server stil
   CHECK(plan.at("terrain").at("ground_land").get<double>() == Approx(0.3));
   CHECK(plan.at("terrain").at("edge").get<double>() == Approx(0.35));
   CHECK(plan.at("target").at("z").get<double>() == Approx(0.58));
+#ifdef DLC_HAVE_SIM
+  // --execute sim without --out: the simulator runs the answer's plan in memory, on its desk.
+  run = dlc_test::run_tool(dir, "dlc_client",
+                           base + "--motion desk_jump --deadline-ms 10000 --execute sim");
+  INFO(run.out << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.out, Catch::Contains("simulator       landed (landed upright)"));
+#endif
 
   // --heading and --obstacles, as dlc_plan reads them.
   const std::string obstacles = dir.file("wall.json");

@@ -25,6 +25,9 @@
 #include "dlc_protocol/key_file.hpp"
 #include "dlc_robot/controller.hpp"
 #ifdef DLC_HAVE_SIM
+#include <utility>
+
+#include "dlc_robot/plan_file.hpp"
 #include "dlc_sim/jump_run.hpp"
 #endif
 
@@ -242,9 +245,6 @@ std::optional<int> check_args(ClientArgs* a) {
     if (const std::string err = dlc::cli::check_output_file("--out", a->out, a->force);
         !err.empty())
       return dlc::cli::bad_input("dlc_client", err);
-  if (a->execute == "sim" && a->out.empty())
-    return dlc::cli::bad_input("dlc_client",
-                               "--execute sim needs --out (the simulator reads the plan file)");
 #ifndef DLC_HAVE_SIM
   if (a->execute == "sim")
     return dlc::cli::bad_input("dlc_client",
@@ -354,15 +354,21 @@ bool write_plan_file(const dlc::v1::PlanResponse& r, const std::string& out) {
   return true;
 }
 
-// --execute: the plan played by the controller (dry-run) or in the simulator; 0 when it ran
-// without a fault and landed, 1 otherwise.
-int execute_plan(const std::string& execute, const std::string& out,
+// --execute: the plan played by the controller (dry-run) or in the simulator (the answer's plan
+// document read in memory, no file); 0 when it ran without a fault and landed, 1 otherwise.
+int execute_plan(const std::string& execute, const dlc::v1::PlanResponse& response,
                  const std::shared_ptr<dlc::robot::JointTrajectory>& traj) {
   if (execute == "dry-run") return dry_run(traj) == 0 ? 0 : 1;
   if (execute != "sim") return 0;
 #ifdef DLC_HAVE_SIM
   try {
-    const auto res = dlc::sim::run_plan_file(out, dlc::sim::RunOptions{});
+    const char* const what = "the server's plan";
+    dlc::robot::PlanFile plan;
+    if (const std::string err = dlc::robot::read_plan_document(
+            nlohmann::json(dlc::client::response_to_plan_json(response)), what, &plan);
+        !err.empty())
+      throw std::runtime_error(err);
+    const auto res = dlc::sim::run_plan(std::move(plan), what, dlc::sim::RunOptions{});
     std::printf("simulator       %s (%s), landing error %.3f m\n",
                 res.landed ? "landed" : "NOT landed", res.verdict.c_str(), res.landing_error);
     return res.landed ? 0 : 1;
@@ -371,7 +377,7 @@ int execute_plan(const std::string& execute, const std::string& out,
     return 1;
   }
 #else
-  (void)out;
+  (void)response;
   std::cerr << "dlc_client: built without the simulator (MuJoCo missing or DLC_CLIENT_SIM=OFF); "
                "use --execute dry-run\n";
   return 1;
@@ -431,7 +437,7 @@ int run_plan(dlc::client::PlanClient& client, const ClientArgs& a) {
       "finite, time grid)\n",
       traj->samples.size(), traj->dt, traj->duration());
   if (!a.out.empty() && !write_plan_file(r, a.out)) return 1;
-  if (execute_plan(a.execute, a.out, traj) != 0) return 1;
+  if (execute_plan(a.execute, r, traj) != 0) return 1;
   return feasible ? 0 : 3;
 }
 

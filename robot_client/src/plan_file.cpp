@@ -399,22 +399,10 @@ void parse_rest(const json& j, PlanFile* p) {
   }
 }
 
-// The document of the file at path, handed to parse; a message naming the file on any problem.
+// parse(j), with any problem as a message starting with prefix; empty on success.
 template <typename Parse>
-std::string read_plan(const std::string& path, Parse&& parse) {
-  const std::string prefix = "plan file " + path + ": ";
+std::string guarded(const std::string& prefix, const json& j, Parse&& parse) {
   try {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) return prefix + "cannot be opened for reading";
-    std::ostringstream text;
-    text << f.rdbuf();
-    if (f.bad()) return prefix + "read error";
-    json j;
-    try {
-      j = json::parse(text.str());
-    } catch (const json::parse_error& e) {
-      return prefix + "malformed JSON (" + e.what() + ")";
-    }
     parse(j);
     return "";
   } catch (const PlanError& e) {
@@ -424,6 +412,33 @@ std::string read_plan(const std::string& path, Parse&& parse) {
   } catch (...) {
     return prefix + "unknown error";
   }
+}
+
+// The document of the file at path, handed to parse; a message naming the file on any problem.
+template <typename Parse>
+std::string read_plan(const std::string& path, Parse&& parse) {
+  const std::string prefix = "plan file " + path + ": ";
+  json j;
+  try {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return prefix + "cannot be opened for reading";
+    std::ostringstream text;
+    text << f.rdbuf();
+    if (f.bad()) return prefix + "read error";
+    j = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    return prefix + "malformed JSON (" + e.what() + ")";
+  } catch (const std::exception& e) {
+    return prefix + e.what();
+  }
+  return guarded(prefix, j, std::forward<Parse>(parse));
+}
+
+void parse_plan_file(const json& j, PlanFile* out) {
+  PlanFile p;
+  p.trajectory = parse_trajectory(j, &p.plan2);
+  parse_rest(j, &p);
+  *out = std::move(p);
 }
 
 }  // namespace
@@ -471,12 +486,12 @@ double PlanFile::takeoff_time() const {
 
 std::string load_plan_file(const std::string& path, PlanFile* out) {
   if (out == nullptr) return "plan file " + path + ": no output plan given";
-  return read_plan(path, [out](const json& j) {
-    PlanFile p;
-    p.trajectory = parse_trajectory(j, &p.plan2);
-    parse_rest(j, &p);
-    *out = std::move(p);
-  });
+  return read_plan(path, [out](const json& j) { parse_plan_file(j, out); });
+}
+
+std::string read_plan_document(const nlohmann::json& j, const std::string& what, PlanFile* out) {
+  if (out == nullptr) return what + ": no output plan given";
+  return guarded(what + ": ", j, [out](const json& doc) { parse_plan_file(doc, out); });
 }
 
 std::string load_plan_file(const std::string& path, JointTrajectory* out) {

@@ -38,9 +38,9 @@ struct PlanInfo {
 
 // The start feet of a plan on a terrain must stand on ground_start: the samples are world frame,
 // so a plan from raised ground carries the ground height in its z values.
-void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::string& path) {
+void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::string& what) {
   if (!file.start->feet)
-    throw BadPlanFile("plan file " + path +
+    throw BadPlanFile(what +
                       ": terrain: the first sample's foot_pos (4 positions of 3 numbers) is "
                       "missing");
   for (int leg = 0; leg < robot::kLegs; ++leg) {
@@ -57,7 +57,7 @@ void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::
                 ", not on ground_start = " + std::to_string(t.ground_start) +
                 " (samples are world frame)";
     if (!problem.empty())
-      throw BadPlanFile("plan file " + path + ": terrain: the " + types::leg_name(leg) +
+      throw BadPlanFile(what + ": terrain: the " + types::leg_name(leg) +
                         " foot of the first sample " + problem);
   }
 }
@@ -65,8 +65,8 @@ void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::
 // What the simulator needs of the plan file beyond the trajectory: the target, the robot, the
 // take-off time, the trunk's start, the whole robot at lift-off and the terrain. A file without
 // them (the robot side reads plans that lack them) is bad input.
-PlanInfo plan_info(const robot::PlanFile& file, const std::string& path) {
-  const std::string prefix = "plan file " + path + ": ";
+PlanInfo plan_info(const robot::PlanFile& file, const std::string& what) {
+  const std::string prefix = what + ": ";
   const robot::JointTrajectory& tr = file.trajectory;
   PlanInfo p;
   p.motion = tr.motion;
@@ -98,7 +98,7 @@ PlanInfo plan_info(const robot::PlanFile& file, const std::string& path) {
       }
   }
   p.terrain = file.terrain;
-  if (p.terrain) check_start_feet(file, *p.terrain, path);
+  if (p.terrain) check_start_feet(file, *p.terrain, what);
   return p;
 }
 
@@ -141,7 +141,7 @@ FilmstripView filmstrip_view(const Terrain& t) {
 // The scene the plan runs in: --scene, else generated from the plan's terrain (or for a robot
 // other than the default's), else the shipped floor. scene_used names it for the result.
 std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& opt,
-                                        const std::string& plan_path, std::string* scene_used_out) {
+                                        const std::string& what, std::string* scene_used_out) {
   const Terrain terrain = info.terrain.value_or(Terrain{});
   std::unique_ptr<MujocoRobot> robot;
   std::string scene_used = opt.scene;
@@ -149,7 +149,7 @@ std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& 
   // robot's; another robot's floor is generated like a terrain).
   const std::string robot_model = robot_model_path(info.robot);
   if (opt.scene.empty() && !std::filesystem::is_regular_file(robot_model))
-    throw BadPlanFile("plan file " + plan_path + ": robot '" + info.robot +
+    throw BadPlanFile(what + ": robot '" + info.robot +
                       "' has no simulator model " + robot_model);
   if (!opt.scene.empty()) {
     robot = std::make_unique<MujocoRobot>(opt.scene);
@@ -255,12 +255,16 @@ SimResult run_plan_file(const std::string& plan_path, const RunOptions& opt) {
   robot::PlanFile file;
   if (const std::string err = robot::load_plan_file(plan_path, &file); !err.empty())
     throw BadPlanFile(err);
-  const PlanInfo info = plan_info(file, plan_path);
+  return run_plan(std::move(file), "plan file " + plan_path, opt);
+}
+
+SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptions& opt) {
+  const PlanInfo info = plan_info(file, what);
   const auto plan = std::make_shared<robot::JointTrajectory>(std::move(file.trajectory));
 
   const Terrain terrain = info.terrain.value_or(Terrain{});
   std::string scene_used;
-  const std::unique_ptr<MujocoRobot> robot = load_scene(info, opt, plan_path, &scene_used);
+  const std::unique_ptr<MujocoRobot> robot = load_scene(info, opt, what, &scene_used);
   MujocoRobot& sim = *robot;
   sim.set_state(info.start_pos, info.start_rpy, plan->samples.front().q);
 

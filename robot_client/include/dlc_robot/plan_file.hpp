@@ -50,6 +50,10 @@ struct PlanFile {
 // the file and the problem (wrong schema, missing key, wrong array length, a bad terrain field,
 // ...); out is only written on success.
 std::string load_plan_file(const std::string& path, PlanFile* out);
+// The same for a plan document already in memory (e.g. dlc::client::response_to_plan_json of a
+// server's answer); messages start with `what` ("the server's plan: ...").
+std::string read_plan_document(const nlohmann::json& document, const std::string& what,
+                               PlanFile* out);
 
 // The plan file's "terrain" object: finite numbers, a unit direction consistent with the heading,
 // ordered intervals, an edge when the two ground heights differ, no unknown keys. Throws

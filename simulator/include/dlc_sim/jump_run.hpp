@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dlc_robot/controller.hpp"
+#include "dlc_robot/plan_file.hpp"
 #include "dlc_sim/terrain_scene.hpp"
 
 namespace dlc::sim {
@@ -92,6 +93,9 @@ struct BadPlanFile : std::runtime_error {
 };
 // Throws BadPlanFile for a bad plan, std::runtime_error for a bad scene (both name the file).
 SimResult run_plan_file(const std::string& plan_path, const RunOptions& options);
+// The same for a plan already read (robot::load_plan_file or robot::read_plan_document): `what`
+// names it in messages ("plan file P", "the server's plan").
+SimResult run_plan(robot::PlanFile plan, const std::string& what, const RunOptions& options);
 nlohmann::ordered_json to_json(const SimResult& r);
 std::string default_scene_path();
 
