@@ -149,8 +149,7 @@ std::unique_ptr<MujocoRobot> load_scene(const PlanInfo& info, const RunOptions& 
   // robot's; another robot's floor is generated like a terrain).
   const std::string robot_model = robot_model_path(info.robot);
   if (opt.scene.empty() && !std::filesystem::is_regular_file(robot_model))
-    throw BadPlanFile(what + ": robot '" + info.robot +
-                      "' has no simulator model " + robot_model);
+    throw BadPlanFile(what + ": robot '" + info.robot + "' has no simulator model " + robot_model);
   if (!opt.scene.empty()) {
     robot = std::make_unique<MujocoRobot>(opt.scene);
   } else if (info.terrain || info.robot != kDefaultRobot) {
