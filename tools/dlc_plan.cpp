@@ -126,14 +126,14 @@ std::string load_library(const dlc::PlannerContext& ctx, const std::optional<std
 
 // The target and terrain flags, straight into the request's fields (in --help order).
 void add_target_options(CLI::App& app, dlc::RequestFields& f) {
-  app.add_option("--x", f.x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
-  app.add_option("--y", f.y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
-  app.add_option("--z", f.z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
-  app.add_option("--roll", f.roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
-  app.add_option("--pitch", f.pitch, "landing pitch (rad, positive nose-down)")
+  app.add_option("--x", f.target.x, "landing CoM x (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--y", f.target.y, "landing CoM y (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--z", f.target.z, "landing CoM height (m)")->transform(dlc::cli::finite_real());
+  app.add_option("--roll", f.target.roll, "landing roll (rad)")->transform(dlc::cli::finite_real());
+  app.add_option("--pitch", f.target.pitch, "landing pitch (rad, positive nose-down)")
       ->transform(dlc::cli::finite_real());
-  app.add_option("--yaw", f.yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
-  app.add_option("--apex", f.apex, "apex CoM height (m), vertical_jump")
+  app.add_option("--yaw", f.target.yaw, "landing yaw (rad)")->transform(dlc::cli::finite_real());
+  app.add_option("--apex", f.target.apex, "apex CoM height (m), vertical_jump")
       ->transform(dlc::cli::finite_real());
   app.add_option("--heading", f.heading,
                  "yaw of the jump plane (rad); default: the motion's plane, turned through the "

@@ -27,13 +27,13 @@ JumpRequest resolve_request(const MotionSpec& spec, const RequestFields& in) {
   t = spec.default_target;
   t.z += r.terrain.ground_land;
   if (t.apex) *t.apex += r.terrain.ground_land;
-  if (f.x) t.x = *f.x;
-  if (f.y) t.y = *f.y;
-  if (f.z) t.z = *f.z;
-  if (f.roll) t.roll = *f.roll;
-  if (f.pitch) t.pitch = *f.pitch;
-  if (f.yaw) t.yaw = *f.yaw;
-  if (f.apex) t.apex = *f.apex;
+  if (f.target.x) t.x = *f.target.x;
+  if (f.target.y) t.y = *f.target.y;
+  if (f.target.z) t.z = *f.target.z;
+  if (f.target.roll) t.roll = *f.target.roll;
+  if (f.target.pitch) t.pitch = *f.target.pitch;
+  if (f.target.yaw) t.yaw = *f.target.yaw;
+  if (f.target.apex) t.apex = *f.target.apex;
   return r;
 }
 
@@ -48,12 +48,12 @@ std::string build_request(const RobotModel& model, const MotionSpec& spec, const
       f.edge = drawn.terrain.edge;
     }
     const Target& t = drawn.target;
-    if (!f.x) f.x = t.x;
-    if (!f.y) f.y = t.y;
-    if (!f.z) f.z = t.z;
-    if (!f.roll) f.roll = t.roll;
-    if (!f.pitch) f.pitch = t.pitch;
-    if (!f.apex && t.apex) f.apex = t.apex;
+    if (!f.target.x) f.target.x = t.x;
+    if (!f.target.y) f.target.y = t.y;
+    if (!f.target.z) f.target.z = t.z;
+    if (!f.target.roll) f.target.roll = t.roll;
+    if (!f.target.pitch) f.target.pitch = t.pitch;
+    if (!f.target.apex && t.apex) f.target.apex = t.apex;
   }
   if (f.ground_land && *f.ground_land != f.ground_start && !f.edge)
     return "a landing ground height needs an edge (where the landing ground begins)";

@@ -46,7 +46,9 @@ std::string read_fields(const dlc::v1::PlanRequest& r, dlc::RequestFields* f) {
       {"pitch", {t.has_pitch(), t.pitch()}},
       {"yaw", {t.has_yaw(), t.yaw()}},
       {"apex", {t.has_apex(), t.apex()}}};
-  std::optional<double>* slots[] = {&f->x, &f->y, &f->z, &f->roll, &f->pitch, &f->yaw, &f->apex};
+  std::optional<double>* slots[] = {&f->target.x,    &f->target.y,     &f->target.z,
+                                    &f->target.roll, &f->target.pitch, &f->target.yaw,
+                                    &f->target.apex};
   for (std::size_t i = 0; i < std::size(target); ++i) {
     const auto& [name, v] = target[i];
     if (!v.first) continue;

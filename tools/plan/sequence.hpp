@@ -77,8 +77,9 @@ inline Sequence load_sequence(const std::string& path) {
       if (!known) throw std::runtime_error(where + ": unknown key '" + item.key() + "'");
     }
     RequestFields& f = jump.fields;
-    f.x = number("x"), f.y = number("y"), f.z = number("z"), f.roll = number("roll");
-    f.pitch = number("pitch"), f.yaw = number("yaw"), f.apex = number("apex");
+    f.target.x = number("x"), f.target.y = number("y"), f.target.z = number("z"),
+    f.target.roll = number("roll");
+    f.target.pitch = number("pitch"), f.target.yaw = number("yaw"), f.target.apex = number("apex");
     f.heading = number("heading"), f.ground_land = number("ground_land");
     f.edge = number("edge");
     if (o.contains("obstacles")) {

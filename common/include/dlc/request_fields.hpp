@@ -8,13 +8,14 @@
 #include <vector>
 
 #include "dlc/jump_profile.hpp"
+#include "dlc_types/target_request.hpp"
 
 namespace dlc {
 
 struct RequestFields {
-  std::optional<double> x, y, z, roll, pitch, yaw, apex;  // world target fields
-  std::optional<double> heading;                          // jump plane yaw
-  double ground_start = 0;                                // world z of the start ground
+  types::TargetRequest target;              // world target fields, each optional
+  std::optional<double> heading;            // jump plane yaw
+  double ground_start = 0;                  // world z of the start ground
   std::optional<double> ground_land, edge;  // world z of the landing ground; u of its edge
   std::vector<Obstacle> obstacles;
   bool beyond_range = false;                   // plan targets outside the documented range
