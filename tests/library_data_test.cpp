@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "dlc/cspace.hpp"
 #include "dlc/motion.hpp"
@@ -143,73 +145,38 @@ TEST_CASE("the robot-model hash changes with any parameter", "[library_data]") {
   CHECK(model.hash() != h);
 }
 
-TEST_CASE("motion catalogue: a bad min_population is refused naming the key", "[library_data]") {
-  const std::string original = read_file(dlc::MotionCatalogue::default_path());
-  const std::string key = "    min_population: 48";
-  const std::size_t at = original.find(key, original.find("  platform_backflip:"));
-  REQUIRE(at != std::string::npos);
-  for (const char* bad :
-       {"    min_population: 2", "    min_population: 40.5", "    min_population: many"}) {
-    std::string text = original;
-    text.replace(at, key.size(), bad);
-    const std::string path = temp_file("bad_np_catalogue.yaml", text);
-    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
-               Catch::Contains("platform_backflip") && Catch::Contains("min_population") &&
-                   Catch::Contains(path));
-  }
-}
-
-TEST_CASE("motion catalogue: a bad liftoff_lead is refused naming the key", "[library_data]") {
-  const std::string original = read_file(dlc::MotionCatalogue::default_path());
-  const std::size_t motion = original.find("  window_jump:");
-  const std::size_t at = original.find("    liftoff_lead: ", motion);
-  REQUIRE(at != std::string::npos);
-  const std::size_t end = original.find('\n', at);
-  for (const char* bad :
-       {"    liftoff_lead: -0.001", "    liftoff_lead: 0.5", "    liftoff_lead: soon"}) {
-    std::string text = original;
-    text.replace(at, end - at, bad);
-    const std::string path = temp_file("bad_lead_catalogue.yaml", text);
-    CHECK_THAT(
-        error_of([&] { dlc::MotionCatalogue::load(path); }),
-        Catch::Contains("window_jump") && Catch::Contains("liftoff_lead") && Catch::Contains(path));
-  }
-}
-
-TEST_CASE("motion catalogue: a bad torque_reserve is refused naming the key", "[library_data]") {
-  const std::string original = read_file(dlc::MotionCatalogue::default_path());
-  CHECK(dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path())
-            .get("window_jump")
-            .torque_reserve == Approx(0.1));
-  const std::size_t motion = original.find("  window_jump:");
-  const std::size_t at = original.find("    torque_reserve: ", motion);
-  REQUIRE(at != std::string::npos);
-  const std::size_t end = original.find('\n', at);
-  for (const char* bad :
-       {"    torque_reserve: -0.1", "    torque_reserve: 0.6", "    torque_reserve: some"}) {
-    std::string text = original;
-    text.replace(at, end - at, bad);
-    const std::string path = temp_file("bad_reserve_catalogue.yaml", text);
-    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
-               Catch::Contains("window_jump") && Catch::Contains("torque_reserve") &&
-                   Catch::Contains(path));
-  }
-}
-
-TEST_CASE("motion catalogue: a bad restart_generations is refused naming the key",
+// Each numeric key of a motion, with values out of its range, of the wrong kind, or not numbers:
+// the load fails naming the motion, the key and the file.
+TEST_CASE("motion catalogue: a bad numeric motion key is refused naming the key",
           "[library_data]") {
+  struct BadKey {
+    const char* motion;
+    const char* key;
+    std::vector<std::string> values;
+  };
+  const BadKey cases[] = {
+      {"platform_backflip", "min_population", {"2", "40.5", "many"}},
+      {"window_jump", "liftoff_lead", {"-0.001", "0.5", "soon"}},
+      {"window_jump", "torque_reserve", {"-0.1", "0.6", "some"}},
+      {"window_jump", "restart_generations", {"5", "60.5", "often"}},
+  };
   const std::string original = read_file(dlc::MotionCatalogue::default_path());
-  const std::size_t motion = original.find("  window_jump:");
-  const std::size_t at = original.find("    restart_generations: ", motion);
-  REQUIRE(at != std::string::npos);
-  const std::size_t end = original.find('\n', at);
-  for (const char* bad : {"    restart_generations: 5", "    restart_generations: 60.5",
-                          "    restart_generations: often"}) {
-    std::string text = original;
-    text.replace(at, end - at, bad);
-    const std::string path = temp_file("bad_restart_catalogue.yaml", text);
-    CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
-               Catch::Contains("window_jump") && Catch::Contains("restart_generations") &&
-                   Catch::Contains(path));
+  for (const BadKey& c : cases) {
+    const std::string key = std::string("    ") + c.key + ": ";
+    const std::size_t at = original.find(key, original.find(std::string("  ") + c.motion + ":"));
+    INFO(c.motion << "." << c.key);
+    REQUIRE(at != std::string::npos);
+    const std::size_t end = original.find('\n', at);
+    for (const std::string& bad : c.values) {
+      std::string text = original;
+      text.replace(at, end - at, key + bad);
+      const std::string path = temp_file(std::string("bad_") + c.key + "_catalogue.yaml", text);
+      CHECK_THAT(error_of([&] { dlc::MotionCatalogue::load(path); }),
+                 Catch::Contains(c.motion) && Catch::Contains(c.key) && Catch::Contains(path));
+    }
   }
+  const dlc::MotionCatalogue shipped =
+      dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path());
+  CHECK(shipped.get("window_jump").torque_reserve == Approx(0.1));
+  CHECK(shipped.get("front_jump").torque_reserve == 0.0);  // absent: none
 }
