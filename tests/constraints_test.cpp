@@ -160,17 +160,17 @@ TEST_CASE("group 5: the terrain's desk and obstacles count as ground", "[constra
 
   // A window bar between the knee and the foot: only the link between them can see it.
   Fixture g;
-  g.setup.terrain.obstacles = {{{0.25, 0.35}, {0.17, 0.2}}};
+  g.setup.terrain.obstacles = {{0.25, 0.35, 0.17, 0.2}};
   leg.foot = {0.3, 0, 0.10};
   CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
-  g.setup.terrain.obstacles = {{{0.5, 0.6}, {0.17, 0.2}}};
+  g.setup.terrain.obstacles = {{0.5, 0.6, 0.17, 0.2}};
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
 
   // The body box (about 0.4 m long) flying level at z = 0.5 through a window bar at z 0.5–0.6.
   dlc::RobotState s;
   s.trunk.pos = {0.0, 0, 0.5};
   s.trunk.R = dlc::pitch_rotation(0);
-  g.setup.terrain.obstacles = {{{0.1, 0.15}, {0.5, 0.6}}};
+  g.setup.terrain.obstacles = {{0.1, 0.15, 0.5, 0.6}};
   CHECK(dlc::body_clearance_violation(g.ctx, s) > 0);
   s.trunk.pos.z() = 0.3;  // under the bar: clear
   CHECK(dlc::body_clearance_violation(g.ctx, s) == 0.0);
@@ -180,7 +180,7 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
           "[constraints]") {
   Fixture f;
   // A bar whose underside is 2 cm above the top of the level body box (half height 0.05 m).
-  f.setup.terrain.obstacles = {{{-0.05, 0.05}, {0.57, 0.7}}};
+  f.setup.terrain.obstacles = {{-0.05, 0.05, 0.57, 0.7}};
   dlc::RobotState s;
   s.trunk.pos = {0.0, 0, 0.5};
   s.trunk.R = dlc::pitch_rotation(0);
@@ -192,7 +192,7 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
 
   // A swing foot 5 cm from a wall face: clear with the leg radius (2 cm) and up to 3 cm more.
   Fixture g;
-  g.setup.terrain.obstacles = {{{0.35, 0.4}, {0.0, 0.5}}};
+  g.setup.terrain.obstacles = {{0.35, 0.4, 0.0, 0.5}};
   dlc::LegState leg;
   leg.contact = false;
   leg.q = g.model.tuck_joints;
@@ -210,7 +210,7 @@ TEST_CASE("group 5: clearance at an obstacle's corner is the distance to it, lin
           "[constraints]") {
   Fixture f;
   // A sill u 0.60-0.65, z up to 0.22; points and links diagonally off its far top corner.
-  f.setup.terrain.obstacles = {{{0.60, 0.65}, {-0.1, 0.22}}};
+  f.setup.terrain.obstacles = {{0.60, 0.65, -0.1, 0.22}};
   const dlc::Terrain& t = f.setup.terrain;
   const double d = 0.03 / std::sqrt(2.0);  // 3 cm from the corner along the diagonal
   // Clear with a radius below 3 cm, short by the rest above it (a grown rectangle with square

@@ -167,7 +167,7 @@ TEST_CASE("A window too small to pass is infeasible with the clearance group nam
           "[plane][planner]") {
   dlc::JumpRequest request = dlc::default_request(dlc_test::context().catalogue.get("front_jump"));
   // A 0.1 m opening at 0.45–0.55 m, where a 0.1 m-high body with legs cannot fit.
-  request.terrain.obstacles = {{{0.28, 0.33}, {0.55, 2.0}}, {{0.28, 0.33}, {-0.1, 0.45}}};
+  request.terrain.obstacles = {{0.28, 0.33, 0.55, 2.0}, {0.28, 0.33, -0.1, 0.45}};
   dlc::PlannerParameters params;
   params.seed = 3;
   params.de.max_generations = 60;
@@ -211,7 +211,7 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
   // The same jump through a 0.1 m slot in that wall: the 0.1 m body with its legs cannot fit.
   dlc::JumpRequest slot = request;
   const dlc::Interval wall = window.default_obstacles[0][0];  // its u
-  slot.terrain.obstacles = {{wall, {-0.1, 0.35}}, {wall, {0.45, 1.5}}};
+  slot.terrain.obstacles = {{wall.min, wall.max, -0.1, 0.35}, {wall.min, wall.max, 0.45, 1.5}};
   const dlc::Plan q =
       dlc::plan_jump(dlc_test::context(), "window_jump", slot, params, &dlc_test::pool());
   CHECK_FALSE(q.feasible);

@@ -48,10 +48,10 @@ TEST_CASE("obstacle file: a good file, as an object or a bare array", "[obstacle
   REQUIRE(client.obstacles_size() == 2);
   for (int i = 0; i < 2; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    CHECK(planner[k].u.min == r[k].u_min);
-    CHECK(planner[k].u.max == r[k].u_max);
-    CHECK(planner[k].z.min == r[k].z_min);
-    CHECK(planner[k].z.max == r[k].z_max);
+    CHECK(planner[k].u_min == r[k].u_min);
+    CHECK(planner[k].u_max == r[k].u_max);
+    CHECK(planner[k].z_min == r[k].z_min);
+    CHECK(planner[k].z_max == r[k].z_max);
     CHECK(client.obstacles(i).u_min() == r[k].u_min);
     CHECK(client.obstacles(i).u_max() == r[k].u_max);
     CHECK(client.obstacles(i).z_min() == r[k].z_min);

@@ -229,7 +229,7 @@ TEST_CASE("Direct encoding equals the plan file's: coronal, turned plane, platfo
   check_same_encoding(turned_plan);
 
   dlc::JumpRequest desk = dlc::default_request(ctx.catalogue.get("desk_jump"));
-  desk.terrain.obstacles.push_back({{-1.5, -1.4}, {0.0, 1.0}});
+  desk.terrain.obstacles.push_back({-1.5, -1.4, 0.0, 1.0});
   const dlc::Plan desk_plan = plan_for("desk_jump", desk);
   REQUIRE(desk_plan.setup.terrain.edge.has_value());
   check_same_encoding(desk_plan);

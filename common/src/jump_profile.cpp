@@ -277,7 +277,8 @@ JumpRequest default_request(const MotionSpec& motion) {
   }
   r.target.z += r.terrain.ground_land;
   if (r.target.apex) *r.target.apex += r.terrain.ground_land;
-  for (const auto& o : motion.default_obstacles) r.terrain.obstacles.push_back({o[0], o[1]});
+  for (const auto& o : motion.default_obstacles)
+    r.terrain.obstacles.push_back({o[0].min, o[0].max, o[1].min, o[1].max});
   return r;
 }
 

@@ -117,7 +117,7 @@ types::PlanTerrain plan_terrain(const JumpSetup& setup) {
   t.edge = terrain.edge;
   t.land_side = terrain.land_side;
   for (const Obstacle& o : terrain.obstacles)
-    t.obstacles.push_back({o.u.min, o.u.max, o.z.min, o.z.max});
+    t.obstacles.push_back({o.u_min, o.u_max, o.z_min, o.z_max});
   return t;
 }
 

@@ -21,7 +21,8 @@ JumpRequest resolve_request(const MotionSpec& spec, const RequestFields& in) {
   // A window motion brings its own obstacles unless the request gives some.
   r.terrain.obstacles = f.obstacles;
   if (r.terrain.obstacles.empty())
-    for (const auto& o : spec.default_obstacles) r.terrain.obstacles.push_back({o[0], o[1]});
+    for (const auto& o : spec.default_obstacles)
+      r.terrain.obstacles.push_back({o[0].min, o[0].max, o[1].min, o[1].max});
   // The default target is on the landing ground; an explicit z is a world height.
   Target& t = r.target;
   t = spec.default_target;

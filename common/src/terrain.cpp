@@ -6,8 +6,8 @@
 namespace dlc {
 namespace {
 
-bool finite_interval(const Interval& i) {
-  return std::isfinite(i.min) && std::isfinite(i.max) && i.min < i.max;
+bool finite_interval(double min, double max) {
+  return std::isfinite(min) && std::isfinite(max) && min < max;
 }
 
 // Andrew's monotone chain: the convex hull, counter-clockwise.
@@ -66,9 +66,9 @@ bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
 // points, a link, has no width to overlap with).
 double polygon_distance(const std::vector<Eigen::Vector2d>& a, const Obstacle& o) {
   const std::vector<Eigen::Vector2d> b = {
-      {o.u.min, o.z.min}, {o.u.max, o.z.min}, {o.u.max, o.z.max}, {o.u.min, o.z.max}};
+      {o.u_min, o.z_min}, {o.u_max, o.z_min}, {o.u_max, o.z_max}, {o.u_min, o.z_max}};
   for (const Eigen::Vector2d& p : a)
-    if (p.x() >= o.u.min && p.x() <= o.u.max && p.y() >= o.z.min && p.y() <= o.z.max) return 0.0;
+    if (p.x() >= o.u_min && p.x() <= o.u_max && p.y() >= o.z_min && p.y() <= o.z_max) return 0.0;
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t k = 0; k < b.size(); ++k)
       if (segments_cross(a[i], a[(i + 1) % a.size()], b[k], b[(k + 1) % b.size()])) return 0.0;
@@ -101,21 +101,14 @@ std::string Terrain::validate() const {
   if (ground_start != ground_land && !edge)
     return "terrain: an edge is needed when the start and landing grounds differ";
   for (std::size_t i = 0; i < obstacles.size(); ++i)
-    if (!finite_interval(obstacles[i].u) || !finite_interval(obstacles[i].z))
+    if (!finite_interval(obstacles[i].u_min, obstacles[i].u_max) ||
+        !finite_interval(obstacles[i].z_min, obstacles[i].z_max))
       return "terrain: obstacle " + std::to_string(i) + " needs finite u and z with min < max";
   return {};
 }
 
-std::vector<Obstacle> to_obstacles(const std::vector<types::Rectangle>& rectangles) {
-  std::vector<Obstacle> out;
-  out.reserve(rectangles.size());
-  for (const types::Rectangle& r : rectangles)
-    out.push_back({{r.u_min, r.u_max}, {r.z_min, r.z_max}});
-  return out;
-}
-
 std::vector<Obstacle> load_obstacles_json(const std::string& path) {
-  return to_obstacles(types::read_obstacle_file(path));
+  return types::read_obstacle_file(path);
 }
 
 double terrain_penetration(const Terrain& t, double u, double z, double r) {
@@ -124,10 +117,10 @@ double terrain_penetration(const Terrain& t, double u, double z, double r) {
     // The rectangle grown by r with rounded corners: r minus the point's distance to it outside,
     // r plus the distance to the nearest side inside. Square corners would ask up to (√2 − 1)·r
     // more clearance at an obstacle's corner than at its sides.
-    const double du = std::max({o.u.min - u, 0.0, u - o.u.max});
-    const double dz = std::max({o.z.min - z, 0.0, z - o.z.max});
+    const double du = std::max({o.u_min - u, 0.0, u - o.u_max});
+    const double dz = std::max({o.z_min - z, 0.0, z - o.z_max});
     const double inside =
-        du == 0 && dz == 0 ? std::min({u - o.u.min, o.u.max - u, z - o.z.min, o.z.max - z}) : 0.0;
+        du == 0 && dz == 0 ? std::min({u - o.u_min, o.u_max - u, z - o.z_min, o.z_max - z}) : 0.0;
     depth += std::max(0.0, r + inside - std::hypot(du, dz));
   }
   return depth;
@@ -145,7 +138,7 @@ double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::V
   double total = 0;
   for (const Obstacle& o : t.obstacles) {
     const std::vector<Eigen::Vector2d> box = {
-        {o.u.min, o.z.min}, {o.u.max, o.z.min}, {o.u.max, o.z.max}, {o.u.min, o.z.max}};
+        {o.u_min, o.z_min}, {o.u_max, o.z_min}, {o.u_max, o.z_max}, {o.u_min, o.z_max}};
     double depth = 1e300;
     for (const auto& axis : axes) depth = std::min(depth, overlap(hull, box, axis));
     // Overlapping: the smallest overlap plus the margin. Apart: the margin minus the distance

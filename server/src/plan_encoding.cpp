@@ -60,10 +60,10 @@ void encode_terrain(const dlc::JumpSetup& setup, dlc::v1::Terrain* out) {
   out->set_land_side(terrain.land_side);
   for (const Obstacle& o : terrain.obstacles) {
     auto* r = out->add_obstacles();
-    r->set_u_min(o.u.min);
-    r->set_u_max(o.u.max);
-    r->set_z_min(o.z.min);
-    r->set_z_max(o.z.max);
+    r->set_u_min(o.u_min);
+    r->set_u_max(o.u_max);
+    r->set_z_min(o.z_min);
+    r->set_z_max(o.z_max);
   }
 }
 

@@ -79,7 +79,7 @@ std::string read_fields(const dlc::v1::PlanRequest& r, dlc::RequestFields* f) {
     const std::string at = "terrain.obstacles[" + std::to_string(i) + "]";
     for (const double v : {o.u_min(), o.u_max(), o.z_min(), o.z_max()})
       if (!std::isfinite(v)) return not_finite(at);
-    f->obstacles.push_back({{o.u_min(), o.u_max()}, {o.z_min(), o.z_max()}});
+    f->obstacles.push_back({o.u_min(), o.u_max(), o.z_min(), o.z_max()});
   }
   return "";
 }

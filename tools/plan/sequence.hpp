@@ -85,7 +85,7 @@ inline Sequence load_sequence(const std::string& path) {
     if (o.contains("obstacles")) {
       if (!o["obstacles"].is_array())
         throw std::runtime_error(where + ": 'obstacles' must be an array of {u, z}");
-      f.obstacles = to_obstacles(types::obstacles_from_json(o["obstacles"], where));
+      f.obstacles = types::obstacles_from_json(o["obstacles"], where);
     }
     if (o.contains("seed")) {
       if (!o["seed"].is_number_unsigned()) throw std::runtime_error(where + ": bad 'seed'");

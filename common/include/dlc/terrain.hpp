@@ -13,9 +13,9 @@
 
 namespace dlc {
 
-struct Obstacle {
-  Interval u, z;
-};
+// An obstacle: a rectangle in the jump plane, u_min..u_max along it from the start CoM and
+// z_min..z_max world height (the same type the obstacle file, the plan file and the simulator use).
+using Obstacle = types::Rectangle;
 
 struct Terrain {
   double ground_start = 0;     // world z of the ground the robot starts on
@@ -38,8 +38,6 @@ struct Terrain {
 // Obstacles from an obstacle file (dlc::types::read_obstacle_file: {"obstacles": [{"u": [u0, u1],
 // "z": [z0, z1]}, ...]} or a bare array of such rectangles). Throws naming the file and the entry.
 std::vector<Obstacle> load_obstacles_json(const std::string& path);
-// The planner's obstacles of parsed rectangles (dlc::types::obstacles_from_json).
-std::vector<Obstacle> to_obstacles(const std::vector<types::Rectangle>& rectangles);
 
 // Penetration depth (m, ≥ 0) of a world point into the terrain along the plane: below the ground
 // at its u, plus for each obstacle grown by `obstacle_margin` with rounded corners (a point with a
