@@ -61,14 +61,14 @@ bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
 
-// Distance between a convex polygon and an obstacle's rectangle that do not overlap with depth:
-// the shortest vertex–edge distance, 0 when edges cross or a vertex is inside (a polygon of two
-// points, a link, has no width to overlap with).
-double polygon_distance(const std::vector<Eigen::Vector2d>& a, const Obstacle& o) {
-  const std::vector<Eigen::Vector2d> b = {
-      {o.u_min, o.z_min}, {o.u_max, o.z_min}, {o.u_max, o.z_max}, {o.u_min, o.z_max}};
+// Distance between a convex polygon and an obstacle's rectangle b (its corners in order, the
+// lowest first, the highest third) that do not overlap with depth: the shortest vertex–edge
+// distance, 0 when edges cross or a vertex is inside (a polygon of two points, a link, has no
+// width to overlap with).
+double polygon_distance(const std::vector<Eigen::Vector2d>& a,
+                        const std::vector<Eigen::Vector2d>& b) {
   for (const Eigen::Vector2d& p : a)
-    if (p.x() >= o.u_min && p.x() <= o.u_max && p.y() >= o.z_min && p.y() <= o.z_max) return 0.0;
+    if ((p.array() >= b[0].array()).all() && (p.array() <= b[2].array()).all()) return 0.0;
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t k = 0; k < b.size(); ++k)
       if (segments_cross(a[i], a[(i + 1) % a.size()], b[k], b[(k + 1) % b.size()])) return 0.0;
@@ -143,7 +143,7 @@ double polygon_obstacle_penetration(const Terrain& t, const std::vector<Eigen::V
     for (const auto& axis : axes) depth = std::min(depth, overlap(hull, box, axis));
     // Overlapping: the smallest overlap plus the margin. Apart: the margin minus the distance
     // (the rectangle grown with rounded corners, as for a point).
-    total += depth > 0 ? depth + margin : std::max(0.0, margin - polygon_distance(hull, o));
+    total += depth > 0 ? depth + margin : std::max(0.0, margin - polygon_distance(hull, box));
   }
   return total;
 }

@@ -185,14 +185,10 @@ int main(int argc, char** argv) {
       std::printf(
           "obstacle contact %s\n",
           r.obstacle_contact ? (r.obstacle_hit_part + " on " + r.obstacle_hit).c_str() : "none");
-      if (!r.terrain.obstacles.empty()) {
-        if (std::isfinite(r.obstacle_clearance))
-          std::printf("obstacle clear.  %.3f m (%s to %s at %.3f s)\n", r.obstacle_clearance,
-                      r.obstacle_clearance_part.c_str(), r.obstacle_clearance_obstacle.c_str(),
-                      r.obstacle_clearance_time);
-        else
-          std::printf("obstacle clear.  -\n");
-      }
+      if (std::isfinite(r.obstacle_clearance))  // with obstacles
+        std::printf("obstacle clear.  %.3f m (%s to %s at %.3f s)\n", r.obstacle_clearance,
+                    r.obstacle_clearance_part.c_str(), r.obstacle_clearance_obstacle.c_str(),
+                    r.obstacle_clearance_time);
     }
     if (r.has_liftoff) {
       const auto& c = r.liftoff_com_error;

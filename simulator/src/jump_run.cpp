@@ -304,6 +304,7 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
     return r;
   }
   robot::JointCommand cmd;
+  ObstacleClearance nearest;  // named after the run
   for (long step = 0;; ++step) {
     const double t = sim.time();
     if (step % steps_per_control == 0) {
@@ -346,10 +347,8 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
     }
     r.obstacle_contact |= contacts.obstacle_contact();
     if (const ObstacleClearance c = obstacle_clearance(sim.model(), sim.data(), terrain);
-        c.distance < r.obstacle_clearance) {
-      r.obstacle_clearance = c.distance;
-      r.obstacle_clearance_part = sim.part_of_geom(c.geom);
-      r.obstacle_clearance_obstacle = kObstaclePrefix + std::to_string(c.obstacle);
+        c.distance < nearest.distance) {
+      nearest = c;
       r.obstacle_clearance_time = t;
     }
     r.obstacle_body_contact |= contacts.obstacle_body;
@@ -386,6 +385,11 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
     sim.step();
   }
   r.tracking_rms = err_count ? std::sqrt(sq_err / err_count) : 0.0;
+  if (nearest.geom >= 0) {
+    r.obstacle_clearance = nearest.distance;
+    r.obstacle_clearance_part = sim.part_of_geom(nearest.geom);
+    r.obstacle_clearance_obstacle = kObstaclePrefix + std::to_string(nearest.obstacle);
+  }
   r.final_mode = robot::to_string(controller.mode());
   r.fault = controller.fault();
 
