@@ -23,6 +23,7 @@
 #include "dlc/library_build.hpp"
 #include "dlc/library_grid.hpp"
 #include "dlc/plan_file.hpp"
+#include "dlc_types/constants.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -392,6 +393,36 @@ TEST_CASE("Warm start: the nearest entry seeds the search, fewer generations tha
     cold_generations += cold.stats.generations;
   }
   CHECK(warm_generations < cold_generations);
+}
+
+TEST_CASE("Warm start: time-scaled library seeds fit where the seeds as they are do not",
+          "[library][planner]") {
+  // Two-leg targets 1-2 cm from their entries (dlc_bench --table1 seed 1) whose seeds all fail as
+  // they are, so that without the time scaling the search draws a population.
+  const dlc::PremotionLibrary& lib = shipped();
+  for (const auto& [x, z, seed] : std::vector<std::tuple<double, double, std::uint64_t>>{
+           {0.13755138249965398, 0.5022265285968928, 5821897758714209189ULL},
+           {0.2, 0.4775147487079523, 11907379632313620401ULL}}) {
+    dlc::Target t;
+    t.x = x;
+    t.z = z;
+    t.pitch = -dlc::types::kPi / 2;
+    dlc::PlannerParameters params;
+    params.seed = seed;
+    params.warm_start.library = &lib;
+    params.warm_start.time_scale_steps = 0;
+    const dlc::Plan plain = dlc::plan_jump(dlc_test::context(), "two_leg_jump", t, params, nullptr);
+    params.warm_start.time_scale_steps = 8;
+    const dlc::Plan scaled =
+        dlc::plan_jump(dlc_test::context(), "two_leg_jump", t, params, nullptr);
+    INFO("x " << x << " z " << z << ": plain " << plain.stats.generations << " generations, "
+              << plain.stats.evaluations << " evaluations; scaled " << scaled.stats.generations
+              << ", " << scaled.stats.evaluations);
+    CHECK(plain.stats.generations > 0);
+    REQUIRE(scaled.feasible);
+    CHECK(scaled.stats.generations == 0);
+    CHECK(scaled.stats.evaluations < plain.stats.evaluations);
+  }
 }
 
 TEST_CASE("Warm start: a mirrored request uses the entry of the same plane target",

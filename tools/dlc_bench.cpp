@@ -66,6 +66,8 @@ struct BenchOptions {
   std::string library;  // empty = <data_dir>/premotion
   double perturbation = 0.05;
   std::optional<double> radius;  // --table1: WarmStart::radius (default PlannerParameters')
+  // --table1: WarmStart::time_scale_steps (default PlannerParameters')
+  std::optional<std::size_t> time_scale_steps;
 };
 
 struct BenchPaths {
@@ -356,6 +358,7 @@ int run_table1(const BenchOptions& options) {
   const dlc::PlannerParameters defaults;
   r.threshold = defaults.warm_start.threshold;
   r.radius = options.radius.value_or(defaults.warm_start.radius);
+  r.time_scale_steps = options.time_scale_steps.value_or(defaults.warm_start.time_scale_steps);
   dlc::optim::ThreadPool pool(r.threads);
 
   std::size_t total = 0, done = 0;
@@ -390,6 +393,7 @@ int run_table1(const BenchOptions& options) {
       const dlc::Plan cold_plan = dlc::plan_jump(ctx, column.motion, run.target, params, &pool);
       params.warm_start.library = &library;
       params.warm_start.radius = r.radius;
+      params.warm_start.time_scale_steps = r.time_scale_steps;
       const dlc::Plan warm_plan = dlc::plan_jump(ctx, column.motion, run.target, params, &pool);
       run.cold = record_of({column.motion, "cold", i, r.threads}, cold_plan);
       run.warm = record_of({column.motion, "warm", i, r.threads}, warm_plan);
@@ -507,6 +511,10 @@ int main(int argc, char** argv) {
   app.add_option("--library-radius", options.radius,
                  "--table1: LHS radius around D_res*, fraction of each bound (default 0.03)")
       ->transform(dlc::cli::real_in(0.001, 1.0));
+  app.add_option("--time-scale-steps", options.time_scale_steps,
+                 "--table1: time-scaled tries of the library seeds before a population (default "
+                 "8; 0 = none)")
+      ->transform(dlc::cli::unsigned_in(0, 100));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (!std::filesystem::is_directory(options.data_dir))
     return dlc::cli::bad_input("dlc_bench",

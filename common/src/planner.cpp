@@ -112,7 +112,49 @@ struct SeedTrial {
   WholeBodyJump seed_jump;
   bool seed_kept = false;
   std::vector<optim::Vector> seeds;  // repaired, in the order tried (when none was accepted)
+  std::vector<std::pair<const LibraryEntry*, double>> seed_entries;  // the entry of each seed
 };
+
+// Evaluates one seed (repaired in place); true, with out holding it, when it meets the stop
+// criterion.
+bool accept_seed(const JumpProblem& problem, const PlannerParameters& params, optim::Vector& seed,
+                 const std::pair<const LibraryEntry*, double>& entry, SeedTrial* out) {
+  problem.repair(seed);
+  out->seed_evaluation = Evaluation{};
+  out->seed_evaluation.transformed = false;
+  const double fitness = problem.screened_fitness(seed, &out->seed_evaluation, &out->seed_jump);
+  ++out->evaluations;
+  if (fitness > params.de.stop_fitness) return false;
+  out->result.best = seed;
+  out->result.best_fitness = fitness;
+  out->result.stop_reason = optim::DeResult::StopReason::reached_target;
+  if (params.de.record_history) out->history.push_back(fitness);
+  out->done = true;
+  out->seed_kept = out->seed_evaluation.transformed;
+  out->entry = entry.first;
+  out->distance = entry.second;
+  return true;
+}
+
+// The seeds once more with the whole motion slowed down or sped up: T1, T2 and T3 scaled by
+// 1 ± k·time_scale_step, the smallest change first, each scale on every seed. The same poses
+// passed faster or slower re-aim the flight (a longer or a higher one) without changing the
+// stance geometry, which is what a target a centimetre from an entry's mostly needs. Apex motions
+// have their flight time fixed by the apex and only T1, T2 scale.
+void try_time_scaled_seeds(const JumpProblem& problem, const PlannerParameters& params,
+                           SeedTrial* out) {
+  const std::size_t times = problem.motion().uses_apex() ? 2 : 3;
+  for (std::size_t k = 1; k <= params.warm_start.time_scale_steps; ++k) {
+    const std::size_t magnitude = (k + 1) / 2;  // 1, 1, 2, 2, …: slower, then faster
+    const double change = static_cast<double>(magnitude) * params.warm_start.time_scale_step;
+    const double scale = k % 2 == 1 ? 1.0 + change : 1.0 - change;
+    for (std::size_t i = 0; i < out->seeds.size(); ++i) {
+      optim::Vector seed = out->seeds[i];
+      for (std::size_t j = 9; j < 9 + times; ++j) seed[j] *= scale;
+      if (accept_seed(problem, params, seed, out->seed_entries[i], out)) return;
+    }
+  }
+}
 
 // The entries' blend and D_res* first, each on its own: near its target one is often good enough
 // as it is, and then the population is never drawn.
@@ -140,27 +182,12 @@ void try_library_seeds(const JumpProblem& problem, const PlannerParameters& para
     encoded.insert(encoded.begin(), std::move(blended));
   }
   for (std::size_t k = 0; k < tries.size(); ++k) {
-    const auto& [e, d] = tries[k];
     optim::Vector seed = std::move(encoded[k]);
-    problem.repair(seed);
-    out->seed_evaluation = Evaluation{};
-    out->seed_evaluation.transformed = false;
-    const double seed_fitness =
-        problem.screened_fitness(seed, &out->seed_evaluation, &out->seed_jump);
-    ++out->evaluations;
-    if (seed_fitness <= params.de.stop_fitness) {
-      out->result.best = seed;
-      out->result.best_fitness = seed_fitness;
-      out->result.stop_reason = optim::DeResult::StopReason::reached_target;
-      if (params.de.record_history) out->history.push_back(seed_fitness);
-      out->done = true;
-      out->seed_kept = out->seed_evaluation.transformed;
-      out->entry = e;
-      out->distance = d;
-      return;
-    }
+    if (accept_seed(problem, params, seed, tries[k], out)) return;
     out->seeds.push_back(std::move(seed));
+    out->seed_entries.push_back(tries[k]);
   }
+  try_time_scaled_seeds(problem, params, out);
 }
 
 }  // namespace

@@ -49,6 +49,7 @@ struct Table1Results {
   std::size_t threads = 1, targets = 0, library_entries = 0;
   std::uint64_t seed = 1;
   double perturbation = 0.05, threshold = 0.05, radius = 0.1, library_load_ms = 0;
+  std::size_t time_scale_steps = 0;
   std::optional<double> load_before, load_after;
   std::vector<Table1Motion> motions;
 };
@@ -84,9 +85,10 @@ inline std::string table1_markdown(const Table1Results& r) {
       "moved by a uniform offset in ±%.2f m (clipped to the motion's range). ",
       r.perturbation);
   s += format(
-      "With library: the nearest entry within %.2f seeds the search (D_res* alone first, "
-      "then D_res* plus LHS of radius %.2f); without: LHS over the whole space. ",
-      r.threshold, r.radius);
+      "With library: the nearest entry within %.2f seeds the search (D_res* alone first, then "
+      "%zu time scalings of them, then D_res* plus LHS of radius %.2f); without: LHS over the "
+      "whole space. ",
+      r.threshold, r.time_scale_steps, r.radius);
   s += format("Same planner seed for both. Library %s: %zu entries, loaded in %.1f ms. ",
               r.library.c_str(), r.library_entries, r.library_load_ms);
   s += "The paper's times are means on an i7-9750H laptop; ours on this machine. A failed run "
@@ -119,6 +121,7 @@ inline nlohmann::ordered_json table1_json(const Table1Results& r) {
   j["perturbation_m"] = r.perturbation;
   j["threshold"] = r.threshold;
   j["radius"] = r.radius;
+  j["time_scale_steps"] = r.time_scale_steps;
   j["library"] = r.library;
   j["library_entries"] = r.library_entries;
   j["library_load_ms"] = r.library_load_ms;

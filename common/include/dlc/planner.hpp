@@ -41,6 +41,14 @@ struct WarmStart {
   // between grid points is closer to the target's solution than any one entry, so it is feasible
   // more often than the nearest D_res* alone. It also centres the population's box.
   bool blend = true;
+  // When none of those fits as it is: each of them again with the whole motion slowed down or
+  // sped up (T1, T2, T3 scaled by 1 ± k·time_scale_step, k = 1, 2, …, alternating, up to
+  // time_scale_steps scales), before a population is drawn. A target a centimetre from an entry's
+  // mostly needs a slightly longer or shorter flight with the same poses; each scale costs one
+  // coarse screen per seed when it fails (the scales × the seeds are about one population's
+  // evaluations). 0 = off (dlc_bench --table1 compares).
+  std::size_t time_scale_steps = 8;
+  double time_scale_step = 0.01;
 };
 
 // The DE as the planner runs it: stop at the first feasible plan (fitness < 1), checked member
