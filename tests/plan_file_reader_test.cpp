@@ -155,7 +155,7 @@ TEST_CASE("plan_file_json writes the optional keys only when the document has th
   CHECK(position(j["robot"], "stand_joints") < position(j["robot"], "links"));
   d.robot.stand_joints_after_links = true;
   d.robot.name = "mini_cheetah";
-  d.terrain = dlc::types::PlanTerrain{};
+  d.terrain.emplace();
   d.landing_mode = dlc::types::LandingMode::rear_pair;
   j = dlc::types::plan_file_json(d);
   CHECK(position(j["robot"], "stand_joints") > position(j["robot"], "links"));

@@ -112,12 +112,7 @@ types::PlanTerrain plan_terrain(const JumpSetup& setup) {
   const Eigen::Vector3d e_u = setup.plane.e_u();
   t.direction = {e_u.x(), e_u.y()};
   t.heading = setup.plane.heading;
-  t.ground_start = terrain.ground_start;
-  t.ground_land = terrain.ground_land;
-  t.edge = terrain.edge;
-  t.land_side = terrain.land_side;
-  for (const Obstacle& o : terrain.obstacles)
-    t.obstacles.push_back({o.u_min, o.u_max, o.z_min, o.z_max});
+  static_cast<Terrain&>(t) = terrain;
   return t;
 }
 

@@ -6,10 +6,6 @@
 namespace dlc {
 namespace {
 
-bool finite_interval(double min, double max) {
-  return std::isfinite(min) && std::isfinite(max) && min < max;
-}
-
 // Andrew's monotone chain: the convex hull, counter-clockwise.
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -91,21 +87,6 @@ double polygon_distance(const std::vector<Eigen::Vector2d>& a,
 }
 
 }  // namespace
-
-std::string Terrain::validate() const {
-  if (!std::isfinite(ground_start) || !std::isfinite(ground_land))
-    return "terrain: ground heights must be finite";
-  if (std::abs(ground_land - ground_start) > 1.0)
-    return "terrain: the landing ground is more than 1 m from the start ground";
-  if (edge && !std::isfinite(*edge)) return "terrain: the edge must be finite";
-  if (ground_start != ground_land && !edge)
-    return "terrain: an edge is needed when the start and landing grounds differ";
-  for (std::size_t i = 0; i < obstacles.size(); ++i)
-    if (!finite_interval(obstacles[i].u_min, obstacles[i].u_max) ||
-        !finite_interval(obstacles[i].z_min, obstacles[i].z_max))
-      return "terrain: obstacle " + std::to_string(i) + " needs finite u and z with min < max";
-  return {};
-}
 
 std::vector<Obstacle> load_obstacles_json(const std::string& path) {
   return types::read_obstacle_file(path);

@@ -49,7 +49,7 @@ void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::
     const double x = foot[0], y = foot[1], z = foot[2];
     const double u = t.u_of(x, y);
     std::string problem;
-    if (t.ground_at(u) != t.ground_start)
+    if (t.ground_height(u) != t.ground_start)
       problem = "stands on the landing side of the edge (u = " + std::to_string(u) + ", edge " +
                 std::to_string(*t.edge) + ")";
     else if (std::abs(z - t.ground_start) > 0.02)

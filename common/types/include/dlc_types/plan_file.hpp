@@ -14,6 +14,7 @@
 #include "dlc_types/landing_mode.hpp"
 #include "dlc_types/legs.hpp"
 #include "dlc_types/obstacle_file.hpp"
+#include "dlc_types/terrain.hpp"
 
 namespace dlc::types {
 
@@ -50,24 +51,15 @@ struct PlanTarget {
   std::optional<double> apex;
 };
 
-// The terrain planned for, in the jump plane (the plan file's "terrain"): what the simulator builds
-// its scene from and judges the landing against. Absent from a plan file: flat ground z = 0 along
-// +x.
-struct PlanTerrain {
-  std::string plane = "sagittal";            // "sagittal", "coronal" or "3d" (informative)
-  std::array<double, 2> direction{1, 0};     // unit horizontal vector e_u, world frame
-  double heading = 0;                        // atan2(direction[1], direction[0])
-  double ground_start = 0, ground_land = 0;  // world z of the ground at the start / landing
-  std::optional<double> edge;                // u where the ground changes; none: flat
-  int land_side = 1;  // +1: the landing ground is from the edge on (u ≥ edge); −1: up to it
-  std::vector<Rectangle> obstacles;  // u along the jump direction from the start CoM, z world
+// The terrain planned for, in the jump plane (the plan file's "terrain"): the planner's Terrain
+// and the plane's direction. What the simulator builds its scene from and judges the landing
+// against. Absent from a plan file: flat ground z = 0 along +x.
+struct PlanTerrain : Terrain {
+  std::string plane = "sagittal";         // "sagittal", "coronal" or "3d" (informative)
+  std::array<double, 2> direction{1, 0};  // unit horizontal vector e_u, world frame
+  double heading = 0;                     // atan2(direction[1], direction[0])
 
   double u_of(double x, double y) const { return x * direction[0] + y * direction[1]; }
-  // The planner's ground height at u (ground_land on the landing side of the edge).
-  double ground_at(double u) const {
-    return edge && land_side * (u - *edge) >= 0 ? ground_land : ground_start;
-  }
-  double ground_min() const { return ground_start < ground_land ? ground_start : ground_land; }
 };
 
 struct PlanStatistics {
