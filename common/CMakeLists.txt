@@ -1,7 +1,7 @@
 # dlc::planner (target dlc_common): the planner core. No networking, no knowledge of the server's
 # files.
 add_library(dlc_common STATIC
-  src/constraints.cpp src/cspace.cpp src/file_io.cpp src/jump_evaluation.cpp
+  src/constraints.cpp src/cspace.cpp src/file_io.cpp src/jump_evaluation.cpp src/jump_formulation.cpp
   src/jump_kinematics.cpp src/jump_plane.cpp src/jump_problem.cpp src/jump_profile.cpp
   src/kinematics.cpp src/library_build.cpp src/library_grid.cpp src/motion.cpp src/optim_differential_evolution.cpp
   src/optim_lhs.cpp src/optim_population.cpp src/optim_problem.cpp src/optim_random.cpp

@@ -112,6 +112,29 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
          kLengthScale;
 }
 
+double stance_reach_violation(const JumpEventContext& e) {
+  const JumpKinematics& kin = *e.jump->kinematics;
+  const double t3 = e.jump->profile.t3;
+  return (1.0 + kin.reach_excess()) * (1.0 + (t3 - kin.failure_time()) / t3);
+}
+
+double landing_reach_violation(const JumpEventContext& e) {
+  const LandingPose& landing = e.jump->landing;
+  return landing.reachable ? 0.0 : 1.0 + landing.excess;
+}
+
+double touchdown_pitch_rate_violation(const JumpEventContext& e) {
+  const RobotState& td = e.jump->kinematics->touchdown();
+  const double rate = std::abs(e.constraint->setup->plane.axis().dot(td.trunk.omega));
+  const double limit = e.max_touchdown_pitch_rate;
+  return rate > limit ? (rate - limit) / limit : 0.0;
+}
+
+double touchdown_attitude_violation(const JumpEventContext& e) {
+  const double error = e.touchdown_attitude_error;
+  return error > kMaxOffAxis ? (error - kMaxOffAxis) / kMaxOffAxis : 0.0;
+}
+
 double leg_power(const LegState& leg) {
   if (!leg.contact) return 0.0;
   return std::abs(leg.tau[0] * leg.qd[0]) + std::abs(leg.tau[1] * leg.qd[1]) +

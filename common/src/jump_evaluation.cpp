@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace dlc {
 namespace {
@@ -16,6 +17,39 @@ int Evaluation::violated_group() const {
   for (int g = 0; g < kConstraintGroups; ++g)
     if (violation[g] > tolerance) return g + 1;
   return 0;
+}
+
+double Evaluation::term_violation(std::string_view name) const {
+  for (int i = 0; i < term_count; ++i)
+    if (name == terms[i].name) return terms[i].value;
+  return 0.0;
+}
+
+std::string Evaluation::violated_terms() const {
+  std::string out;
+  for (int g = 1; g <= kConstraintGroups; ++g) {
+    if (!(violation[g - 1] > tolerance)) continue;
+    // The group's terms over the tolerance; when none is (many small shares), every positive one.
+    std::string names;
+    for (int pass = 0; pass < 2 && names.empty(); ++pass) {
+      const double floor = pass == 0 ? tolerance : 0.0;
+      for (int i = 0; i < term_count; ++i) {
+        const TermViolation& t = terms[i];
+        if (static_cast<int>(t.group) != g || !(t.value > floor)) continue;
+        char value[32];
+        std::snprintf(value, sizeof value, " %.3g", t.value);
+        names += names.empty() ? "" : ", ";
+        names += t.name;
+        names += value;
+      }
+    }
+    if (names.empty()) continue;  // no terms evaluated (the transformation failed)
+    out += out.empty() ? "" : "; ";
+    out += to_string(static_cast<ConstraintGroup>(g));
+    out += ": ";
+    out += names;
+  }
+  return out;
 }
 
 double Evaluation::fitness(double energy_ref) const {
@@ -38,6 +72,8 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
                          const EvaluationOptions& options, double max_touchdown_pitch_rate) {
   Evaluation ev;
   ev.transformed = true;
+  const JumpFormulation& terms =
+      options.formulation ? *options.formulation : default_jump_formulation();
   const std::array<bool, kLegs> mask = evaluation_mask(setup, options);
   double legs_counted = 0;
   for (bool m : mask) legs_counted += m ? 1.0 : 0.0;
@@ -46,25 +82,33 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
   const JumpProfile& profile = jump.profile;
   ConstraintContext ctx{&model, &setup, options.margin};
   auto& v = ev.violation;
+  std::array<double, kMaxConstraintTerms> share{};  // per term, in the formulation's order
+  // A term's violation goes into its group's sum and its own, each in the order of the samples.
+  auto add = [&](int i, double x) {
+    v[static_cast<int>(terms[i].group) - 1] += x;
+    share[i] += x;
+  };
+  const JumpFormulation::SiteTerms stance = terms.at(TermSite::stance_leg);
+  const JumpFormulation::SiteTerms swing = terms.at(TermSite::swing_leg);
+  const JumpFormulation::SiteTerms near_touchdown = terms.at(TermSite::swing_leg_near_touchdown);
+  const JumpFormulation::SiteTerms body = terms.at(TermSite::body);
 
   auto visit = [&](const RobotState& s, double weight, bool in_flight) {
+    // Near touchdown the legs reach for the ground (their landing is checked once, at
+    // touchdown), but must still clear the obstacles.
+    const JumpFormulation::SiteTerms& swinging =
+        !in_flight || s.t < profile.t3 - 0.01 ? swing : near_touchdown;
     for (int leg = 0; leg < kLegs; ++leg) {
       if (!mask[leg]) continue;
       const LegState& ls = s.legs[leg];
       if (ls.contact) {
-        v[1] += configuration_violation(ctx, ls) * weight;
-        v[2] += contact_force_violation(ctx, ls) * weight;
-        v[3] += actuator_violation(ctx, ls) * weight;
+        for (const std::uint8_t i : stance) add(i, terms[i].leg(ctx, ls) * weight);
         ev.energy += leg_weight * leg_power(ls) * weight;
-      } else if (!in_flight || s.t < profile.t3 - 0.01) {
-        v[4] += swing_leg_violation(ctx, ls) * weight;
       } else {
-        // Near touchdown the legs reach for the ground (their landing is checked separately),
-        // but must still clear the obstacles.
-        v[4] += leg_obstacle_violation(ctx, ls) * weight;
+        for (const std::uint8_t i : swinging) add(i, terms[i].leg(ctx, ls) * weight);
       }
     }
-    v[4] += body_clearance_violation(ctx, s) * weight;
+    for (const std::uint8_t i : body) add(i, terms[i].body(ctx, s) * weight);
   };
 
   // Stance phases: trapezoid weights on each phase's own grid, boundaries included on both sides.
@@ -80,30 +124,26 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
   const std::vector<RobotState>& flight = kin.nodes(2);
   for (std::size_t k = 1; k < flight.size(); ++k)
     visit(flight[k], flight[k].t - flight[k - 1].t, true);
-  if (!kin.ok()) {
-    // A stance foot left its leg's reach: the trunk cannot follow the plan from there on. Graded
-    // by how far out of reach and how much of the jump was still to come.
-    v[0] += (1.0 + kin.reach_excess()) * (1.0 + (profile.t3 - kin.failure_time()) / profile.t3);
-    return ev;
+
+  JumpEventContext event{&ctx, &jump, max_touchdown_pitch_rate, 0.0};
+  if (kin.ok()) {
+    // The trunk's attitude at touchdown against the target, reported with the evaluation.
+    const RobotState& td = kin.touchdown();
+    const PlanarState& target = setup.target_plane;
+    const Eigen::Matrix3d R_target = setup.plane.rotation(target.theta);
+    const Eigen::AngleAxisd error(R_target.transpose() * td.trunk.R);
+    const Eigen::Vector3d turn = error.angle() * error.axis();  // trunk frame at the target
+    const Eigen::Vector3d a = setup.plane.axis();
+    ev.touchdown_attitude_error = (turn - turn.dot(a) * a).norm();
+    ev.touchdown_axis_error = turn.dot(a);
+    event.touchdown_attitude_error = ev.touchdown_attitude_error;
   }
-  if (!jump.landing.reachable) v[4] += 1.0 + jump.landing.excess;
-  const RobotState& td = kin.touchdown();
-  // A landing that still turns fast tips over on the feet that hit first.
-  const double touchdown_rate = std::abs(setup.plane.axis().dot(td.trunk.omega));
-  if (touchdown_rate > max_touchdown_pitch_rate)
-    v[4] += (touchdown_rate - max_touchdown_pitch_rate) / max_touchdown_pitch_rate;
-  // The legs' swing also turns the trunk off the plane axis (a side-flip's or a spin's legs carry
-  // momentum across it): the trunk must still touch down within kMaxOffAxis of the target.
-  const PlanarState& target = setup.target_plane;
-  const Eigen::Matrix3d R_target = setup.plane.rotation(target.theta);
-  const Eigen::AngleAxisd error(R_target.transpose() * td.trunk.R);
-  const Eigen::Vector3d turn = error.angle() * error.axis();  // trunk frame at the target
-  const Eigen::Vector3d a = setup.plane.axis();
-  ev.touchdown_attitude_error = (turn - turn.dot(a) * a).norm();
-  ev.touchdown_axis_error = turn.dot(a);
-  constexpr double kMaxOffAxis = 0.15;  // rad
-  if (ev.touchdown_attitude_error > kMaxOffAxis)
-    v[4] += (ev.touchdown_attitude_error - kMaxOffAxis) / kMaxOffAxis;
+  // Once per jump: where a stance foot left its reach the jump ends, else at touchdown.
+  for (const std::uint8_t i : terms.at(kin.ok() ? TermSite::touchdown : TermSite::reach_failure))
+    add(i, terms[i].event(event));
+
+  ev.term_count = terms.size();
+  for (int i = 0; i < terms.size(); ++i) ev.terms[i] = {terms[i].name, terms[i].group, share[i]};
   return ev;
 }
 

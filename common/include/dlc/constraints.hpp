@@ -1,7 +1,9 @@
 #pragma once
-// The prioritised constraint groups (docs/planner.md), each a separate named piece that turns one
-// robot state into a non-negative, dimensionless violation, plus the energy integrand. The
-// evaluator (jump_evaluation.hpp) samples the jump on a time grid and combines them.
+// The prioritised constraint groups (docs/planner.md) and the constraint terms, each a separate
+// piece that turns one robot state (or the jump at one event) into a non-negative, dimensionless
+// violation, plus the energy integrand. The formulation (jump_formulation.hpp) names the terms and
+// puts each in its group; the evaluator (jump_evaluation.hpp) samples the jump on a time grid and
+// applies them.
 #include <array>
 #include <string>
 
@@ -31,9 +33,7 @@ struct ConstraintContext {
   LimitMargin margin;
 };
 
-// Each returns the violation of one leg (or the body) at one sample; 0 when satisfied. (Group 1,
-// a stance foot out of its leg's reach, ends the trunk's recovery: the evaluator grades it by how
-// long before touchdown that happens.)
+// Each returns the violation of one leg (or the body) at one sample; 0 when satisfied.
 double configuration_violation(const ConstraintContext& c, const LegState& leg);
 double contact_force_violation(const ConstraintContext& c, const LegState& leg);
 double actuator_violation(const ConstraintContext& c, const LegState& leg);
@@ -45,6 +45,26 @@ double swing_leg_violation(const ConstraintContext& c, const LegState& leg);
 // clearance, against the obstacles (part of swing_leg_violation; alone near touchdown).
 double leg_obstacle_violation(const ConstraintContext& c, const LegState& leg);
 double body_clearance_violation(const ConstraintContext& c, const RobotState& s);
+
+// What the terms checked once per jump see: the whole jump, and what the evaluator measured at
+// touchdown.
+struct JumpEventContext {
+  const ConstraintContext* constraint = nullptr;
+  const WholeBodyJump* jump = nullptr;
+  double max_touchdown_pitch_rate = 1e9;  // the motion's landing limit (rad/s)
+  double touchdown_attitude_error = 0;    // the trunk's turn off the plane axis at touchdown (rad)
+};
+// Once, when a stance foot left its leg's reach (the trunk cannot follow the plan from there on):
+// graded by how far out of reach and how much of the jump was still to come.
+double stance_reach_violation(const JumpEventContext& e);
+// Once at touchdown: the landing pose must be reachable, the trunk must not still turn faster
+// than the motion's limit about the plane axis (it tips over on the feet that hit first), and it
+// must touch down within kMaxOffAxis of the target's attitude (the legs' swing carries momentum
+// across the plane axis in a side-flip or a spin).
+constexpr double kMaxOffAxis = 0.15;  // rad
+double landing_reach_violation(const JumpEventContext& e);
+double touchdown_pitch_rate_violation(const JumpEventContext& e);
+double touchdown_attitude_violation(const JumpEventContext& e);
 // Mechanical power Σ|τ q̇| of a leg (W), integrated to the energy ζ.
 double leg_power(const LegState& leg);
 

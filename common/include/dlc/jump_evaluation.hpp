@@ -1,11 +1,13 @@
 #pragma once
-// Samples a jump on a time grid and combines the constraint groups into the prioritised fitness
-// (paper eq. 7): a violation of a higher group always outweighs any violation below it, and the
-// energy counts only below every violation.
+// Samples a jump on a time grid, applies the formulation's constraint terms (jump_formulation.hpp)
+// and combines their groups into the prioritised fitness (paper eq. 7): a violation of a higher
+// group always outweighs any violation below it, and the energy counts only below every violation.
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "dlc/constraints.hpp"
+#include "dlc/jump_formulation.hpp"
 #include "dlc/jump_kinematics.hpp"
 
 namespace dlc {
@@ -17,6 +19,16 @@ struct EvaluationOptions {
   LimitMargin margin;
   // Evaluate one leg per left/right pair: in the sagittal plane the pair's legs mirror each other.
   bool mirror_pairs = true;
+  // The constraint terms to apply; nullptr: default_jump_formulation().
+  const JumpFormulation* formulation = nullptr;
+};
+
+// One term's share of its group's violation (its own integral; the group sums the terms' samples
+// in the order they are visited, so the shares add up to the group to rounding).
+struct TermViolation {
+  const char* name = "";
+  ConstraintGroup group = ConstraintGroup::flight;
+  double value = 0;
 };
 
 struct Evaluation {
@@ -28,10 +40,19 @@ struct Evaluation {
   // 5 allows 0.15) and the error about it (the attitude iteration's tolerance).
   double touchdown_attitude_error = 0, touchdown_axis_error = 0;
   double tolerance = 1e-9;
+  // Per term of the formulation, in its order (none when the transformation failed).
+  std::array<TermViolation, kMaxConstraintTerms> terms{};
+  int term_count = 0;
 
   int violated_group() const;  // highest-priority violated group (1..5), 0 when feasible
   bool feasible() const { return violated_group() == 0; }
   double fitness(double energy_ref) const;
+  // The named term's violation; 0 when the formulation has no such term.
+  double term_violation(std::string_view name) const;
+  // The terms with a positive share in the violated groups, by group from the highest priority:
+  // "flight_clearance: swing_leg 0.031, body_clearance 0.002". Empty when feasible or when no
+  // term was evaluated (the transformation failed: see failure).
+  std::string violated_terms() const;
 };
 
 // Feasible plans have fitness < 1; fitness ≥ 10 means some group is violated.
