@@ -2,8 +2,8 @@
 set(DLC_TEST_SOURCES
   atomic_file_test.cpp cli_bad_input_test.cpp cli_test.cpp compact_trajectory_test.cpp
   constraints_test.cpp cspace_test.cpp data_safety_test.cpp datagram_sender_test.cpp
-  fault_injection_test.cpp host_port_test.cpp jump_plane_test.cpp key_dir_test.cpp
-  key_file_test.cpp kinematics_test.cpp library_data_test.cpp obstacle_file_test.cpp
+  fault_injection_test.cpp host_port_test.cpp jump_formulation_test.cpp jump_plane_test.cpp
+  key_dir_test.cpp key_file_test.cpp kinematics_test.cpp library_data_test.cpp obstacle_file_test.cpp
   optim_test.cpp plan_encoding_test.cpp plan_file_reader_test.cpp plan_file_test.cpp planner_test.cpp
   premotion_library_test.cpp protocol_fuzz_findings_test.cpp realtime_test.cpp
   robot_controller_test.cpp robot_keys_attack_test.cpp robot_model_test.cpp
