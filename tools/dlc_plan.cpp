@@ -92,6 +92,8 @@ void print_plan(const dlc::Plan& plan, const std::string& motion, const std::str
   for (int g = 1; g <= dlc::kConstraintGroups; ++g)
     std::printf(" %d:%.3g", g, plan.evaluation.violation[g - 1]);
   std::printf("\n");
+  const std::string terms = plan.evaluation.violated_terms();
+  if (!terms.empty()) std::printf("violated terms  %s\n", terms.c_str());
   if (!plan.evaluation.transformed)
     std::printf("                (transformation failed: %s)\n", plan.evaluation.failure.c_str());
   if (plan.stats.warm_start)
