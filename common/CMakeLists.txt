@@ -3,8 +3,8 @@
 add_library(dlc_common STATIC
   src/constraints.cpp src/cspace.cpp src/file_io.cpp src/jump_evaluation.cpp
   src/jump_kinematics.cpp src/jump_plane.cpp src/jump_problem.cpp src/jump_profile.cpp
-  src/kinematics.cpp src/library_build.cpp src/library_grid.cpp src/motion.cpp src/optim_differential_evolution.cpp
-  src/optim_lhs.cpp src/optim_population.cpp src/optim_problem.cpp src/optim_random.cpp
+  src/kinematics.cpp src/library_build.cpp src/library_grid.cpp src/motion.cpp src/motion_kind.cpp
+  src/optim_differential_evolution.cpp src/optim_lhs.cpp src/optim_population.cpp src/optim_problem.cpp src/optim_random.cpp
   src/optim_thread_pool.cpp src/plan_file.cpp src/planner.cpp src/premotion_library.cpp
   src/request_fields.cpp src/robot_mjcf.cpp src/robot_model.cpp src/target_sampling.cpp
   src/terrain.cpp src/whole_body.cpp)

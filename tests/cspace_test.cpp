@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dlc/kinematics.hpp"
+#include "dlc/motion_kind.hpp"
 #include "test_support.hpp"
 
 namespace {

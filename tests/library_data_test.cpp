@@ -8,6 +8,7 @@
 
 #include "dlc/cspace.hpp"
 #include "dlc/motion.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc/robot_model.hpp"
 
 namespace {
@@ -41,7 +42,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST_CASE("shipped C-space tables equal freshly generated ones", "[library_data][cspace]") {
   const dlc::RobotModel model = dlc::load_robot_model(dlc::default_robot_path());
   const dlc::CSpaceSet shipped = dlc::CSpaceSet::load(dlc::CSpaceSet::default_dir(model), model);
-  for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal, dlc::PlaneKind::yaw})
+  for (const dlc::PlaneKind plane : dlc::plane_kinds())
     for (auto mode :
          {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair, dlc::ContactMode::front_pair}) {
       const dlc::CSpaceGrid fresh =

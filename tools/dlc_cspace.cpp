@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "dlc/cspace.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc_cli/options.hpp"
 #include "dlc_cli/output_paths.hpp"
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
     if (out_dir.empty()) out_dir = dlc::CSpaceSet::default_dir(model);
     if (const std::string err = dlc::cli::prepare_output_dir("--out", out_dir); !err.empty())
       return dlc::cli::bad_input("dlc_cspace", err);
-    for (auto plane : {dlc::PlaneKind::sagittal, dlc::PlaneKind::coronal, dlc::PlaneKind::yaw})
+    for (const dlc::PlaneKind plane : dlc::plane_kinds())
       for (auto mode : {dlc::ContactMode::four_feet, dlc::ContactMode::rear_pair,
                         dlc::ContactMode::front_pair}) {
         const auto t0 = std::chrono::steady_clock::now();

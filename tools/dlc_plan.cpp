@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "dlc/motion_kind.hpp"
 #include "dlc/plan_file.hpp"
 #include "dlc/planner.hpp"
 #include "dlc/premotion_library.hpp"

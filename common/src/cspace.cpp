@@ -13,6 +13,7 @@
 
 #include "dlc/file_io.hpp"
 #include "dlc/kinematics.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc_cli/atomic_file.hpp"
 
 namespace dlc {
@@ -66,19 +67,12 @@ std::string fnv1a(const std::vector<unsigned char>& bytes) {
 
 CSpaceBox default_cspace_box(PlaneKind plane) {
   CSpaceBox b;
-  if (plane == PlaneKind::sagittal)
-    b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-2.0, 1.0}};
-  else if (plane == PlaneKind::yaw)  // θ is the body's turn over the standing feet
-    b.axis = {Interval{-0.45, 0.45}, Interval{0.0, 0.6}, Interval{-1.0, 1.0}};
-  else  // the feet are closer across the body, so the roll workspace is narrower
-    b.axis = {Interval{-0.35, 0.35}, Interval{0.0, 0.6}, Interval{-2.0, 2.0}};
+  b.axis = plane_kind_info(plane).cspace_box;
   return b;
 }
 
 std::string cspace_table_name(PlaneKind plane, ContactMode mode) {
-  const std::string prefix =
-      plane == PlaneKind::sagittal ? "" : std::string(to_string(plane)) + "_";
-  return prefix + to_string(mode) + ".yaml";
+  return std::string(plane_kind_info(plane).cspace_prefix) + to_string(mode) + ".yaml";
 }
 
 bool pose_in_cspace(const RobotModel& model, const JumpSetup& stance, ContactMode mode, double x,
@@ -238,11 +232,12 @@ CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected
     if (!root["format"] || root["format"].as<std::string>() != kFormat)
       fail(path, std::string("format is not ") + kFormat);
     g.mode_ = contact_mode_from_string(root["mode"].as<std::string>());
-    const std::string plane = root["plane"] ? root["plane"].as<std::string>() : "sagittal";
-    if (plane != "sagittal" && plane != "coronal" && plane != "yaw")
-      fail(path, "'plane' must be sagittal, coronal or yaw");
-    g.plane_ = plane == "sagittal" ? PlaneKind::sagittal
-                                   : (plane == "coronal" ? PlaneKind::coronal : PlaneKind::yaw);
+    if (root["plane"]) {  // absent: the sagittal plane (the tables before the other planes)
+      if (const auto plane = plane_kind_named(root["plane"].as<std::string>()))
+        g.plane_ = *plane;
+      else
+        fail(path, "'plane' must be " + plane_kind_names());
+    }
     g.model_hash_ = root["robot_hash"].as<std::string>();
     if (g.model_hash_ != expected_hash)
       fail(path, "robot-model hash " + g.model_hash_ + " does not match the loaded robot model (" +
@@ -281,7 +276,7 @@ CSpaceGrid CSpaceGrid::load(const std::string& path, const std::string& expected
 CSpaceSet CSpaceSet::load(const std::string& dir, const RobotModel& model) {
   CSpaceSet set;
   const std::string hash = model.hash();
-  for (PlaneKind p : {PlaneKind::sagittal, PlaneKind::coronal, PlaneKind::yaw})
+  for (PlaneKind p : plane_kinds())
     for (ContactMode m :
          {ContactMode::four_feet, ContactMode::rear_pair, ContactMode::front_pair}) {
       const std::string path = dir + "/" + cspace_table_name(p, m);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "dlc/motion_kind.hpp"
 #include "dlc_types/constants.hpp"
 
 namespace dlc {
@@ -33,27 +34,15 @@ std::string range_error(const std::string& field, double v, const Interval& r) {
 }  // namespace
 
 double base_heading(PlaneKind plane, bool mirrored) {
-  const double base = plane == PlaneKind::coronal ? kPi / 2 : 0.0;
+  const double base = plane_kind_info(plane).base_heading;
   return mirrored ? wrap(base + kPi) : base;
 }
 
 JumpPlane base_plane(PlaneKind plane, bool mirrored) {
   JumpPlane p{base_heading(plane, mirrored)};
-  p.vertical_axis = plane == PlaneKind::yaw;
+  p.vertical_axis = plane_kind_info(plane).vertical_axis;
   return p;
 }
-
-namespace {
-
-// θ is read from the target field of the base plane: pitch (sagittal) or roll (coronal, where
-// e_u = +y makes a = −x, so θ = −roll); mirroring the plane flips the axis and so the sign.
-double theta_of(const MotionSpec& m, const Target& t, bool mirrored) {
-  if (m.plane == PlaneKind::yaw) return t.yaw;  // the vertical axis does not flip with the plane
-  const double theta = m.plane == PlaneKind::sagittal ? t.pitch : -t.roll;
-  return mirrored ? -theta : theta;
-}
-
-}  // namespace
 
 Eigen::Vector3d JumpPlane::e_u() const {
   return {std::cos(heading), std::sin(heading), 0.0};
@@ -85,13 +74,14 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
   for (double v : {t.x, t.y, t.z, t.roll, t.pitch, t.yaw})
     if (!std::isfinite(v)) return "the target has a non-finite field";
   if (heading && !std::isfinite(*heading)) return "the heading is not a finite number";
-  // Fields the plane does not move must be 0.
-  const bool sagittal = m.plane != PlaneKind::coronal;
-  const bool spins = m.plane == PlaneKind::yaw;
-  if (!spins && t.yaw != 0)
+  const PlaneKindInfo& kind = plane_kind_info(m.plane);
+  // The target angles other than θ must be 0: the plane does not move them.
+  const auto still = [&](double Target::*angle) { return angle != kind.theta_field.member; };
+  if (still(&Target::yaw) && t.yaw != 0)
     return "yaw = " + fmt(t.yaw) + " must be 0 (" + m.name + " does not turn)";
-  if (sagittal && t.roll != 0) return "roll = " + fmt(t.roll) + " must be 0 (sagittal motion)";
-  if ((!sagittal || spins) && t.pitch != 0)
+  if (still(&Target::roll) && t.roll != 0)
+    return "roll = " + fmt(t.roll) + " must be 0 (sagittal motion)";
+  if (still(&Target::pitch) && t.pitch != 0)
     return "pitch = " + fmt(t.pitch) + " must be 0 (" + m.name + " lands level)";
   if (m.uses_apex() && !t.apex) return "apex is required for " + m.name;
   if (!m.uses_apex() && t.apex) return "apex is not a parameter of " + m.name;
@@ -109,6 +99,11 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
   for (bool mirrored : {false, true}) {
     if (mirrored && !m.mirror) continue;
     const double base = base_heading(m.plane, mirrored);
+    // θ read from its target field, and the names of u and θ for the range messages.
+    const double theta_sign = kind.theta_sign_in(mirrored);
+    const double theta = theta_sign * (t.*kind.theta_field.member);
+    const std::string th_name = (theta_sign < 0 ? "-" : "") + std::string(kind.theta_field.name);
+    const std::string u_along_base = (mirrored ? "-" : "") + std::string(kind.u_field);
     std::vector<double> candidates;
     const double d = std::hypot(t.x, t.y);
     if (heading) {
@@ -124,17 +119,11 @@ std::string resolve_jump_plane(const MotionSpec& m, const Target& t, std::option
       const double turn = std::abs(wrap(psi - base));
       if (turn >= kPi / 2 - 1e-9) continue;  // that is the other (mirrored) plane
       JumpPlane plane{wrap(psi)};
-      plane.vertical_axis = spins;
+      plane.vertical_axis = kind.vertical_axis;
       const Eigen::Vector3d p(t.x, t.y, 0.0);
       const double u = plane.u_of(p), n = plane.n_of(p);
-      const double theta = theta_of(m, t, mirrored);
       const bool turned = turn > 1e-9;
-      const std::string u_name =
-          turned ? "distance along the jump plane"
-                 : (sagittal ? (mirrored ? "-x" : "x") : (mirrored ? "-y" : "y"));
-      const std::string th_name =
-          spins ? "yaw"
-                : (sagittal ? (mirrored ? "-pitch" : "pitch") : (mirrored ? "roll" : "-roll"));
+      const std::string u_name = turned ? "distance along the jump plane" : u_along_base;
       std::string e;
       if (std::abs(n) > kOnPlane)
         e = "the target is " + fmt(n) + " m off the jump plane of heading " + fmt(plane.heading) +
@@ -183,13 +172,8 @@ Target world_target(const MotionSpec& m, const JumpPlane& plane, bool mirrored, 
   t.x = std::abs(p.x()) < 1e-12 ? 0.0 : p.x();
   t.y = std::abs(p.y()) < 1e-12 ? 0.0 : p.y();
   t.z = z;
-  const double field = mirrored ? -theta : theta;
-  if (m.plane == PlaneKind::yaw)
-    t.yaw = theta;
-  else if (m.plane == PlaneKind::sagittal)
-    t.pitch = field;
-  else
-    t.roll = -field;
+  const PlaneKindInfo& kind = plane_kind_info(m.plane);
+  t.*kind.theta_field.member = kind.theta_sign_in(mirrored) * theta;
   t.apex = apex;
   return t;
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dlc/kinematics.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc/whole_body.hpp"
 #include "dlc_types/legs.hpp"
 
@@ -466,9 +467,10 @@ std::string build_jump_profile(const RobotModel& model, const MotionSpec& motion
   const Polynomial xP = integrate_motion(px * (1.0 / m), x1, vx1);
   const Polynomial zP = integrate_motion(pz * (1.0 / m) - Polynomial::constant(g), z1, vz1);
 
-  if (motion.schedule != Schedule::four_then_four) {
+  const ContactMode push_mode = schedule_info(motion.schedule).push_mode;
+  if (push_mode != ContactMode::four_feet) {
     // One pair pushes last: the rear pair (front jump, flips) or the front pair (rear jump).
-    const bool front_pushes = motion.schedule == Schedule::four_then_front;
+    const bool front_pushes = push_mode == ContactMode::front_pair;
     b.front_contact = front_pushes;
     b.rear_contact = !front_pushes;
     const double xc = front_pushes ? xf : xr, gc = g0;

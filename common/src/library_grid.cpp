@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "dlc/motion_kind.hpp"
+
 namespace dlc {
 
 double GridField::value(std::size_t i) const {
@@ -19,16 +21,15 @@ std::vector<GridField> library_grid_fields(const MotionSpec& motion, double leng
     throw std::invalid_argument("library grid step must be within [0.001, 10] m");
   const double angle_step = length_step * kAngleStepPerLengthStep;
   // Every target field with a catalogue range, in id order. New target fields go here.
-  // The grid is laid in the motion's base plane (not mirrored): u is x (sagittal) or y
-  // (coronal), θ is pitch, or −roll in the coronal plane.
-  // A yaw motion's θ is the yaw itself.
-  const bool coronal = motion.plane == PlaneKind::coronal;
-  const Interval theta_range =
-      coronal ? Interval{-motion.range_theta.max, -motion.range_theta.min} : motion.range_theta;
-  const char* theta_field = motion.plane == PlaneKind::yaw ? "yaw" : (coronal ? "roll" : "pitch");
-  std::vector<GridField> candidates{{coronal ? "y" : "x", motion.range_u, length_step},
+  // The grid is laid in the motion's base plane (not mirrored): u and θ are the plane kind's
+  // target fields (x and pitch in the sagittal plane, y and −roll in the coronal one).
+  const PlaneKindInfo& kind = plane_kind_info(motion.plane);
+  const Interval theta_range = kind.theta_sign < 0
+                                   ? Interval{-motion.range_theta.max, -motion.range_theta.min}
+                                   : motion.range_theta;
+  std::vector<GridField> candidates{{kind.u_field, motion.range_u, length_step},
                                     {"z", motion.range_z, length_step},
-                                    {theta_field, theta_range, angle_step}};
+                                    {kind.theta_field.name, theta_range, angle_step}};
   if (motion.range_apex) candidates.push_back({"apex", *motion.range_apex, length_step});
   std::vector<GridField> fields;
   for (GridField f : candidates) {

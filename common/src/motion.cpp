@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dlc/file_io.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc/robot_model.hpp"
 #include "dlc_types/robot_name.hpp"
 
@@ -57,41 +58,22 @@ ContactMode contact_mode_from_string(const std::string& s) {
   throw std::runtime_error("unknown contact mode '" + s + "'");
 }
 
-const char* to_string(PlaneKind kind) {
-  switch (kind) {
-    case PlaneKind::sagittal:
-      return "sagittal";
-    case PlaneKind::coronal:
-      return "coronal";
-    case PlaneKind::yaw:
-      return "yaw";
-  }
-  return "?";
-}
-
 // One catalogue row's keys into m (where: "motions.<name>." for the messages).
 static void parse_motion_fields(const YAML::Node& n, const std::string& path,
                                 const std::string& where, MotionSpec& m) {
   m.description = n["description"] ? n["description"].as<std::string>() : "";
-  const std::string plane = n["plane"] ? n["plane"].as<std::string>() : "sagittal";
-  if (plane == "sagittal")
-    m.plane = PlaneKind::sagittal;
-  else if (plane == "coronal")
-    m.plane = PlaneKind::coronal;
-  else if (plane == "yaw")
-    m.plane = PlaneKind::yaw;
-  else
-    fail(path, "'" + where + "plane' must be sagittal, coronal or yaw");
+  if (n["plane"]) {  // absent: the MotionSpec's default, the sagittal plane
+    if (const auto plane = plane_kind_named(n["plane"].as<std::string>()))
+      m.plane = *plane;
+    else
+      fail(path, "'" + where + "plane' must be " + plane_kind_names());
+  }
   m.mirror = n["mirror"] ? n["mirror"].as<bool>() : false;
-  const std::string schedule = n["schedule"] ? n["schedule"].as<std::string>() : "";
-  if (schedule == "four_then_rear")
-    m.schedule = Schedule::four_then_rear;
-  else if (schedule == "four_then_front")
-    m.schedule = Schedule::four_then_front;
-  else if (schedule == "four_then_four")
-    m.schedule = Schedule::four_then_four;
+  if (const auto schedule =
+          schedule_named(n["schedule"] ? n["schedule"].as<std::string>() : std::string()))
+    m.schedule = *schedule;
   else
-    fail(path, "'" + where + "schedule' must be four_then_rear, four_then_front or four_then_four");
+    fail(path, "'" + where + "schedule' must be " + schedule_names());
   const std::string landing = n["landing"] ? n["landing"].as<std::string>() : "";
   if (const auto parsed = types::landing_mode_from_string(landing))
     m.landing = *parsed;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dlc/motion_kind.hpp"
 #include "dlc/whole_body.hpp"
 #include "dlc_cli/atomic_file.hpp"
 
@@ -108,7 +109,7 @@ namespace {
 types::PlanTerrain plan_terrain(const JumpSetup& setup) {
   const Terrain& terrain = setup.terrain;
   types::PlanTerrain t;
-  t.plane = setup.base_plane == PlaneKind::yaw ? "3d" : to_string(setup.base_plane);
+  t.plane = plane_kind_info(setup.base_plane).plan_file_name;
   const Eigen::Vector3d e_u = setup.plane.e_u();
   t.direction = {e_u.x(), e_u.y()};
   t.heading = setup.plane.heading;

@@ -1,6 +1,7 @@
 #include "dlc_server/plan_encoding.hpp"
 
 #include "dlc/constraints.hpp"
+#include "dlc/motion_kind.hpp"
 #include "dlc/plan_file.hpp"
 #include "dlc/whole_body.hpp"
 #include "dlc_proto/compact_trajectory.hpp"
@@ -52,7 +53,7 @@ void encode_summary(const dlc::RobotModel& model, const dlc::Plan& plan, dlc::v1
 
 void encode_terrain(const dlc::JumpSetup& setup, dlc::v1::Terrain* out) {
   const Terrain& terrain = setup.terrain;
-  out->set_plane(setup.base_plane == PlaneKind::yaw ? "3d" : to_string(setup.base_plane));
+  out->set_plane(plane_kind_info(setup.base_plane).plan_file_name);
   out->set_heading(setup.plane.heading);
   out->set_ground_start(terrain.ground_start);
   out->set_ground_land(terrain.ground_land);

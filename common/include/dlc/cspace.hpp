@@ -19,6 +19,7 @@ struct CSpaceBox {
   std::array<Interval, 3> axis;  // x, z, θ
   std::array<int, 3> cells{50, 50, 50};
 };
+// The plane kind's (u, z, θ) box (motion_kind.hpp) at 50 cells an axis.
 CSpaceBox default_cspace_box(PlaneKind plane = PlaneKind::sagittal);
 
 // The feasibility predicate of one pose (x, z, θ relative to the stance origin).
@@ -59,10 +60,11 @@ class CSpaceGrid {
   std::array<Interval, 3> feasible_bounds_{};
 };
 
-// Table file name of a plane and mode: <mode>.yaml (sagittal), coronal_<mode>.yaml.
+// Table file name of a plane and mode: the plane kind's prefix, then <mode>.yaml (sagittal:
+// <mode>.yaml, coronal: coronal_<mode>.yaml; motion_kind.hpp).
 std::string cspace_table_name(PlaneKind plane, ContactMode mode);
 
-// The six tables of a robot (two planes × three modes), from DIR/<table name>.
+// The tables of a robot (every registered plane kind × three modes), from DIR/<table name>.
 class CSpaceSet {
  public:
   static CSpaceSet load(const std::string& dir, const RobotModel& model);

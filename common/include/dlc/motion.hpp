@@ -15,13 +15,14 @@ enum class ContactMode { four_feet, rear_pair, front_pair };
 const char* to_string(ContactMode mode);
 ContactMode contact_mode_from_string(const std::string& s);  // throws on unknown
 
-// Contact schedules in plane terms: "front" is the pair at larger u (the leading pair: the body's
-// front pair in the sagittal plane, the left pair for a jump to the left), "rear" the other one.
+// The motion kinds; what each one is (names, planes, pushing pairs) is registered in
+// motion_kind.hpp. Contact schedules in plane terms: "front" is the pair at larger u (the leading
+// pair: the body's front pair in the sagittal plane, the left pair for a jump to the left), "rear"
+// the other one.
 enum class Schedule { four_then_rear, four_then_front, four_then_four };
 // The base plane of a motion (jump_plane.hpp): sagittal e_u = +x, coronal e_u = +y; yaw: the
 // sagittal plane with the body turning about the vertical (a yaw spin, tangential foot forces).
 enum class PlaneKind { sagittal, coronal, yaw };
-const char* to_string(PlaneKind kind);
 // The feet a motion lands on (never unspecified in a catalogue row).
 using Landing = types::LandingMode;
 
