@@ -10,7 +10,7 @@ set(DLC_TEST_SOURCES
   rolling_contact_test.cpp security_test.cpp server_bad_input_test.cpp server_loopback_test.cpp
   server_requests_test.cpp sim_terrain_test.cpp sim_test.cpp stance_feedback_test.cpp
   transformation_test.cpp wire_example_test.cpp test_protocol.cpp plan_regression_test.cpp
-  robot_selection_test.cpp)
+  robot_selection_test.cpp motion_kind_test.cpp)
 add_executable(dlc_tests ${DLC_TEST_SOURCES})
 target_link_libraries(dlc_tests PRIVATE dlc_common dlc_robot dlc_protocol Boost::headers
                                         dlc_server_core dlc_client_core
