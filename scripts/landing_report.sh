@@ -30,8 +30,11 @@ run() {
       mkdir -p "$work/$label"
       local plan_rc=0
       rm -f "$plan"  # (not --force: an earlier build's dlc_plan may not have it)
+      local plan_args=()
+      # PLAN_ARGS: extra dlc_plan options for this build's runs (a planner setting on trial).
+      if [ "$label" = after ] && [ -n "${PLAN_ARGS:-}" ]; then read -r -a plan_args <<<"$PLAN_ARGS"; fi
       DLC_DATA_DIR="$data" "$bin/dlc_plan" --motion "$motion" --random-target "$k" --seed "$k" \
-        --out "$plan" >/dev/null 2>&1 || plan_rc=$?
+        ${plan_args[@]+"${plan_args[@]}"} --out "$plan" >/dev/null 2>&1 || plan_rc=$?
       if [ ! -s "$plan" ]; then
         printf '%s\t%s\tno-plan\tnan\tno\tnan\n' "$motion" "$k" >>"$tsv"
         printf '%s %-18s %3s no plan file (dlc_plan exit %s)\n' "$label" "$motion" "$k" "$plan_rc"
@@ -44,15 +47,17 @@ run() {
       # SIM_ARGS: extra dlc_sim run options for this build's runs (a controller setting on trial).
       if [ "$label" = after ] && [ -n "${SIM_ARGS:-}" ]; then read -r -a sim_args <<<"$SIM_ARGS"; fi
       result="$(DLC_DATA_DIR="$data" "$bin/dlc_sim" run "$plan" --frames 0 ${sim_args[@]+"${sim_args[@]}"} 2>&1 || true)"
-      local verdict err clear
+      local verdict err clear hops
       verdict="$(grep '^landed' <<<"$result" | awk '{print $2}')"
+      hops="$(grep '^hops' <<<"$result" | awk '{print $2}' || true)"
+      [[ "$hops" =~ ^[0-9]+$ ]] || hops=nan
       err="$(grep '^landing error' <<<"$result" | awk '{print $3}')"
       clear="$(grep '^obstacle clear' <<<"$result" | awk '{print $3}' || true)"
       [[ "$clear" =~ ^-?[0-9.]+$ ]] || clear=nan
-      printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$motion" "$k" "${verdict:-error}" "${err:-nan}" \
-        "$feasible" "$clear" >>"$tsv"
-      printf '%s %-18s %3s planned %-3s landed %-4s error %s m  obstacle clearance %s m\n' \
-        "$label" "$motion" "$k" "$feasible" "${verdict:-?}" "${err:-?}" "$clear"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$motion" "$k" "${verdict:-error}" "${err:-nan}" \
+        "$feasible" "$clear" "$hops" >>"$tsv"
+      printf '%s %-18s %3s planned %-3s landed %-4s error %s m  obstacle clearance %s m  hops %s\n' \
+        "$label" "$motion" "$k" "$feasible" "${verdict:-?}" "${err:-?}" "$clear" "$hops"
     done
   done
 }
@@ -76,11 +81,13 @@ def load(label):
     rows = {}
     with open(path) as f:
         for fields in csv.reader(f, delimiter="\t"):
-            # motion, k, landed, error[, planned feasible, obstacle clearance] (older runs: 4)
+            # motion, k, landed, error[, planned feasible, obstacle clearance[, hops]] (older
+            # runs: 4 or 6)
             motion, k, verdict, err = fields[:4]
             feasible = fields[4] if len(fields) > 4 else "?"
             clear = float(fields[5]) if len(fields) > 5 else float("nan")
-            rows.setdefault(motion, []).append((verdict, float(err), feasible, clear))
+            hops = float(fields[6]) if len(fields) > 6 else float("nan")
+            rows.setdefault(motion, []).append((verdict, float(err), feasible, clear, hops))
     return rows
 
 def stats(rows):
@@ -91,7 +98,10 @@ def stats(rows):
     planned = sum(1 for r in rows if r[2] == "yes")
     known = all(r[2] != "?" for r in rows)
     clears = [r[3] for r in rows if r[3] == r[3]]
-    return landed, len(rows), med, mx, planned if known else None, min(clears) if clears else None
+    hopped = [r[4] for r in rows if r[4] == r[4]]
+    return (landed, len(rows), med, mx, planned if known else None,
+            min(clears) if clears else None,
+            sum(1 for h in hopped if h > 0) if len(hopped) == len(rows) else None)
 
 after, before = load("after"), load("before")
 cpu = "?"
@@ -119,6 +129,10 @@ lines = [
     "an obstacle over all of the motion's runs (`dlc_sim run`, \"obstacle clear.\"), — without "
     "obstacles",
 ]
+lines.append("* hopped: jumps whose landing left the ground again for 30 ms or more before it "
+             "settled (`dlc_sim run`, \"hops\")")
+if os.environ.get("PLAN_ARGS"):
+    lines.append("* this build's plans with `dlc_plan %s`" % os.environ["PLAN_ARGS"])
 if os.environ.get("SIM_ARGS"):
     lines.append("* this build's runs with `dlc_sim run %s`" % os.environ["SIM_ARGS"])
 if first != "101":
@@ -127,13 +141,14 @@ if before:
     lines.append("* before: %s, with its own catalogue: where a motion's range or terrain changed "
                  "since, the same K draws other targets" % (
                      before_label or "the earlier build given as BEFORE_BIN"))
-lines += ["", "| motion | planned | landed | median error m | max error m | obstacle clearance m |",
-          "|---|---|---|---|---|---|"]
+lines += ["", "| motion | planned | landed | median error m | max error m | obstacle clearance m "
+          "| hopped |", "|---|---|---|---|---|---|---|"]
 for motion in sorted(after):
     a = stats(after[motion])
     cell = lambda s: ("%d/%d" % (s[4], s[1]) if s[4] is not None else "?",
                       "%d/%d" % (s[0], s[1]), "%.3f" % s[2], "%.3f" % s[3],
-                      "%.3f" % s[5] if s[5] is not None else "—")
+                      "%.3f" % s[5] if s[5] is not None else "—",
+                      "%d/%d" % (s[6], s[1]) if s[6] is not None else "?")
     ca = cell(a)
     if before and motion in before:
         cb = cell(stats(before[motion]))

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "dlc/plan_file.hpp"
+#include "dlc/premotion_library.hpp"
 #include "dlc_sim/jump_run.hpp"
 #include "dlc_sim/mujoco_robot.hpp"
 #include "dlc_sim/terrain_scene.hpp"
@@ -37,6 +38,35 @@ TEST_CASE("a planned vertical jump lands upright in the simulator", "[sim]") {
   for (const auto& p : r.trajectory) apex = std::max(apex, p.base_pos[2]);
   CHECK(apex == Approx(*target.apex).margin(0.1));
   CHECK(r.landing_mode == "four_feet");
+  CHECK(r.hops_after_landing == 0);  // it settled without leaving the ground again
+}
+
+TEST_CASE("the simulator counts the hop of a landing that bounces", "[sim]") {
+  // The front jump to x 0.5 from the shipped library: the searched plan settles, the same target
+  // with time-scaled seeds (the second-nearest entry 1 % slower) bounces once after touchdown,
+  // which is why WarmStart::time_scale_steps is off by default.
+  const dlc::PlannerContext& ctx = dlc_test::context();
+  const dlc::PremotionLibrary library =
+      dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
+  dlc::Target target = ctx.catalogue.get("front_jump").default_target;
+  target.x = 0.5;
+  dlc_test::TempDir dir("sim_hops");
+  auto run = [&](std::size_t time_scale_steps) {
+    dlc::PlannerParameters params;
+    params.warm_start.library = &library;
+    params.warm_start.time_scale_steps = time_scale_steps;
+    const dlc::Plan plan = dlc::plan_jump(ctx, "front_jump", target, params, &dlc_test::pool());
+    REQUIRE(plan.feasible);
+    const std::string path = dir.file("front_" + std::to_string(time_scale_steps) + ".json");
+    dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 0.002));
+    return dlc::sim::run_plan_file(path, {});
+  };
+  const dlc::sim::SimResult searched = run(0), scaled = run(8);
+  CHECK(searched.landed);
+  CHECK(searched.hops_after_landing == 0);
+  CHECK(scaled.landed);                   // it still ends upright on its feet ...
+  CHECK(scaled.hops_after_landing >= 1);  // ... after leaving the ground again
+  CHECK(scaled.longest_hop >= 0.03);
 }
 
 TEST_CASE("the simulator judges the landing on the feet the plan file names", "[sim]") {

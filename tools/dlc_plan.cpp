@@ -209,6 +209,10 @@ int main(int argc, char** argv) {
   app.add_option("--library-radius", params.warm_start.radius,
                  "LHS radius around the entry's D_res*, fraction of each bound")
       ->transform(dlc::cli::real_above(0, 1));
+  app.add_option("--time-scale-steps", params.warm_start.time_scale_steps,
+                 "time-scaled tries of the library seeds (1 % steps, slower and faster) before a "
+                 "population is drawn; 0 = none")
+      ->transform(dlc::cli::unsigned_in(0, 100));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (no_library && library_dir)
     return dlc::cli::bad_input("dlc_plan", "--library and --no-library exclude each other");

@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
                 r.planned_touchdown_time);
     std::printf("landing error    %.3f m horizontal, %+.3f m height\n", r.landing_error,
                 r.landing_error_z);
+    std::printf("hops             %d after touchdown (longest %.3f s)\n", r.hops_after_landing,
+                r.longest_hop);
     if (r.terrain_from_plan) {
       const dlc::sim::Terrain& t = r.terrain;
       std::printf("terrain          %s, heading %.3f rad, ground %.3f -> %.3f m, %zu obstacle(s)\n",

@@ -203,6 +203,41 @@ robot::ControllerParameters controller_parameters(const robot::JointTrajectory& 
   return params;
 }
 
+// Airborne = no foot on the ground for 30 ms in a row after the plan's take-off (a foot grazing
+// the ground at lift-off is not a flight); once airborne, it stays so.
+struct FlightWatch {
+  double no_feet_since = -1;
+  bool airborne = false;
+  bool update(double t, bool no_feet_after_takeoff) {
+    if (!no_feet_after_takeoff) {
+      no_feet_since = -1;
+      return airborne;
+    }
+    if (no_feet_since < 0) no_feet_since = t;
+    if (t - no_feet_since >= 0.03) airborne = true;
+    return airborne;
+  }
+};
+
+// After touchdown, flights of 30 ms or more: the landing bounced (SimResult::hops_after_landing).
+struct HopCounter {
+  double since = -1;     // since when the robot is off the ground
+  bool counted = false;  // this flight is counted already
+  void update(double t, bool off_ground, SimResult* r) {
+    if (!off_ground) {
+      since = -1;
+      counted = false;
+      return;
+    }
+    if (since < 0) since = t;
+    if (t - since >= 0.03 && !counted) {
+      ++r->hops_after_landing;
+      counted = true;
+    }
+    if (counted) r->longest_hop = std::max(r->longest_hop, t - since);
+  }
+};
+
 // The verdict one second after touchdown, from ground truth: landed, or why not.
 void judge_landing(const MujocoRobot& sim, const Terrain& terrain, const RunOptions& opt,
                    bool hind_leg_landing, const robot::JumpController& controller, SimResult* out) {
@@ -289,8 +324,8 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
   const double log_period = 1.0 / opt.trajectory_rate_hz;
   const double hard_end = plan->duration() + opt.settle_time + 2.0;
   double next_log = 0, next_frame = 0, sq_err = 0;
-  bool airborne = false;
-  double no_feet_since = -1;
+  FlightWatch flight;
+  HopCounter hops;
   long err_count = 0;
   std::vector<Snapshot> frames;
   const double frame_period =
@@ -356,13 +391,8 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
     // Touchdown: the first foot contact after the robot has really been airborne (no foot on the
     // ground) once the plan's flight phase has begun — a foot that leaves late is not a landing.
     const int feet_down = contacts.feet_on_ground;
-    // Airborne = no foot on the ground for 30 ms in a row (a foot grazing at lift-off is not).
-    if (t >= info.takeoff_time && feet_down == 0) {
-      if (no_feet_since < 0) no_feet_since = t;
-      if (t - no_feet_since >= 0.03) airborne = true;
-    } else {
-      no_feet_since = -1;
-    }
+    const bool airborne = flight.update(t, t >= info.takeoff_time && feet_down == 0);
+    if (r.touchdown_time >= 0) hops.update(t, feet_down == 0 && !body_contact, &r);
     if (r.touchdown_time < 0 && airborne && feet_down > 0) {
       r.touchdown_time = t;
       const BaseState b = sim.base();
@@ -421,6 +451,8 @@ nlohmann::ordered_json to_json(const SimResult& r) {
   j["landing_error_z"] = r.landing_error_z;
   j["touchdown_time"] = r.touchdown_time;
   j["planned_touchdown_time"] = r.planned_touchdown_time;
+  j["hops_after_landing"] = r.hops_after_landing;
+  j["longest_hop"] = r.longest_hop;
   if (r.has_liftoff)
     j["liftoff"] = {{"com_error", r.liftoff_com_error},
                     {"com_vel_error", r.liftoff_vel_error},

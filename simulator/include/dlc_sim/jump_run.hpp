@@ -58,6 +58,11 @@ struct SimResult {
   double landing_error = 0;        // m, horizontal, base vs target at touchdown
   double landing_error_z = 0;      // m, base height minus target height at touchdown
   double planned_touchdown_time = 0, touchdown_time = -1;  // s; -1: no touchdown detected
+  // Hops after touchdown: times the robot left the ground again (no foot on it for 30 ms or more)
+  // before it settled, and the longest such flight (s). A landing that bounces counts here even
+  // when it ends upright.
+  int hops_after_landing = 0;
+  double longest_hop = 0;
   // At the plan's lift-off (plan/2 files only; has_liftoff false otherwise): the simulated whole
   // robot's CoM, CoM velocity and angular momentum minus the plan's, and the horizontal miss of
   // the CoM at the planned touchdown that the CoM errors alone predict (ballistic flight).
