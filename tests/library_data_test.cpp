@@ -10,8 +10,11 @@
 #include "dlc/motion.hpp"
 #include "dlc/motion_kind.hpp"
 #include "dlc/robot_model.hpp"
+#include "test_support.hpp"
 
 namespace {
+
+using dlc_test::error_of;
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path);
@@ -26,15 +29,6 @@ std::string temp_file(const std::string& name, const std::string& content) {
   std::string path = (dir / name).string();
   std::ofstream(path) << content;
   return path;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

@@ -19,6 +19,8 @@
 
 namespace {
 
+using dlc_test::error_of;
+
 using Catch::Matchers::Contains;
 using dlc::ContactMode;
 using dlc::PlaneKind;
@@ -52,15 +54,6 @@ template <class Kinds>
 void check_lists_every_name(const std::string& message, const Kinds& kinds) {
   INFO(message);
   for (const auto kind : kinds) CHECK_THAT(message, Contains(dlc::to_string(kind)));
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // text with the first occurrence of from, at or after the line `after`, replaced by to.
