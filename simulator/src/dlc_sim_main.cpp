@@ -120,6 +120,10 @@ int main(int argc, char** argv) {
       {"--kd-land", &options.kd_land, "landing damping, N·m·s/rad (default 3)", kMaxGain},
       {"--landing-hold", &options.landing_hold,
        "s the legs hold the touchdown pose before folding to the stand (default 0)", 10.0},
+      {"--landing-q-cutoff", &options.landing_q_cutoff,
+       "Hz, the landing's low-pass on the joint targets towards the stand (default 4)", 1000.0},
+      {"--landing-tau-cutoff", &options.landing_tau_cutoff,
+       "Hz, the landing's low-pass on the torques (default 80; 0: none)", 1000.0},
       {"--attitude-kp", &options.attitude_kp,
        "attitude feedback stiffness while one pair of feet pushes, N·m/rad (default 100; 0 0: "
        "off)",

@@ -190,6 +190,8 @@ robot::ControllerParameters controller_parameters(const robot::JointTrajectory& 
   override_gain(params.kp_land, opt.kp_land);
   override_gain(params.kd_land, opt.kd_land);
   if (opt.landing_hold >= 0) params.landing_hold_s = opt.landing_hold;
+  if (opt.landing_q_cutoff >= 0) params.landing_q_cutoff_hz = opt.landing_q_cutoff;
+  if (opt.landing_tau_cutoff >= 0) params.landing_tau_cutoff_hz = opt.landing_tau_cutoff;
   for (robot::StanceFeedbackGains* g : {&params.side_pair_feedback, &params.end_pair_feedback}) {
     if (opt.attitude_kp >= 0) g->kp = opt.attitude_kp;
     if (opt.attitude_kd >= 0) g->kd = opt.attitude_kd;

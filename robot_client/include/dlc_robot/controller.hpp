@@ -75,8 +75,12 @@ struct ControllerParameters {
   // to landing_pose: a robot that flies a little higher than planned touches down late, and legs
   // already folding towards the stand pose would meet the ground with the knees (two-leg jump).
   double landing_hold_s = 0.0;
-  double landing_tau_cutoff_hz = 10.0;  // low-pass on the commanded torque after touchdown
-                                        // (a cutoff <= 0 disables that filter)
+  // Low-pass on the commanded torque after touchdown (<= 0: none): it spreads the step from the
+  // last tracking torque to the landing PD's over a few milliseconds. A slower filter lags the
+  // PD by tens of milliseconds, and its missing damping made the landing spring bounce: at 10 Hz
+  // 20 of 110 held-out landings in the simulator left the ground again for 30 ms or more, at
+  // 80 Hz one (docs/results/landing.md, column "hopped").
+  double landing_tau_cutoff_hz = 80.0;
   // Where the landing controller settles (stand pose), within the plan's joint range (checked at
   // start()). All zero = unset: the landing targets stay at the plan's last (touchdown) pose.
   Joints landing_pose{};
