@@ -15,8 +15,8 @@ mkdir -p "$work" "$(dirname "$out")"
 : "${BEFORE_DATA:?BEFORE_DATA must name the library_data of the earlier build}"
 echo "speed_report: this build, $n targets per motion" >&2
 build/bin/dlc_bench --table1 --targets "$n" --out-dir "$work/after" >&2
-echo "speed_report: this build without the time-scaled warm start" >&2
-build/bin/dlc_bench --table1 --targets "$n" --time-scale-steps 0 --out-dir "$work/scaled" >&2
+echo "speed_report: this build with the opt-in time-scaled warm start" >&2
+build/bin/dlc_bench --table1 --targets "$n" --time-scale-steps 8 --out-dir "$work/scaled" >&2
 echo "speed_report: the earlier build ($BEFORE_BIN)" >&2
 "$BEFORE_BIN/dlc_bench" --table1 --targets "$n" --data-dir "$BEFORE_DATA" \
   --library "$BEFORE_DATA/premotion" --out-dir "$work/before" >&2
@@ -38,7 +38,7 @@ lines = ["# Planning speed against the earlier build (generated)", "",
          "planned with the library (warm) and without (cold), same seeds; each build with its "
          "own library" % n, "",
          "| motion | warm median ms before → now | ratio | cold median ms before → now | ratio "
-         "| success warm, cold now | warm median ms now, without time scaling | ratio to before |",
+         "| success warm, cold now | warm median ms now, time-scaled (opt-in) | ratio to before |",
          "|---|---|---:|---|---:|---|---|---:|"]
 for m, a in after["motions"].items():
     b = before["motions"].get(m)
@@ -53,9 +53,9 @@ for m, a in after["motions"].items():
         ca["median_ms"], ca["median_ms"] / cb["median_ms"], 100 * wa["success_rate"],
         100 * ca["success_rate"], ws["median_ms"], 100 * ws["success_rate"],
         ws["median_ms"] / wb["median_ms"]))
-lines += ["", "The last columns are this build with `dlc_bench --table1 --time-scale-steps 0` "
-          "(no time-scaled library seeds: docs/planner.md, \"Warm start from the pre-motion "
-          "library\"), run right after the default one."]
+lines += ["", "The time-scaled column is this build with `dlc_bench --table1 --time-scale-steps 8` "
+          "(WarmStart::time_scale_steps, off by default: docs/planner.md, \"Warm start from the "
+          "pre-motion library\"), run right after the default one."]
 with open(out + ".tmp", "w") as f:
     f.write("\n".join(lines) + "\n")
 os.replace(out + ".tmp", out)

@@ -876,7 +876,7 @@ TEST_CASE("JumpController: publish() from another thread during jumps", "[robot]
   CHECK(jumps_a + jumps_b == 40);
 }
 
-TEST_CASE("JumpController: landing spreads the torque step and settles at landing_pose",
+TEST_CASE("JumpController: landing starts without a torque step and settles at landing_pose",
           "[robot]") {
   const auto plan = std::make_shared<const JointTrajectory>(sine_plan());
   const Joints& q_last = plan->samples.back().q;
@@ -913,13 +913,11 @@ TEST_CASE("JumpController: landing spreads the torque step and settles at landin
     }
     INFO("step " << step << " N·m, unfiltered " << unfiltered_step << " N·m");
     REQUIRE(unfiltered_step > 3.0);  // the test setting has something to smooth
-    // The filter is fast (it must not lag the landing PD, or the landing bounces) but still takes
-    // the step in parts: at most two thirds of it in the first period ...
-    CHECK(step < 0.67 * unfiltered_step);
-    // ... and the rest in the next ones, each smaller than the unfiltered step.
+    CHECK(step < 0.15 * unfiltered_step);
+    CHECK(step < 1.0);
+    // ... and the following steps stay small too.
     const JointCommand next = c.update(sensors_q(t + kDt, s.q, s.qd));
-    for (int j = 0; j < kJoints; ++j)
-      CHECK(std::abs(next.tau[j] - cmd.tau[j]) < 0.67 * unfiltered_step);
+    for (int j = 0; j < kJoints; ++j) CHECK(std::abs(next.tau[j] - cmd.tau[j]) < 1.0);
   }
 
   // Runs the plan to touchdown at period h, then holds the sensors at q_hold for `landing_s`;

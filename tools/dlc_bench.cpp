@@ -513,7 +513,7 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::real_in(0.001, 1.0));
   app.add_option("--time-scale-steps", options.time_scale_steps,
                  "--table1: time-scaled tries of the library seeds before a population (default "
-                 "8, as the planner's; 0 = none)")
+                 "0 = none, as the planner's)")
       ->transform(dlc::cli::unsigned_in(0, 100));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (!std::filesystem::is_directory(options.data_dir))

@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::real_above(0, 1));
   app.add_option("--time-scale-steps", params.warm_start.time_scale_steps,
                  "time-scaled tries of the library seeds (1 % steps, slower and faster) before a "
-                 "population is drawn (default 8); 0 = none")
+                 "population is drawn; 0 = none")
       ->transform(dlc::cli::unsigned_in(0, 100));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (no_library && library_dir)

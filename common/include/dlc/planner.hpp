@@ -46,9 +46,11 @@ struct WarmStart {
   // time_scale_steps scales), before a population is drawn. A target a centimetre from an entry's
   // mostly needs a slightly longer or shorter flight with the same poses; each scale costs one
   // coarse screen per seed when it fails (the scales × the seeds are about one population's
-  // evaluations). 0 = off (dlc_bench --table1 --time-scale-steps 0 compares; landings with and
-  // without: docs/results/time_scaling.md).
-  std::size_t time_scale_steps = 8;
+  // evaluations). Off by default (0): it makes warm plans faster (dlc_bench --table1
+  // --time-scale-steps 8), but in a dlc_onboard session its front jump to x 0.5 (a 1 % slower
+  // second-nearest entry) hopped 37 ms after landing where the searched plan did not; the landing
+  // quality of time-scaled plans has not been compared over many targets yet.
+  std::size_t time_scale_steps = 0;
   double time_scale_step = 0.01;
 };
 

@@ -75,12 +75,13 @@ struct ControllerParameters {
   // to landing_pose: a robot that flies a little higher than planned touches down late, and legs
   // already folding towards the stand pose would meet the ground with the knees (two-leg jump).
   double landing_hold_s = 0.0;
-  // Low-pass on the commanded torque after touchdown (<= 0: none): it spreads the step from the
-  // last tracking torque to the landing PD's over a few milliseconds. A slower filter lags the
-  // PD by tens of milliseconds, and its missing damping made the landing spring bounce: at 10 Hz
-  // 20 of 110 held-out landings in the simulator left the ground again for 30 ms or more, at
-  // 80 Hz one (docs/results/landing.md, column "hopped").
-  double landing_tau_cutoff_hz = 80.0;
+  // Low-pass on the commanded torque after touchdown (<= 0: none). Its lag takes damping from
+  // the landing PD: at 10 Hz about one held-out landing in six leaves the ground again for 30 ms
+  // or more before it settles (docs/results/landing.md, "hopped"); at 80 Hz almost none do
+  // (dlc_sim run --landing-tau-cutoff 80), but the dlc_onboard flips session then lands its rear
+  // jump 0.3 m off and falls on the back-flip after it, so the default stays until the landing
+  // controller is reworked.
+  double landing_tau_cutoff_hz = 10.0;
   // Where the landing controller settles (stand pose), within the plan's joint range (checked at
   // start()). All zero = unset: the landing targets stay at the plan's last (touchdown) pose.
   Joints landing_pose{};
