@@ -23,30 +23,32 @@ const char* to_string(TermSite s) {
   return "?";
 }
 
-ConstraintTerm leg_term(const char* name, ConstraintGroup group, TermSite site, LegTermFunction f) {
+namespace {
+// A term without its function: the factories below set the one its site takes.
+ConstraintTerm unbound_term(const char* name, ConstraintGroup group, TermSite site) {
   ConstraintTerm t;
   t.name = name;
   t.group = group;
   t.site = site;
+  return t;
+}
+}  // namespace
+
+ConstraintTerm leg_term(const char* name, ConstraintGroup group, TermSite site, LegTermFunction f) {
+  ConstraintTerm t = unbound_term(name, group, site);
   t.leg = f;
   return t;
 }
 
 ConstraintTerm body_term(const char* name, ConstraintGroup group, BodyTermFunction f) {
-  ConstraintTerm t;
-  t.name = name;
-  t.group = group;
-  t.site = TermSite::body;
+  ConstraintTerm t = unbound_term(name, group, TermSite::body);
   t.body = f;
   return t;
 }
 
 ConstraintTerm event_term(const char* name, ConstraintGroup group, TermSite site,
                           EventTermFunction f) {
-  ConstraintTerm t;
-  t.name = name;
-  t.group = group;
-  t.site = site;
+  ConstraintTerm t = unbound_term(name, group, site);
   t.event = f;
   return t;
 }

@@ -150,6 +150,7 @@ void try_time_scaled_seeds(const JumpProblem& problem, const PlannerParameters& 
     const double scale = k % 2 == 1 ? 1.0 + change : 1.0 - change;
     for (std::size_t i = 0; i < out->seeds.size(); ++i) {
       optim::Vector seed = out->seeds[i];
+      // The durations follow the three waypoints' (u, z, θ) in the decision vector.
       for (std::size_t j = 9; j < 9 + times; ++j) seed[j] *= scale;
       if (accept_seed(problem, params, seed, out->seed_entries[i], out)) return;
     }

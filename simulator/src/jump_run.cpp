@@ -205,38 +205,37 @@ robot::ControllerParameters controller_parameters(const robot::JointTrajectory& 
   return params;
 }
 
-// Airborne = no foot on the ground for 30 ms in a row after the plan's take-off (a foot grazing
-// the ground at lift-off is not a flight); once airborne, it stays so.
-struct FlightWatch {
-  double no_feet_since = -1;
-  bool airborne = false;
-  bool update(double t, bool no_feet_after_takeoff) {
-    if (!no_feet_after_takeoff) {
-      no_feet_since = -1;
-      return airborne;
+// How long a condition has held without a break (s); negative while it does not hold.
+struct HeldFor {
+  double since = -1;
+  double update(double t, bool holds) {
+    if (!holds) {
+      since = -1;
+      return -1;
     }
-    if (no_feet_since < 0) no_feet_since = t;
-    if (t - no_feet_since >= 0.03) airborne = true;
-    return airborne;
+    if (since < 0) since = t;
+    return t - since;
   }
 };
 
-// After touchdown, flights of 30 ms or more: the landing bounced (SimResult::hops_after_landing).
+// A flight is 30 ms or more without a foot on the ground: a foot grazing the ground at lift-off,
+// or one lifted briefly after touchdown, is not.
+constexpr double kMinFlight = 0.03;
+
+// After touchdown, flights of kMinFlight or more: the landing bounced
+// (SimResult::hops_after_landing).
 struct HopCounter {
-  double since = -1;     // since when the robot is off the ground
+  HeldFor off_ground;
   bool counted = false;  // this flight is counted already
-  void update(double t, bool off_ground, SimResult* r) {
-    if (!off_ground) {
-      since = -1;
-      counted = false;
+  void update(double t, bool off, SimResult* r) {
+    const double held = off_ground.update(t, off);
+    if (held < kMinFlight) {
+      counted = counted && held >= 0;
       return;
     }
-    if (since < 0) since = t;
-    if (t - since >= 0.03 && !counted) {
-      ++r->hops_after_landing;
-      counted = true;
-    }
-    if (counted) r->longest_hop = std::max(r->longest_hop, t - since);
+    if (!counted) ++r->hops_after_landing;
+    counted = true;
+    r->longest_hop = std::max(r->longest_hop, held);
   }
 };
 
@@ -326,7 +325,8 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
   const double log_period = 1.0 / opt.trajectory_rate_hz;
   const double hard_end = plan->duration() + opt.settle_time + 2.0;
   double next_log = 0, next_frame = 0, sq_err = 0;
-  FlightWatch flight;
+  HeldFor no_feet;        // after the plan's take-off
+  bool airborne = false;  // once it has flown (it stays so)
   HopCounter hops;
   long err_count = 0;
   std::vector<Snapshot> frames;
@@ -393,7 +393,8 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
     // Touchdown: the first foot contact after the robot has really been airborne (no foot on the
     // ground) once the plan's flight phase has begun — a foot that leaves late is not a landing.
     const int feet_down = contacts.feet_on_ground;
-    const bool airborne = flight.update(t, t >= info.takeoff_time && feet_down == 0);
+    airborne =
+        airborne || no_feet.update(t, t >= info.takeoff_time && feet_down == 0) >= kMinFlight;
     if (r.touchdown_time >= 0) hops.update(t, feet_down == 0 && !body_contact, &r);
     if (r.touchdown_time < 0 && airborne && feet_down > 0) {
       r.touchdown_time = t;

@@ -47,9 +47,10 @@ struct WarmStart {
   // mostly needs a slightly longer or shorter flight with the same poses; each scale costs one
   // coarse screen per seed when it fails (the scales × the seeds are about one population's
   // evaluations). Off by default (0): it makes warm plans faster (dlc_bench --table1
-  // --time-scale-steps 8), but in a dlc_onboard session its front jump to x 0.5 (a 1 % slower
-  // second-nearest entry) hopped 37 ms after landing where the searched plan did not; the landing
-  // quality of time-scaled plans has not been compared over many targets yet.
+  // --time-scale-steps 8) and lands alike over held-out targets (docs/results/time_scaling.md),
+  // but its front jump to x 0.5 (a 1 % slower second-nearest entry) bounces after landing, which
+  // the dlc_onboard session test counts as a fourth touchdown; the bounce is the landing
+  // controller's (ControllerParameters::landing_tau_cutoff_hz).
   std::size_t time_scale_steps = 0;
   double time_scale_step = 0.01;
 };
