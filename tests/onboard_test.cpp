@@ -1,15 +1,18 @@
 // dlc_onboard: its script parser, state estimator and posture feed-forward (physical facts on
 // synthetic sensor data), and whole sessions: dlc_server + dlc_sim serve --lockstep + dlc_onboard
 // as three processes over loopback UDP, the robot starting on the floor.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "dlc_client/plan_conversion.hpp"
 #include "dlc_onboard/jump_script.hpp"
 #include "dlc_onboard/posture.hpp"
+#include "dlc_onboard/restep.hpp"
 #include "dlc_onboard/state_estimator.hpp"
 #include "dlc_robot/rotation_math.hpp"
 #include "dlc_server/plan_encoding.hpp"
@@ -154,6 +157,93 @@ TEST_CASE("A joint ramp starts and ends at rest and reaches its goal", "[onboard
   CHECK_FALSE(ramp.done(1.49));
 }
 
+TEST_CASE("A leg's inverse kinematics reaches the feet its forward kinematics gives", "[onboard]") {
+  const dlc::robot::LegGeometry legs = mini_cheetah_legs();
+  for (int leg = 0; leg < dlc::robot::kLegs; ++leg) {
+    const dlc::robot::Vec3 q_true{0.15, -0.6, 1.3};
+    const dlc::robot::Vec3 foot = legs.foot_from_trunk(leg, q_true);
+    dlc::robot::Vec3 q{0.0, -0.8, 1.6};  // the stand pose's branch
+    REQUIRE(legs.joints_for_foot(leg, foot, q));
+    for (int j = 0; j < 3; ++j) CHECK(q[j] == Approx(q_true[j]).margin(1e-3));
+    // A foot a metre away is out of reach: refused, the guess left alone.
+    dlc::robot::Vec3 guess{0.0, -0.8, 1.6};
+    CHECK_FALSE(legs.joints_for_foot(leg, {foot[0], foot[1], foot[2] - 1.0}, guess));
+    CHECK(guess[1] == -0.8);
+  }
+}
+
+namespace {
+
+// Joint angles with the feet moved (x, y) from where the stand pose has them, trunk level.
+Joints feet_moved(const dlc::robot::LegGeometry& legs, const Joints& stand,
+                  const std::array<std::array<double, 2>, dlc::robot::kLegs>& moved) {
+  Joints q = stand;
+  for (int leg = 0; leg < dlc::robot::kLegs; ++leg) {
+    dlc::robot::Vec3 foot = legs.foot_from_trunk(leg, dlc::robot::leg_joints(stand, leg));
+    foot[0] += moved[leg][0];
+    foot[1] += moved[leg][1];
+    dlc::robot::Vec3 leg_q = dlc::robot::leg_joints(stand, leg);
+    REQUIRE(legs.joints_for_foot(leg, foot, leg_q));
+    for (int j = 0; j < 3; ++j) q[3 * leg + j] = leg_q[j];
+  }
+  return q;
+}
+
+// Signed distance of p from the line a → b (positive on the left).
+double left_of(const dlc::robot::Vec3& a, const dlc::robot::Vec3& b, double px, double py) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  return (dx * (py - a[1]) - dy * (px - a[0])) / std::hypot(dx, dy);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Stepping back to the stand footprint moves one foot at a time, with the trunk inside the "
+    "other three, and ends in the stand pose",
+    "[onboard]") {
+  const dlc::robot::LegGeometry legs = mini_cheetah_legs();
+  const Joints stand = all_legs({0.0, -0.8, 1.6});
+  // After a back-flip: the front feet 2.3 cm back, the hind feet 2 cm forward.
+  const Joints q =
+      feet_moved(legs, stand, {{{-0.023, 0.0}, {-0.023, 0.0}, {0.02, 0.0}, {0.02, 0.0}}});
+  CHECK(footprint_error(legs, q, stand) == Approx(0.023).margin(1e-3));
+  const RestepParameters p;
+  const Restep restep(legs, q, stand, p, 2.0);
+  REQUIRE(restep.steps() == 4);
+  CHECK(restep.duration() == Approx(4 * (p.shift_time + p.swing_time) + p.shift_time));
+  int swings_seen = 0;
+  double least_margin = 1.0;
+  for (double t = 2.0; t <= 2.0 + restep.duration(); t += 0.002) {
+    const Restep::Target target = restep.at(t, q);
+    REQUIRE(target.reachable);
+    const auto stance =
+        static_cast<int>(std::count(target.stance.begin(), target.stance.end(), true));
+    REQUIRE(stance >= 3);
+    if (stance == 4) continue;
+    ++swings_seen;
+    // Statically stable: the trunk (the CoM, standing) is inside the triangle of the three
+    // stance feet, by a margin. Their order around the triangle: FR FL HL HR without the swing.
+    std::vector<dlc::robot::Vec3> ring;
+    for (const int leg : {0, 1, 3, 2})
+      if (target.stance[leg])
+        ring.push_back(legs.foot_from_trunk(leg, dlc::robot::leg_joints(target.q, leg)));
+    for (std::size_t i = 0; i < 3; ++i)
+      least_margin = std::min(least_margin, left_of(ring[i], ring[(i + 1) % 3], 0.0, 0.0));
+  }
+  CHECK(swings_seen > 0);
+  CHECK(least_margin > 0.02);
+  // The end: the stand pose, at rest.
+  const Restep::Target end = restep.at(2.0 + restep.duration() + 0.01, q);
+  for (int j = 0; j < dlc::robot::kJoints; ++j) {
+    CHECK(end.q[j] == Approx(stand[j]).margin(1e-3));
+    CHECK(end.qd[j] == Approx(0.0).margin(1e-3));
+  }
+  // Feet within the tolerance are not stepped.
+  const Joints close =
+      feet_moved(legs, stand, {{{0.005, 0.0}, {0.0, 0.0}, {0.0, -0.005}, {0.0, 0.0}}});
+  CHECK(Restep(legs, close, stand, p, 0.0).steps() == 0);
+}
+
 #ifdef DLC_HAVE_SIM
 namespace {
 
@@ -233,6 +323,30 @@ TEST_CASE(
   // heading turned by π/2: (0.5, −0.3)), against where the simulator says it ended.
   CHECK(s.session["start_to_end_error_truth"].get<double>() < 0.3);
   CHECK(s.session["loop"]["samples"].get<int>() > 3000);
+}
+
+TEST_CASE(
+    "dlc_onboard: after a back-flip the feet are stepped back to the stand footprint, and the "
+    "rear jump from there lands where it was planned",
+    "[sim][udp]") {
+  dlc_test::TempDir dir("onboard_restep");
+  const Session s = run_session(dir, R"({"jumps": [
+      {"motion": "backflip", "target": {"x": -0.1}},
+      {"motion": "rear_jump", "target": {"x": -0.4}}]})");
+  INFO(s.out << s.err);
+  REQUIRE(s.exit_code == 0);
+  const auto& jumps = s.session["jumps"];
+  REQUIRE(jumps.size() == 2);
+  for (const auto& td : s.truth["touchdowns"]) CHECK(td["landed"] == true);
+  const auto& rear = jumps[1];
+  INFO(rear.dump());
+  // The back-flip lands with the front and hind feet about 2 cm each closer together; without
+  // the steps the rear jump from that footprint landed 0.12 m off.
+  CHECK(rear["landed_footprint_error"].get<double>() > 0.01);
+  CHECK(rear["feet_stepped"].get<int>() >= 2);
+  CHECK(rear["stand_footprint_error"].get<double>() < rear["landed_footprint_error"].get<double>());
+  CHECK(rear["landed"] == true);
+  CHECK(rear["landing_error_truth"].get<double>() < 0.05);
 }
 
 TEST_CASE("dlc_onboard: without a plan in time the robot stays standing and takes the next command",

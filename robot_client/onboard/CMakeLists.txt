@@ -2,7 +2,7 @@
 # control) around dlc::robot (controller, RobotIO) and dlc::client (plans over UDP). No Eigen,
 # no planner, no simulator: it is part of the robot-only build.
 add_library(dlc_onboard_core STATIC src/jump_script.cpp src/loop_timing.cpp src/plan_source.cpp
-                                    src/posture.cpp src/session.cpp src/session_report.cpp
+                                    src/posture.cpp src/restep.cpp src/session.cpp src/session_report.cpp
                                     src/state_estimator.cpp)
 add_library(dlc::onboard ALIAS dlc_onboard_core)
 set_target_properties(dlc_onboard_core PROPERTIES EXPORT_NAME onboard)

@@ -2,6 +2,7 @@
 // the robot library stays free of Eigen and of the planner.
 #include "dlc_robot/leg_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dlc::robot {
@@ -47,6 +48,35 @@ Vec3 LegGeometry::foot_position(int leg, const Vec3& q, Mat3* J) const {
 Vec3 LegGeometry::foot_from_trunk(int leg, const Vec3& q, Mat3* J) const {
   const Vec3 a = abad_position(leg), p = foot_position(leg, q, J);
   return {a[0] + p[0], a[1] + p[1], a[2] + p[2]};
+}
+
+bool LegGeometry::joints_for_foot(int leg, const Vec3& foot, Vec3& q) const {
+  Vec3 x = q;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Mat3 J{};
+    const Vec3 p = foot_from_trunk(leg, x, &J);
+    const Vec3 e{foot[0] - p[0], foot[1] - p[1], foot[2] - p[2]};
+    if (std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 1e-4) {
+      q = x;
+      return true;
+    }
+    // dx = J⁻¹·e by Cramer's rule.
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+                       J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    if (!std::isfinite(det) || std::abs(det) < 1e-9) return false;
+    Vec3 dx{};
+    for (int c = 0; c < 3; ++c) {
+      Mat3 M = J;
+      for (int r = 0; r < 3; ++r) M[r][c] = e[r];
+      dx[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+               M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+               M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+              det;
+    }
+    for (int c = 0; c < 3; ++c) x[c] += std::clamp(dx[c], -0.3, 0.3);  // a damped step
+  }
+  return false;
 }
 
 Vec3 LegGeometry::shank_spin(const Vec3& q, const Vec3& qd) const {

@@ -30,6 +30,10 @@ struct LegGeometry {
   Vec3 foot_position(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
   // Foot relative to the trunk origin, body frame (abad_position + foot_position), and J.
   Vec3 foot_from_trunk(int leg, const Vec3& q, Mat3* jacobian = nullptr) const;
+  // Inverse of foot_from_trunk by Newton's method from the guess in q (the leg's branch: knee
+  // bent the way the guess has it). True and q set when the foot is reached within 0.1 mm;
+  // false and q unchanged otherwise (out of reach, or a singular leg).
+  bool joints_for_foot(int leg, const Vec3& foot, Vec3& q) const;
   // The shank's angular velocity relative to the body (body frame) at joint angles q, rates qd:
   // abad about x, hip and knee about the hinge (−y turned by the abad angle).
   Vec3 shank_spin(const Vec3& q, const Vec3& qd) const;

@@ -52,6 +52,8 @@ const char* to_string(Phase p) {
       return "jump";
     case Phase::recover:
       return "recover";
+    case Phase::restep:
+      return "restep";
     case Phase::damping:
       return "damping";
     case Phase::finished:
@@ -140,6 +142,8 @@ robot::MotorCommand Session::step(const robot::SensorData& s, const TruthSample*
       if (ramp_.done(s.time)) enter(Phase::stand, s.time);
       return hold(s, q, qd, 1.0);
     }
+    case Phase::restep:
+      return step_restep(s);
     case Phase::damping:
       if (since >= p_.damping_time) get_up(s, "the robot lies on its side or back");
       return robot::damping_command(robot::kFallbackDampingKd);
@@ -206,6 +210,26 @@ robot::MotorCommand Session::step_stand(const robot::SensorData& s) {
     still_since_ = s.time;
   const bool settled = still_since_ >= 0 && s.time - still_since_ >= p_.still_time;
   if (settled) {
+    if (next_command_ < queue_.size() && p_.restep_enabled) {
+      if (restepped_for_ != next_command_) {
+        restepped_for_ = next_command_;
+        restep_rounds_ = 0;
+        restep_feet_ = 0;
+        restep_error_ = footprint_error(robot_.geometry, s.q, stand_q_);
+      }
+      // Steps again while a foot is still off (a foot lands short of its goal, the stance feet
+      // give): each round about halves the error.
+      if (restep_rounds_ < p_.restep_rounds) {
+        restep_ = Restep(robot_.geometry, s.q, stand_q_, p_.restep, s.time);
+        if (restep_.steps() > 0) {
+          ++restep_rounds_;
+          restep_feet_ += restep_.steps();
+          enter(Phase::restep, s.time);
+          return step_restep(s);
+        }
+        restep_rounds_ = p_.restep_rounds;
+      }
+    }
     if (next_command_ < queue_.size()) {
       ask_for_plan(s);
     } else if (closed_) {
@@ -215,8 +239,30 @@ robot::MotorCommand Session::step_stand(const robot::SensorData& s) {
   return hold(s, stand_q_, {}, 1.0);
 }
 
+robot::MotorCommand Session::step_restep(const robot::SensorData& s) {
+  if (!upright(s)) {
+    to_damping(s, "fell while stepping");
+    return robot::damping_command(robot::kFallbackDampingKd);
+  }
+  const Restep::Target target = restep_.at(s.time, s.q);
+  if (!target.reachable) {
+    // A foot it cannot reach: stand where it is (the jump starts from this footprint).
+    enter(Phase::stand, s.time);
+    return hold(s, stand_q_, {}, 1.0);
+  }
+  if (restep_.done(s.time)) enter(Phase::stand, s.time);
+  const Joints ff = weight_torques(robot_.geometry, rm::from_quaternion(s.quat), s.q, target.stance,
+                                   robot_.mass * kGravity);
+  return posture_command(target.q, target.qd, p_.stand_gains, ff);
+}
+
 void Session::ask_for_plan(const robot::SensorData& s) {
   JumpRecord r;
+  if (restepped_for_ == next_command_) {
+    r.landed_footprint_error = restep_error_;
+    r.feet_stepped = restep_feet_;
+  }
+  r.stand_footprint_error = footprint_error(robot_.geometry, s.q, stand_q_);
   r.command = queue_[next_command_++];
   r.start = pose();
   r.intended_start = intended_;

@@ -57,6 +57,9 @@ json jump_json(const JumpRecord& r) {
   j["intended_start"] = pose_json(r.intended_start);
   j["plan_status"] = r.plan_status;
   j["plan_latency_ms"] = r.plan_latency_ms >= 0 ? json(r.plan_latency_ms) : json(nullptr);
+  if (r.landed_footprint_error >= 0) j["landed_footprint_error"] = r.landed_footprint_error;
+  j["feet_stepped"] = r.feet_stepped;
+  j["stand_footprint_error"] = r.stand_footprint_error;
   j["jumped"] = r.jumped;
   if (r.jumped) {
     j["jump_time"] = r.jump_time;

@@ -3,6 +3,7 @@
 // period at a time (step()), as a state machine
 //
 //   passive → stand_up → stand ⇄ wait_plan → to_start → jump → landing → recover → stand …
+//                          ⇅ restep (feet back to the stand footprint, before a plan is asked)
 //                 ↑                                        │ fell (upright) │
 //                 └────────────────────────────────────────┴────────────────┘
 //   any fault (controller, sensors) → safe damping, then stand_up when the trunk is upright;
@@ -23,6 +24,7 @@
 #include "dlc_onboard/jump_script.hpp"
 #include "dlc_onboard/plan_source.hpp"
 #include "dlc_onboard/posture.hpp"
+#include "dlc_onboard/restep.hpp"
 #include "dlc_onboard/state_estimator.hpp"
 #include "dlc_robot/controller.hpp"
 #include "dlc_robot/robot_description.hpp"
@@ -38,6 +40,7 @@ enum class Phase {
   to_start,   // crouching into the plan's first pose
   jump,       // the JumpController plays the plan (tracking, then landing)
   recover,    // from the landing pose back into the stand
+  restep,     // standing, stepping the feet one at a time back to the stand footprint
   damping,    // after a fault or a fall: motors damping until the robot is still
   finished,   // every command done (or an unrecoverable fault)
 };
@@ -70,6 +73,11 @@ struct SessionParameters {
   double min_stand_height = 0.15;  // m of trunk above the feet for "standing"
   int max_stand_attempts = 3;      // stand-ups in a row that fail before the session gives up
   std::uint32_t deadline_ms = 0;   // planning deadline asked for (0: the server's)
+  // Before a plan is asked for, feet farther than restep.tolerance from the stand footprint are
+  // stepped back to it (restep.hpp); restep_enabled false: the robot jumps from where it stands.
+  bool restep_enabled = true;
+  RestepParameters restep;
+  int restep_rounds = 2;                   // rounds of stepping at most per command
   robot::ControllerParameters controller;  // landing pose: the robot's stand pose (set by Session)
   EstimatorParameters estimator;
 };
@@ -95,6 +103,12 @@ struct JumpRecord {
   // m: largest horizontal distance of a foot from where the plan's first sample has it,
   // relative to the trunk, when the jump started (estimate).
   double start_footprint_error = -1;
+  // The footprint error (joint angles against the stand pose, restep.hpp's footprint_error, m)
+  // the robot stood with after its last landing, how many feet it then stepped back to the stand
+  // footprint, and the error it asked for the plan with.
+  double landed_footprint_error = -1;
+  int feet_stepped = 0;
+  double stand_footprint_error = -1;
   bool touchdown_seen = false;
   double touchdown_time = -1;           // robot time
   Vec3 touchdown_pos{};                 // estimated trunk position at touchdown
@@ -147,6 +161,7 @@ class Session {
   void get_up(const robot::SensorData& s, const std::string& when_not_upright);
   robot::MotorCommand step_stand_up(const robot::SensorData& s);
   robot::MotorCommand step_stand(const robot::SensorData& s);
+  robot::MotorCommand step_restep(const robot::SensorData& s);
   robot::MotorCommand step_wait_plan(const robot::SensorData& s);
   robot::MotorCommand step_to_start(const robot::SensorData& s);
   robot::MotorCommand step_jump(const robot::SensorData& s);
@@ -169,6 +184,13 @@ class Session {
   Phase phase_ = Phase::passive;
   double phase_t0_ = -1;
   JointRamp ramp_, ramp2_;
+  Restep restep_;
+  // The command the feet were last stepped for, its footprint error before, feet stepped and
+  // rounds (at most SessionParameters::restep_rounds: a foot that keeps slipping does not keep
+  // the robot stepping).
+  std::size_t restepped_for_ = static_cast<std::size_t>(-1);
+  double restep_error_ = -1;
+  int restep_feet_ = 0, restep_rounds_ = 0;
   bool second_ramp_ = false;
   Joints stand_q_{};
   double still_since_ = -1;
