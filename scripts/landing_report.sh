@@ -7,7 +7,10 @@
 # library_data) the same targets are run with it too, and the table shows before -> after.
 #   scripts/landing_report.sh [N=10] [OUT=docs/results/landing.md]
 #   BEFORE_BIN=/path/to/old/bin BEFORE_DATA=/path/to/old/library_data scripts/landing_report.sh 10
-# BEFORE_LABEL names the earlier build in the table's header (its commit).
+# BEFORE_LABEL names the earlier build in the table's header (its commit). One build, a planner
+# setting off against on:
+#   BEFORE_PLAN_ARGS="--time-scale-steps 0" BEFORE_BIN=build/bin BEFORE_DATA=library_data \
+#     scripts/landing_report.sh 15 docs/results/time_scaling.md
 # The tuning targets instead of the held-out ones, with a controller option on trial:
 #   FIRST=1 SIM_ARGS="--stance-com-kd 30" WORK=build/tuning scripts/landing_report.sh 8 build/tuning.md
 set -euo pipefail
@@ -31,8 +34,12 @@ run() {
       local plan_rc=0
       rm -f "$plan"  # (not --force: an earlier build's dlc_plan may not have it)
       local plan_args=()
-      # PLAN_ARGS: extra dlc_plan options for this build's runs (a planner setting on trial).
+      # PLAN_ARGS / BEFORE_PLAN_ARGS: extra dlc_plan options for this build's / the earlier
+      # build's runs (a planner setting on trial: the same build twice, one setting each).
       if [ "$label" = after ] && [ -n "${PLAN_ARGS:-}" ]; then read -r -a plan_args <<<"$PLAN_ARGS"; fi
+      if [ "$label" = before ] && [ -n "${BEFORE_PLAN_ARGS:-}" ]; then
+        read -r -a plan_args <<<"$BEFORE_PLAN_ARGS"
+      fi
       DLC_DATA_DIR="$data" "$bin/dlc_plan" --motion "$motion" --random-target "$k" --seed "$k" \
         ${plan_args[@]+"${plan_args[@]}"} --out "$plan" >/dev/null 2>&1 || plan_rc=$?
       if [ ! -s "$plan" ]; then
@@ -133,6 +140,8 @@ lines.append("* hopped: jumps whose landing left the ground again for 30 ms or m
              "settled (`dlc_sim run`, \"hops\")")
 if os.environ.get("PLAN_ARGS"):
     lines.append("* this build's plans with `dlc_plan %s`" % os.environ["PLAN_ARGS"])
+if os.environ.get("BEFORE_PLAN_ARGS"):
+    lines.append("* the earlier build's plans with `dlc_plan %s`" % os.environ["BEFORE_PLAN_ARGS"])
 if os.environ.get("SIM_ARGS"):
     lines.append("* this build's runs with `dlc_sim run %s`" % os.environ["SIM_ARGS"])
 if first != "101":

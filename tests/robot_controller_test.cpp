@@ -915,11 +915,41 @@ TEST_CASE("JumpController: landing starts without a torque step and settles at l
     REQUIRE(unfiltered_step > 3.0);  // the test setting has something to smooth
     CHECK(step < 0.15 * unfiltered_step);
     CHECK(step < 1.0);
-    // ... and the following steps stay small too.
+    // ... and the following steps stay small too: the step fades (by alpha of what is left per
+    // period), and the PD changes only as its target moves towards the stand.
     const JointCommand next = c.update(sensors_q(t + kDt, s.q, s.qd));
-    for (int j = 0; j < kJoints; ++j) CHECK(std::abs(next.tau[j] - cmd.tau[j]) < 1.0);
+    for (int j = 0; j < kJoints; ++j)
+      CHECK(std::abs(next.tau[j] - cmd.tau[j]) < 0.2 * unfiltered_step);
   }
 
+  SECTION("the landing PD's damping acts at once: only the touchdown step fades") {
+    // Two controllers see the same sensors until a few periods into the landing, then one of them
+    // sees the joints moving at 1 rad/s: its command differs by exactly −kd_land at that period
+    // (a low-pass on the whole command would pass a tenth of it and build up the rest later).
+    const ControllerParameters p = test_params();
+    REQUIRE(p.landing_tau_cutoff_hz > 0);
+    JumpController still(p), moving(p);
+    for (JumpController* c : {&still, &moving}) {
+      c->publish(plan);
+      REQUIRE(c->start(sensors_at(0.0, plan->samples[0])));
+    }
+    double t = 0;
+    int landing_updates = 0;
+    while (landing_updates < 5) {
+      t += kDt;
+      const SensorData s = t < plan->duration() ? sensors_at(t, plan->at(t))
+                                                : sensors_q(t, plan->samples.back().q, Joints{});
+      const JointCommand a = still.update(s), b = moving.update(s);
+      REQUIRE(a.mode == b.mode);
+      if (a.mode == ControllerMode::landing) ++landing_updates;
+    }
+    t += kDt;
+    Joints qd{};
+    qd.fill(1.0);
+    const JointCommand a = still.update(sensors_q(t, plan->samples.back().q, Joints{}));
+    const JointCommand b = moving.update(sensors_q(t, plan->samples.back().q, qd));
+    for (int j = 0; j < kJoints; ++j) CHECK(b.tau[j] - a.tau[j] == Approx(-p.kd_land[j % 3]));
+  }
   // Runs the plan to touchdown at period h, then holds the sensors at q_hold for `landing_s`;
   // returns the robot time of the last tracking update and the commands of the landing phase.
   auto land = [&](const ControllerParameters& p, double h, const Joints& q_hold, double landing_s,

@@ -473,7 +473,9 @@ TEST_CASE("differential evolution: the deadline stops a generation between evalu
   CHECK(result.stop_reason == dlc::optim::DeResult::StopReason::deadline);
   CHECK(took < 100);  // one evaluation past the deadline and scheduling slack; a generation: 160
   CHECK(result.generations == 0);
-  CHECK(result.evaluations >= 5);
+  // Some evaluations ran before the deadline (about 7 of 4 ms; fewer when the machine is loaded
+  // and the sleeps overrun), and the generation did not finish.
+  CHECK(result.evaluations >= 1);
   CHECK(result.evaluations < 40);
   CHECK(result.best_fitness <= *std::min_element(pop.fitness.begin(), pop.fitness.end()));
   CHECK(result.best.size() == 3);

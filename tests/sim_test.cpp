@@ -41,32 +41,30 @@ TEST_CASE("a planned vertical jump lands upright in the simulator", "[sim]") {
   CHECK(r.hops_after_landing == 0);  // it settled without leaving the ground again
 }
 
-TEST_CASE("the simulator counts the hop of a landing that bounces", "[sim]") {
-  // The front jump to x 0.5 from the shipped library: the searched plan settles, the same target
-  // with time-scaled seeds (the second-nearest entry 1 % slower) bounces once after touchdown,
-  // which is why WarmStart::time_scale_steps is off by default.
+TEST_CASE("the simulator counts the hops of a landing that bounces", "[sim]") {
+  // The front jump to x 0.5, landed by the default controller and by one without landing damping
+  // (kd_land 0): the legs then act as springs and throw the robot up again.
   const dlc::PlannerContext& ctx = dlc_test::context();
   const dlc::PremotionLibrary library =
       dlc::PremotionLibrary::load(dlc::PremotionLibrary::default_dir(), ctx.model.hash());
   dlc::Target target = ctx.catalogue.get("front_jump").default_target;
   target.x = 0.5;
+  dlc::PlannerParameters params;
+  params.warm_start.library = &library;
+  const dlc::Plan plan = dlc::plan_jump(ctx, "front_jump", target, params, &dlc_test::pool());
+  REQUIRE(plan.feasible);
   dlc_test::TempDir dir("sim_hops");
-  auto run = [&](std::size_t time_scale_steps) {
-    dlc::PlannerParameters params;
-    params.warm_start.library = &library;
-    params.warm_start.time_scale_steps = time_scale_steps;
-    const dlc::Plan plan = dlc::plan_jump(ctx, "front_jump", target, params, &dlc_test::pool());
-    REQUIRE(plan.feasible);
-    const std::string path = dir.file("front_" + std::to_string(time_scale_steps) + ".json");
-    dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 0.002));
-    return dlc::sim::run_plan_file(path, {});
-  };
-  const dlc::sim::SimResult searched = run(0), scaled = run(8);
-  CHECK(searched.landed);
-  CHECK(searched.hops_after_landing == 0);
-  CHECK(scaled.landed);                   // it still ends upright on its feet ...
-  CHECK(scaled.hops_after_landing >= 1);  // ... after leaving the ground again
-  CHECK(scaled.longest_hop >= 0.03);
+  const std::string path = dir.file("front.json");
+  dlc::write_json_file(path, dlc::plan_to_json(ctx.model, plan, 0.002));
+  const dlc::sim::SimResult damped = dlc::sim::run_plan_file(path, {});
+  CHECK(damped.landed);
+  CHECK(damped.hops_after_landing == 0);
+  dlc::sim::RunOptions undamped;
+  undamped.kd_land = 0;
+  const dlc::sim::SimResult bounced = dlc::sim::run_plan_file(path, undamped);
+  CHECK(bounced.landed);                   // it still ends upright on its feet ...
+  CHECK(bounced.hops_after_landing >= 1);  // ... after leaving the ground again
+  CHECK(bounced.longest_hop >= 0.03);
 }
 
 TEST_CASE("the simulator judges the landing on the feet the plan file names", "[sim]") {

@@ -48,9 +48,12 @@ struct JumpController::State {
   double touchdown_t = 0;       // landing: robot time it began
   bool touchdown_seen = false;  // the robot program reported the feet down (touchdown())
   bool in_flight = false;       // the last update's plan sample has no foot on the ground
-  Joints land_tau{};            // landing: low-passed torque command
-  Joints last_tau{};            // the previous command (after clamping)
-  Joints limit{};               // effective torque limit of the current plan
+  // Landing: the step from the last tracking torque to the landing PD's, decaying (bumpless
+  // transfer); unset until the first landing update.
+  Joints land_offset{};
+  bool land_offset_set = false;
+  Joints last_tau{};  // the previous command (after clamping)
+  Joints limit{};     // effective torque limit of the current plan
 };
 
 namespace {
@@ -316,7 +319,7 @@ JointCommand JumpController::update(const SensorData& s) {
         st.touchdown_t = s.time;
         st.land_goal =
             all_zero(params_.landing_pose) ? plan.samples.back().q : params_.landing_pose;
-        st.land_tau = st.last_tau;
+        st.land_offset_set = false;
       }
     }
 
@@ -329,13 +332,15 @@ JointCommand JumpController::update(const SensorData& s) {
       for (int j = 0; j < kJoints; ++j) {
         const int k = j % 3;
         st.land_q[j] += aq * (st.land_goal[j] - st.land_q[j]);
-        const double raw =
+        const double pd =
             params_.kp_land[k] * (st.land_q[j] - s.q[j]) - params_.kd_land[k] * s.qd[j];
-        const double filtered = st.land_tau[j] + at * (raw - st.land_tau[j]);
-        // The filter state is kept within the limits so that it does not wind up.
-        st.land_tau[j] = std::clamp(filtered, -st.limit[j], st.limit[j]);
-        tau[j] = filtered;
+        // The PD acts at once (its damping is what stops the landing bouncing); only the step
+        // from the torque commanded before touchdown fades, so the command does not jump.
+        if (!st.land_offset_set) st.land_offset[j] = st.last_tau[j] - pd;
+        st.land_offset[j] -= at * st.land_offset[j];
+        tau[j] = pd + st.land_offset[j];
       }
+      st.land_offset_set = true;
     }
 
     if (mode_ != ControllerMode::safe_damping && first_non_finite(tau) >= 0)

@@ -46,12 +46,11 @@ struct WarmStart {
   // time_scale_steps scales), before a population is drawn. A target a centimetre from an entry's
   // mostly needs a slightly longer or shorter flight with the same poses; each scale costs one
   // coarse screen per seed when it fails (the scales × the seeds are about one population's
-  // evaluations). Off by default (0): it makes warm plans faster (dlc_bench --table1
-  // --time-scale-steps 8) and lands alike over held-out targets (docs/results/time_scaling.md),
-  // but its front jump to x 0.5 (a 1 % slower second-nearest entry) bounces after landing, which
-  // the dlc_onboard session test counts as a fourth touchdown; the bounce is the landing
-  // controller's (ControllerParameters::landing_tau_cutoff_hz).
-  std::size_t time_scale_steps = 0;
+  // evaluations). 0: off. It makes warm plans faster (dlc_bench --table1 --time-scale-steps 0
+  // against 8) and lands alike over held-out targets (docs/results/time_scaling.md). It was off
+  // while the landing controller's 10 Hz torque filter made one of its plans bounce
+  // (ControllerParameters::landing_tau_cutoff_hz).
+  std::size_t time_scale_steps = 8;
   double time_scale_step = 0.01;
 };
 

@@ -75,12 +75,12 @@ struct ControllerParameters {
   // to landing_pose: a robot that flies a little higher than planned touches down late, and legs
   // already folding towards the stand pose would meet the ground with the knees (two-leg jump).
   double landing_hold_s = 0.0;
-  // Low-pass on the commanded torque after touchdown (<= 0: none). Its lag takes damping from
-  // the landing PD: at 10 Hz about one held-out landing in six leaves the ground again for 30 ms
-  // or more before it settles (docs/results/landing.md, "hopped"); at 80 Hz almost none do
-  // (dlc_sim run --landing-tau-cutoff 80), but the dlc_onboard flips session then lands its rear
-  // jump 0.3 m off and falls on the back-flip after it, so the default stays until the landing
-  // controller is reworked.
+  // The step from the torque commanded before touchdown to the landing PD's fades with this
+  // first-order cutoff (bumpless transfer; <= 0: the PD at once). The PD itself acts undelayed:
+  // a low-pass on the whole command (what this was before) lagged the PD and took its damping,
+  // and at 10 Hz about one held-out landing in six left the ground again for 30 ms or more
+  // before it settled; with the fading step none of them does (docs/results/landing.md,
+  // "hopped").
   double landing_tau_cutoff_hz = 10.0;
   // Where the landing controller settles (stand pose), within the plan's joint range (checked at
   // start()). All zero = unset: the landing targets stay at the plan's last (touchdown) pose.

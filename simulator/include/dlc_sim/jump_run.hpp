@@ -31,8 +31,8 @@ struct RunOptions {
   // keep the controller's default.
   double kp_track = -1, kd_track = -1, kp_land = -1, kd_land = -1;
   double landing_hold = -1;  // s; negative: the controller's default
-  // Hz: the landing's low-pass on the joint targets and on the torques; negative: the
-  // controller's defaults.
+  // Hz: the landing's low-pass on the joint targets, and how fast the touchdown's torque step
+  // fades; negative: the controller's defaults.
   double landing_q_cutoff = -1, landing_tau_cutoff = -1;
   double attitude_kp = -1, attitude_kd = -1;  // one-pair attitude feedback; negative: default
   double com_kp = -1, com_kd = -1;            // side-pair CoM feedback (per unit mass)
