@@ -54,6 +54,9 @@ struct JumpController::State {
   bool land_offset_set = false;
   Joints last_tau{};  // the previous command (after clamping)
   Joints limit{};     // effective torque limit of the current plan
+
+  // The landing controller's torques for sensors s, h after the previous update.
+  Joints landing_torques(const ControllerParameters& params, const SensorData& s, double h);
 };
 
 namespace {
@@ -142,6 +145,27 @@ const StanceFeedbackGains* stance_gains(const ControllerParameters& p,
 }
 
 }  // namespace
+
+Joints JumpController::State::landing_torques(const ControllerParameters& params,
+                                              const SensorData& s, double h) {
+  const double since_touchdown = s.time - touchdown_t;
+  const double aq =
+      since_touchdown < params.landing_hold_s ? 0.0 : lowpass_gain(params.landing_q_cutoff_hz, h);
+  const double at = lowpass_gain(params.landing_tau_cutoff_hz, h);
+  Joints tau{};
+  for (int j = 0; j < kJoints; ++j) {
+    const int k = j % 3;
+    land_q[j] += aq * (land_goal[j] - land_q[j]);
+    const double pd = params.kp_land[k] * (land_q[j] - s.q[j]) - params.kd_land[k] * s.qd[j];
+    // The PD acts at once (its damping is what stops the landing bouncing); only the step
+    // from the torque commanded before touchdown fades, so the command does not jump.
+    if (!land_offset_set) land_offset[j] = last_tau[j] - pd;
+    land_offset[j] -= at * land_offset[j];
+    tau[j] = pd + land_offset[j];
+  }
+  land_offset_set = true;
+  return tau;
+}
 
 JumpController::JumpController(ControllerParameters params)
     : params_(params), state_(std::make_shared<State>()) {}
@@ -323,25 +347,7 @@ JointCommand JumpController::update(const SensorData& s) {
       }
     }
 
-    if (mode_ == ControllerMode::landing) {
-      const double since_touchdown = s.time - st.touchdown_t;
-      const double aq = since_touchdown < params_.landing_hold_s
-                            ? 0.0
-                            : lowpass_gain(params_.landing_q_cutoff_hz, h);
-      const double at = lowpass_gain(params_.landing_tau_cutoff_hz, h);
-      for (int j = 0; j < kJoints; ++j) {
-        const int k = j % 3;
-        st.land_q[j] += aq * (st.land_goal[j] - st.land_q[j]);
-        const double pd =
-            params_.kp_land[k] * (st.land_q[j] - s.q[j]) - params_.kd_land[k] * s.qd[j];
-        // The PD acts at once (its damping is what stops the landing bouncing); only the step
-        // from the torque commanded before touchdown fades, so the command does not jump.
-        if (!st.land_offset_set) st.land_offset[j] = st.last_tau[j] - pd;
-        st.land_offset[j] -= at * st.land_offset[j];
-        tau[j] = pd + st.land_offset[j];
-      }
-      st.land_offset_set = true;
-    }
+    if (mode_ == ControllerMode::landing) tau = st.landing_torques(params_, s, h);
 
     if (mode_ != ControllerMode::safe_damping && first_non_finite(tau) >= 0)
       to_fault("non-finite torque command (check the controller parameters)");

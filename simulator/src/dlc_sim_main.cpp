@@ -123,7 +123,9 @@ int main(int argc, char** argv) {
       {"--landing-q-cutoff", &options.landing_q_cutoff,
        "Hz, the landing's low-pass on the joint targets towards the stand (default 4)", 1000.0},
       {"--landing-tau-cutoff", &options.landing_tau_cutoff,
-       "Hz, how fast the touchdown's torque step into the landing PD fades (default 10; 0: at once)", 1000.0},
+       "Hz, how fast the touchdown's torque step into the landing PD fades (default 10; 0: at "
+       "once)",
+       1000.0},
       {"--attitude-kp", &options.attitude_kp,
        "attitude feedback stiffness while one pair of feet pushes, N·m/rad (default 100; 0 0: "
        "off)",
