@@ -14,28 +14,12 @@
 #include "dlc_types/landing_mode.hpp"
 #include "dlc_types/legs.hpp"
 #include "dlc_types/obstacle_file.hpp"
+#include "dlc_types/plan_sample.hpp"
 #include "dlc_types/terrain.hpp"
 
 namespace dlc::types {
 
 inline constexpr const char* kPlanSchema = "dlc.plan/2";
-
-// One control period of a plan, world frame (docs/plan-format.md, "Each sample").
-struct PlanSample {
-  double t = 0;
-  // The trunk frame: origin, roll-pitch-yaw (the plane's angle unwrapped), quaternion (w, x, y,
-  // z), velocity and angular velocity.
-  std::array<double, 3> base_pos{}, base_rpy{};
-  std::array<double, 4> base_quat{1, 0, 0, 0};
-  std::array<double, 3> base_vel{}, base_omega{};
-  // The whole robot: CoM, its velocity, angular momentum about it.
-  std::array<double, 3> com_pos{}, com_vel{}, h_ang{};
-  std::array<bool, kLegs> contact{};
-  std::array<std::array<double, 3>, kLegs> foot_pos{};
-  std::array<std::array<double, 3>, kLegs> grf{};  // zero for legs in the air
-  // Per leg FR, FL, HR, HL: abad, hip, knee. tau is zero for legs in the air.
-  std::array<double, kJoints> q{}, qd{}, tau{};
-};
 
 // A contact phase: four_contact, then rear_contact / front_contact / four_contact_push, then
 // flight.
