@@ -1,6 +1,7 @@
 // dlc_robot: the robot-side trajectory (lookup, validation, plan file reader) and the jump
 // controller (modes, torque law, clamping, faults, double-buffered plans, soft landing).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -27,8 +28,8 @@ using dlc::robot::Joints;
 using dlc::robot::JointTrajectory;
 using dlc::robot::JumpController;
 using dlc::robot::kJoints;
+using dlc::robot::PlanSample;
 using dlc::robot::SensorData;
-using dlc::robot::TrajectorySample;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -57,7 +58,7 @@ JointTrajectory sine_plan(int n = 100, double last_gap = 0.0005, double tau_offs
   const double w = 2.0 * kPi * 2.0;
   const std::array<double, 3> amp{0.1, 0.3, 0.4};
   for (int i = 0; i < n; ++i) {
-    TrajectorySample s;
+    PlanSample s;
     s.t = (i + 1 < n) ? i * kDt : (n - 2) * kDt + last_gap;
     for (int j = 0; j < kJoints; ++j) {
       const double phase = 0.3 * j;
@@ -65,7 +66,7 @@ JointTrajectory sine_plan(int n = 100, double last_gap = 0.0005, double tau_offs
       s.qd[j] = amp[j % 3] * w * std::cos(w * s.t + phase);
       s.tau[j] = 5.0 * std::sin(w * s.t + phase) + tau_offset;
     }
-    s.contact.fill(i < n / 2 ? 1 : 0);
+    s.contact.fill(i < n / 2);
     tr.samples.push_back(s);
   }
   return tr;
@@ -84,20 +85,21 @@ ControllerParameters test_params() {
 
 // Sensors that follow a reference sample exactly: joints, and the IMU on the plan's body state
 // (gyro in the body frame).
-SensorData sensors_at(double time, const TrajectorySample& ref) {
+SensorData sensors_at(double time, const PlanSample& ref) {
   SensorData s;
   s.time = time;
   s.q = ref.q;
   s.qd = ref.qd;
-  s.rpy = ref.rpy;
-  const double cr = std::cos(ref.rpy[0]), sr = std::sin(ref.rpy[0]);
-  const double cp = std::cos(ref.rpy[1]), sp = std::sin(ref.rpy[1]);
-  const double cy = std::cos(ref.rpy[2]), sy = std::sin(ref.rpy[2]);
+  s.rpy = ref.base_rpy;
+  const double cr = std::cos(ref.base_rpy[0]), sr = std::sin(ref.base_rpy[0]);
+  const double cp = std::cos(ref.base_rpy[1]), sp = std::sin(ref.base_rpy[1]);
+  const double cy = std::cos(ref.base_rpy[2]), sy = std::sin(ref.base_rpy[2]);
   const double R[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
                           {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
                           {-sp, cp * sr, cp * cr}};
   for (int a = 0; a < 3; ++a)
-    s.gyro[a] = R[0][a] * ref.omega[0] + R[1][a] * ref.omega[1] + R[2][a] * ref.omega[2];
+    s.gyro[a] =
+        R[0][a] * ref.base_omega[0] + R[1][a] * ref.base_omega[1] + R[2][a] * ref.base_omega[2];
   return s;
 }
 
@@ -117,7 +119,7 @@ void check_damping(const JointCommand& cmd, const SensorData& s, double kd) {
   }
 }
 
-void check_sample_equal(const TrajectorySample& a, const TrajectorySample& b) {
+void check_sample_equal(const PlanSample& a, const PlanSample& b) {
   for (int j = 0; j < kJoints; ++j) {
     INFO("joint " << j);
     CHECK(a.q[j] == Approx(b.q[j]).margin(1e-12));
@@ -139,7 +141,7 @@ TEST_CASE("JointTrajectory::at interpolates linearly by time, clamped to the pla
   SECTION("at the samples: the samples themselves") {
     for (std::size_t i = 0; i < S.size(); ++i) {
       INFO("sample " << i);
-      const TrajectorySample s = tr.at(S[i].t);
+      const PlanSample s = tr.at(S[i].t);
       CHECK(s.t == S[i].t);
       check_sample_equal(s, S[i]);
       CHECK(s.contact == S[i].contact);
@@ -150,7 +152,7 @@ TEST_CASE("JointTrajectory::at interpolates linearly by time, clamped to the pla
       for (double w : {0.25, 0.5, 0.9}) {
         INFO("sample " << i << " + " << w);
         const double t = S[i].t + w * (S[i + 1].t - S[i].t);
-        const TrajectorySample s = tr.at(t);
+        const PlanSample s = tr.at(t);
         for (int j = 0; j < kJoints; ++j) {
           CHECK(s.q[j] == Approx((1 - w) * S[i].q[j] + w * S[i + 1].q[j]).margin(1e-12));
           CHECK(s.qd[j] == Approx((1 - w) * S[i].qd[j] + w * S[i + 1].qd[j]).margin(1e-12));
@@ -165,10 +167,53 @@ TEST_CASE("JointTrajectory::at interpolates linearly by time, clamped to the pla
     const std::size_t a = S.size() - 2, b = S.size() - 1;
     REQUIRE(S[b].t - S[a].t == Approx(0.0005));
     const double t = S[a].t + 0.0004;  // 80 % of the last interval (20 % of dt)
-    const TrajectorySample s = tr.at(t);
+    const PlanSample s = tr.at(t);
     for (int j = 0; j < kJoints; ++j) {
       CHECK(s.q[j] == Approx(0.2 * S[a].q[j] + 0.8 * S[b].q[j]).margin(1e-12));
       CHECK(s.tau[j] == Approx(0.2 * S[a].tau[j] + 0.8 * S[b].tau[j]).margin(1e-12));
+    }
+  }
+  SECTION("the trunk, the feet, the whole robot and the forces: the same blend") {
+    JointTrajectory body = tr;
+    for (std::size_t i = 0; i < body.samples.size(); ++i) {
+      PlanSample& s = body.samples[i];
+      const double x = 0.01 * static_cast<double>(i), pitch = 0.05 * static_cast<double>(i);
+      s.base_pos = {x, 0.1 * x, 0.3 + x};
+      s.base_rpy = {0.0, pitch, 0.0};
+      s.base_quat = {std::cos(pitch / 2), 0.0, std::sin(pitch / 2), 0.0};
+      s.base_vel = s.base_omega = s.com_pos = s.com_vel = s.h_ang = {x, 2 * x, 3 * x};
+      for (int leg = 0; leg < 4; ++leg) s.foot_pos[leg] = s.grf[leg] = {x + leg, 0.0, -x};
+    }
+    // q and -q are the same rotation: the blend takes the nearer one.
+    for (double& c : body.samples[11].base_quat) c = -c;
+    const auto& B = body.samples;
+    for (int i : {0, 10, 49}) {
+      const double w = 0.25;
+      const PlanSample s = body.at(B[i].t + w * (B[i + 1].t - B[i].t));
+      // The weight at() finds from the times is w up to rounding.
+      const auto check_blend = [w](const std::array<double, 3>& got, const std::array<double, 3>& a,
+                                   const std::array<double, 3>& b) {
+        for (int k = 0; k < 3; ++k) CHECK(got[k] == Approx(a[k] + w * (b[k] - a[k])).margin(1e-12));
+      };
+      INFO("sample " << i);
+      check_blend(s.base_pos, B[i].base_pos, B[i + 1].base_pos);
+      check_blend(s.base_rpy, B[i].base_rpy, B[i + 1].base_rpy);
+      check_blend(s.base_vel, B[i].base_vel, B[i + 1].base_vel);
+      check_blend(s.base_omega, B[i].base_omega, B[i + 1].base_omega);
+      check_blend(s.com_pos, B[i].com_pos, B[i + 1].com_pos);
+      check_blend(s.com_vel, B[i].com_vel, B[i + 1].com_vel);
+      check_blend(s.h_ang, B[i].h_ang, B[i + 1].h_ang);
+      for (int leg = 0; leg < 4; ++leg) {
+        check_blend(s.foot_pos[leg], B[i].foot_pos[leg], B[i + 1].foot_pos[leg]);
+        check_blend(s.grf[leg], B[i].grf[leg], B[i + 1].grf[leg]);
+      }
+      // The attitude quaternion: a unit one, at the blended pitch to first order.
+      const double pitch = s.base_rpy[1];
+      CHECK(std::hypot(s.base_quat[0], s.base_quat[2]) == Approx(1.0).margin(1e-12));
+      CHECK(s.base_quat[0] == Approx(std::cos(pitch / 2)).margin(1e-5));
+      CHECK(s.base_quat[2] == Approx(std::sin(pitch / 2)).margin(1e-5));
+      CHECK(s.base_quat[1] == 0.0);
+      CHECK(s.base_quat[3] == 0.0);
     }
   }
   SECTION("outside [0, duration]: clamped to the first and last sample") {
@@ -179,8 +224,8 @@ TEST_CASE("JointTrajectory::at interpolates linearly by time, clamped to the pla
     CHECK(tr.at(10.0).contact == S.back().contact);
   }
   SECTION("contact switches at the sample where it changes") {
-    CHECK(tr.at(S[50].t - 1e-6).contact[0] == 1);
-    CHECK(tr.at(S[50].t).contact[0] == 0);
+    CHECK(tr.at(S[50].t - 1e-6).contact[0]);
+    CHECK_FALSE(tr.at(S[50].t).contact[0]);
   }
   SECTION("degenerate trajectories") {
     JointTrajectory one = tr;
@@ -248,9 +293,6 @@ TEST_CASE("JointTrajectory::validate refuses unplayable data and names the probl
       {"no torque limits",
        [](JointTrajectory& t) { t.robot.torque_limit = Joints{}; },
        {"torque limit"}},
-      {"contact not 0/1",
-       [](JointTrajectory& t) { t.samples[2].contact[1] = 7; },
-       {"sample 2", "contact"}},
   };
   for (const Case& c : cases) {
     JointTrajectory tr = good;
@@ -265,7 +307,7 @@ TEST_CASE("JointTrajectory::validate refuses unplayable data and names the probl
     for (std::size_t i = 0; i < tr.samples.size(); ++i) {
       // Byte for byte: an untouched trajectory (padding included, it was copied).
       // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
-      CHECK(std::memcmp(&tr.samples[i], &before.samples[i], sizeof(TrajectorySample)) == 0);
+      CHECK(std::memcmp(&tr.samples[i], &before.samples[i], sizeof(PlanSample)) == 0);
     }
   }
   // Values exactly at the limits and within the tolerance pass.
@@ -310,7 +352,8 @@ TEST_CASE("load_plan_file reads a plan written by dlc_plan", "[robot][cli]") {
       CHECK(tr.samples[i].qd[joint] == js["qd"][joint].get<double>());
       CHECK(tr.samples[i].tau[joint] == js["tau"][joint].get<double>());
     }
-    for (int leg = 0; leg < 4; ++leg) CHECK(tr.samples[i].contact[leg] == js["contact"][leg]);
+    for (int leg = 0; leg < 4; ++leg)
+      CHECK(tr.samples[i].contact[leg] == (js["contact"][leg].get<int>() == 1));
   }
   CHECK(tr.duration() == Approx(j["samples"].back()["t"].get<double>()));
 
@@ -353,7 +396,7 @@ TEST_CASE("load_plan_file refuses broken files with the file and key named", "[r
                 {"joint_min", {-1.0, -2.8, 0.3}},
                 {"joint_max", {1.0, 1.7, 2.7}}};
   j["samples"] = nlohmann::json::array();
-  for (const TrajectorySample& s : src.samples)
+  for (const PlanSample& s : src.samples)
     j["samples"].push_back({{"t", s.t},
                             {"q", s.q},
                             {"qd", s.qd},
@@ -548,7 +591,7 @@ TEST_CASE("JumpController: tracking torque is kp·e + kd·ė + ff, clamped at th
     c.publish(plan);
     REQUIRE(c.start(sensors_at(0.0, plan->samples[0])));
     for (double tp : {0.0011, 0.0123, 0.03, 0.045, 0.0601}) {  // gaps < max_period
-      const TrajectorySample ref = plan->at(tp);
+      const PlanSample ref = plan->at(tp);
       SensorData s = sensors_at(tp, ref);
       Joints e{}, ed{};
       for (int j = 0; j < kJoints; ++j) {
@@ -576,7 +619,7 @@ TEST_CASE("JumpController: tracking torque is kp·e + kd·ė + ff, clamped at th
       c.publish(plan);
       REQUIRE(c.start(sensors_at(0.0, plan->samples[0])));
       const double tp = 0.01;
-      const TrajectorySample ref = plan->at(tp);
+      const PlanSample ref = plan->at(tp);
       SensorData s = sensors_at(tp, ref);
       s.q[1] = ref.q[1] - 1.0;  // FR hip: 50·1 + ff > 17
       s.q[5] = ref.q[5] + 1.0;  // FL knee: −60·1 + ff < −26
@@ -619,15 +662,15 @@ TEST_CASE("JumpController: a leg plays its swing the plan's lift-off lead before
       c.update(sensors_at(tp, plan->at(tp)));
     // 1 ms before lift-off the robot stands where the plan is then.
     const double tp = liftoff - 0.001;
-    const TrajectorySample now = plan->at(tp), ahead = plan->at(tp + lead);
-    REQUIRE(now.contact[0] == 1);
+    const PlanSample now = plan->at(tp), ahead = plan->at(tp + lead);
+    REQUIRE(now.contact[0]);
     const JointCommand cmd = c.update(sensors_at(tp, now));
     INFO("lead " << lead);
     REQUIRE(cmd.mode == ControllerMode::tracking);
     for (int j = 0; j < kJoints; ++j) {
       INFO("joint " << j);
       // With the lead the reference is the swing `lead` ahead; without, the stance now.
-      const TrajectorySample& ref = lead > 0 ? ahead : now;
+      const PlanSample& ref = lead > 0 ? ahead : now;
       const double expected = p.kp_track[j % 3] * (ref.q[j] - now.q[j]) +
                               p.kd_track[j % 3] * (ref.qd[j] - now.qd[j]) + ref.tau[j];
       CHECK(cmd.tau[j] == Approx(expected).margin(1e-9));
@@ -643,7 +686,7 @@ TEST_CASE("JumpController: a leg plays its swing the plan's lift-off lead before
   REQUIRE(c.start(sensors_at(0.0, plan->samples[0])));
   for (double tp = 0.002; tp < liftoff - 0.0015; tp += 0.002)
     c.update(sensors_at(tp, plan->at(tp)));
-  const TrajectorySample now = plan->at(liftoff - 0.001);
+  const PlanSample now = plan->at(liftoff - 0.001);
   const JointCommand cmd = c.update(sensors_at(liftoff - 0.001, now));
   for (int j = 0; j < kJoints; ++j) CHECK(cmd.tau[j] == Approx(now.tau[j]).margin(1e-9));
 }
@@ -651,7 +694,7 @@ TEST_CASE("JumpController: a leg plays its swing the plan's lift-off lead before
 TEST_CASE("JumpController: faults switch to safe damping τ = −kd·q̇ until reset()", "[robot]") {
   const ControllerParameters p = test_params();
   const auto plan = std::make_shared<const JointTrajectory>(sine_plan());
-  const TrajectorySample& s0 = plan->samples[0];
+  const PlanSample& s0 = plan->samples[0];
 
   SensorData moving = sensors_q(1.0, s0.q);
   for (int j = 0; j < kJoints; ++j) moving.qd[j] = 0.7 * (j - 5);

@@ -23,12 +23,12 @@ std::array<double, 3> rotate(const std::array<double, 3>& rpy, const std::array<
 
 // The foot centre in the world from the sample's trunk pose and leg joints.
 std::array<double, 3> foot_centre(const dlc::robot::JointTrajectory& tr,
-                                  const dlc::robot::TrajectorySample& s, int leg) {
+                                  const dlc::robot::PlanSample& s, int leg) {
   const auto abad = tr.robot.geometry.abad_position(leg);
   const auto p =
       tr.robot.geometry.foot_position(leg, {s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]});
-  const auto w = rotate(s.rpy, {abad[0] + p[0], abad[1] + p[1], abad[2] + p[2]});
-  return {s.com[0] + w[0], s.com[1] + w[1], s.com[2] + w[2]};
+  const auto w = rotate(s.base_rpy, {abad[0] + p[0], abad[1] + p[1], abad[2] + p[2]});
+  return {s.base_pos[0] + w[0], s.base_pos[1] + w[1], s.base_pos[2] + w[2]};
 }
 
 }  // namespace
@@ -54,14 +54,15 @@ TEST_CASE("Rolling feet: the centre moves by r times the shank's turn, the joint
     const auto& first = tr.samples.front();
     // The shank's angle about the world y axis: the trunk's pitch minus the hip and knee angles
     // (they turn about −y); a sphere rolling through Δφ about y moves its centre by r Δφ along x.
-    const double phi0 = first.rpy[1] - first.q[3 * leg + 1] - first.q[3 * leg + 2];
+    const double phi0 = first.base_rpy[1] - first.q[3 * leg + 1] - first.q[3 * leg + 2];
     for (std::size_t k = 0; k < tr.samples.size(); ++k) {
       const auto& s = tr.samples[k];
       if (!s.contact[leg]) break;  // the first stance only
       const auto& o = rolled.samples[k];
-      const double phi = s.rpy[1] - s.q[3 * leg + 1] - s.q[3 * leg + 2];
-      const double d[3] = {o.feet[leg][0] - s.feet[leg][0], o.feet[leg][1] - s.feet[leg][1],
-                           o.feet[leg][2] - s.feet[leg][2]};
+      const double phi = s.base_rpy[1] - s.q[3 * leg + 1] - s.q[3 * leg + 2];
+      const double d[3] = {o.foot_pos[leg][0] - s.foot_pos[leg][0],
+                           o.foot_pos[leg][1] - s.foot_pos[leg][1],
+                           o.foot_pos[leg][2] - s.foot_pos[leg][2]};
       CHECK(d[0] == Approx(r * (phi - phi0)).margin(2e-5));  // trapezoid rule on the 2 ms grid
       CHECK(std::abs(d[1]) < 1e-9);                          // sagittal: no sideways roll
       CHECK(d[2] == 0.0);                                    // along the ground
@@ -70,8 +71,8 @@ TEST_CASE("Rolling feet: the centre moves by r times the shank's turn, the joint
       const auto c = foot_centre(rolled, o, leg);
       const auto c0 = foot_centre(tr, s, leg);
       for (int a = 0; a < 3; ++a) {
-        CHECK(c[a] == Approx(o.feet[leg][a]).margin(1e-6));
-        CHECK(c0[a] == Approx(s.feet[leg][a]).margin(1e-6));
+        CHECK(c[a] == Approx(o.foot_pos[leg][a]).margin(1e-6));
+        CHECK(c0[a] == Approx(s.foot_pos[leg][a]).margin(1e-6));
       }
     }
   }

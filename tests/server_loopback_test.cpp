@@ -154,8 +154,9 @@ TEST_CASE("loopback: a plan round trip gives a verified plan the robot loader ac
     }
     const std::size_t mid = traj.samples.size() / 2;
     for (int k = 0; k < 3; ++k) {
-      CHECK(traj.samples[mid].com[k] == Approx(loaded.samples[mid].com[k]).margin(1e-6));
-      CHECK(traj.samples[mid].feet[2][k] == Approx(loaded.samples[mid].feet[2][k]).margin(1e-6));
+      CHECK(traj.samples[mid].base_pos[k] == Approx(loaded.samples[mid].base_pos[k]).margin(1e-6));
+      CHECK(traj.samples[mid].foot_pos[2][k] ==
+            Approx(loaded.samples[mid].foot_pos[2][k]).margin(1e-6));
     }
     // Same seed, same plan as the planner called directly, and the samples the robot gets within
     // the encoding's stated error of the offline plan file's (float32 only, or half a step).

@@ -21,7 +21,7 @@ using dlc::robot::Joints;
 using dlc::robot::kJoints;
 using dlc::robot::kLegs;
 using dlc::robot::LegGeometry;
-using dlc::robot::TrajectorySample;
+using dlc::robot::PlanSample;
 using dlc::robot::Vec3;
 
 const dlc::RobotModel& model() {
@@ -47,16 +47,16 @@ Joints stand() {
 }
 
 // A plan sample standing level with the CoM 0.28 m above the feet, legs at the stand pose.
-TrajectorySample standing_sample(std::array<std::uint8_t, kLegs> contact) {
+PlanSample standing_sample(std::array<bool, kLegs> contact) {
   const LegGeometry g = geometry();
-  TrajectorySample s;
+  PlanSample s;
   s.q = stand();
   s.contact = contact;
-  s.com = {0.0, 0.0, 0.28};
+  s.base_pos = {0.0, 0.0, 0.28};
   for (int leg = 0; leg < kLegs; ++leg) {
     const Vec3 a = g.abad_position(leg);
     const Vec3 f = g.foot_position(leg, {s.q[3 * leg], s.q[3 * leg + 1], s.q[3 * leg + 2]});
-    for (int k = 0; k < 3; ++k) s.feet[leg][k] = s.com[k] + a[k] + f[k];
+    for (int k = 0; k < 3; ++k) s.foot_pos[leg][k] = s.base_pos[k] + a[k] + f[k];
   }
   return s;
 }
@@ -107,23 +107,24 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
   const Joints q = stand(), qd{};
 
   SECTION("measured state on the plan: zero torques") {
-    const TrajectorySample s = standing_sample({0, 1, 0, 1});
+    const PlanSample s = standing_sample({false, true, false, true});
     const Joints tau =
         dlc::robot::stance_feedback_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
     for (double t : tau) CHECK(t == Approx(0.0).margin(1e-9));
   }
   SECTION("four feet: the foot forces sum to the CoM force and make the attitude moment") {
-    TrajectorySample s = standing_sample({1, 1, 1, 1});
+    PlanSample s = standing_sample({true, true, true, true});
     // The plan has the CoM 2 cm further left over its feet, and the body rolling left at
     // 0.5 rad/s; the robot is level and still.
-    s.com[1] += 0.02;
-    s.omega = {0.5, 0.0, 0.0};
+    s.base_pos[1] += 0.02;
+    s.base_omega = {0.5, 0.0, 0.0};
     const Joints tau =
         dlc::robot::stance_feedback_torques(g, k, mass, q, qd, {0, 0, 0}, {0, 0, 0}, s);
     const auto f = forces_of(tau, q);
     Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
     for (int leg = 0; leg < kLegs; ++leg) {
-      const Eigen::Vector3d p(s.feet[leg][0] - 0.0, s.feet[leg][1] - 0.0, s.feet[leg][2] - 0.28);
+      const Eigen::Vector3d p(s.foot_pos[leg][0] - 0.0, s.foot_pos[leg][1] - 0.0,
+                              s.foot_pos[leg][2] - 0.28);
       F += f[leg];
       M += p.cross(f[leg]);
     }
@@ -136,7 +137,7 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
     CHECK(M.z() == Approx(0.0).margin(1e-3));
   }
   SECTION("a body rolled right of the plan gets a moment rolling it left") {
-    const TrajectorySample s = standing_sample({1, 1, 1, 1});
+    const PlanSample s = standing_sample({true, true, true, true});
     dlc::robot::StanceFeedbackGains only_attitude = k;
     only_attitude.kp_com = only_attitude.kd_com = 0.0;
     only_attitude.kd = 0.0;
@@ -162,10 +163,11 @@ TEST_CASE("Stance feedback: nothing on the plan, the asked wrench when off it", 
 
 TEST_CASE("JumpController adds each pair's own stance feedback, none on four feet",
           "[robot][stance]") {
-  for (const std::array<std::uint8_t, kLegs> contact :
-       {std::array<std::uint8_t, kLegs>{0, 1, 0, 1}, std::array<std::uint8_t, kLegs>{1, 0, 1, 0},
-        std::array<std::uint8_t, kLegs>{0, 0, 1, 1}, std::array<std::uint8_t, kLegs>{1, 1, 0, 0},
-        std::array<std::uint8_t, kLegs>{1, 1, 1, 1}}) {
+  using Contact = std::array<bool, kLegs>;
+  for (const Contact contact :
+       {Contact{false, true, false, true}, Contact{true, false, true, false},
+        Contact{false, false, true, true}, Contact{true, true, false, false},
+        Contact{true, true, true, true}}) {
     auto plan = std::make_shared<dlc::robot::JointTrajectory>();
     plan->motion = "stance";
     plan->dt = 0.002;
@@ -180,7 +182,7 @@ TEST_CASE("JumpController adds each pair's own stance feedback, none on four fee
     plan->robot.mass = model().mass;
     plan->has_body_state = true;
     for (int i = 0; i < 50; ++i) {
-      TrajectorySample s = standing_sample(contact);
+      PlanSample s = standing_sample(contact);
       s.t = i * plan->dt;
       plan->samples.push_back(s);
     }
@@ -242,7 +244,7 @@ TEST_CASE("load_plan_file: leg geometry and mass are read, and bad ones refused 
   CHECK(tr.robot.geometry.shank == Approx(ctx.model.l3));
   CHECK(tr.robot.mass == Approx(ctx.model.mass));
   // The robot's stance feedback compares the trunk (plan/2 base_pos) with its legs.
-  CHECK(tr.samples[10].com[2] == Approx(doc["samples"][10]["base_pos"][2].get<double>()));
+  CHECK(tr.samples[10].base_pos[2] == Approx(doc["samples"][10]["base_pos"][2].get<double>()));
 
   doc["robot"]["links"]["thigh"] = -0.2;
   const std::string bad = dir.file("bad.json");

@@ -129,12 +129,13 @@ std::pair<int, double> max_error(const Joints& a, const Joints& b) {
 
 // The feedback gains for a stance of one pair of feet or all four (legs FR, FL, HR, HL), or none.
 const StanceFeedbackGains* stance_gains(const ControllerParameters& p,
-                                        const std::array<std::uint8_t, kLegs>& contact) {
-  using Contact = std::array<std::uint8_t, kLegs>;
-  if (contact == Contact{1, 0, 1, 0} || contact == Contact{0, 1, 0, 1})
+                                        const std::array<bool, kLegs>& contact) {
+  using Contact = std::array<bool, kLegs>;
+  if (contact == Contact{true, false, true, false} || contact == Contact{false, true, false, true})
     return &p.side_pair_feedback;
-  if (contact == Contact{1, 1, 0, 0} || contact == Contact{0, 0, 1, 1}) return &p.end_pair_feedback;
-  if (contact == Contact{1, 1, 1, 1}) return &p.four_feet_feedback;
+  if (contact == Contact{true, true, false, false} || contact == Contact{false, false, true, true})
+    return &p.end_pair_feedback;
+  if (contact == Contact{true, true, true, true}) return &p.four_feet_feedback;
   return nullptr;
 }
 
@@ -211,7 +212,7 @@ bool JumpController::start(const SensorData& now) {
     st.t0 = now.time;
     st.touchdown_seen = false;
     st.in_flight = false;
-    st.yaw_offset = now.rpy[2] - st.playing->samples.front().rpy[2];
+    st.yaw_offset = now.rpy[2] - st.playing->samples.front().base_rpy[2];
     st.have_prev = true;
     st.prev_time = now.time;
     mode_ = ControllerMode::tracking;
@@ -266,9 +267,9 @@ JointCommand JumpController::update(const SensorData& s) {
     if (mode_ == ControllerMode::tracking) {
       const JointTrajectory& plan = *st.playing;
       const double t_plan = s.time - st.t0;
-      const TrajectorySample ref = plan.at(std::min(t_plan, plan.duration()));
+      const PlanSample ref = plan.at(std::min(t_plan, plan.duration()));
       const bool in_flight =
-          std::none_of(ref.contact.begin(), ref.contact.end(), [](std::uint8_t c) { return c; });
+          std::none_of(ref.contact.begin(), ref.contact.end(), [](bool c) { return c; });
       // The feet are down before the plan's touchdown (the robot program's contact estimate):
       // land now, not when the plan says.
       st.in_flight = in_flight;
@@ -281,7 +282,7 @@ JointCommand JumpController::update(const SensorData& s) {
                    " s, more than max_tracking_error " + num(params_.max_tracking_error));
         } else {
           // The tracking law: PD on the reference's joints plus its feed-forward.
-          auto track = [&](const TrajectorySample& r, int m) {
+          auto track = [&](const PlanSample& r, int m) {
             const int k = m % 3;
             return params_.kp_track[k] * (r.q[m] - s.q[m]) +
                    params_.kd_track[k] * (r.qd[m] - s.qd[m]) + r.tau[m];
@@ -300,7 +301,7 @@ JointCommand JumpController::update(const SensorData& s) {
           const double lead =
               params_.liftoff_lead_s >= 0 ? params_.liftoff_lead_s : plan.liftoff_lead_s;
           if (lead > 0 && t_plan + lead < plan.duration()) {
-            const TrajectorySample ahead = plan.at(t_plan + lead);
+            const PlanSample ahead = plan.at(t_plan + lead);
             for (int leg = 0; leg < kLegs; ++leg) {
               if (!ref.contact[leg] || ahead.contact[leg]) continue;
               for (int m = 3 * leg; m < 3 * leg + 3; ++m) tau[m] = track(ahead, m);

@@ -69,17 +69,17 @@ std::array<double, N> numbers(const json& obj, const std::string& key, const std
 }
 
 // An array of 4 contact flags: 0 or 1 (or true and false).
-std::array<std::uint8_t, kLegs> contacts(const json& obj, const std::string& path) {
+std::array<bool, kLegs> contacts(const json& obj, const std::string& path) {
   const json& c = member(obj, "contact", path);
   if (!c.is_array() || c.size() != kLegs)
     fail(path + ".contact", "expected an array of 4 integers 0 or 1");
-  std::array<std::uint8_t, kLegs> out{};
+  std::array<bool, kLegs> out{};
   for (int leg = 0; leg < kLegs; ++leg) {
     const json& v = c[leg];
     if (v.is_boolean()) {
-      out[leg] = v.get<bool>() ? 1 : 0;
+      out[leg] = v.get<bool>();
     } else if (v.is_number_integer() && (v.get<long long>() == 0 || v.get<long long>() == 1)) {
-      out[leg] = static_cast<std::uint8_t>(v.get<long long>());
+      out[leg] = v.get<long long>() == 1;
     } else {
       fail(path + ".contact[" + std::to_string(leg) + "]", "expected 0 or 1, got " + v.dump());
     }
@@ -245,11 +245,11 @@ void read_robot(const json& j, JointTrajectory* tr) {
 
 // The trunk state and the feet of one sample (keys k: plan/2 base_*, plan/1 com_*).
 void read_body_state(const json& js, const std::string& path, const char* const k[4],
-                     TrajectorySample* s) {
-  s->rpy = numbers<3>(js, k[0], path);
-  s->omega = numbers<3>(js, k[1], path);
-  s->com = numbers<3>(js, k[2], path);
-  s->com_vel = numbers<3>(js, k[3], path);
+                     PlanSample* s) {
+  s->base_rpy = numbers<3>(js, k[0], path);
+  s->base_omega = numbers<3>(js, k[1], path);
+  s->base_pos = numbers<3>(js, k[2], path);
+  s->base_vel = numbers<3>(js, k[3], path);
   const json& feet = member(js, "foot_pos", path);
   if (!feet.is_array() || feet.size() != kLegs)
     fail(path + ".foot_pos", "expected an array of 4 positions");
@@ -259,7 +259,7 @@ void read_body_state(const json& js, const std::string& path, const char* const 
     if (!f.is_array() || f.size() != 3 || !f[0].is_number() || !f[1].is_number() ||
         !f[2].is_number())
       fail(name, "expected 3 numbers");
-    s->feet[leg] = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
+    s->foot_pos[leg] = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
   }
 }
 
@@ -280,7 +280,7 @@ void read_samples(const json& j, bool v2, JointTrajectory* tr) {
     const std::string path = "samples[" + std::to_string(i) + "]";
     const json& js = samples[i];
     if (!js.is_object()) fail(path, "expected an object");
-    TrajectorySample s;
+    PlanSample s;
     s.t = number(js, "t", path);
     s.q = numbers<kJoints>(js, "q", path);
     s.qd = numbers<kJoints>(js, "qd", path);
@@ -360,10 +360,7 @@ std::optional<std::vector<types::PlanPhase>> read_phases(const json& j) {
     // A flight phase has to say when it starts (the take-off).
     if (p.contains("start") || ph.name == "flight") ph.start = number(p, "start", path);
     if (p.contains("end")) ph.end = number(p, "end", path);
-    if (p.contains("contact")) {
-      const auto c = contacts(p, path);
-      for (int leg = 0; leg < kLegs; ++leg) ph.contact[leg] = c[leg] != 0;
-    }
+    if (p.contains("contact")) ph.contact = contacts(p, path);
     out.push_back(ph);
   }
   return out;

@@ -29,7 +29,7 @@ JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
     Vec3 dq_liftoff{};
     double t_liftoff = -1;
     for (std::size_t k = 0; k < n; ++k) {
-      const TrajectorySample& s = plan.samples[k];
+      const PlanSample& s = plan.samples[k];
       if (!s.contact[leg]) {
         if (in_stance && k > 0) {
           dq_liftoff = dq[k - 1];
@@ -44,10 +44,10 @@ JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
           }
         continue;
       }
-      const Mat3 R = from_rpy(s.rpy);
+      const Mat3 R = from_rpy(s.base_rpy);
       const Vec3 q = leg_joints(s.q, leg), qd = leg_joints(s.qd, leg);
       const Vec3 spin = times(R, plan.robot.geometry.shank_spin(q, qd));
-      const Vec3 w{s.omega[0] + spin[0], s.omega[1] + spin[1], s.omega[2] + spin[2]};
+      const Vec3 w{s.base_omega[0] + spin[0], s.base_omega[1] + spin[1], s.base_omega[2] + spin[2]};
       const Vec3 v = cross(w, {0.0, 0.0, r});  // the centre's velocity over the point at rest
       if (!in_stance) {
         d = {0.0, 0.0, 0.0};  // a stance starts where the plan puts the foot
@@ -69,12 +69,12 @@ JointTrajectory with_rolling_feet(const JointTrajectory& plan) {
         if (!solve3(J, {goal[0] - p[0], goal[1] - p[1], goal[2] - p[2]}, &step)) break;
         for (int j = 0; j < 3; ++j) qn[j] += step[j];
       }
-      TrajectorySample& o = out.samples[k];
+      PlanSample& o = out.samples[k];
       for (int j = 0; j < 3; ++j) {
         dq[k][j] = qn[j] - q[j];
         o.q[3 * leg + j] = qn[j];
       }
-      for (int a = 0; a < 3; ++a) o.feet[leg][a] += d[a];
+      for (int a = 0; a < 3; ++a) o.foot_pos[leg][a] += d[a];
     }
     // Rates: the plan's plus the change of the correction (central differences inside, one-sided
     // at the ends of the samples; zero where the correction is zero on both sides).

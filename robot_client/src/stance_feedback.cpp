@@ -47,7 +47,7 @@ void limit(Vec3* v, double bound) {
 
 Joints stance_feedback_torques(const LegGeometry& g, const StanceFeedbackGains& k, double mass,
                                const Joints& q, const Joints& qd, const Vec3& rpy, const Vec3& gyro,
-                               const TrajectorySample& plan) {
+                               const PlanSample& plan) {
   Joints tau{};
   if (!(k.kp > 0 || k.kd > 0 || k.kp_com > 0 || k.kd_com > 0)) return tau;
   const Mat3 R = from_rpy(rpy);
@@ -72,18 +72,18 @@ Joints stance_feedback_torques(const LegGeometry& g, const StanceFeedbackGains& 
     const Vec3 contact{foot[leg][0], foot[leg][1], foot[leg][2] - g.foot_radius};
     const Vec3 spin = cross(omega, contact);
     for (int a = 0; a < 3; ++a) {
-      dc[a] += (plan.com[a] - plan.feet[leg][a]) + foot[leg][a];  // planned − measured
-      dv[a] += plan.com_vel[a] + rel_centre[a] + roll[a] + spin[a];
+      dc[a] += (plan.base_pos[a] - plan.foot_pos[leg][a]) + foot[leg][a];  // planned − measured
+      dv[a] += plan.base_vel[a] + rel_centre[a] + roll[a] + spin[a];
     }
   }
   if (stance == 0) return tau;
 
   // The corrective wrench about the CoM.
   Vec3 F{}, M{};
-  const Vec3 e = log_rotation(times_transpose(from_rpy(plan.rpy), R));  // measured → planned
+  const Vec3 e = log_rotation(times_transpose(from_rpy(plan.base_rpy), R));  // measured → planned
   for (int a = 0; a < 3; ++a) {
     F[a] = mass * (k.kp_com * dc[a] + k.kd_com * dv[a]) / stance;
-    M[a] = k.kp * e[a] + k.kd * (plan.omega[a] - omega[a]);
+    M[a] = k.kp * e[a] + k.kd * (plan.base_omega[a] - omega[a]);
   }
   limit(&F, k.max_force);
   limit(&M, k.max_moment);

@@ -3,6 +3,7 @@
 #include "dlc_robot/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "joint_names.hpp"
@@ -22,15 +23,35 @@ std::string where(std::size_t i, double t) {
   return "sample " + std::to_string(i) + " (t = " + num(t) + " s)";
 }
 
+template <std::size_t N>
+std::array<double, N> lerp(const std::array<double, N>& a, const std::array<double, N>& b,
+                           double w) {
+  std::array<double, N> out{};
+  for (std::size_t k = 0; k < N; ++k) out[k] = a[k] + w * (b[k] - a[k]);
+  return out;
+}
+
+// The normalised linear blend of two unit quaternions (w, x, y, z), b taken on a's side (q and -q
+// are the same rotation): close to the rotation between them at a sample's spacing.
+std::array<double, 4> nlerp(const std::array<double, 4>& a, std::array<double, 4> b, double w) {
+  if (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0)
+    for (double& x : b) x = -x;
+  std::array<double, 4> q = lerp(a, b, w);
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (n > 0.0)
+    for (double& x : q) x /= n;
+  return q;
+}
+
 }  // namespace
 
-TrajectorySample JointTrajectory::at(double t) const {
-  if (samples.empty()) return TrajectorySample{};
+PlanSample JointTrajectory::at(double t) const {
+  if (samples.empty()) return PlanSample{};
   const std::size_t n = samples.size();
   if (!(t > 0.0)) t = 0.0;  // also NaN
   if (t > samples.back().t) t = samples.back().t;
   if (n == 1) {
-    TrajectorySample s = samples.front();
+    PlanSample s = samples.front();
     s.t = t;
     return s;
   }
@@ -44,27 +65,29 @@ TrajectorySample JointTrajectory::at(double t) const {
   while (i > 0 && samples[i].t > t) --i;
   while (i + 2 < n && samples[i + 1].t <= t) ++i;
 
-  const TrajectorySample& a = samples[i];
-  const TrajectorySample& b = samples[i + 1];
+  const PlanSample& a = samples[i];
+  const PlanSample& b = samples[i + 1];
   const double span = b.t - a.t;
   double w = span > 0.0 ? (t - a.t) / span : 1.0;
   w = std::clamp(w, 0.0, 1.0);
 
-  TrajectorySample s;
+  PlanSample s;
   s.t = t;
-  for (int j = 0; j < kJoints; ++j) {
-    s.q[j] = a.q[j] + w * (b.q[j] - a.q[j]);
-    s.qd[j] = a.qd[j] + w * (b.qd[j] - a.qd[j]);
-    s.tau[j] = a.tau[j] + w * (b.tau[j] - a.tau[j]);
+  s.base_pos = lerp(a.base_pos, b.base_pos, w);
+  s.base_rpy = lerp(a.base_rpy, b.base_rpy, w);
+  s.base_quat = nlerp(a.base_quat, b.base_quat, w);
+  s.base_vel = lerp(a.base_vel, b.base_vel, w);
+  s.base_omega = lerp(a.base_omega, b.base_omega, w);
+  s.com_pos = lerp(a.com_pos, b.com_pos, w);
+  s.com_vel = lerp(a.com_vel, b.com_vel, w);
+  s.h_ang = lerp(a.h_ang, b.h_ang, w);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    s.foot_pos[leg] = lerp(a.foot_pos[leg], b.foot_pos[leg], w);
+    s.grf[leg] = lerp(a.grf[leg], b.grf[leg], w);
   }
-  auto lerp = [w](const Vec3& x, const Vec3& y) {
-    return Vec3{x[0] + w * (y[0] - x[0]), x[1] + w * (y[1] - x[1]), x[2] + w * (y[2] - x[2])};
-  };
-  s.rpy = lerp(a.rpy, b.rpy);
-  s.omega = lerp(a.omega, b.omega);
-  s.com = lerp(a.com, b.com);
-  s.com_vel = lerp(a.com_vel, b.com_vel);
-  for (int leg = 0; leg < kLegs; ++leg) s.feet[leg] = lerp(a.feet[leg], b.feet[leg]);
+  s.q = lerp(a.q, b.q, w);
+  s.qd = lerp(a.qd, b.qd, w);
+  s.tau = lerp(a.tau, b.tau, w);
   s.contact = (t >= b.t) ? b.contact : a.contact;
   return s;
 }
@@ -88,7 +111,7 @@ std::string JointTrajectory::validate() const {
 
   const std::size_t n = samples.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const TrajectorySample& s = samples[i];
+    const PlanSample& s = samples[i];
     if (!std::isfinite(s.t)) return where(i, s.t) + ": t is not a finite number";
     if (i > 0 && !(s.t > samples[i - 1].t))
       return where(i, s.t) +
@@ -105,11 +128,11 @@ std::string JointTrajectory::validate() const {
     }
     if (has_body_state) {
       bool finite = true;
-      for (const Vec3* v :
-           {&s.rpy, &s.omega, &s.com, &s.com_vel, &s.feet[0], &s.feet[1], &s.feet[2], &s.feet[3]})
+      for (const Vec3* v : {&s.base_rpy, &s.base_omega, &s.base_pos, &s.base_vel, &s.foot_pos[0],
+                            &s.foot_pos[1], &s.foot_pos[2], &s.foot_pos[3]})
         for (double x : *v) finite = finite && std::isfinite(x);
       if (!finite)
-        return where(i, s.t) + ": the body state (com_*, foot_pos) is not all finite numbers";
+        return where(i, s.t) + ": the trunk state and foot_pos are not all finite numbers";
     }
     for (int j = 0; j < kJoints; ++j) {
       // Built only for a failure: the checks of a whole plan then allocate nothing.
@@ -127,10 +150,6 @@ std::string JointTrajectory::validate() const {
         return where(i, s.t) + jn() + ": q = " + num(s.q[j]) + " rad is outside the joint range [" +
                num(robot.joint_min[j]) + ", " + num(robot.joint_max[j]) + "]";
     }
-    for (int leg = 0; leg < kLegs; ++leg)
-      if (s.contact[leg] > 1)
-        return where(i, s.t) + ", leg " + std::to_string(leg) +
-               ": contact = " + std::to_string(s.contact[leg]) + " is neither 0 nor 1";
   }
   return "";
 }

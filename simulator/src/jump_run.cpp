@@ -44,7 +44,7 @@ void check_start_feet(const robot::PlanFile& file, const Terrain& t, const std::
                       ": terrain: the first sample's foot_pos (4 positions of 3 numbers) is "
                       "missing");
   for (int leg = 0; leg < robot::kLegs; ++leg) {
-    if (file.trajectory.samples.front().contact[leg] == 0) continue;
+    if (!file.trajectory.samples.front().contact[leg]) continue;
     const robot::Vec3& foot = (*file.start->feet)[leg];
     const double x = foot[0], y = foot[1], z = foot[2];
     const double u = t.u_of(x, y);
@@ -352,7 +352,7 @@ SimResult run_plan(robot::PlanFile file, const std::string& what, const RunOptio
       for (int i = 0; i < robot::kJoints; ++i)
         r.peak_tau[i] = std::max(r.peak_tau[i], std::abs(cmd.tau[i]));
       if (cmd.mode == robot::ControllerMode::tracking) {
-        const robot::TrajectorySample ref = plan->at(t);
+        const robot::PlanSample ref = plan->at(t);
         for (int i = 0; i < robot::kJoints; ++i) {
           const double e = ref.q[i] - s.q[i];
           sq_err += e * e;

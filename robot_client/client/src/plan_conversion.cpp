@@ -23,13 +23,19 @@ double tidy(float f) {
   return std::strtod(buf, nullptr);
 }
 
-// N values of a float field from index from, each tidied (the wire's float32 samples); 0 past
-// its end (a verified response has them all).
-template <std::size_t N>
-std::array<double, N> tidy_floats(const google::protobuf::RepeatedField<float>& r, int from = 0) {
+// The float's own value: what the robot plays of a received plan.
+double exact(float f) {
+  return f;
+}
+
+// N values of a float field (the wire's float32 samples) from index from, each through to_double
+// (tidy or exact); 0 past its end (a verified response has them all).
+template <std::size_t N, typename ToDouble>
+std::array<double, N> floats(const google::protobuf::RepeatedField<float>& r, ToDouble to_double,
+                             int from = 0) {
   std::array<double, N> out{};
   for (int i = 0; i < static_cast<int>(N) && from + i < r.size(); ++i)
-    out[static_cast<std::size_t>(i)] = tidy(r.Get(from + i));
+    out[static_cast<std::size_t>(i)] = to_double(r.Get(from + i));
   return out;
 }
 
@@ -108,26 +114,29 @@ types::PlanRobot robot_of(const dlc::v1::RobotLimits& lim) {
   return r;
 }
 
-types::PlanSample sample_of(const dlc::v1::Sample& x) {
+// The one wire → sample conversion, of the plan file (to_double = tidy) and of the trajectory
+// the robot plays (exact).
+template <typename ToDouble>
+types::PlanSample sample_of(const dlc::v1::Sample& x, ToDouble to_double) {
   types::PlanSample s;
   s.t = x.t();
   // The wire's com_* channels are the trunk frame: plan/2's base_*.
-  s.base_pos = tidy_floats<3>(x.com_pos());
-  s.base_rpy = tidy_floats<3>(x.com_rpy());
+  s.base_pos = floats<3>(x.com_pos(), to_double);
+  s.base_rpy = floats<3>(x.com_rpy(), to_double);
   s.base_quat = quaternion_of_rpy(x.com_rpy(0), x.com_rpy(1), x.com_rpy(2));
-  s.base_vel = tidy_floats<3>(x.com_vel());
-  s.base_omega = tidy_floats<3>(x.com_omega());
-  s.com_pos = tidy_floats<3>(x.whole_com_pos());
-  s.com_vel = tidy_floats<3>(x.whole_com_vel());
-  s.h_ang = tidy_floats<3>(x.h_ang());
+  s.base_vel = floats<3>(x.com_vel(), to_double);
+  s.base_omega = floats<3>(x.com_omega(), to_double);
+  s.com_pos = floats<3>(x.whole_com_pos(), to_double);
+  s.com_vel = floats<3>(x.whole_com_vel(), to_double);
+  s.h_ang = floats<3>(x.h_ang(), to_double);
   s.contact = contacts_of(x.contact_mask());
   for (int leg = 0; leg < kLegs; ++leg) {
-    s.foot_pos[leg] = tidy_floats<3>(x.foot_pos(), 3 * leg);
-    s.grf[leg] = tidy_floats<3>(x.grf(), 3 * leg);
+    s.foot_pos[leg] = floats<3>(x.foot_pos(), to_double, 3 * leg);
+    s.grf[leg] = floats<3>(x.grf(), to_double, 3 * leg);
   }
-  s.q = tidy_floats<kJoints>(x.q());
-  s.qd = tidy_floats<kJoints>(x.qd());
-  s.tau = tidy_floats<kJoints>(x.tau_ff());
+  s.q = floats<kJoints>(x.q(), to_double);
+  s.qd = floats<kJoints>(x.qd(), to_double);
+  s.tau = floats<kJoints>(x.tau_ff(), to_double);
   return s;
 }
 
@@ -160,7 +169,7 @@ types::PlanDocument document_of(const dlc::v1::PlanResponse& r) {
     d.landing_mode = types::LandingMode::rear_pair;
   d.dt = r.trajectory().dt();
   d.samples.reserve(static_cast<std::size_t>(r.trajectory().samples_size()));
-  for (const auto& x : r.trajectory().samples()) d.samples.push_back(sample_of(x));
+  for (const auto& x : r.trajectory().samples()) d.samples.push_back(sample_of(x, tidy));
   return d;
 }
 
@@ -315,22 +324,7 @@ std::string verify_response(const dlc::v1::PlanResponse& r, dlc::robot::JointTra
   for (int i = 0; i < samples.size(); ++i) {
     const auto& s = samples.Get(i);
     if (std::string e = check_sample(s, i); !e.empty()) return e;
-    dlc::robot::TrajectorySample x;
-    x.t = s.t();
-    for (int j = 0; j < kJoints; ++j) {
-      x.q[j] = s.q(j);
-      x.qd[j] = s.qd(j);
-      x.tau[j] = s.tau_ff(j);
-    }
-    for (int leg = 0; leg < kLegs; ++leg) x.contact[leg] = (s.contact_mask() >> leg) & 1u;
-    for (int k = 0; k < 3; ++k) {
-      x.rpy[k] = s.com_rpy(k);
-      x.omega[k] = s.com_omega(k);
-      x.com[k] = s.com_pos(k);
-      x.com_vel[k] = s.com_vel(k);
-      for (int leg = 0; leg < kLegs; ++leg) x.feet[leg][k] = s.foot_pos(3 * leg + k);
-    }
-    tr.samples.push_back(x);
+    tr.samples.push_back(sample_of(s, exact));
   }
   if (std::string e = tr.validate(); !e.empty()) return e;
   if (out) *out = std::move(tr);

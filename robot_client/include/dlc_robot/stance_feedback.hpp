@@ -55,6 +55,6 @@ inline StanceFeedbackGains four_feet_default_gains() {
 // plan: the plan's sample now (its body state and contact). Zero torques for legs not in stance.
 Joints stance_feedback_torques(const LegGeometry& geometry, const StanceFeedbackGains& gains,
                                double mass, const Joints& q, const Joints& qd, const Vec3& rpy,
-                               const Vec3& gyro, const TrajectorySample& plan);
+                               const Vec3& gyro, const PlanSample& plan);
 
 }  // namespace dlc::robot

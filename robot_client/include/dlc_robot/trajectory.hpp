@@ -1,26 +1,22 @@
 #pragma once
 // The joint trajectory the robot plays: what it keeps of a plan file or of a plan received over
 // UDP. Indexed by time, not by tick.
-#include <array>
-#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "dlc_robot/robot_description.hpp"
 #include "dlc_types/landing_mode.hpp"
+#include "dlc_types/plan_sample.hpp"
 
 namespace dlc::robot {
 
-struct TrajectorySample {
-  double t = 0;
-  Joints q{}, qd{}, tau{};
-  std::array<std::uint8_t, kLegs> contact{};
-  // The plan's trunk state when the plan has it (JointTrajectory::has_body_state): attitude (roll,
-  // pitch, yaw), angular velocity, the trunk origin's position and velocity (plan/2 base_pos and
-  // base_vel; plan/1 com_pos and com_vel) and the feet (world frame).
-  Vec3 rpy{}, omega{}, com{}, com_vel{};
-  std::array<Vec3, kLegs> feet{};
-};
+// The robot plays the plan's own samples (dlc_types/plan_sample.hpp). It once kept a compact
+// copy without the fields it does not read (base_quat, com_*, h_ang, grf): they cost 200 bytes a
+// sample (696 against 496), about 0.1 MB for a plan of 500 to 700 samples, not worth a second
+// type and the field by field copies into it. A received plan fills every field; the plan file
+// reader fills t, q, qd, tau, contact and, with has_body_state, the trunk (base_pos, base_rpy,
+// base_vel, base_omega; plan/1's com_*) and foot_pos.
+using types::PlanSample;
 
 // The largest swing lead a plan may ask for (s): more would release a leg mid-push.
 constexpr double kMaxLiftoffLead = 0.02;
@@ -31,7 +27,7 @@ using types::LandingMode;
 struct JointTrajectory {
   std::string motion;
   double dt = 0.002;
-  std::vector<TrajectorySample>
+  std::vector<PlanSample>
       samples;  // t from 0 to touchdown, uniformly dt apart (last may be closer)
   // The plan's robot block: the limits per joint; the stand pose, where a landing settles (absent
   // from older plan files: has_stand_joints false); the leg geometry (robot.links) and the mass,
@@ -52,9 +48,9 @@ struct JointTrajectory {
   }
 
   double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
-  // Linear interpolation of q, qd, tau at plan time t ∈ [0, duration]; contact of the sample
-  // at or before t.
-  TrajectorySample at(double t) const;
+  // Linear interpolation of every number of the samples at plan time t ∈ [0, duration] (base_quat
+  // renormalised); contact of the sample at or before t.
+  PlanSample at(double t) const;
   // Empty when the trajectory can be played; otherwise why not (no samples, non-finite values,
   // non-monotonic time or off the dt grid, a torque, speed or joint value outside the plan's own
   // limits, limits not set ...).

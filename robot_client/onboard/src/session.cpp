@@ -334,7 +334,7 @@ robot::MotorCommand Session::step_wait_plan(const robot::SensorData& s) {
     return cmd;
   }
   plan_ = a->plan;
-  const robot::TrajectorySample& first = plan_->samples.front();
+  const robot::PlanSample& first = plan_->samples.front();
   ramp_ = JointRamp(s.q, first.q, s.time, p_.to_start_time);
   start_tau_from_ = cmd.tau_ff;
   enter(Phase::to_start, s.time);
@@ -343,7 +343,7 @@ robot::MotorCommand Session::step_wait_plan(const robot::SensorData& s) {
 
 robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
   JumpRecord& r = current();
-  const robot::TrajectorySample& first = plan_->samples.front();
+  const robot::PlanSample& first = plan_->samples.front();
   Joints qd{};
   const Joints q = ramp_.at(s.time, &qd);
   // The feed-forward moves from the stand's weight share to the plan's first torques.
@@ -355,18 +355,19 @@ robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
   // Go: the plan's origin is the trunk's pose now.
   const Pose2 at = pose();
   const BodyEstimate& e = estimator_.estimate();
-  const robot::TrajectorySample& last = plan_->samples.back();
-  const double turn = at.yaw - first.rpy[2];
-  const double dx = last.com[0] - first.com[0], dy = last.com[1] - first.com[1];
+  const robot::PlanSample& last = plan_->samples.back();
+  const double turn = at.yaw - first.base_rpy[2];
+  const double dx = last.base_pos[0] - first.base_pos[0], dy = last.base_pos[1] - first.base_pos[1];
   const double c = std::cos(turn), sn = std::sin(turn);
   r.world_target = {at.x + c * dx - sn * dy, at.y + sn * dx + c * dy,
-                    e.pos[2] + last.com[2] - first.com[2]};
-  r.world_target_yaw = types::wrap_angle(at.yaw + last.rpy[2] - first.rpy[2]);
+                    e.pos[2] + last.base_pos[2] - first.base_pos[2]};
+  r.world_target_yaw = types::wrap_angle(at.yaw + last.base_rpy[2] - first.base_rpy[2]);
   // How far the feet stand from where the plan starts them (relative to the trunk, horizontal):
   // after a landing they stand where they touched down, and nothing steps them back.
   r.start_footprint_error = 0;
   for (int leg = 0; leg < robot::kLegs; ++leg) {
-    const double px = first.feet[leg][0] - first.com[0], py = first.feet[leg][1] - first.com[1];
+    const double px = first.foot_pos[leg][0] - first.base_pos[0],
+                 py = first.foot_pos[leg][1] - first.base_pos[1];
     const double wx = c * px - sn * py, wy = sn * px + c * py;
     r.start_footprint_error =
         std::max(r.start_footprint_error,
@@ -425,11 +426,12 @@ void Session::judge_landing(const robot::SensorData& s) {
              e.feet_on_ground >= 3;
   if (!r.touchdown_seen && r.fault.empty()) r.fault = "no touchdown seen";
   // The intended pose moves on by what the script asked (fields it left out: the plan's own).
-  const robot::TrajectorySample& first = plan_->samples.front();
-  const robot::TrajectorySample& last = plan_->samples.back();
+  const robot::PlanSample& first = plan_->samples.front();
+  const robot::PlanSample& last = plan_->samples.back();
   const JumpTarget& t = r.command.target;
-  const double plan_dx = last.com[0] - first.com[0], plan_dy = last.com[1] - first.com[1];
-  const double plan_dyaw = last.rpy[2] - first.rpy[2];
+  const double plan_dx = last.base_pos[0] - first.base_pos[0],
+               plan_dy = last.base_pos[1] - first.base_pos[1];
+  const double plan_dyaw = last.base_rpy[2] - first.base_rpy[2];
   intended_ = compose(intended_, t.x ? *t.x : (t.y ? 0.0 : plan_dx),
                       t.y ? *t.y : (t.x ? 0.0 : plan_dy), t.yaw ? *t.yaw : plan_dyaw);
   controller_.reset();
