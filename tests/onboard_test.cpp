@@ -330,19 +330,21 @@ TEST_CASE(
     "rear jump from there lands where it was planned",
     "[sim][udp]") {
   dlc_test::TempDir dir("onboard_restep");
+  // The first three jumps of library_data/sessions/flips.json.
   const Session s = run_session(dir, R"({"jumps": [
+      {"motion": "front_jump", "target": {"x": 0.6}},
       {"motion": "backflip", "target": {"x": -0.1}},
       {"motion": "rear_jump", "target": {"x": -0.4}}]})");
   INFO(s.out << s.err);
   REQUIRE(s.exit_code == 0);
   const auto& jumps = s.session["jumps"];
-  REQUIRE(jumps.size() == 2);
+  REQUIRE(jumps.size() == 3);
   for (const auto& td : s.truth["touchdowns"]) CHECK(td["landed"] == true);
-  const auto& rear = jumps[1];
+  const auto& rear = jumps[2];
   INFO(rear.dump());
   // The back-flip lands with the front and hind feet about 2 cm each closer together; without
   // the steps the rear jump from that footprint landed 0.12 m off.
-  CHECK(rear["landed_footprint_error"].get<double>() > 0.01);
+  CHECK(rear["landed_footprint_error"].get<double>() > 0.015);
   CHECK(rear["feet_stepped"].get<int>() >= 2);
   CHECK(rear["stand_footprint_error"].get<double>() < rear["landed_footprint_error"].get<double>());
   CHECK(rear["landed"] == true);
