@@ -105,7 +105,7 @@ TEST_CASE("group 4: joint torque and speed limits", "[constraints]") {
   leg.qd[1] = 26.9;
   leg.tau = {1.0, -15.0, 23.0};
   CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
-  f.setup.torque_reserve = 0.1;  // 15.3 and 23.4 N·m left
+  f.setup.motion.torque_reserve = 0.1;  // 15.3 and 23.4 N·m left
   CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
   leg.tau[2] = 24.4;  // 1 N·m over the knee's 23.4
   CHECK(dlc::actuator_violation(f.ctx, leg) == Approx(1.0 / 26.0));
@@ -185,9 +185,9 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   s.trunk.pos = {0.0, 0, 0.5};
   s.trunk.R = dlc::pitch_rotation(0);
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  f.setup.obstacle_clearance = 0.015;
+  f.setup.motion.obstacle_clearance = 0.015;
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  f.setup.obstacle_clearance = 0.03;  // 1 cm short of it
+  f.setup.motion.obstacle_clearance = 0.03;  // 1 cm short of it
   CHECK(dlc::body_clearance_violation(f.ctx, s) == Approx(0.01 / 0.05).margin(1e-9));
 
   // A swing foot 5 cm from a wall face: clear with the leg radius (2 cm) and up to 3 cm more.
@@ -200,9 +200,9 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   leg.knee = {0.25, 0, 0.3};
   leg.foot = {0.3, 0, 0.25};
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
-  g.setup.obstacle_clearance = 0.025;
+  g.setup.motion.obstacle_clearance = 0.025;
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
-  g.setup.obstacle_clearance = 0.04;
+  g.setup.motion.obstacle_clearance = 0.04;
   CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
 }
 

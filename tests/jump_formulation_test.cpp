@@ -35,10 +35,20 @@ struct FrontJump {
     built = problem.evaluate(problem.encode(w), dlc::EvaluationOptions{}, &jump);
   }
   FrontJump() : FrontJump(dlc_test::default_plan("front_jump").d_res) {}
+  dlc::Evaluation evaluate(const dlc::JumpFormulation* terms) const {
+    return evaluate_in(plan.setup, terms);
+  }
+  // The same jump against another landing limit than the motion's.
   dlc::Evaluation evaluate(const dlc::JumpFormulation* terms, double max_pitch_rate) const {
+    dlc::JumpSetup setup = plan.setup;
+    setup.motion.max_touchdown_pitch_rate = max_pitch_rate;
+    return evaluate_in(setup, terms);
+  }
+  dlc::Evaluation evaluate_in(const dlc::JumpSetup& setup,
+                              const dlc::JumpFormulation* terms) const {
     dlc::EvaluationOptions opt;
     opt.formulation = terms;
-    return dlc::evaluate_jump(ctx.model, plan.setup, jump, opt, max_pitch_rate);
+    return dlc::evaluate_jump(ctx.model, setup, jump, opt);
   }
 };
 
@@ -109,9 +119,8 @@ TEST_CASE("the default formulation, given or not, evaluates the same",
           "[constraints][formulation]") {
   const FrontJump j;
   REQUIRE(j.built.feasible());
-  const dlc::Evaluation implicit = j.evaluate(nullptr, j.motion.max_touchdown_pitch_rate);
-  const dlc::Evaluation given =
-      j.evaluate(&dlc::default_jump_formulation(), j.motion.max_touchdown_pitch_rate);
+  const dlc::Evaluation implicit = j.evaluate(nullptr);
+  const dlc::Evaluation given = j.evaluate(&dlc::default_jump_formulation());
   CHECK(implicit.violation == j.built.violation);
   CHECK(given.violation == implicit.violation);
   CHECK(given.energy == implicit.energy);
@@ -153,13 +162,13 @@ TEST_CASE("without the stance_reach term a take-off out of the legs' reach leave
   const FrontJump j(w);
   REQUIRE(j.built.transformed);
   REQUIRE(j.built.violated_group() == 1);
-  const dlc::Evaluation all = j.evaluate(nullptr, j.motion.max_touchdown_pitch_rate);
+  const dlc::Evaluation all = j.evaluate(nullptr);
   CHECK(all.violation[0] == j.built.violation[0]);
   CHECK(all.term_violation("stance_reach") == all.violation[0]);
   CHECK(all.violated_terms().rfind("kinematic_reach: stance_reach ", 0) == 0);
   dlc::JumpFormulation without = dlc::default_constraint_terms();
   REQUIRE(without.remove("stance_reach"));
-  const dlc::Evaluation ev = j.evaluate(&without, j.motion.max_touchdown_pitch_rate);
+  const dlc::Evaluation ev = j.evaluate(&without);
   CHECK(ev.violation[0] == 0.0);
   CHECK(ev.violated_group() != 1);
   // Each group is the sum of its terms' shares (to rounding: the group adds them sample by sample).
@@ -177,7 +186,7 @@ TEST_CASE("an added term counts in its group and is reported by name",
   const FrontJump j;
   dlc::JumpFormulation f = dlc::default_constraint_terms();
   f.add(dlc::body_term("one_per_second", ConstraintGroup::actuator, one_per_second));
-  const dlc::Evaluation ev = j.evaluate(&f, j.motion.max_touchdown_pitch_rate);
+  const dlc::Evaluation ev = j.evaluate(&f);
   // 1 at every sample, integrated over the jump's sampled time: its duration.
   const dlc::JumpWaypoints& d = j.plan.d_res;
   CHECK(ev.term_violation("one_per_second") == Approx(d.T1 + d.T2 + d.T3).epsilon(1e-6));

@@ -181,7 +181,7 @@ TEST_CASE("A window too small to pass is infeasible with the clearance group nam
 TEST_CASE("The window jump passes its window, and not a slot too small for the body",
           "[plane][planner]") {
   const dlc::MotionSpec& window = dlc_test::context().catalogue.get("window_jump");
-  REQUIRE(window.swing_hold > 0);
+  REQUIRE(window.settings.swing_hold > 0);
   REQUIRE(window.default_obstacles.size() == 2);
   const dlc::JumpRequest request = dlc::default_request(window);
   dlc::PlannerParameters params;
@@ -192,9 +192,9 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
   CHECK(p.evaluation.violation[4] == 0.0);
   // The legs fold to the motion's own swing.pose (tighter than the robot's tuck pose) and hold
   // it; without one they fold to the robot's tuck_joints.
-  REQUIRE(window.swing_pose);
-  const Eigen::Vector3d pose((*window.swing_pose)[0], (*window.swing_pose)[1],
-                             (*window.swing_pose)[2]);
+  REQUIRE(window.settings.swing_pose);
+  const Eigen::Vector3d pose((*window.settings.swing_pose)[0], (*window.settings.swing_pose)[1],
+                             (*window.settings.swing_pose)[2]);
   const dlc::RobotModel& model = dlc_test::context().model;
   CHECK((pose - model.tuck_joints).norm() > 0.1);
   const dlc::JumpKinematics kin(model, p.setup, p.profile, p.landing);
@@ -205,7 +205,7 @@ TEST_CASE("The window jump passes its window, and not a slot too small for the b
     CHECK((kin.at(mid_hold).legs[leg].q - pose).norm() < 1e-12);
   }
   dlc::JumpSetup robot_tuck = p.setup;
-  robot_tuck.swing_pose.reset();
+  robot_tuck.motion.swing_pose.reset();
   const dlc::JumpKinematics plain(model, robot_tuck, p.profile, p.landing);
   CHECK((plain.swings()[0].q_tuck - model.tuck_joints).norm() < 1e-12);
   // The same jump through a 0.1 m slot in that wall: the 0.1 m body with its legs cannot fit.

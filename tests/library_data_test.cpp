@@ -69,12 +69,12 @@ TEST_CASE("motion catalogue: a motion's swing.pose is read, a malformed one refu
           "[library_data]") {
   const std::string path = dlc::MotionCatalogue::default_path();
   const dlc::MotionCatalogue cat = dlc::MotionCatalogue::load(path);
-  REQUIRE(cat.get("window_jump").swing_pose);
-  const std::array<double, 3> q = *cat.get("window_jump").swing_pose;
+  REQUIRE(cat.get("window_jump").settings.swing_pose);
+  const std::array<double, 3> q = *cat.get("window_jump").settings.swing_pose;
   CHECK(q[0] == Approx(0.0));
   CHECK(q[1] == Approx(-1.6));
   CHECK(q[2] == Approx(2.45));
-  CHECK_FALSE(cat.get("front_jump").swing_pose);  // absent: the robot's tuck pose
+  CHECK_FALSE(cat.get("front_jump").settings.swing_pose);  // absent: the robot's tuck pose
 
   const std::string original = read_file(path);
   const std::string line = "pose: [0.0, -1.6, 2.45]";
@@ -172,6 +172,6 @@ TEST_CASE("motion catalogue: a bad numeric motion key is refused naming the key"
   }
   const dlc::MotionCatalogue shipped =
       dlc::MotionCatalogue::load(dlc::MotionCatalogue::default_path());
-  CHECK(shipped.get("window_jump").torque_reserve == Approx(0.1));
-  CHECK(shipped.get("front_jump").torque_reserve == 0.0);  // absent: none
+  CHECK(shipped.get("window_jump").settings.torque_reserve == Approx(0.1));
+  CHECK(shipped.get("front_jump").settings.torque_reserve == 0.0);  // absent: none
 }

@@ -54,7 +54,7 @@ double contact_force_violation(const ConstraintContext& c, const LegState& leg) 
 double actuator_violation(const ConstraintContext& c, const LegState& leg) {
   const RobotModel& m = *c.model;
   const double keep = 1.0 - c.margin.fraction;
-  const double keep_torque = keep * (1.0 - c.setup->torque_reserve);
+  const double keep_torque = keep * (1.0 - c.setup->motion.torque_reserve);
   double v = 0;
   for (int j = 0; j < 3; ++j) {
     v += over(std::abs(leg.tau[j]), keep_torque * m.torque_limit[j]) / m.torque_limit[j];
@@ -73,7 +73,8 @@ double swing_leg_violation(const ConstraintContext& c, const LegState& leg) {
   const Terrain& t = c.setup->terrain;
   const JumpPlane& plane = c.setup->plane;
   auto depth = [&](const Eigen::Vector3d& p) {
-    return terrain_penetration(t, plane.u_of(p), p.z(), kLegRadius + c.setup->obstacle_clearance);
+    return terrain_penetration(t, plane.u_of(p), p.z(),
+                               kLegRadius + c.setup->motion.obstacle_clearance);
   };
   // Feet may touch the ground exactly at lift-off and touchdown: a 2 mm tolerance.
   v += (over(depth(leg.foot), 0.002) + depth(leg.knee)) / kLengthScale;
@@ -86,7 +87,7 @@ double leg_obstacle_violation(const ConstraintContext& c, const LegState& leg) {
   const JumpPlane& plane = c.setup->plane;
   auto uz = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(plane.u_of(p), p.z()); };
   // Whole links, not their end points: an obstacle's corner can pass between a knee and a foot.
-  const double r = kLegRadius + c.setup->obstacle_clearance;
+  const double r = kLegRadius + c.setup->motion.obstacle_clearance;
   return (polygon_obstacle_penetration(t, {uz(leg.hip), uz(leg.knee)}, r) +
           polygon_obstacle_penetration(t, {uz(leg.knee), uz(leg.foot)}, r)) /
          kLengthScale;
@@ -108,7 +109,7 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
     below = std::max(below, over(t.ground_height(u), p.z()));
     silhouette.emplace_back(u, p.z());
   }
-  return (below + polygon_obstacle_penetration(t, silhouette, c.setup->obstacle_clearance)) /
+  return (below + polygon_obstacle_penetration(t, silhouette, c.setup->motion.obstacle_clearance)) /
          kLengthScale;
 }
 
@@ -126,7 +127,7 @@ double landing_reach_violation(const JumpEventContext& e) {
 double touchdown_pitch_rate_violation(const JumpEventContext& e) {
   const RobotState& td = e.jump->kinematics->touchdown();
   const double rate = std::abs(e.constraint->setup->plane.axis().dot(td.trunk.omega));
-  const double limit = e.max_touchdown_pitch_rate;
+  const double limit = e.constraint->setup->motion.max_touchdown_pitch_rate;
   return rate > limit ? (rate - limit) / limit : 0.0;
 }
 

@@ -69,7 +69,7 @@ std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const Evaluation
 }
 
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const WholeBodyJump& jump,
-                         const EvaluationOptions& options, double max_touchdown_pitch_rate) {
+                         const EvaluationOptions& options) {
   Evaluation ev;
   ev.transformed = true;
   const JumpFormulation& terms =
@@ -125,7 +125,7 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
   for (std::size_t k = 1; k < flight.size(); ++k)
     visit(flight[k], flight[k].t - flight[k - 1].t, true);
 
-  JumpEventContext event{&ctx, &jump, max_touchdown_pitch_rate, 0.0};
+  JumpEventContext event{&ctx, &jump, 0.0};
   if (kin.ok()) {
     // The trunk's attitude at touchdown against the target, reported with the evaluation.
     const RobotState& td = kin.touchdown();

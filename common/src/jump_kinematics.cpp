@@ -28,6 +28,13 @@ void quintic(const Eigen::Vector3d& q0, const Eigen::Vector3d& v0, const Eigen::
   *qd = v0 + 3 * c3 * s2 + 4 * c4 * s3 + 5 * c5 * s2 * s2;
 }
 
+// The folded pose a swing leg holds in the air: the motion's own, else the robot's.
+Eigen::Vector3d swing_tuck_pose(const MotionSettings& motion, const RobotModel& model) {
+  if (!motion.swing_pose) return model.tuck_joints;
+  const std::array<double, 3>& q = *motion.swing_pose;
+  return Eigen::Vector3d(q[0], q[1], q[2]);
+}
+
 // A phase's nodes take 0.1–0.5 MB and a search builds thousands of grids: taking fresh pages
 // from the allocator for each (and handing them back) costs more than the nodes' arithmetic.
 // Each thread keeps a few buffers of the grids it discarded for the next ones.
@@ -448,6 +455,7 @@ void JumpKinematics::integrate(double dt, int first_phase) {
     }
     // Legs that leave the ground at this phase's end start their swing from its last state.
     const RobotState& last = nodes_[p].back();
+    const MotionSettings& motion = setup_.motion;
     for (int leg = 0; leg < kLegs; ++leg) {
       if (!in_contact(p, leg) || in_contact(p + 1, leg)) continue;
       LegSwing& sw = swing_[leg];
@@ -455,12 +463,12 @@ void JumpKinematics::integrate(double dt, int first_phase) {
       sw.t_liftoff = t_lo;
       // Shares of this leg's time in the air (the default: 40 % to tuck, 40 % to extend, the
       // last 20 % held at the landing pose so the legs are settled at touchdown).
-      sw.tuck_duration = setup_.swing_tuck * air;
-      sw.hold_duration = setup_.swing_hold * air;
-      sw.extend_duration = setup_.swing_extend * air;
+      sw.tuck_duration = motion.swing_tuck * air;
+      sw.hold_duration = motion.swing_hold * air;
+      sw.extend_duration = motion.swing_extend * air;
       sw.q_liftoff = last.legs[leg].q;
       sw.qd_liftoff = last.legs[leg].qd;
-      sw.q_tuck = setup_.swing_pose.value_or(model_.tuck_joints);
+      sw.q_tuck = swing_tuck_pose(motion, model_);
       sw.q_land = landing_.q[leg];
     }
   }

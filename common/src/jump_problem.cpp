@@ -97,7 +97,7 @@ Evaluation JumpProblem::evaluate(const optim::Vector& x, const EvaluationOptions
     ev.violation[0] = 1.0;  // group 1: no transformation
     return ev;
   }
-  return evaluate_jump(model_, setup_, jump, options, motion_.max_touchdown_pitch_rate);
+  return evaluate_jump(model_, setup_, jump, options);
 }
 
 double JumpProblem::fitness(const optim::Vector& x) const {

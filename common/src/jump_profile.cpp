@@ -219,9 +219,10 @@ std::array<bool, kLegs> JumpSetup::mirror_mask() const {
 }
 
 std::string check_motion_for_robot(const RobotModel& model, const MotionSpec& motion) {
-  if (!motion.swing_pose) return {};
+  const std::optional<std::array<double, 3>>& pose = motion.settings.swing_pose;
+  if (!pose) return {};
   for (int j = 0; j < 3; ++j) {
-    const double q = (*motion.swing_pose)[j];
+    const double q = (*pose)[j];
     if (q >= model.joint_min[j] && q <= model.joint_max[j]) continue;
     char msg[160];
     std::snprintf(msg, sizeof msg, "%s %g rad is outside the joint range [%g, %g] of %s",
@@ -246,14 +247,7 @@ std::string make_jump_setup(const RobotModel& model, const MotionSpec& motion,
     return e.what();
   }
   out->base_plane = motion.plane;
-  out->swing_tuck = motion.swing_tuck;
-  out->swing_hold = motion.swing_hold;
-  out->obstacle_clearance = motion.obstacle_clearance;
-  out->torque_reserve = motion.torque_reserve;
-  out->swing_extend = motion.swing_extend;
-  if (motion.swing_pose)
-    out->swing_pose =
-        Eigen::Vector3d((*motion.swing_pose)[0], (*motion.swing_pose)[1], (*motion.swing_pose)[2]);
+  out->motion = motion.settings;
   out->mirrored = r.mirrored;
   out->target = request.target;
   out->target_plane = {r.u, r.z, r.theta};

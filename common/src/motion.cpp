@@ -138,12 +138,13 @@ static void parse_motion_fields(const YAML::Node& n, const std::string& path,
                                      interval(obstacles[i]["z"], path, key + "z")});
     }
   }
+  MotionSettings& settings = m.settings;
   if (const YAML::Node swing = n["swing"]) {
-    m.swing_tuck = number(swing["tuck"], path, where + "swing.tuck");
-    m.swing_hold = swing["hold"] ? number(swing["hold"], path, where + "swing.hold") : 0.0;
-    m.swing_extend = number(swing["extend"], path, where + "swing.extend");
-    if (!(m.swing_tuck > 0 && m.swing_hold >= 0 && m.swing_extend > 0 &&
-          m.swing_tuck + m.swing_hold + m.swing_extend <= 1.0 + 1e-9))
+    settings.swing_tuck = number(swing["tuck"], path, where + "swing.tuck");
+    settings.swing_hold = swing["hold"] ? number(swing["hold"], path, where + "swing.hold") : 0.0;
+    settings.swing_extend = number(swing["extend"], path, where + "swing.extend");
+    if (!(settings.swing_tuck > 0 && settings.swing_hold >= 0 && settings.swing_extend > 0 &&
+          settings.swing_tuck + settings.swing_hold + settings.swing_extend <= 1.0 + 1e-9))
       fail(path, "'" + where + "swing' shares must be positive and sum to at most 1");
     if (const YAML::Node pose = swing["pose"]) {
       if (!pose.IsSequence() || pose.size() != 3)
@@ -151,20 +152,21 @@ static void parse_motion_fields(const YAML::Node& n, const std::string& path,
       std::array<double, 3> q{};
       for (int j = 0; j < 3; ++j)
         q[j] = number(pose[j], path, where + "swing.pose[" + std::to_string(j) + "]");
-      m.swing_pose = q;
+      settings.swing_pose = q;
     }
   }
   m.energy_ref = number(n["energy_ref"], path, where + "energy_ref");
   if (n["landing_foot_lead"])
     m.landing_foot_lead = number(n["landing_foot_lead"], path, where + "landing_foot_lead");
   if (n["obstacle_clearance"]) {
-    m.obstacle_clearance = number(n["obstacle_clearance"], path, where + "obstacle_clearance");
-    if (!(m.obstacle_clearance >= 0 && m.obstacle_clearance < 0.2))
+    settings.obstacle_clearance =
+        number(n["obstacle_clearance"], path, where + "obstacle_clearance");
+    if (!(settings.obstacle_clearance >= 0 && settings.obstacle_clearance < 0.2))
       fail(path, "'" + where + "obstacle_clearance' must be in [0, 0.2) m");
   }
   if (n["torque_reserve"]) {
-    m.torque_reserve = number(n["torque_reserve"], path, where + "torque_reserve");
-    if (!(m.torque_reserve >= 0 && m.torque_reserve <= 0.5))
+    settings.torque_reserve = number(n["torque_reserve"], path, where + "torque_reserve");
+    if (!(settings.torque_reserve >= 0 && settings.torque_reserve <= 0.5))
       fail(path, "'" + where + "torque_reserve' must be in [0, 0.5]");
   }
   if (n["liftoff_lead"]) {
@@ -178,7 +180,7 @@ static void parse_motion_fields(const YAML::Node& n, const std::string& path,
       fail(path, "'" + where + "landing_foot_spread' must be in [0, 0.2] m");
   }
   if (n["max_touchdown_pitch_rate"])
-    m.max_touchdown_pitch_rate =
+    settings.max_touchdown_pitch_rate =
         number(n["max_touchdown_pitch_rate"], path, where + "max_touchdown_pitch_rate");
   if (n["restart_generations"]) {
     const double g = number(n["restart_generations"], path, where + "restart_generations");

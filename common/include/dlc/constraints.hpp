@@ -51,16 +51,15 @@ double body_clearance_violation(const ConstraintContext& c, const RobotState& s)
 struct JumpEventContext {
   const ConstraintContext* constraint = nullptr;
   const WholeBodyJump* jump = nullptr;
-  double max_touchdown_pitch_rate = 1e9;  // the motion's landing limit (rad/s)
-  double touchdown_attitude_error = 0;    // the trunk's turn off the plane axis at touchdown (rad)
+  double touchdown_attitude_error = 0;  // the trunk's turn off the plane axis at touchdown (rad)
 };
 // Once, when a stance foot left its leg's reach (the trunk cannot follow the plan from there on):
 // graded by how far out of reach and how much of the jump was still to come.
 double stance_reach_violation(const JumpEventContext& e);
 // Once at touchdown: the landing pose must be reachable, the trunk must not still turn faster
-// than the motion's limit about the plane axis (it tips over on the feet that hit first), and it
-// must touch down within kMaxOffAxis of the target's attitude (the legs' swing carries momentum
-// across the plane axis in a side-flip or a spin).
+// than the motion's limit about the plane axis (JumpSetup::motion; it tips over on the feet that
+// hit first), and it must touch down within kMaxOffAxis of the target's attitude (the legs' swing
+// carries momentum across the plane axis in a side-flip or a spin).
 constexpr double kMaxOffAxis = 0.15;  // rad
 double landing_reach_violation(const JumpEventContext& e);
 double touchdown_pitch_rate_violation(const JumpEventContext& e);

@@ -61,9 +61,7 @@ constexpr double kFeasibleFitnessBound = 1.0;
 // The legs the evaluation computes: one per mirrored pair when options.mirror_pairs.
 std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const EvaluationOptions& options);
 // Samples a whole-body jump (built on the grid options.dt with evaluation_mask).
-// max_touchdown_pitch_rate: the motion's landing limit on the trunk's rate about the plane axis
-// (group 5).
 Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const WholeBodyJump& jump,
-                         const EvaluationOptions& options, double max_touchdown_pitch_rate = 1e9);
+                         const EvaluationOptions& options);
 
 }  // namespace dlc

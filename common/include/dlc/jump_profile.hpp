@@ -83,12 +83,9 @@ struct JumpSetup {
   Terrain terrain;
   Target target;             // the trunk pose at touchdown (world)
   PlanarState target_plane;  // the same in plane coordinates
-  // Leg swing shares of the time in the air (MotionSpec::swing_*).
-  double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
-  // The folded pose held in the air (MotionSpec::swing_pose); absent = the robot's tuck_joints.
-  std::optional<Eigen::Vector3d> swing_pose;
-  double obstacle_clearance = 0.0;  // MotionSpec::obstacle_clearance
-  double torque_reserve = 0.0;      // MotionSpec::torque_reserve
+  // The motion's swing, landing limit and margins (MotionSpec::settings; the defaults for a setup
+  // made without a motion, stand_setup). A copy, so that a plan's setup needs no catalogue.
+  MotionSettings motion;
 
   // One leg per pair when the other leg of each pair moves identically (sagittal plane: its
   // mirror image; coronal plane: the same joint motion at the other end of the body); all four

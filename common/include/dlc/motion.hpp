@@ -37,6 +37,29 @@ struct Target {
   std::optional<double> apex;
 };
 
+// The part of a motion the leg kinematics and the constraint terms read. They are given the jump
+// setup, not the motion, so the setup carries a copy of these (JumpSetup::motion) and the
+// catalogue row is their one declaration.
+struct MotionSettings {
+  // Leg swing in the air, as shares of each leg's time in the air: fold to the tuck pose, hold
+  // it (to pass a window's lower bar), unfold to the landing pose; the rest is held at the landing
+  // pose so the legs are settled at touchdown.
+  double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
+  // The folded leg pose held in the air (abad, hip, knee in rad), when the motion needs a tighter
+  // or other fold than the robot's stance.tuck_joints (a window's opening). Absent = the robot's.
+  std::optional<std::array<double, 3>> swing_pose;
+  // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
+  // that still pitches forward hits with the front feet first and tips over (group 5).
+  double max_touchdown_pitch_rate = 1e9;
+  // m kept between the robot (body box, leg points) and the obstacles, beyond contact: room for
+  // the difference between the planned and the flown trajectory (constraint group 5).
+  double obstacle_clearance = 0.0;
+  // Share of each joint's torque limit the plan leaves to the controller's feedback (constraint
+  // group 4 on the fine grid: |τ| ≤ (1 − reserve)·limit). A push planned to the limit saturates
+  // the motors once the feedback adds to it, and the jump falls short.
+  double torque_reserve = 0.0;
+};
+
 struct MotionSpec {
   std::string name;
   std::string description;
@@ -67,27 +90,12 @@ struct MotionSpec {
   std::optional<Interval> range_ground_land;
   // Default obstacles (a window motion): rectangles in the jump plane, u then z.
   std::vector<std::array<Interval, 2>> default_obstacles;
-  // Leg swing in the air, as shares of each leg's time in the air: fold to the tuck pose, hold
-  // it (to pass a window's lower bar), unfold to the landing pose; the rest is held at the landing
-  // pose so the legs are settled at touchdown.
-  double swing_tuck = 0.4, swing_hold = 0.0, swing_extend = 0.4;
-  // The folded leg pose held in the air (abad, hip, knee in rad), when the motion needs a tighter
-  // or other fold than the robot's stance.tuck_joints (a window's opening). Absent = the robot's.
-  std::optional<std::array<double, 3>> swing_pose;
-  double energy_ref = 50;
-  // Largest trunk pitch rate at touchdown the landing can absorb (rad/s): a four-foot landing
-  // that still pitches forward hits with the front feet first and tips over (group 5).
-  double max_touchdown_pitch_rate = 1e9;
+  // Leg swing, landing limit and margins: what the jump setup carries.
+  MotionSettings settings;
+  double energy_ref = 50;  // J: the energy cost's reference in the fitness (jump_evaluation.hpp)
   // s: how far ahead of the hips (per m/s of touchdown speed) the landing feet go, when the
   // motion needs other than the robot's default (a sideways landing has a narrow support base).
   std::optional<double> landing_foot_lead;
-  // m kept between the robot (body box, leg points) and the obstacles, beyond contact: room for
-  // the difference between the planned and the flown trajectory (constraint group 5).
-  double obstacle_clearance = 0.0;
-  // Share of each joint's torque limit the plan leaves to the controller's feedback (constraint
-  // group 4 on the fine grid: |τ| ≤ (1 − reserve)·limit). A push planned to the limit saturates
-  // the motors once the feedback adds to it, and the jump falls short.
-  double torque_reserve = 0.0;
   // s: how long before a leg's planned lift-off the robot plays its swing (the plan file's
   // controller.liftoff_lead_s). A loaded contact takes milliseconds to unload, so a leg released
   // at the planned instant still pushes and the robot flies higher and further than planned; the
