@@ -244,9 +244,15 @@ TEST_CASE("group 5: clearance at an obstacle's corner is the distance to it, lin
 
 TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is below 1",
           "[constraints]") {
-  dlc::Evaluation feasible;
-  feasible.transformed = true;
-  feasible.energy = 1e6;  // absurd energy still only counts below every violation
+  // An evaluation whose only cost is an energy of e J.
+  auto with_energy = [](double e) {
+    dlc::Evaluation ev;
+    ev.transformed = true;
+    ev.costs[0] = {dlc::kEnergyCost, e};
+    ev.cost_count = 1;
+    return ev;
+  };
+  const dlc::Evaluation feasible = with_energy(1e6);  // absurd energy only counts below violations
   CHECK(feasible.feasible());
   CHECK(feasible.fitness(50) < dlc::kFeasibleFitnessBound);
 
@@ -254,9 +260,7 @@ TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is
     dlc::Evaluation higher;  // the smallest detectable violation of group g
     higher.transformed = true;
     higher.violation[g - 1] = 2 * higher.tolerance;
-    dlc::Evaluation lower;  // huge violations of every group below g, and huge energy
-    lower.transformed = true;
-    lower.energy = 1e9;
+    dlc::Evaluation lower = with_energy(1e9);  // and huge violations of every group below g
     for (int k = g + 1; k <= dlc::kConstraintGroups; ++k) lower.violation[k - 1] = 1e12;
     INFO("group " << g);
     CHECK(higher.violated_group() == g);

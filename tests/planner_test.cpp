@@ -99,7 +99,7 @@ TEST_CASE("A feasible default front jump is within every limit", "[planner]") {
   CHECK(p.violated_group == 0);
   CHECK(p.fitness < dlc::kFeasibleFitnessBound);
   CHECK(p.fitness >= 0);
-  CHECK(p.evaluation.energy > 0);
+  CHECK(p.evaluation.energy() > 0);
   check_lands_on_target(p);
   // Durations within the T-space of the motion.
   CHECK(spec.t_space[0].contains(p.d_res.T1));
@@ -118,7 +118,7 @@ TEST_CASE("A feasible default front jump is within every limit", "[planner]") {
     CHECK(ev.transformed);
     CHECK(ev.feasible());
     // Energy is a physical quantity: the grid refinement changes it only slightly.
-    CHECK(ev.energy == Approx(p.evaluation.energy).epsilon(0.02));
+    CHECK(ev.energy() == Approx(p.evaluation.energy()).epsilon(0.02));
   }
 }
 

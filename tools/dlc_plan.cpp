@@ -114,7 +114,7 @@ void print_plan(const dlc::Plan& plan, const std::string& motion, const std::str
   std::printf("take-off        u=%.3f z=%.3f theta=%.3f  v=(%.2f, %.2f) m/s  omega=%.2f rad/s\n",
               d.s2.x, d.s2.z, d.s2.theta, plan.profile.takeoff.vx, plan.profile.takeoff.vz,
               plan.profile.takeoff.omega);
-  std::printf("energy          %.1f J\n", plan.evaluation.energy);
+  std::printf("energy          %.1f J\n", plan.evaluation.energy());
 }
 
 // The warm-start library: the one asked for, else the shipped one when it is there. Returns how

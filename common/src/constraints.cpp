@@ -136,7 +136,7 @@ double touchdown_attitude_violation(const JumpEventContext& e) {
   return error > kMaxOffAxis ? (error - kMaxOffAxis) / kMaxOffAxis : 0.0;
 }
 
-double leg_power(const LegState& leg) {
+double leg_power(const ConstraintContext& /*c*/, const LegState& leg) {
   if (!leg.contact) return 0.0;
   return std::abs(leg.tau[0] * leg.qd[0]) + std::abs(leg.tau[1] * leg.qd[1]) +
          std::abs(leg.tau[2] * leg.qd[2]);

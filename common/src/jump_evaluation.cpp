@@ -52,12 +52,25 @@ std::string Evaluation::violated_terms() const {
   return out;
 }
 
-double Evaluation::fitness(double energy_ref) const {
+double Evaluation::cost(std::string_view name) const {
+  for (int i = 0; i < cost_count; ++i)
+    if (name == costs[i].name) return costs[i].value;
+  return 0.0;
+}
+
+double Evaluation::total_cost() const {
+  double c = 0;
+  for (int i = 0; i < cost_count; ++i) c += costs[i].value;
+  return c;
+}
+
+double Evaluation::fitness(double cost_ref) const {
   if (!transformed) return 2 * kWeights[0];
   double f = 0;
   for (int g = 0; g < kConstraintGroups; ++g)
     if (violation[g] > tolerance) f += kWeights[g] * (1.0 + violation[g] / (1.0 + violation[g]));
-  return f + energy / (energy + energy_ref);
+  const double c = total_cost();
+  return f + c / (c + cost_ref);
 }
 
 std::array<bool, kLegs> evaluation_mask(const JumpSetup& setup, const EvaluationOptions& options) {
@@ -88,27 +101,39 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
     v[static_cast<int>(terms[i].group) - 1] += x;
     share[i] += x;
   };
-  const JumpFormulation::SiteTerms stance = terms.at(TermSite::stance_leg);
-  const JumpFormulation::SiteTerms swing = terms.at(TermSite::swing_leg);
-  const JumpFormulation::SiteTerms near_touchdown = terms.at(TermSite::swing_leg_near_touchdown);
-  const JumpFormulation::SiteTerms body = terms.at(TermSite::body);
+  const JumpFormulation::CostTerms& costs = terms.costs();
+  std::array<double, kMaxCostTerms> cost{};  // per cost term, summed in the order of the samples
+  const SiteTerms stance = terms.at(TermSite::stance_leg);
+  const SiteTerms swing = terms.at(TermSite::swing_leg);
+  const SiteTerms near_touchdown = terms.at(TermSite::swing_leg_near_touchdown);
+  const SiteTerms body = terms.at(TermSite::body);
+  const SiteTerms stance_costs = costs.at(TermSite::stance_leg);
+  const SiteTerms swing_costs = costs.at(TermSite::swing_leg);
+  const SiteTerms near_touchdown_costs = costs.at(TermSite::swing_leg_near_touchdown);
+  const SiteTerms body_costs = costs.at(TermSite::body);
 
   auto visit = [&](const RobotState& s, double weight, bool in_flight) {
     // Near touchdown the legs reach for the ground (their landing is checked once, at
     // touchdown), but must still clear the obstacles.
-    const JumpFormulation::SiteTerms& swinging =
-        !in_flight || s.t < profile.t3 - 0.01 ? swing : near_touchdown;
+    const bool near = in_flight && !(s.t < profile.t3 - 0.01);
+    const SiteTerms& swinging = near ? near_touchdown : swing;
+    const SiteTerms& swinging_costs = near ? near_touchdown_costs : swing_costs;
     for (int leg = 0; leg < kLegs; ++leg) {
       if (!mask[leg]) continue;
       const LegState& ls = s.legs[leg];
+      // A leg's cost counts for the legs it stands for; its violations once.
       if (ls.contact) {
         for (const std::uint8_t i : stance) add(i, terms[i].leg(ctx, ls) * weight);
-        ev.energy += leg_weight * leg_power(ls) * weight;
+        for (const std::uint8_t i : stance_costs)
+          cost[i] += leg_weight * costs[i].leg(ctx, ls) * weight;
       } else {
         for (const std::uint8_t i : swinging) add(i, terms[i].leg(ctx, ls) * weight);
+        for (const std::uint8_t i : swinging_costs)
+          cost[i] += leg_weight * costs[i].leg(ctx, ls) * weight;
       }
     }
     for (const std::uint8_t i : body) add(i, terms[i].body(ctx, s) * weight);
+    for (const std::uint8_t i : body_costs) cost[i] += costs[i].body(ctx, s) * weight;
   };
 
   // Stance phases: trapezoid weights on each phase's own grid, boundaries included on both sides.
@@ -139,11 +164,14 @@ Evaluation evaluate_jump(const RobotModel& model, const JumpSetup& setup, const 
     event.touchdown_attitude_error = ev.touchdown_attitude_error;
   }
   // Once per jump: where a stance foot left its reach the jump ends, else at touchdown.
-  for (const std::uint8_t i : terms.at(kin.ok() ? TermSite::touchdown : TermSite::reach_failure))
-    add(i, terms[i].event(event));
+  const TermSite end = kin.ok() ? TermSite::touchdown : TermSite::reach_failure;
+  for (const std::uint8_t i : terms.at(end)) add(i, terms[i].event(event));
+  for (const std::uint8_t i : costs.at(end)) cost[i] += costs[i].event(event);
 
   ev.term_count = terms.size();
   for (int i = 0; i < terms.size(); ++i) ev.terms[i] = {terms[i].name, terms[i].group, share[i]};
+  ev.cost_count = costs.size();
+  for (int i = 0; i < costs.size(); ++i) ev.costs[i] = {costs[i].name, cost[i]};
   return ev;
 }
 

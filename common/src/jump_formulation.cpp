@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace dlc {
 
@@ -24,83 +25,109 @@ const char* to_string(TermSite s) {
 }
 
 namespace {
-// A term without its function: the factories below set the one its site takes.
-ConstraintTerm unbound_term(const char* name, ConstraintGroup group, TermSite site) {
-  ConstraintTerm t;
+// A named term with its one function, in the slot the function's type takes (add checks that it
+// is the one the site takes).
+template <class Term, class Function>
+Term bound(const char* name, TermSite site, Function f) {
+  Term t;
   t.name = name;
-  t.group = group;
   t.site = site;
-  return t;
-}
-}  // namespace
-
-ConstraintTerm leg_term(const char* name, ConstraintGroup group, TermSite site, LegTermFunction f) {
-  ConstraintTerm t = unbound_term(name, group, site);
-  t.leg = f;
-  return t;
-}
-
-ConstraintTerm body_term(const char* name, ConstraintGroup group, BodyTermFunction f) {
-  ConstraintTerm t = unbound_term(name, group, TermSite::body);
-  t.body = f;
+  if constexpr (std::is_same_v<Function, LegTermFunction>)
+    t.leg = f;
+  else if constexpr (std::is_same_v<Function, BodyTermFunction>)
+    t.body = f;
+  else
+    t.event = f;
   return t;
 }
 
-ConstraintTerm event_term(const char* name, ConstraintGroup group, TermSite site,
-                          EventTermFunction f) {
-  ConstraintTerm t = unbound_term(name, group, site);
-  t.event = f;
+template <class Function>
+ConstraintTerm constraint(const char* name, ConstraintGroup group, TermSite site, Function f) {
+  ConstraintTerm t = bound<ConstraintTerm>(name, site, f);
+  t.group = group;
   return t;
 }
 
-JumpFormulation& JumpFormulation::add(const ConstraintTerm& term) {
-  const std::string name = term.name ? term.name : "";
-  if (name.empty()) throw std::invalid_argument("a constraint term needs a name");
-  if (find(name) >= 0)
-    throw std::invalid_argument("constraint term '" + name + "' is listed twice");
-  const int group = static_cast<int>(term.group);
-  if (group < 1 || group > kConstraintGroups)
-    throw std::invalid_argument("constraint term '" + name + "' has no group 1.." +
-                                std::to_string(kConstraintGroups));
+// What both kinds of term need: a name not yet in the formulation, and exactly the one function
+// its site takes. kind: "constraint" or "cost", for the messages.
+template <class Term>
+std::string checked_name(const JumpFormulation& f, const Term& term, const char* kind) {
+  std::string name = term.name ? term.name : "";
+  if (name.empty()) throw std::invalid_argument(std::string("a ") + kind + " term needs a name");
+  if (f.find(name) >= 0 || f.costs().find(name) >= 0)
+    throw std::invalid_argument(std::string(kind) + " term '" + name + "' is listed twice");
   const int functions = (term.leg ? 1 : 0) + (term.body ? 1 : 0) + (term.event ? 1 : 0);
   const bool matches = is_leg_site(term.site)     ? term.leg != nullptr
                        : is_event_site(term.site) ? term.event != nullptr
                                                   : term.body != nullptr;
   if (functions != 1 || !matches)
-    throw std::invalid_argument("constraint term '" + name + "' needs exactly one function, for " +
-                                to_string(term.site));
-  if (count_ == kMaxConstraintTerms)
-    throw std::length_error("a formulation holds at most " + std::to_string(kMaxConstraintTerms) +
-                            " constraint terms");
-  terms_[count_++] = term;
-  index();
+    throw std::invalid_argument(std::string(kind) + " term '" + name +
+                                "' needs exactly one function, for " + to_string(term.site));
+  return name;
+}
+
+[[noreturn]] void throw_full(const char* kind, int most) {
+  throw std::length_error("a formulation holds at most " + std::to_string(most) + " " + kind +
+                          " terms");
+}
+}  // namespace
+
+ConstraintTerm leg_term(const char* name, ConstraintGroup group, TermSite site, LegTermFunction f) {
+  return constraint(name, group, site, f);
+}
+
+ConstraintTerm body_term(const char* name, ConstraintGroup group, BodyTermFunction f) {
+  return constraint(name, group, TermSite::body, f);
+}
+
+ConstraintTerm event_term(const char* name, ConstraintGroup group, TermSite site,
+                          EventTermFunction f) {
+  return constraint(name, group, site, f);
+}
+
+CostTerm leg_cost(const char* name, TermSite site, LegTermFunction f) {
+  return bound<CostTerm>(name, site, f);
+}
+
+CostTerm body_cost(const char* name, BodyTermFunction f) {
+  return bound<CostTerm>(name, TermSite::body, f);
+}
+
+CostTerm event_cost(const char* name, TermSite site, EventTermFunction f) {
+  return bound<CostTerm>(name, site, f);
+}
+
+JumpFormulation& JumpFormulation::add(const ConstraintTerm& term) {
+  const std::string name = checked_name(*this, term, "constraint");
+  const int group = static_cast<int>(term.group);
+  if (group < 1 || group > kConstraintGroups)
+    throw std::invalid_argument("constraint term '" + name + "' has no group 1.." +
+                                std::to_string(kConstraintGroups));
+  if (constraints_.full()) throw_full("constraint", kMaxConstraintTerms);
+  constraints_.push_back(term);
+  return *this;
+}
+
+JumpFormulation& JumpFormulation::add(const CostTerm& term) {
+  checked_name(*this, term, "cost");
+  if (costs_.full()) throw_full("cost", kMaxCostTerms);
+  costs_.push_back(term);
   return *this;
 }
 
 bool JumpFormulation::remove(std::string_view name) {
-  const int i = find(name);
-  if (i < 0) return false;
-  for (int k = i; k + 1 < count_; ++k) terms_[k] = terms_[k + 1];
-  terms_[--count_] = ConstraintTerm{};
-  index();
-  return true;
-}
-
-int JumpFormulation::find(std::string_view name) const {
-  for (int i = 0; i < count_; ++i)
-    if (name == terms_[i].name) return i;
-  return -1;
-}
-
-void JumpFormulation::index() {
-  site_count_.fill(0);
-  for (int i = 0; i < count_; ++i) {
-    const int s = static_cast<int>(terms_[i].site);
-    by_site_[s][site_count_[s]++] = static_cast<std::uint8_t>(i);
+  if (const int i = constraints_.find(name); i >= 0) {
+    constraints_.erase(i);
+    return true;
   }
+  if (const int i = costs_.find(name); i >= 0) {
+    costs_.erase(i);
+    return true;
+  }
+  return false;
 }
 
-JumpFormulation default_constraint_terms() {
+JumpFormulation default_terms() {
   using G = ConstraintGroup;
   using S = TermSite;
   JumpFormulation f;
@@ -115,12 +142,13 @@ JumpFormulation default_constraint_terms() {
       .add(event_term("landing_reach", G::flight, S::touchdown, landing_reach_violation))
       .add(event_term("touchdown_pitch_rate", G::flight, S::touchdown,
                       touchdown_pitch_rate_violation))
-      .add(event_term("touchdown_attitude", G::flight, S::touchdown, touchdown_attitude_violation));
+      .add(event_term("touchdown_attitude", G::flight, S::touchdown, touchdown_attitude_violation))
+      .add(leg_cost(kEnergyCost, S::stance_leg, leg_power));
   return f;
 }
 
 const JumpFormulation& default_jump_formulation() {
-  static const JumpFormulation f = default_constraint_terms();
+  static const JumpFormulation f = default_terms();
   return f;
 }
 

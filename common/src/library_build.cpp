@@ -124,7 +124,7 @@ LibraryEntry library_entry_of_plan(const std::string& id, const Plan& plan) {
   e.fitness = plan.fitness;
   e.feasible = plan.feasible;
   e.violated_group = plan.violated_group;
-  e.energy = plan.evaluation.energy;
+  e.energy = plan.evaluation.energy();
   e.stats.solve_ms = plan.stats.solve_ms;
   e.stats.generations = plan.stats.generations;
   e.stats.evaluations = plan.stats.evaluations;
@@ -300,9 +300,9 @@ std::optional<std::string> check_library_entry(const PlannerContext& ctx, const 
     std::snprintf(buf, sizeof buf, "fitness stored %.12g, re-evaluated %.12g", e.fitness, fitness);
     return std::string(buf);
   }
-  if (!close(ev.energy, e.energy)) {
+  if (!close(ev.energy(), e.energy)) {
     std::snprintf(buf, sizeof buf, "energy stored %.12g J, re-evaluated %.12g J", e.energy,
-                  ev.energy);
+                  ev.energy());
     return std::string(buf);
   }
   return std::nullopt;

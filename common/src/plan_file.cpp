@@ -173,7 +173,7 @@ types::PlanDocument plan_document(const RobotModel& model, const Plan& plan, dou
   d.terrain = plan_terrain(plan.setup);
   const auto d_res = plan.d_res.to_array();
   d.d_res.assign(d_res.begin(), d_res.end());
-  d.energy = plan.evaluation.energy;
+  d.energy = plan.evaluation.energy();
   d.robot_hash = model.hash();
   d.phases = plan_phases(plan);
   d.robot = plan_robot(model);

@@ -45,7 +45,7 @@ void encode_summary(const dlc::RobotModel& model, const dlc::Plan& plan, dlc::v1
   s->set_threads(static_cast<std::uint32_t>(plan.stats.threads));
   s->set_warm_start(plan.stats.warm_start);
   if (plan.stats.warm_start) s->set_library_entry_id(plan.stats.library_entry);
-  s->set_energy(plan.evaluation.energy);
+  s->set_energy(plan.evaluation.energy());
   for (const double d : plan.d_res.to_array()) s->add_d_res(d);
   s->set_robot_hash(model.hash());
   s->set_plane_inertia(plan.setup.inertia);

@@ -1,9 +1,9 @@
 #pragma once
 // The prioritised constraint groups (docs/planner.md) and the constraint terms, each a separate
 // piece that turns one robot state (or the jump at one event) into a non-negative, dimensionless
-// violation, plus the energy integrand. The formulation (jump_formulation.hpp) names the terms and
-// puts each in its group; the evaluator (jump_evaluation.hpp) samples the jump on a time grid and
-// applies them.
+// violation, and the energy cost's integrand. The formulation (jump_formulation.hpp) names the
+// terms and puts each constraint in its group; the evaluator (jump_evaluation.hpp) samples the
+// jump on a time grid and applies them.
 #include <array>
 #include <string>
 
@@ -64,7 +64,7 @@ constexpr double kMaxOffAxis = 0.15;  // rad
 double landing_reach_violation(const JumpEventContext& e);
 double touchdown_pitch_rate_violation(const JumpEventContext& e);
 double touchdown_attitude_violation(const JumpEventContext& e);
-// Mechanical power Σ|τ q̇| of a leg (W), integrated to the energy ζ.
-double leg_power(const LegState& leg);
+// Mechanical power Σ|τ q̇| of a stance leg (W): the energy cost term's integrand (ζ, J).
+double leg_power(const ConstraintContext& c, const LegState& leg);
 
 }  // namespace dlc
