@@ -105,7 +105,7 @@ TEST_CASE("group 4: joint torque and speed limits", "[constraints]") {
   leg.qd[1] = 26.9;
   leg.tau = {1.0, -15.0, 23.0};
   CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
-  f.setup.torque_reserve = 0.1;  // 15.3 and 23.4 N·m left
+  f.setup.motion.torque_reserve = 0.1;  // 15.3 and 23.4 N·m left
   CHECK(dlc::actuator_violation(f.ctx, leg) == 0.0);
   leg.tau[2] = 24.4;  // 1 N·m over the knee's 23.4
   CHECK(dlc::actuator_violation(f.ctx, leg) == Approx(1.0 / 26.0));
@@ -185,9 +185,9 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   s.trunk.pos = {0.0, 0, 0.5};
   s.trunk.R = dlc::pitch_rotation(0);
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  f.setup.obstacle_clearance = 0.015;
+  f.setup.motion.obstacle_clearance = 0.015;
   CHECK(dlc::body_clearance_violation(f.ctx, s) == 0.0);
-  f.setup.obstacle_clearance = 0.03;  // 1 cm short of it
+  f.setup.motion.obstacle_clearance = 0.03;  // 1 cm short of it
   CHECK(dlc::body_clearance_violation(f.ctx, s) == Approx(0.01 / 0.05).margin(1e-9));
 
   // A swing foot 5 cm from a wall face: clear with the leg radius (2 cm) and up to 3 cm more.
@@ -200,9 +200,9 @@ TEST_CASE("group 5: obstacle_clearance keeps the body and legs that far from obs
   leg.knee = {0.25, 0, 0.3};
   leg.foot = {0.3, 0, 0.25};
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
-  g.setup.obstacle_clearance = 0.025;
+  g.setup.motion.obstacle_clearance = 0.025;
   CHECK(dlc::swing_leg_violation(g.ctx, leg) == 0.0);
-  g.setup.obstacle_clearance = 0.04;
+  g.setup.motion.obstacle_clearance = 0.04;
   CHECK(dlc::swing_leg_violation(g.ctx, leg) > 0);
 }
 
@@ -244,9 +244,15 @@ TEST_CASE("group 5: clearance at an obstacle's corner is the distance to it, lin
 
 TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is below 1",
           "[constraints]") {
-  dlc::Evaluation feasible;
-  feasible.transformed = true;
-  feasible.energy = 1e6;  // absurd energy still only counts below every violation
+  // An evaluation whose only cost is an energy of e J.
+  auto with_energy = [](double e) {
+    dlc::Evaluation ev;
+    ev.transformed = true;
+    ev.costs[0] = {dlc::kEnergyCost, e};
+    ev.cost_count = 1;
+    return ev;
+  };
+  const dlc::Evaluation feasible = with_energy(1e6);  // absurd energy only counts below violations
   CHECK(feasible.feasible());
   CHECK(feasible.fitness(50) < dlc::kFeasibleFitnessBound);
 
@@ -254,9 +260,7 @@ TEST_CASE("fitness: a higher group always outweighs every lower one, feasible is
     dlc::Evaluation higher;  // the smallest detectable violation of group g
     higher.transformed = true;
     higher.violation[g - 1] = 2 * higher.tolerance;
-    dlc::Evaluation lower;  // huge violations of every group below g, and huge energy
-    lower.transformed = true;
-    lower.energy = 1e9;
+    dlc::Evaluation lower = with_energy(1e9);  // and huge violations of every group below g
     for (int k = g + 1; k <= dlc::kConstraintGroups; ++k) lower.violation[k - 1] = 1e12;
     INFO("group " << g);
     CHECK(higher.violated_group() == g);
