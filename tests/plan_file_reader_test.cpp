@@ -55,10 +55,11 @@ TEST_CASE("load_plan_file reads a plan file's target, robot, phases, start and t
   CHECK(file.start->rpy == doc.samples[0].base_rpy);
   REQUIRE(file.start->feet);
   CHECK((*file.start->feet)[3] == doc.samples[0].foot_pos[3]);
-  REQUIRE(file.whole_body.size() == doc.samples.size());
-  REQUIRE(file.whole_body[100]);
-  CHECK(file.whole_body[100]->com == doc.samples[100].com_pos);
-  CHECK(file.whole_body[100]->h_ang == doc.samples[100].h_ang);
+  REQUIRE(file.has_whole_body.size() == doc.samples.size());
+  REQUIRE(file.has_whole_body[100]);
+  CHECK(file.trajectory.samples[100].com_pos == doc.samples[100].com_pos);
+  CHECK(file.trajectory.samples[100].com_vel == doc.samples[100].com_vel);
+  CHECK(file.trajectory.samples[100].h_ang == doc.samples[100].h_ang);
   REQUIRE(file.terrain);
   REQUIRE(doc.terrain);
   CHECK(file.terrain->ground_land == doc.terrain->ground_land);
@@ -122,11 +123,11 @@ TEST_CASE("The trajectory loader reads only the trajectory, the plan file reader
   doc["samples"][8]["com_vel"] = {1.0, 2.0};
   dlc::robot::PlanFile file;
   REQUIRE(dlc::robot::load_plan_file(written(dir, "partial.json", doc), &file) == "");
-  REQUIRE(file.whole_body.size() == file.trajectory.samples.size());
-  CHECK(file.whole_body[6]);
-  CHECK_FALSE(file.whole_body[7]);
-  CHECK_FALSE(file.whole_body[8]);
-  CHECK(file.whole_body[9]);
+  REQUIRE(file.has_whole_body.size() == file.trajectory.samples.size());
+  CHECK(file.has_whole_body[6]);
+  CHECK_FALSE(file.has_whole_body[7]);
+  CHECK_FALSE(file.has_whole_body[8]);
+  CHECK(file.has_whole_body[9]);
 }
 
 TEST_CASE("plan_file_json writes the optional keys only when the document has them",

@@ -320,16 +320,22 @@ std::optional<std::array<Vec3, kLegs>> four_positions(const json& obj) {
   return out;
 }
 
-// Per sample, the whole robot where the sample has it (read_samples checked the samples).
-std::vector<std::optional<WholeBodyState>> read_whole_body(const json& samples) {
-  std::vector<std::optional<WholeBodyState>> out;
-  out.reserve(samples.size());
-  for (const json& js : samples) {
+// Per sample, the whole robot where the sample has it, into the trajectory's samples (read_samples
+// checked the samples); whether each has it.
+std::vector<bool> read_whole_body(const json& samples, JointTrajectory* tr) {
+  std::vector<bool> has(samples.size(), false);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const json& js = samples[i];
     const auto com = three_numbers(js, "com_pos"), vel = three_numbers(js, "com_vel");
     const auto h = three_numbers(js, "h_ang");
-    out.push_back(com && vel && h ? std::optional<WholeBodyState>({*com, *vel, *h}) : std::nullopt);
+    if (!(com && vel && h)) continue;
+    PlanSample& s = tr->samples[i];
+    s.com_pos = *com;
+    s.com_vel = *vel;
+    s.h_ang = *h;
+    has[i] = true;
   }
-  return out;
+  return has;
 }
 
 std::optional<types::PlanTarget> read_target(const json& j) {
@@ -386,7 +392,7 @@ void parse_rest(const json& j, PlanFile* p) {
     p->start = PlanStart{numbers<3>(samples[0], k[2], "samples[0]"),
                          numbers<3>(samples[0], k[0], "samples[0]"), four_positions(samples[0])};
   }
-  if (p->plan2) p->whole_body = read_whole_body(samples);
+  if (p->plan2) p->has_whole_body = read_whole_body(samples, &p->trajectory);
   if (const auto t = j.find("terrain"); t != j.end() && !t->is_null()) {
     try {
       p->terrain = parse_plan_terrain(*t);

@@ -88,12 +88,13 @@ PlanInfo plan_info(const robot::PlanFile& file, const std::string& what) {
     // The first sample at or after lift-off (samples are on a fixed grid).
     for (std::size_t i = 0; i < tr.samples.size(); ++i)
       if (tr.samples[i].t >= p.takeoff_time - 1e-9) {
-        if (!file.whole_body[i])
+        if (!file.has_whole_body[i])
           throw BadPlanFile(prefix + "samples[" + std::to_string(i) +
                             "], at lift-off: the whole robot (com_pos, com_vel, h_ang, 3 numbers "
                             "each) is missing");
         p.has_centroidal = true;
-        p.liftoff = *file.whole_body[i];
+        const types::PlanSample& at = tr.samples[i];
+        p.liftoff = {at.com_pos, at.com_vel, at.h_ang};
         break;
       }
   }

@@ -37,9 +37,10 @@ struct PlanFile {
   std::optional<std::vector<types::PlanPhase>> phases;
   std::optional<types::PlanTerrain> terrain;  // absent or null: flat ground
   std::optional<PlanStart> start;             // absent without samples
-  // plan/2 files: per sample the whole robot where the sample has it (com_pos, com_vel and h_ang,
-  // 3 numbers each); empty for plan/1.
-  std::vector<std::optional<WholeBodyState>> whole_body;
+  // plan/2 files: per sample, whether it has the whole robot (com_pos, com_vel and h_ang, 3
+  // numbers each), read into the trajectory's sample (PlanSample::com_pos, com_vel, h_ang); a
+  // damaged one is only absent. Empty for plan/1.
+  std::vector<bool> has_whole_body;
 
   // When the flight phase starts (the last phase named "flight"); 0 without one.
   double takeoff_time() const;

@@ -15,7 +15,8 @@ namespace dlc::robot {
 // sample (696 against 496), about 0.1 MB for a plan of 500 to 700 samples, not worth a second
 // type and the field by field copies into it. A received plan fills every field; the plan file
 // reader fills t, q, qd, tau, contact and, with has_body_state, the trunk (base_pos, base_rpy,
-// base_vel, base_omega; plan/1's com_*) and foot_pos.
+// base_vel, base_omega; plan/1's com_*) and foot_pos; read as a PlanFile (plan_file.hpp), a
+// plan/2 file's samples also get the whole robot (com_pos, com_vel, h_ang) where they have it.
 using types::PlanSample;
 
 // The largest swing lead a plan may ask for (s): more would release a leg mid-push.
