@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dlc_types/constants.hpp"
+
 namespace dlc::onboard {
 namespace {
 
 using robot::Vec3;
 
-constexpr double kPi = 3.14159265358979323846;
+using types::kPi;
 constexpr double kOverGoal = 0.7;  // share of a swing by which the foot is over its goal
 
 std::array<Vec3, robot::kLegs> feet_of(const robot::LegGeometry& geometry, const Joints& q) {
