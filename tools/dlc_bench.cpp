@@ -513,7 +513,9 @@ int main(int argc, char** argv) {
       ->transform(dlc::cli::real_in(0.001, 1.0));
   app.add_option("--time-scale-steps", options.time_scale_steps,
                  "--table1: time-scaled tries of the library seeds before a population (default "
-                 "0 = none, as the planner's)")
+                 "the planner's, " +
+                     std::to_string(dlc::PlannerParameters{}.warm_start.time_scale_steps) +
+                     "; 0 = none)")
       ->transform(dlc::cli::unsigned_in(0, 100));
   if (const auto rc = dlc::cli::parse(app, argc, argv)) return *rc;
   if (!std::filesystem::is_directory(options.data_dir))
