@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dlc_robot/rotation_math.hpp"
+
 namespace dlc::robot {
 namespace {
 
@@ -60,20 +62,8 @@ bool LegGeometry::joints_for_foot(int leg, const Vec3& foot, Vec3& q) const {
       q = x;
       return true;
     }
-    // dx = J⁻¹·e by Cramer's rule.
-    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-                       J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    if (!std::isfinite(det) || std::abs(det) < 1e-9) return false;
     Vec3 dx{};
-    for (int c = 0; c < 3; ++c) {
-      Mat3 M = J;
-      for (int r = 0; r < 3; ++r) M[r][c] = e[r];
-      dx[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
-               M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-               M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
-              det;
-    }
+    if (!rotation_math::solve3(J, e, &dx)) return false;
     for (int c = 0; c < 3; ++c) x[c] += std::clamp(dx[c], -0.3, 0.3);  // a damped step
   }
   return false;

@@ -20,6 +20,11 @@ std::array<Vec3, robot::kLegs> feet_of(const robot::LegGeometry& geometry, const
   return feet;
 }
 
+// 3u² − 2u³: from 0 to 1 with zero slope at both ends.
+double smoothstep(double u) {
+  return u * u * (3 - 2 * u);
+}
+
 Vec3 lerp(const Vec3& a, const Vec3& b, double w) {
   return {a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])};
 }
@@ -71,16 +76,21 @@ Restep::Restep(const robot::LegGeometry& geometry, const Joints& q, const Joints
   for (std::size_t k = 1; k < keys_.size(); ++k) duration_ += keys_[k].duration;
 }
 
+std::size_t Restep::segment_at(double t, double* begin) const {
+  *begin = t0_;
+  std::size_t k = 1;
+  while (k + 1 < keys_.size() && t >= *begin + keys_[k].duration) *begin += keys_[k++].duration;
+  return k;
+}
+
 Joints Restep::joints_at(double t, const Joints* measured, bool* reachable) const {
   if (keys_.size() < 2) return start_q_;
-  // The key segment t falls in, and the smoothstep fraction through it.
-  double begin = t0_;
-  std::size_t k = 1;
-  while (k + 1 < keys_.size() && t >= begin + keys_[k].duration) begin += keys_[k++].duration;
+  double begin = 0;
+  const std::size_t k = segment_at(t, &begin);
   const Key& a = keys_[k - 1];
   const Key& b = keys_[k];
   const double u = b.duration > 0 ? std::clamp((t - begin) / b.duration, 0.0, 1.0) : 1.0;
-  const double w = u * u * (3 - 2 * u);
+  const double w = smoothstep(u);
   const Vec3 shift = lerp(a.shift, b.shift, w);
   Joints q = start_q_;
   for (int leg = 0; leg < robot::kLegs; ++leg) {
@@ -88,8 +98,7 @@ Joints Restep::joints_at(double t, const Joints* measured, bool* reachable) cons
     if (leg == b.swing_leg) {
       // The foot is over its goal before it comes down (a trunk that sags towards it on three
       // feet meets the ground early), and straight down from there.
-      const double v = std::min(u / kOverGoal, 1.0);
-      foot = lerp(a.feet[leg], b.feet[leg], v * v * (3 - 2 * v));
+      foot = lerp(a.feet[leg], b.feet[leg], smoothstep(std::min(u / kOverGoal, 1.0)));
       foot[2] += p_.lift * std::sin(kPi * w);
     }
     Vec3 in_trunk{foot[0] - shift[0], foot[1] - shift[1], foot[2] - shift[2]};
@@ -97,7 +106,7 @@ Joints Restep::joints_at(double t, const Joints* measured, bool* reachable) cons
       // Placed where the ground is, as the stance feet show it: the trunk lags its shift and
       // leans towards the lifted foot (the stance legs give), and a foot placed in the trunk's
       // commanded frame lands a centimetre short and inwards.
-      const Vec3 d = stance_offset(a, b, u, *measured);
+      const Vec3 d = stance_offset(a, b, w, shift, *measured);
       for (int i = 0; i < 3; ++i) in_trunk[i] += d[i];
     }
     Vec3 leg_q = robot::leg_joints(start_q_, leg);
@@ -107,9 +116,8 @@ Joints Restep::joints_at(double t, const Joints* measured, bool* reachable) cons
   return q;
 }
 
-Vec3 Restep::stance_offset(const Key& a, const Key& b, double u, const Joints& measured) const {
-  const double w = u * u * (3 - 2 * u);
-  const Vec3 shift = lerp(a.shift, b.shift, w);
+Vec3 Restep::stance_offset(const Key& a, const Key& b, double w, const Vec3& shift,
+                           const Joints& measured) const {
   Vec3 d{};
   int n = 0;
   for (int leg = 0; leg < robot::kLegs; ++leg) {
@@ -134,12 +142,10 @@ Restep::Target Restep::at(double t, const Joints& measured) const {
   const Joints after = joints_at(t + h, &measured, &ignored);
   for (int j = 0; j < robot::kJoints; ++j) target.qd[j] = (after[j] - before[j]) / (2 * h);
   target.stance.fill(true);
-  double begin = t0_;
-  for (std::size_t k = 1; k < keys_.size(); ++k) {
-    if (t >= begin && t < begin + keys_[k].duration && keys_[k].swing_leg >= 0)
-      target.stance[keys_[k].swing_leg] = false;
-    begin += keys_[k].duration;
-  }
+  if (keys_.size() < 2 || t < t0_ || done(t)) return target;
+  double begin = 0;
+  const int swing = keys_[segment_at(t, &begin)].swing_leg;
+  if (swing >= 0) target.stance[swing] = false;
   return target;
 }
 

@@ -363,7 +363,7 @@ robot::MotorCommand Session::step_to_start(const robot::SensorData& s) {
                     e.pos[2] + last.base_pos[2] - first.base_pos[2]};
   r.world_target_yaw = types::wrap_angle(at.yaw + last.base_rpy[2] - first.base_rpy[2]);
   // How far the feet stand from where the plan starts them (relative to the trunk, horizontal):
-  // after a landing they stand where they touched down, and nothing steps them back.
+  // what is left after the steps of restep (or of a landing, when stepping is off).
   r.start_footprint_error = 0;
   for (int leg = 0; leg < robot::kLegs; ++leg) {
     const double px = first.foot_pos[leg][0] - first.base_pos[0],

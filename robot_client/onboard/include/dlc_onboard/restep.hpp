@@ -62,10 +62,14 @@ class Restep {
     int swing_leg = -1;  // the foot that moves into this key (-1: the trunk moves)
     double duration = 0;
   };
+  // The key segment keys_[k - 1] → keys_[k] that time t falls in (the last one after the end),
+  // and its start time.
+  std::size_t segment_at(double t, double* begin) const;
   Joints joints_at(double t, const Joints* measured, bool* reachable) const;
-  // How far the stance feet of segment a → b at fraction u stand, relative to the trunk, from
-  // where they are commanded (horizontal, body frame, mean of the stance feet).
-  robot::Vec3 stance_offset(const Key& a, const Key& b, double u, const Joints& measured) const;
+  // How far the stance feet of segment a → b at blend w (trunk shifted by shift) stand, relative
+  // to the trunk, from where they are commanded (horizontal, body frame, mean of the stance feet).
+  robot::Vec3 stance_offset(const Key& a, const Key& b, double w, const robot::Vec3& shift,
+                            const Joints& measured) const;
 
   robot::LegGeometry geometry_;
   RestepParameters p_;
